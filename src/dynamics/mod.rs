@@ -1,0 +1,115 @@
+//! Dynamics: overdamped explicit Euler and the FIRE minimiser.
+//!
+//! Integrators are separate from the energy (a [`crate::terms::Model`]) and from what happens
+//! between steps (a [`StepHook`]: T1 transitions, line-tension noise), so a scene assembles only
+//! the pieces its protocol needs. Both integrators detect blow-up and report it as a
+//! [`DynamicsError`] that names Δt instead of writing garbage.
+
+mod euler;
+mod fire;
+
+pub use euler::{euler, EulerSettings, StabilityGuard};
+pub use fire::{fire, FireSettings};
+
+use crate::error::DynamicsError;
+use crate::state::Tissue;
+use crate::terms::Evaluation;
+
+/// What a relaxation did.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RelaxReport {
+    /// `"euler"` or `"fire"`.
+    pub integrator: String,
+    /// Steps taken.
+    pub steps: u64,
+    /// Energy-and-force evaluations done.
+    pub evaluations: u64,
+    /// Simulated time (Euler) or accumulated FIRE time.
+    pub time: f64,
+    /// Reported energy at the end (auxiliary terms excluded).
+    pub energy: f64,
+    /// Energy per term at the end, in the model's order.
+    pub term_energies: Vec<(String, f64)>,
+    /// Largest in-plane force on a point at the end.
+    pub max_force: f64,
+    /// Topology events counted by the step hook (T1 transitions).
+    pub events: u64,
+}
+
+/// Work done between integration steps: noise updates, topology changes.
+pub trait StepHook {
+    /// Called after every position update at time `t` (after the step); returns the number of
+    /// topology events it performed. It may change the tissue's topology.
+    fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, DynamicsError>;
+
+    /// Whether the hook injects energy (noise), which disables the monotone-energy check.
+    fn injects_energy(&self) -> bool {
+        false
+    }
+}
+
+/// The hook that does nothing: fixed topology, no noise.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoHook;
+
+impl StepHook for NoHook {
+    fn after_step(&mut self, _: &mut Tissue, _: f64, _: f64) -> Result<u64, DynamicsError> {
+        Ok(0)
+    }
+}
+
+/// Receives progress from an integrator (progress bars, trajectory writers).
+pub trait Observer {
+    /// Called every step with the step index, time and the fresh evaluation.
+    fn observe(&mut self, step: u64, t: f64, eval: &Evaluation);
+}
+
+/// The observer that ignores everything.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Silent;
+
+impl Observer for Silent {
+    fn observe(&mut self, _: u64, _: f64, _: &Evaluation) {}
+}
+
+pub(crate) fn check_finite(
+    integrator: &'static str,
+    eval: &Evaluation,
+    step: u64,
+    t: f64,
+    dt: f64,
+) -> Result<(), DynamicsError> {
+    if !eval.total.is_finite() {
+        return Err(DynamicsError::NonFinite { integrator, what: "energy", step, t, dt });
+    }
+    if !eval.max_force().is_finite() {
+        return Err(DynamicsError::NonFinite { integrator, what: "force", step, t, dt });
+    }
+    Ok(())
+}
+
+pub(crate) fn report(
+    integrator: &str,
+    model: &crate::terms::Model,
+    eval: &Evaluation,
+    steps: u64,
+    evaluations: u64,
+    time: f64,
+    events: u64,
+) -> RelaxReport {
+    RelaxReport {
+        integrator: integrator.to_string(),
+        steps,
+        evaluations,
+        time,
+        energy: eval.reported,
+        term_energies: model
+            .term_names()
+            .into_iter()
+            .map(String::from)
+            .zip(eval.term_energies.iter().copied())
+            .collect(),
+        max_force: eval.max_force(),
+        events,
+    }
+}

@@ -1,0 +1,153 @@
+//! Error types with messages that name the offending field, cell or parameter.
+
+use thiserror::Error;
+
+/// A tissue state that violates the model's invariants.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum StateError {
+    /// A cell ring with fewer than three columns.
+    #[error("cell {cell}: ring has {len} columns, at least 3 are required")]
+    ShortRing {
+        /// Cell index.
+        cell: usize,
+        /// Ring length found.
+        len: usize,
+    },
+    /// A ring entry that is not a column index.
+    #[error("cell {cell}: column index {column} is out of range (the state has {n_columns} columns, valid indices 0..={max})", max = n_columns.saturating_sub(1))]
+    ColumnOutOfRange {
+        /// Cell index.
+        cell: usize,
+        /// Offending index.
+        column: usize,
+        /// Number of columns in the state.
+        n_columns: usize,
+    },
+    /// The same column twice in a row in a ring.
+    #[error("cell {cell}: column {column} appears twice in a row in the ring")]
+    RepeatedColumn {
+        /// Cell index.
+        cell: usize,
+        /// Column index.
+        column: usize,
+    },
+    /// A directed edge used by two cells in the same direction.
+    #[error("cell {cell}: edge {from} -> {to} is traversed in the same direction by another cell (rings must all be counter-clockwise seen from +z)")]
+    DuplicateEdge {
+        /// Cell index.
+        cell: usize,
+        /// First column.
+        from: usize,
+        /// Second column.
+        to: usize,
+    },
+    /// An edge with no neighbouring cell on the other side.
+    #[error("cell {cell}: junction {from}-{to} belongs to this cell only; every junction must be shared by exactly two cells")]
+    UnpairedJunction {
+        /// Cell index.
+        cell: usize,
+        /// First column.
+        from: usize,
+        /// Second column.
+        to: usize,
+    },
+    /// A cell that borders itself across the periodic box.
+    #[error("cell {cell}: junction {from}-{to} has this cell on both sides (box too small for the tissue?)")]
+    SelfNeighbour {
+        /// Cell index.
+        cell: usize,
+        /// First column.
+        from: usize,
+        /// Second column.
+        to: usize,
+    },
+    /// Two cells disagree on the periodic image of a junction.
+    #[error("cells {cell} and {other}: junction {from}-{to} has inconsistent periodic images (an edge longer than half the box?)")]
+    InconsistentImages {
+        /// Cell index.
+        cell: usize,
+        /// The neighbouring cell.
+        other: usize,
+        /// First column.
+        from: usize,
+        /// Second column.
+        to: usize,
+    },
+    /// A ring that winds around the torus.
+    #[error("cell {cell}: ring winds around the periodic box (an edge longer than half the box?)")]
+    WindingRing {
+        /// Cell index.
+        cell: usize,
+    },
+    /// A ring that is clockwise (or degenerate) seen from +z.
+    #[error("cell {cell}: apical ring has signed area {area:.6e} <= 0; rings must be counter-clockwise seen from +z")]
+    Clockwise {
+        /// Cell index.
+        cell: usize,
+        /// Signed apical area.
+        area: f64,
+    },
+    /// A parameter outside its allowed range.
+    #[error("{field} = {value} is out of range: {allowed}")]
+    OutOfRange {
+        /// Field name as the user writes it.
+        field: &'static str,
+        /// Value given.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// A per-junction array whose length does not match the junction count.
+    #[error("{field} has {len} entries, the tissue has {expected} junctions")]
+    JunctionDataLength {
+        /// Field name.
+        field: &'static str,
+        /// Entries given.
+        len: usize,
+        /// Junctions in the tissue.
+        expected: usize,
+    },
+}
+
+/// A relaxation that cannot go on: instability, non-finite numbers, or exhausted budget.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum DynamicsError {
+    /// A non-finite energy or force.
+    #[error(
+        "{integrator}: non-finite {what} at step {step} (t = {t:.6}, Δt = {dt}); the step is unstable — reduce Δt"
+    )]
+    NonFinite {
+        /// Integrator name.
+        integrator: &'static str,
+        /// "energy" or "force".
+        what: &'static str,
+        /// Step index.
+        step: u64,
+        /// Simulation time.
+        t: f64,
+        /// Time step.
+        dt: f64,
+    },
+    /// An Euler step that is beyond the stability limit.
+    #[error("euler: unstable at Δt = {dt} (step {step}, t = {t:.6}): {reason}; reduce Δt below the stability limit")]
+    Unstable {
+        /// Time step.
+        dt: f64,
+        /// Step index.
+        step: u64,
+        /// Simulation time.
+        t: f64,
+        /// What was seen.
+        reason: String,
+    },
+    /// FIRE ran out of iterations before reaching the force tolerance.
+    #[error("fire: max |force| = {max_force:.3e} after {steps} steps, above the tolerance {ftol:.1e} (raise --max-steps or loosen --ftol)")]
+    NotConverged {
+        /// Iterations done.
+        steps: u64,
+        /// Final max force.
+        max_force: f64,
+        /// Requested tolerance.
+        ftol: f64,
+    },
+}

@@ -1,0 +1,37 @@
+//! # monolayer
+//!
+//! The reference reproducibility suite for the 3D apicobasal vertex model of epithelial
+//! monolayers of Rozman, Krajnc and Ziherl, *Basolateral mechanics prevents rigidity transition
+//! in epithelial monolayers*. The model, every protocol and every figure are specified in
+//! `SPEC.md`; this crate is the engine:
+//!
+//! - [`state`]: the periodic box, vertex columns, cells and their compiled topology;
+//! - [`geometry`]: reference measurements of cells (perimeters, areas, lateral areas, volumes);
+//! - [`terms`]: the energy terms, one type each, and the [`terms::Model`] that sums those a scene
+//!   enables;
+//! - [`dynamics`]: explicit Euler and FIRE, with blow-up detection;
+//! - [`observables`]: the reduced numbers the figures plot.
+//!
+//! ```
+//! use monolayer::{honeycomb, HoneycombSpec, terms::{Model, MonolayerParams}};
+//! let tissue = honeycomb(&HoneycombSpec::regular(12, 12, 1.5)).unwrap();
+//! let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 }, 1.5);
+//! let eval = model.evaluation(&tissue);
+//! assert!(eval.max_force() < 1e-12); // the regular honeycomb is an equilibrium
+//! ```
+
+#![warn(missing_docs)]
+// Kernels loop over lane indices on purpose: each index addresses several arrays at once, which is
+// the form the vectoriser turns into packed instructions.
+#![allow(clippy::needless_range_loop)]
+
+pub mod dynamics;
+pub mod error;
+pub mod geometry;
+pub mod io_util;
+pub mod observables;
+pub mod simd;
+pub mod state;
+pub mod terms;
+
+pub use state::{hexagon_edge, honeycomb, HoneycombSpec, PeriodicBox, Tissue};

@@ -1,0 +1,68 @@
+//! JSON state files.
+//!
+//! Layout: `{"box": [Lx, Ly], "h0": h, "columns": [[xa, ya, xb, yb], ...], "cells": [[c0, c1, ...], ...]}`
+//! with rings counter-clockwise seen from +z. Optional `"junction_tensions"` holds one γ per junction
+//! in the order the topology lists them. Unknown fields (provenance, notes) are kept out of the
+//! physics and ignored on load.
+
+use super::{PeriodicBox, Tissue};
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The serialised form of a tissue.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StateFile {
+    /// `[Lx, Ly]`.
+    #[serde(rename = "box")]
+    pub bbox: [f64; 2],
+    /// Tissue height.
+    pub h0: f64,
+    /// Vertex columns `[x_a, y_a, x_b, y_b]`.
+    pub columns: Vec<[f64; 4]>,
+    /// Cell rings, counter-clockwise from +z.
+    pub cells: Vec<Vec<u32>>,
+    /// Optional per-junction line tensions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub junction_tensions: Option<Vec<f64>>,
+    /// Free-form provenance written by the suite (ignored on load).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<serde_json::Value>,
+}
+
+impl StateFile {
+    /// The state of a tissue, with optional provenance.
+    pub fn from_tissue(t: &Tissue, provenance: Option<serde_json::Value>) -> Self {
+        let bx = t.periodic_box();
+        Self {
+            bbox: [bx.lx, bx.ly],
+            h0: t.h0(),
+            columns: t.columns().to_vec(),
+            cells: t.cells().to_vec(),
+            junction_tensions: t.junction_tensions().map(<[f64]>::to_vec),
+            provenance,
+        }
+    }
+
+    /// Validates and builds the tissue.
+    pub fn into_tissue(self) -> Result<Tissue, crate::error::StateError> {
+        let mut t = Tissue::new(PeriodicBox::new(self.bbox[0], self.bbox[1]), self.h0, self.columns, self.cells)?;
+        t.set_junction_tensions(self.junction_tensions)?;
+        Ok(t)
+    }
+}
+
+/// Reads and validates a state file.
+pub fn load_state(path: &Path) -> Result<Tissue> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading state file {}", path.display()))?;
+    let file: StateFile =
+        serde_json::from_str(&text).with_context(|| format!("parsing state file {}", path.display()))?;
+    file.into_tissue().with_context(|| format!("invalid state file {}", path.display()))
+}
+
+/// Writes a state file atomically (temporary file in the same folder, then rename).
+pub fn save_state(path: &Path, tissue: &Tissue, provenance: Option<serde_json::Value>) -> Result<()> {
+    let file = StateFile::from_tissue(tissue, provenance);
+    let text = serde_json::to_string(&file)?;
+    crate::io_util::write_atomic(path, text.as_bytes())
+}

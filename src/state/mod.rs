@@ -1,0 +1,22 @@
+//! Tissue state: the periodic box, vertex columns, cells and their compiled topology.
+
+mod honeycomb;
+mod io;
+mod periodic_box;
+mod tissue;
+mod topology;
+
+pub use honeycomb::{hexagon_edge, honeycomb, HoneycombSpec};
+pub use io::{load_state, save_state, StateFile};
+pub use periodic_box::PeriodicBox;
+pub use tissue::Tissue;
+pub use topology::{CellBlock, Junction, Topology, LANES};
+
+/// Index of the apical x coordinate in a column `[x_a, y_a, x_b, y_b]`.
+pub const XA: usize = 0;
+/// Index of the apical y coordinate.
+pub const YA: usize = 1;
+/// Index of the basal x coordinate.
+pub const XB: usize = 2;
+/// Index of the basal y coordinate.
+pub const YB: usize = 3;

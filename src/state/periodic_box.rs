@@ -1,0 +1,46 @@
+//! The periodic rectangular simulation box.
+
+use serde::{Deserialize, Serialize};
+
+/// A periodic rectangular box `L_x × L_y` in the plane of the monolayer.
+///
+/// Points are never wrapped during a run: the tissue's compiled topology stores, for every
+/// junction and every ring entry, the box-vector image it needs, so the force kernel does no
+/// minimum-image arithmetic. Wrapping happens only on request ([`crate::Tissue::wrap`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PeriodicBox {
+    /// Box length along x.
+    pub lx: f64,
+    /// Box length along y.
+    pub ly: f64,
+}
+
+impl PeriodicBox {
+    /// A box of the given side lengths.
+    pub fn new(lx: f64, ly: f64) -> Self {
+        Self { lx, ly }
+    }
+
+    /// The minimum-image representative of a separation vector.
+    #[inline]
+    pub fn min_image(&self, d: [f64; 2]) -> [f64; 2] {
+        [d[0] - self.lx * (d[0] / self.lx).round(), d[1] - self.ly * (d[1] / self.ly).round()]
+    }
+
+    /// The integer box image `(n_x, n_y)` closest to the vector `d`.
+    #[inline]
+    pub fn image_of(&self, d: [f64; 2]) -> [i32; 2] {
+        [(d[0] / self.lx).round() as i32, (d[1] / self.ly).round() as i32]
+    }
+
+    /// The shift vector of an integer image.
+    #[inline]
+    pub fn shift(&self, image: [i32; 2]) -> [f64; 2] {
+        [f64::from(image[0]) * self.lx, f64::from(image[1]) * self.ly]
+    }
+
+    /// Box area `L_x L_y`.
+    pub fn area(&self) -> f64 {
+        self.lx * self.ly
+    }
+}

@@ -1,0 +1,188 @@
+//! The tissue: a periodic monolayer of polyhedral cells built on vertex columns.
+
+use super::{PeriodicBox, Topology};
+use crate::error::StateError;
+
+/// A monolayer of `N_c` cells in a periodic box.
+///
+/// Every cell is a polyhedron with an apical polygon on `z = h0`, a basal polygon on `z = 0` and
+/// one lateral quadrilateral per junction (SPEC §1). The unit of motion is a vertex column
+/// `[x_a, y_a, x_b, y_b]`; cells are rings of column indices, counter-clockwise seen from +z.
+///
+/// The rings are the source of truth; [`Topology`] is derived from them and rebuilt whenever they
+/// change, so the force kernel always reads a flat, consistent layout.
+#[derive(Clone, Debug)]
+pub struct Tissue {
+    bx: PeriodicBox,
+    h0: f64,
+    columns: Vec<[f64; 4]>,
+    cells: Vec<Vec<u32>>,
+    tensions: Option<Vec<f64>>,
+    topo: Topology,
+}
+
+impl Tissue {
+    /// Builds and validates a tissue: ring indices in range, rings of at least three columns,
+    /// every junction shared by exactly two cells, rings counter-clockwise on both sides, and
+    /// `h0 > 0`, box sides `> 0`, every coordinate finite.
+    pub fn new(bx: PeriodicBox, h0: f64, columns: Vec<[f64; 4]>, cells: Vec<Vec<u32>>) -> Result<Self, StateError> {
+        positive_finite("h0", h0)?;
+        positive_finite("box[0] (Lx)", bx.lx)?;
+        positive_finite("box[1] (Ly)", bx.ly)?;
+        if let Some(v) = columns.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(StateError::OutOfRange { field: "columns", value: *v, allowed: "finite numbers" });
+        }
+        let topo = Topology::compile(&bx, &columns, &cells)?;
+        let tissue = Self { bx, h0, columns, cells, tensions: None, topo };
+        for c in 0..tissue.n_cells() {
+            let area = tissue.apical_area(c);
+            if area.is_nan() || area <= 0.0 {
+                return Err(StateError::Clockwise { cell: c, area });
+            }
+        }
+        Ok(tissue)
+    }
+
+    /// The periodic box.
+    pub fn periodic_box(&self) -> PeriodicBox {
+        self.bx
+    }
+
+    /// The tissue height `h0` (apical plane at `z = h0`, basal at `z = 0`).
+    pub fn h0(&self) -> f64 {
+        self.h0
+    }
+
+    /// Vertex columns `[x_a, y_a, x_b, y_b]`.
+    pub fn columns(&self) -> &[[f64; 4]] {
+        &self.columns
+    }
+
+    /// Mutable vertex columns. Moving points keeps the topology valid as long as no edge grows
+    /// beyond half the box; the stored periodic images stay attached to the columns.
+    pub fn columns_mut(&mut self) -> &mut [[f64; 4]] {
+        &mut self.columns
+    }
+
+    /// The cells' rings of column indices, counter-clockwise seen from +z.
+    pub fn cells(&self) -> &[Vec<u32>] {
+        &self.cells
+    }
+
+    /// The compiled topology the kernel reads.
+    pub fn topology(&self) -> &Topology {
+        &self.topo
+    }
+
+    /// Number of cells `N_c`.
+    pub fn n_cells(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// Number of vertex columns.
+    pub fn n_columns(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// Number of junctions.
+    pub fn n_junctions(&self) -> usize {
+        self.topo.junctions.len()
+    }
+
+    /// Per-junction line tensions `γ_k`, if the tissue carries them.
+    pub fn junction_tensions(&self) -> Option<&[f64]> {
+        self.tensions.as_deref()
+    }
+
+    /// Sets per-junction line tensions (one per junction, in [`Topology::junctions`] order).
+    pub fn set_junction_tensions(&mut self, gamma: Option<Vec<f64>>) -> Result<(), StateError> {
+        if let Some(g) = &gamma {
+            if g.len() != self.n_junctions() {
+                return Err(StateError::JunctionDataLength {
+                    field: "junction_tensions",
+                    len: g.len(),
+                    expected: self.n_junctions(),
+                });
+            }
+        }
+        self.tensions = gamma;
+        Ok(())
+    }
+
+    /// Mutable line tensions, if present.
+    pub fn junction_tensions_mut(&mut self) -> Option<&mut [f64]> {
+        self.tensions.as_deref_mut()
+    }
+
+    /// Moves every column into the box (by its basal point) and recompiles the periodic images.
+    pub fn wrap(&mut self) {
+        let bx = self.bx;
+        for col in &mut self.columns {
+            let sx = bx.lx * (col[2] / bx.lx).floor();
+            let sy = bx.ly * (col[3] / bx.ly).floor();
+            col[0] -= sx;
+            col[2] -= sx;
+            col[1] -= sy;
+            col[3] -= sy;
+        }
+        self.recompile().expect("wrapping cannot change a valid topology");
+    }
+
+    /// Maps box and points by `x → sx·x`, `y → sy·y` (pure shear is `sx = ξ`, `sy = 1/ξ`; the
+    /// height rescaling of SPEC §4 is `sx = sy`). Periodic images are unchanged.
+    pub fn scale_in_plane(&mut self, sx: f64, sy: f64) {
+        self.bx = PeriodicBox::new(self.bx.lx * sx, self.bx.ly * sy);
+        for col in &mut self.columns {
+            col[0] *= sx;
+            col[2] *= sx;
+            col[1] *= sy;
+            col[3] *= sy;
+        }
+        self.topo.rescale_box(&self.bx);
+    }
+
+    /// Changes the tissue height to `h0` (the planes move; in-plane points stay).
+    pub fn set_h0(&mut self, h0: f64) -> Result<(), StateError> {
+        positive_finite("h0", h0)?;
+        self.h0 = h0;
+        Ok(())
+    }
+
+    /// Rebuilds the compiled topology from the rings (after a topology change or wrapping).
+    pub fn recompile(&mut self) -> Result<(), StateError> {
+        self.topo = Topology::compile(&self.bx, &self.columns, &self.cells)?;
+        Ok(())
+    }
+
+    /// Replaces the rings (a topology change) and recompiles. Junction tensions, if any, must be
+    /// supplied for the new junction list.
+    pub fn set_cells(&mut self, cells: Vec<Vec<u32>>, tensions: Option<Vec<f64>>) -> Result<(), StateError> {
+        let topo = Topology::compile(&self.bx, &self.columns, &cells)?;
+        self.cells = cells;
+        self.topo = topo;
+        self.tensions = None;
+        self.set_junction_tensions(tensions)
+    }
+
+    /// Unwrapped apical and basal points of cell `c`'s ring, in the cell's own frame.
+    pub fn cell_points(&self, c: usize) -> impl Iterator<Item = [f64; 4]> + '_ {
+        self.topo.ring(c).map(move |e| {
+            let p = self.columns[self.topo.ring_col[e] as usize];
+            let s = self.topo.ring_shift[e];
+            [p[0] + s[0], p[1] + s[1], p[2] + s[0], p[3] + s[1]]
+        })
+    }
+
+    /// Signed (shoelace) apical area of cell `c`.
+    pub fn apical_area(&self, c: usize) -> f64 {
+        crate::geometry::shoelace(self.cell_points(c).map(|p| [p[0], p[1]]))
+    }
+}
+
+fn positive_finite(field: &'static str, v: f64) -> Result<(), StateError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(StateError::OutOfRange { field, value: v, allowed: "a finite number > 0" })
+    }
+}

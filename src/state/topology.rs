@@ -1,0 +1,237 @@
+//! The compiled topology: junctions and cell rings in the flat layout the force kernel reads.
+
+use super::PeriodicBox;
+use crate::error::StateError;
+use std::collections::BTreeMap;
+
+/// A junction: the edge between two vertex columns shared by two cells. Its lateral face is the
+/// quadrilateral `(a_i, a_j, b_j, b_i)` with `i = cols[0]`, `j = cols[1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Junction {
+    /// The two columns, in the order `cells[0]` traverses them counter-clockwise.
+    pub cols: [u32; 2],
+    /// `cells[0]` runs `cols[0] → cols[1]`, `cells[1]` runs `cols[1] → cols[0]`.
+    pub cells: [u32; 2],
+    /// Box image of `cols[1]` relative to `cols[0]`: the unwrapped second column is
+    /// `r[cols[1]] + shift`.
+    pub image: [i32; 2],
+    /// `image` as a vector in the current box.
+    pub shift: [f64; 2],
+}
+
+/// Junctions and cell rings in compressed (CSR) form.
+///
+/// Ring entry `e` of cell `c` (for `e` in `ring_start[c]..ring_start[c+1]`) is column `ring_col[e]`,
+/// unwrapped into the cell's frame by `ring_shift[e]` (relative to the ring's first entry, whose
+/// shift is zero); the edge from entry `e` to the next entry is junction `ring_junction[e]`.
+#[derive(Clone, Debug, Default)]
+pub struct Topology {
+    /// All junctions, in order of first appearance walking cells and rings in order.
+    pub junctions: Vec<Junction>,
+    /// Start of each cell's ring in the flat arrays (length `n_cells + 1`).
+    pub ring_start: Vec<u32>,
+    /// Column of each ring entry.
+    pub ring_col: Vec<u32>,
+    /// Box image of each ring entry relative to the ring's first entry.
+    pub ring_image: Vec<[i32; 2]>,
+    /// `ring_image` as vectors in the current box.
+    pub ring_shift: Vec<[f64; 2]>,
+    /// Junction of the edge leaving each ring entry.
+    pub ring_junction: Vec<u32>,
+    /// Cells grouped into lane blocks of equal side count (see [`CellBlock`]).
+    pub cell_blocks: Vec<CellBlock>,
+    /// Ring entry of every (row, lane) slot of the cell blocks, `u32::MAX` for padding lanes;
+    /// block `b` owns rows `cell_blocks[b].row_start ..` `+ sides`.
+    pub slot_entry: Vec<[u32; LANES]>,
+    /// Column of every slot; padding lanes name the dummy column `n_columns`, whose gradient
+    /// row the kernel discards, so gathers and scatters need no branches.
+    pub slot_col: Vec<[u32; LANES]>,
+    /// Periodic shift of every slot (zero for padding).
+    pub slot_shift: Vec<[[f64; 2]; LANES]>,
+}
+
+/// Number of lanes of the kernel's structure-of-arrays blocks.
+pub const LANES: usize = 8;
+
+/// Up to [`LANES`] cells with the same number of sides, processed side by side by the cell terms:
+/// row `k` of the block holds the `k`-th ring entry of every lane's cell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellBlock {
+    /// Side count shared by the block's cells.
+    pub sides: u32,
+    /// First row of the block in [`Topology::slot_entry`].
+    pub row_start: u32,
+    /// The cells, `u32::MAX` for padding lanes.
+    pub cells: [u32; LANES],
+}
+
+impl Topology {
+    /// Builds the junction list and ring images from the cells' rings.
+    ///
+    /// Images are found by walking each ring with the minimum-image convention on the basal points,
+    /// which requires every edge to be shorter than half the box; apical and basal points of one
+    /// column always share an image.
+    pub fn compile(bx: &PeriodicBox, columns: &[[f64; 4]], cells: &[Vec<u32>]) -> Result<Self, StateError> {
+        let n_cols = columns.len();
+        let total: usize = cells.iter().map(Vec::len).sum();
+        let mut topo = Topology {
+            junctions: Vec::with_capacity(total / 2),
+            ring_start: Vec::with_capacity(cells.len() + 1),
+            ring_col: Vec::with_capacity(total),
+            ring_image: Vec::with_capacity(total),
+            ring_shift: Vec::with_capacity(total),
+            ring_junction: vec![u32::MAX; total],
+            cell_blocks: Vec::new(),
+            slot_entry: Vec::new(),
+            slot_col: Vec::new(),
+            slot_shift: Vec::new(),
+        };
+        // Directed edge (from, to) -> flat ring entry index.
+        let mut directed: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+        topo.ring_start.push(0);
+        for (c, ring) in cells.iter().enumerate() {
+            if ring.len() < 3 {
+                return Err(StateError::ShortRing { cell: c, len: ring.len() });
+            }
+            for &col in ring {
+                if col as usize >= n_cols {
+                    return Err(StateError::ColumnOutOfRange { cell: c, column: col as usize, n_columns: n_cols });
+                }
+            }
+            let start = topo.ring_col.len();
+            let mut image = [0i32; 2];
+            for k in 0..ring.len() {
+                let col = ring[k];
+                if k > 0 {
+                    let prev = columns[ring[k - 1] as usize];
+                    let cur = columns[col as usize];
+                    let d = [cur[2] - prev[2], cur[3] - prev[3]];
+                    let jump = bx.image_of(d);
+                    image = [image[0] - jump[0], image[1] - jump[1]];
+                }
+                topo.ring_col.push(col);
+                topo.ring_image.push(image);
+                topo.ring_shift.push(bx.shift(image));
+                let next = ring[(k + 1) % ring.len()];
+                if next == col {
+                    return Err(StateError::RepeatedColumn { cell: c, column: col as usize });
+                }
+                if directed.insert((col, next), start + k).is_some() {
+                    return Err(StateError::DuplicateEdge { cell: c, from: col as usize, to: next as usize });
+                }
+            }
+            // The ring must close without winding around the torus.
+            let last = columns[*ring.last().unwrap() as usize];
+            let first = columns[ring[0] as usize];
+            let jump = bx.image_of([first[2] - last[2], first[3] - last[3]]);
+            if image[0] - jump[0] != 0 || image[1] - jump[1] != 0 {
+                return Err(StateError::WindingRing { cell: c });
+            }
+            topo.ring_start.push(topo.ring_col.len() as u32);
+        }
+        // Pair every directed edge with its reverse.
+        for c in 0..cells.len() {
+            let (s, e) = (topo.ring_start[c] as usize, topo.ring_start[c + 1] as usize);
+            for k in s..e {
+                if topo.ring_junction[k] != u32::MAX {
+                    continue;
+                }
+                let next = if k + 1 == e { s } else { k + 1 };
+                let (u, v) = (topo.ring_col[k], topo.ring_col[next]);
+                let Some(&rk) = directed.get(&(v, u)) else {
+                    return Err(StateError::UnpairedJunction { cell: c, from: u as usize, to: v as usize });
+                };
+                let other = topo.cell_of_entry(rk);
+                if other == c {
+                    return Err(StateError::SelfNeighbour { cell: c, from: u as usize, to: v as usize });
+                }
+                let (os, oe) = (topo.ring_start[other] as usize, topo.ring_start[other + 1] as usize);
+                let rnext = if rk + 1 == oe { os } else { rk + 1 };
+                let img_here = sub_i(topo.ring_image[next], topo.ring_image[k]);
+                let img_there = sub_i(topo.ring_image[rk], topo.ring_image[rnext]);
+                if img_here != img_there {
+                    return Err(StateError::InconsistentImages { cell: c, other, from: u as usize, to: v as usize });
+                }
+                let j = topo.junctions.len() as u32;
+                topo.ring_junction[k] = j;
+                topo.ring_junction[rk] = j;
+                topo.junctions.push(Junction {
+                    cols: [u, v],
+                    cells: [c as u32, other as u32],
+                    image: img_here,
+                    shift: bx.shift(img_here),
+                });
+            }
+        }
+        topo.build_cell_blocks(n_cols);
+        Ok(topo)
+    }
+
+    /// Groups cells by side count (stable in cell index) into blocks of [`LANES`] cells.
+    fn build_cell_blocks(&mut self, n_cols: usize) {
+        let mut order: Vec<u32> = (0..self.n_cells() as u32).collect();
+        order.sort_by_key(|&c| (self.ring(c as usize).len(), c));
+        let mut i = 0;
+        while i < order.len() {
+            let sides = self.ring(order[i] as usize).len();
+            let mut cells = [u32::MAX; LANES];
+            let mut l = 0;
+            while l < LANES && i < order.len() && self.ring(order[i] as usize).len() == sides {
+                cells[l] = order[i];
+                l += 1;
+                i += 1;
+            }
+            let row_start = self.slot_entry.len() as u32;
+            for k in 0..sides {
+                let mut row = [u32::MAX; LANES];
+                for (lane, &c) in cells.iter().enumerate() {
+                    if c != u32::MAX {
+                        row[lane] = self.ring_start[c as usize] + k as u32;
+                    }
+                }
+                self.slot_col.push(row.map(|e| if e == u32::MAX { n_cols as u32 } else { self.ring_col[e as usize] }));
+                self.slot_shift.push(row.map(|e| if e == u32::MAX { [0.0; 2] } else { self.ring_shift[e as usize] }));
+                self.slot_entry.push(row);
+            }
+            self.cell_blocks.push(CellBlock { sides: sides as u32, row_start, cells });
+        }
+    }
+
+    /// Recomputes the shift vectors for a new box (images are unchanged).
+    pub fn rescale_box(&mut self, bx: &PeriodicBox) {
+        for (s, i) in self.ring_shift.iter_mut().zip(&self.ring_image) {
+            *s = bx.shift(*i);
+        }
+        for j in &mut self.junctions {
+            j.shift = bx.shift(j.image);
+        }
+        for (shifts, entries) in self.slot_shift.iter_mut().zip(&self.slot_entry) {
+            for (s, &e) in shifts.iter_mut().zip(entries) {
+                if e != u32::MAX {
+                    *s = self.ring_shift[e as usize];
+                }
+            }
+        }
+    }
+
+    /// Number of cells.
+    pub fn n_cells(&self) -> usize {
+        self.ring_start.len() - 1
+    }
+
+    /// Flat ring-entry range of cell `c`.
+    #[inline]
+    pub fn ring(&self, c: usize) -> std::ops::Range<usize> {
+        self.ring_start[c] as usize..self.ring_start[c + 1] as usize
+    }
+
+    /// The cell that owns flat ring entry `e` (binary search; not for hot loops).
+    pub fn cell_of_entry(&self, e: usize) -> usize {
+        self.ring_start.partition_point(|&s| s as usize <= e) - 1
+    }
+}
+
+#[inline]
+fn sub_i(a: [i32; 2], b: [i32; 2]) -> [i32; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}

@@ -1,0 +1,287 @@
+//! Energy terms and the model that sums them.
+//!
+//! A [`Model`] is the list of terms a scene enables (HOOMD-style): a term that is not in the list
+//! is never evaluated. Every term returns its own energy, so every evaluation reports energy per
+//! term; a term may be excluded from the *reported* energy (the small-angle guard, SPEC §2) while
+//! still acting in the dynamics.
+//!
+//! Gradients are exact and analytic; each term is checked against central finite differences in
+//! `tests/gradients.rs`.
+
+mod apical_area;
+mod apical_perimeter;
+mod lateral;
+mod line_tension;
+mod small_angle;
+mod volume;
+mod workspace;
+
+pub use apical_area::ApicalAreaElasticity;
+pub use apical_perimeter::ApicalPerimeterElasticity;
+pub use lateral::LateralTension;
+pub use line_tension::LineTension;
+pub use small_angle::SmallAngleRepulsion;
+pub use volume::VolumeElasticity;
+pub use workspace::{jslot, CellRows, Element, JunctionBlock, Lane, Workspace};
+
+use crate::state::{Tissue, LANES};
+use std::fmt::Debug;
+
+/// One additive term of the energy `w`.
+pub trait EnergyTerm: Debug + Send + Sync {
+    /// The name under which the term's energy is reported (`lateral`, `perimeter`, `volume`, …).
+    fn name(&self) -> &'static str;
+
+    /// Whether the term counts in the reported (physical) energy. Auxiliary terms that only guard
+    /// the dynamics (the small-angle repulsion) return `false`.
+    fn reported(&self) -> bool {
+        true
+    }
+
+    /// The element the term acts on; the model calls the matching block method only.
+    fn element(&self) -> Element;
+
+    /// For junction terms: adds `∂w/∂` of the block's face corners to `grad` and returns the
+    /// energy of each lane (padding lanes must give 0).
+    fn junction_block(&self, block: &JunctionBlock, grad: &mut [Lane; 8]) -> Lane {
+        let _ = (block, grad);
+        [0.0; crate::state::LANES]
+    }
+
+    /// For cell terms: adds `∂w/∂` of the block's rows to `grad` and returns the energy of each
+    /// lane (masked: padding lanes must give 0). `scratch` holds at least one row per side.
+    fn cell_block(&self, cells: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
+        let _ = (cells, grad, scratch);
+        [0.0; crate::state::LANES]
+    }
+}
+
+/// Parameters of the 3D apicobasal model, SPEC §2.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MonolayerParams {
+    /// Apical perimeter modulus `k_p` (default 10).
+    pub kp: f64,
+    /// Volume modulus `k_V` (default 100).
+    pub kv: f64,
+    /// Apical target shape index `q_a0`; the target perimeter is `p_a0 = q_a0 / sqrt(h0)`.
+    pub qa0: f64,
+}
+
+impl Default for MonolayerParams {
+    fn default() -> Self {
+        Self { kp: 10.0, kv: 100.0, qa0: 3.0 }
+    }
+}
+
+impl MonolayerParams {
+    /// Target apical perimeter `p_a0 = q_a0 / sqrt(h0)`.
+    pub fn target_perimeter(&self, h0: f64) -> f64 {
+        self.qa0 / h0.sqrt()
+    }
+
+    /// Checks every parameter's range, naming the field.
+    pub fn validate(&self) -> Result<(), crate::error::StateError> {
+        use crate::error::StateError::OutOfRange;
+        if !(self.kp.is_finite() && self.kp >= 0.0) {
+            return Err(OutOfRange { field: "kp", value: self.kp, allowed: "a finite number >= 0" });
+        }
+        if !(self.kv.is_finite() && self.kv >= 0.0) {
+            return Err(OutOfRange { field: "kv", value: self.kv, allowed: "a finite number >= 0" });
+        }
+        if !(self.qa0.is_finite() && self.qa0 >= 0.0) {
+            return Err(OutOfRange { field: "qa0", value: self.qa0, allowed: "a finite number >= 0" });
+        }
+        Ok(())
+    }
+}
+
+/// Parameters of the matched 2D APE model (SPEC §2, paper Eq. 3) on the apical layer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApeParams {
+    /// Perimeter modulus `k_p`.
+    pub kp: f64,
+    /// Target perimeter `p0' = p_a0 − h0/(4 k_p)`.
+    pub p0: f64,
+    /// Area modulus `k_a = k_V h0²`.
+    pub ka: f64,
+    /// Target area `a0 = 1/h0`.
+    pub a0: f64,
+}
+
+impl ApeParams {
+    /// The APE parameters that make a right-prism 3D tissue at height `h0` have energy
+    /// `w_APE + C` (requires `k_p > 0`).
+    pub fn matched(p: &MonolayerParams, h0: f64) -> Self {
+        Self { kp: p.kp, p0: p.target_perimeter(h0) - h0 / (4.0 * p.kp), ka: p.kv * h0 * h0, a0: 1.0 / h0 }
+    }
+
+    /// The constant `C = N_c k_p (p_a0² − p0'²)` of paper Eq. 3.
+    pub fn constant(p: &MonolayerParams, h0: f64, n_cells: usize) -> f64 {
+        let pa0 = p.target_perimeter(h0);
+        let p0 = Self::matched(p, h0).p0;
+        n_cells as f64 * p.kp * (pa0 * pa0 - p0 * p0)
+    }
+}
+
+/// Energy and gradient of one evaluation.
+#[derive(Clone, Debug, Default)]
+pub struct Evaluation {
+    /// Energy of each term, in the model's order.
+    pub term_energies: Vec<f64>,
+    /// Sum of all terms (what the dynamics minimises).
+    pub total: f64,
+    /// Sum of the reported terms only.
+    pub reported: f64,
+    /// `∇w` in the layout of [`Tissue::columns`]; forces are `−gradient`.
+    pub gradient: Vec<[f64; 4]>,
+}
+
+impl Evaluation {
+    /// Largest in-plane force on any single point (apical or basal), `max_i |F_i|`.
+    pub fn max_force(&self) -> f64 {
+        max_point_norm(&self.gradient)
+    }
+}
+
+/// `max` over points of the Euclidean norm of their in-plane vectors (apical and basal separately).
+pub fn max_point_norm(v: &[[f64; 4]]) -> f64 {
+    let mut m2: f64 = 0.0;
+    for g in v {
+        let a = g[0] * g[0] + g[1] * g[1];
+        let b = g[2] * g[2] + g[3] * g[3];
+        m2 = m2.max(a).max(b);
+    }
+    m2.sqrt()
+}
+
+/// The energy of a simulation: a list of terms.
+#[derive(Debug, Default)]
+pub struct Model {
+    terms: Vec<Box<dyn EnergyTerm>>,
+    junction_terms: Vec<usize>,
+    cell_terms: Vec<usize>,
+    ws: Workspace,
+    acc: Vec<Lane>,
+}
+
+impl Model {
+    /// A model with no terms.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a term.
+    pub fn with(mut self, term: impl EnergyTerm + 'static) -> Self {
+        self.push(Box::new(term));
+        self
+    }
+
+    /// Adds a boxed term.
+    pub fn push(&mut self, term: Box<dyn EnergyTerm>) {
+        match term.element() {
+            Element::Junction => self.junction_terms.push(self.terms.len()),
+            Element::Cell => self.cell_terms.push(self.terms.len()),
+        }
+        self.terms.push(term);
+    }
+
+    /// The 3D model of SPEC §2: lateral tension, apical perimeter elasticity and volume
+    /// elasticity. A term whose modulus is zero is left out (and so costs nothing).
+    pub fn monolayer(p: &MonolayerParams, h0: f64) -> Self {
+        let mut m = Self::new().with(LateralTension::default());
+        if p.kp > 0.0 {
+            m = m.with(ApicalPerimeterElasticity { kp: p.kp, p0: p.target_perimeter(h0) });
+        }
+        if p.kv > 0.0 {
+            m = m.with(VolumeElasticity { kv: p.kv, v0: 1.0 });
+        }
+        m
+    }
+
+    /// The matched 2D APE model on the apical layer (basal points feel no force).
+    pub fn ape_2d(p: &ApeParams) -> Self {
+        Self::new()
+            .with(ApicalPerimeterElasticity { kp: p.kp, p0: p.p0 })
+            .with(ApicalAreaElasticity { ka: p.ka, a0: p.a0 })
+    }
+
+    /// The terms, in evaluation order.
+    pub fn terms(&self) -> &[Box<dyn EnergyTerm>] {
+        &self.terms
+    }
+
+    /// Names of the terms, in order.
+    pub fn term_names(&self) -> Vec<&'static str> {
+        self.terms.iter().map(|t| t.name()).collect()
+    }
+
+    /// Energy of the named term in an evaluation, or 0 if the model does not contain it.
+    pub fn term_energy(&self, eval: &Evaluation, name: &str) -> f64 {
+        self.terms.iter().zip(&eval.term_energies).filter(|(t, _)| t.name() == name).map(|(_, e)| e).sum()
+    }
+
+    /// Evaluates energy and gradient into `out` (buffers are reused).
+    ///
+    /// Junction blocks, then cell blocks, each gathered once for all terms acting on it; per-lane
+    /// energies are accumulated per term and summed in a fixed order, so the result has the same
+    /// bits on every run.
+    pub fn evaluate(&mut self, tissue: &Tissue, out: &mut Evaluation) {
+        let n = tissue.n_columns();
+        out.gradient.clear();
+        out.gradient.resize(n, [0.0; 4]);
+        self.acc.clear();
+        self.acc.resize(self.terms.len(), [0.0; LANES]);
+        let topo = tissue.topology();
+        let h0 = tissue.h0();
+        if !self.junction_terms.is_empty() {
+            for (index, js) in topo.junctions.chunks(LANES).enumerate() {
+                let mut pos = [[0.0; LANES]; 8];
+                workspace::gather_junctions(tissue, js, &mut pos);
+                let mut g = [[0.0; LANES]; 8];
+                let block = JunctionBlock { index, len: js.len(), pos: &pos, h0, tissue };
+                for &ti in &self.junction_terms {
+                    let e = self.terms[ti].junction_block(&block, &mut g);
+                    add_lanes(&mut self.acc[ti], &e);
+                }
+                workspace::scatter_junctions(js, &g, &mut out.gradient);
+            }
+        }
+        if !self.cell_terms.is_empty() {
+            for block in &topo.cell_blocks {
+                let (mask, ws) = self.ws.gather_cells(tissue, block);
+                let (rows, grad, scratch) = ws.cell_buffers();
+                let cells = CellRows { pos: rows, mask: &mask, h0, block };
+                for &ti in &self.cell_terms {
+                    let e = self.terms[ti].cell_block(&cells, grad, scratch);
+                    add_lanes(&mut self.acc[ti], &e);
+                }
+                self.ws.scatter_cells(tissue, block, &mut out.gradient);
+            }
+        }
+        out.term_energies.clear();
+        out.total = 0.0;
+        out.reported = 0.0;
+        for (term, acc) in self.terms.iter().zip(&self.acc) {
+            let e = workspace::lane_total(acc);
+            out.term_energies.push(e);
+            out.total += e;
+            if term.reported() {
+                out.reported += e;
+            }
+        }
+    }
+
+    /// A fresh evaluation.
+    pub fn evaluation(&mut self, tissue: &Tissue) -> Evaluation {
+        let mut e = Evaluation::default();
+        self.evaluate(tissue, &mut e);
+        e
+    }
+}
+
+#[inline]
+fn add_lanes(acc: &mut Lane, e: &Lane) {
+    for l in 0..LANES {
+        acc[l] += e[l];
+    }
+}

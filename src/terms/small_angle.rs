@@ -1,0 +1,81 @@
+//! Small-angle repulsion on apical corners, the self-overlap guard of the Supplement (Eq. S5).
+
+use super::{CellRows, Element, EnergyTerm, Lane};
+use crate::simd_kernel;
+use crate::state::LANES;
+
+/// Small-angle repulsion (SPEC §2): at every apical corner of every cell,
+///
+/// ```text
+/// w_α = Σ_cells Σ_corners k_α · H(α0 − α) · cos α,   cos α = e₁·e₂ / (|e₁||e₂|)
+/// ```
+///
+/// with `e₁`, `e₂` the two apical edges of the cell that start at the corner, α ∈ [0, π] their
+/// unsigned angle. Only corners sharper than `α0` contribute (`cos α > cos α0`), pushing their edges
+/// apart. It is auxiliary: it acts in the dynamics but is never part of the reported energy.
+/// The Heaviside step makes `w_α` jump by `k_α cos α0` at `α = α0`; the gradient is exact away from
+/// that threshold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SmallAngleRepulsion {
+    /// Modulus `k_α` (default 1).
+    pub k_alpha: f64,
+    /// Threshold angle `α0` (default 0.05).
+    pub alpha0: f64,
+}
+
+impl Default for SmallAngleRepulsion {
+    fn default() -> Self {
+        Self { k_alpha: 1.0, alpha0: 0.05 }
+    }
+}
+
+impl EnergyTerm for SmallAngleRepulsion {
+    fn name(&self) -> &'static str {
+        "small_angle"
+    }
+
+    fn reported(&self) -> bool {
+        false
+    }
+
+    fn element(&self) -> Element {
+        Element::Cell
+    }
+
+    fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], _: &mut [[Lane; 4]]) -> Lane {
+        angle_block(c.pos, c.mask, grad, self.k_alpha, self.alpha0.cos())
+    }
+}
+
+simd_kernel! {
+    /// Small-angle repulsion energy and gradient of one cell block.
+    fn angle_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], k_alpha: f64, cos0: f64) -> Lane {
+        let n = pos.len();
+        let grad = &mut grad[..n];
+        let mut energy = [0.0; LANES];
+        for k in 0..n {
+            let kp = if k == 0 { n - 1 } else { k - 1 };
+            let kn = if k + 1 == n { 0 } else { k + 1 };
+            for l in 0..LANES {
+                let e1 = [pos[kp][0][l] - pos[k][0][l], pos[kp][1][l] - pos[k][1][l]];
+                let e2 = [pos[kn][0][l] - pos[k][0][l], pos[kn][1][l] - pos[k][1][l]];
+                let (q1, q2) = (e1[0] * e1[0] + e1[1] * e1[1], e2[0] * e2[0] + e2[1] * e2[1]);
+                let inv = 1.0 / (q1 * q2).sqrt().max(f64::MIN_POSITIVE);
+                let cos = (e1[0] * e2[0] + e1[1] * e2[1]) * inv;
+                // Active corners only; padding lanes and zero-length edges are masked out.
+                let active = cos > cos0 && q1 > 0.0 && q2 > 0.0;
+                let w = if active { k_alpha * mask[l] } else { 0.0 };
+                energy[l] += w * cos;
+                let (c1, c2) = (cos / q1.max(f64::MIN_POSITIVE), cos / q2.max(f64::MIN_POSITIVE));
+                let g1 = [w * (e2[0] * inv - c1 * e1[0]), w * (e2[1] * inv - c1 * e1[1])];
+                let g2 = [w * (e1[0] * inv - c2 * e2[0]), w * (e1[1] * inv - c2 * e2[1])];
+                for d in 0..2 {
+                    grad[kp][d][l] += g1[d];
+                    grad[kn][d][l] += g2[d];
+                    grad[k][d][l] -= g1[d] + g2[d];
+                }
+            }
+        }
+        energy
+    }
+}

@@ -1,0 +1,89 @@
+//! Every energy term's analytic gradient against central finite differences.
+
+mod common;
+use common::{gradient_error, jittered};
+use monolayer::terms::*;
+use monolayer::Tissue;
+
+/// Perturbed honeycombs, mildly and strongly distorted, at two heights.
+fn tissues() -> Vec<(&'static str, Tissue)> {
+    vec![
+        ("mild h0=1.5", jittered(4, 4, 1.5, 0.05, 1)),
+        ("strong h0=1.5", jittered(4, 4, 1.5, 0.12, 2)),
+        ("strong h0=1", jittered(3, 4, 1.0, 0.14, 3)),
+        ("strong h0=2", jittered(4, 6, 2.0, 0.1, 4)),
+    ]
+}
+
+const TOL: f64 = 1e-6;
+
+fn check(term: impl EnergyTerm + Clone + 'static) {
+    for (name, t) in tissues() {
+        let err = gradient_error(term.clone(), &t, 1e-6);
+        assert!(err <= TOL, "{}: {name}: relative gradient error {err:.3e} > {TOL:.0e}", term.name());
+    }
+}
+
+#[test]
+fn lateral_tension_gradient() {
+    check(LateralTension { tension: 1.3 });
+}
+
+#[test]
+fn apical_perimeter_gradient() {
+    check(ApicalPerimeterElasticity { kp: 10.0, p0: 2.0 });
+    check(ApicalPerimeterElasticity { kp: 0.01, p0: 4.0 });
+}
+
+#[test]
+fn volume_gradient() {
+    check(VolumeElasticity { kv: 100.0, v0: 1.0 });
+}
+
+#[test]
+fn apical_area_gradient() {
+    check(ApicalAreaElasticity { ka: 225.0, a0: 0.6 });
+}
+
+#[test]
+fn line_tension_gradient() {
+    for (name, mut t) in tissues() {
+        let gamma: Vec<f64> = (0..t.n_junctions()).map(|k| 0.35 * ((k as f64) * 0.7).sin()).collect();
+        t.set_junction_tensions(Some(gamma)).unwrap();
+        let err = gradient_error(LineTension, &t, 1e-6);
+        assert!(err <= TOL, "line tension: {name}: relative gradient error {err:.3e}");
+    }
+}
+
+#[test]
+fn small_angle_gradient_on_sharp_corners() {
+    // A threshold far above every corner angle makes every corner active, so the smooth branch
+    // of the term is checked everywhere (the Heaviside step itself has no gradient).
+    for (name, t) in tissues() {
+        let err = gradient_error(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 3.0 }, &t, 1e-6);
+        assert!(err <= TOL, "small angle: {name}: relative gradient error {err:.3e}");
+    }
+}
+
+#[test]
+fn full_model_gradient() {
+    for (name, t) in tissues() {
+        let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.9 }, t.h0());
+        let eval = model.evaluation(&t);
+        let mut worst: f64 = 0.0;
+        let scale = eval.max_force();
+        let mut probe = t.clone();
+        for i in 0..t.n_columns() {
+            for d in 0..4 {
+                let x0 = probe.columns()[i][d];
+                probe.columns_mut()[i][d] = x0 + 1e-6;
+                let ep = model.evaluation(&probe).total;
+                probe.columns_mut()[i][d] = x0 - 1e-6;
+                let em = model.evaluation(&probe).total;
+                probe.columns_mut()[i][d] = x0;
+                worst = worst.max(((ep - em) / 2e-6 - eval.gradient[i][d]).abs() / scale);
+            }
+        }
+        assert!(worst <= TOL, "full model: {name}: {worst:.3e}");
+    }
+}
