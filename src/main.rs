@@ -1,1 +1,234 @@
-fn main() {}
+//! `monolayer`: the command-line front end of the suite.
+
+use anyhow::{bail, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use monolayer::dynamics::{self, EulerSettings, FireSettings, NoHook, Observer, StabilityGuard};
+use monolayer::observables::ShapeSummary;
+use monolayer::provenance::Provenance;
+use monolayer::state::{load_state, save_state};
+use monolayer::terms::{Evaluation, Model, MonolayerParams, SmallAngleRepulsion};
+use monolayer::{honeycomb, HoneycombSpec, Tissue};
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "monolayer", version, about = "3D apicobasal vertex model of epithelial monolayers")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Write a regular (optionally perturbed) honeycomb state file.
+    Honeycomb {
+        /// Cells along x (>= 3).
+        #[arg(long, default_value_t = 12)]
+        nx: usize,
+        /// Rows of cells along y (even, >= 4).
+        #[arg(long, default_value_t = 12)]
+        ny: usize,
+        /// Tissue height h0.
+        #[arg(long, default_value_t = 1.5)]
+        h0: f64,
+        /// Perturb every coordinate uniformly in ±J.
+        #[arg(long, default_value_t = 0.0)]
+        jitter: f64,
+        /// Seed of the perturbation (ChaCha8).
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output state file.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Print the energy per term, mean shape indices and max |force| of a state.
+    Energy {
+        /// State file.
+        state: PathBuf,
+        #[command(flatten)]
+        params: ParamArgs,
+        /// Print JSON, including the forces −∇w (same layout as `columns`).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance).
+    Relax {
+        /// State file.
+        state: PathBuf,
+        #[command(flatten)]
+        params: ParamArgs,
+        /// Integrator.
+        #[arg(long, value_enum, default_value_t = Integrator::Euler)]
+        integrator: Integrator,
+        /// Euler time step Δt.
+        #[arg(long, default_value_t = 1e-3)]
+        dt: f64,
+        /// Euler relaxation time t.
+        #[arg(long, default_value_t = 1000.0)]
+        t: f64,
+        /// FIRE tolerance on max |force| of any point.
+        #[arg(long, default_value_t = 1e-8)]
+        ftol: f64,
+        /// FIRE iteration budget.
+        #[arg(long, default_value_t = 1_000_000)]
+        max_steps: u64,
+        /// Output state file.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Integrator {
+    Euler,
+    Fire,
+}
+
+#[derive(Args, Clone, Copy)]
+struct ParamArgs {
+    /// Apical perimeter modulus k_p.
+    #[arg(long, default_value_t = 10.0)]
+    kp: f64,
+    /// Volume modulus k_V.
+    #[arg(long, default_value_t = 100.0)]
+    kv: f64,
+    /// Apical target shape index q_a0 (target perimeter q_a0 / sqrt(h0)).
+    #[arg(long, default_value_t = 3.0)]
+    qa0: f64,
+    /// Add the small-angle repulsion (k_α = 1, α0 = 0.05); acts in the dynamics, never reported.
+    #[arg(long)]
+    small_angle: bool,
+}
+
+impl ParamArgs {
+    fn model(&self, h0: f64) -> Result<(MonolayerParams, Model)> {
+        let p = MonolayerParams { kp: self.kp, kv: self.kv, qa0: self.qa0 };
+        p.validate()?;
+        let mut m = Model::monolayer(&p, h0);
+        if self.small_angle {
+            m = m.with(SmallAngleRepulsion::default());
+        }
+        Ok((p, m))
+    }
+
+    fn json(&self) -> serde_json::Value {
+        json!({"kp": self.kp, "kv": self.kv, "qa0": self.qa0, "small_angle": self.small_angle})
+    }
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Honeycomb { nx, ny, h0, jitter, seed, output } => {
+            let spec = HoneycombSpec { nx, ny, h0, jitter, seed };
+            let t = honeycomb(&spec)?;
+            let prov =
+                Provenance::new("honeycomb", json!({"nx": nx, "ny": ny, "h0": h0, "jitter": jitter, "seed": seed}));
+            save_state(&output, &t, Some(prov.to_json()))?;
+            eprintln!("wrote {} ({} cells, {} columns)", output.display(), t.n_cells(), t.n_columns());
+        }
+        Command::Energy { state, params, json } => {
+            let t = load_state(&state)?;
+            let (_, mut model) = params.model(t.h0())?;
+            let eval = model.evaluation(&t);
+            print_energy(&t, &model, &eval, json)?;
+        }
+        Command::Relax { state, params, integrator, dt, t, ftol, max_steps, output } => {
+            let mut tissue = load_state(&state)?;
+            let (_, mut model) = params.model(tissue.h0())?;
+            let (report, settings) = match integrator {
+                Integrator::Euler => {
+                    let s = EulerSettings { dt, time: t, guard: StabilityGuard::default() };
+                    s.validate()?;
+                    let mut bar = Bar::steps(s.steps());
+                    let r = dynamics::euler(&mut tissue, &mut model, &s, &mut NoHook, &mut bar)?;
+                    bar.0.finish_and_clear();
+                    (r, json!({"integrator": "euler", "dt": dt, "t": t}))
+                }
+                Integrator::Fire => {
+                    let s = FireSettings { ftol, max_steps, ..FireSettings::default() };
+                    s.validate()?;
+                    let mut bar = Bar::spinner();
+                    let r = dynamics::fire(&mut tissue, &mut model, &s, &mut bar)?;
+                    bar.0.finish_and_clear();
+                    (r, json!({"integrator": "fire", "ftol": ftol, "settings": s}))
+                }
+            };
+            let mut parameters = json!({"input": state.display().to_string(), "model": params.json()});
+            parameters["relaxation"] = settings;
+            let mut prov = Provenance::new("relax", parameters).to_json();
+            prov["report"] = serde_json::to_value(&report)?;
+            save_state(&output, &tissue, Some(prov))?;
+            eprintln!(
+                "{}: {} steps, {} evaluations, max |F| = {:.3e}; wrote {}",
+                report.integrator,
+                report.steps,
+                report.evaluations,
+                report.max_force,
+                output.display()
+            );
+            let eval = model.evaluation(&tissue);
+            print_energy(&tissue, &model, &eval, false)?;
+        }
+    }
+    Ok(())
+}
+
+fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> Result<()> {
+    let shape = ShapeSummary::of(t);
+    let terms = ["lateral", "perimeter", "volume"];
+    if as_json {
+        let mut out = serde_json::Map::new();
+        for name in terms {
+            out.insert(name.into(), json!(model.term_energy(eval, name)));
+        }
+        out.insert("total".into(), json!(eval.reported));
+        out.insert("mean_qa".into(), json!(shape.qa.mean));
+        out.insert("mean_qb".into(), json!(shape.qb.mean));
+        out.insert("max_force".into(), json!(eval.max_force()));
+        let forces: Vec<[f64; 4]> = eval.gradient.iter().map(|g| g.map(|x| -x)).collect();
+        out.insert("forces".into(), json!(forces));
+        println!("{}", serde_json::to_string(&out)?);
+    } else {
+        for name in terms {
+            println!("{name:<10} {:.12}", model.term_energy(eval, name));
+        }
+        println!("{:<10} {:.12}", "total", eval.reported);
+        println!("{:<10} {:.6}", "mean_qa", shape.qa.mean);
+        println!("{:<10} {:.6}", "mean_qb", shape.qb.mean);
+        println!("{:<10} {:.3e}", "max_force", eval.max_force());
+    }
+    if !eval.reported.is_finite() {
+        bail!("the energy is not finite");
+    }
+    Ok(())
+}
+
+/// Progress on stderr (hidden when stderr is not a terminal).
+struct Bar(ProgressBar);
+
+impl Bar {
+    fn steps(n: u64) -> Self {
+        let b = ProgressBar::new(n);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {msg}  [{elapsed_precise} < {eta_precise}]")
+                .expect("valid template"),
+        );
+        Self(b)
+    }
+
+    fn spinner() -> Self {
+        let b = ProgressBar::new_spinner();
+        b.set_style(ProgressStyle::with_template("{spinner} {pos} steps  {msg}  [{elapsed_precise}]").expect("valid"));
+        Self(b)
+    }
+}
+
+impl Observer for Bar {
+    fn observe(&mut self, step: u64, _t: f64, eval: &Evaluation) {
+        if step % 1000 == 0 {
+            self.0.set_position(step);
+            self.0.set_message(format!("w = {:.8}  max|F| = {:.2e}", eval.reported, eval.max_force()));
+        }
+    }
+}

@@ -1,0 +1,85 @@
+//! Euler and FIRE: same minimum, FIRE far cheaper, blow-up reported as an error naming Δt.
+
+mod common;
+use common::jittered;
+use monolayer::dynamics::*;
+use monolayer::error::DynamicsError;
+use monolayer::geometry::measure_all;
+use monolayer::terms::{Model, MonolayerParams};
+
+fn model(qa0: f64) -> Model {
+    Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0 }, 1.5)
+}
+
+#[test]
+fn euler_and_fire_reach_the_same_minimum_and_fire_is_far_cheaper() {
+    for qa0 in [3.0, 3.5] {
+        let start = jittered(6, 6, 1.5, 0.05, 3);
+        let (mut a, mut b) = (start.clone(), start);
+        let s = EulerSettings { dt: 1e-3, time: 100.0, guard: StabilityGuard::default() };
+        let re = euler(&mut a, &mut model(qa0), &s, &mut NoHook, &mut Silent).unwrap();
+        let rf = fire(&mut b, &mut model(qa0), &FireSettings::with_ftol(1e-9), &mut Silent).unwrap();
+        assert!(re.max_force < 1e-7, "euler not relaxed: {}", re.max_force);
+        assert!(rf.max_force <= 1e-9);
+        assert!((re.energy - rf.energy).abs() < 1e-9 * re.energy, "{} vs {}", re.energy, rf.energy);
+        // Below q = 3.72 the minimum is the regular honeycomb (up to a translation): compare shapes.
+        for (ga, gb) in measure_all(&a).iter().zip(measure_all(&b).iter()) {
+            assert!((ga.apical_shape_index() - gb.apical_shape_index()).abs() < 1e-6);
+            assert!((ga.volume - gb.volume).abs() < 1e-8);
+        }
+        assert!(
+            rf.evaluations * 20 < re.evaluations,
+            "FIRE {} evaluations vs Euler {}",
+            rf.evaluations,
+            re.evaluations
+        );
+    }
+}
+
+#[test]
+fn euler_energy_never_rises_without_noise() {
+    struct Watch(f64, u64);
+    impl Observer for Watch {
+        fn observe(&mut self, _: u64, _: f64, e: &monolayer::terms::Evaluation) {
+            if e.total > self.0 + 1e-12 * self.0.abs() {
+                self.1 += 1;
+            }
+            self.0 = e.total;
+        }
+    }
+    let mut t = jittered(6, 6, 1.5, 0.08, 4);
+    let mut w = Watch(f64::INFINITY, 0);
+    let s = EulerSettings { dt: 1e-3, time: 20.0, guard: StabilityGuard::default() };
+    euler(&mut t, &mut model(3.9), &s, &mut NoHook, &mut w).unwrap();
+    assert_eq!(w.1, 0, "energy rose in {} steps", w.1);
+}
+
+#[test]
+fn euler_beyond_the_stability_limit_is_an_error_naming_dt() {
+    let mut t = jittered(6, 6, 1.5, 0.05, 5);
+    let s = EulerSettings { dt: 0.05, time: 100.0, guard: StabilityGuard::default() };
+    let err = euler(&mut t, &mut model(3.0), &s, &mut NoHook, &mut Silent).unwrap_err();
+    assert!(matches!(err, DynamicsError::Unstable { dt, .. } if dt == 0.05), "{err:?}");
+    let msg = err.to_string();
+    assert!(msg.contains("Δt = 0.05") && msg.contains("reduce Δt"), "{msg}");
+}
+
+#[test]
+fn fire_out_of_budget_is_an_error() {
+    let mut t = jittered(6, 6, 1.5, 0.05, 6);
+    let s = FireSettings { max_steps: 10, ..FireSettings::with_ftol(1e-12) };
+    let err = fire(&mut t, &mut model(3.0), &s, &mut Silent).unwrap_err();
+    assert!(matches!(err, DynamicsError::NotConverged { steps: 10, .. }), "{err:?}");
+    assert!(err.to_string().contains("above the tolerance 1.0e-12"));
+}
+
+#[test]
+fn same_input_same_bits() {
+    let run = || {
+        let mut t = jittered(6, 6, 1.5, 0.05, 7);
+        fire(&mut t, &mut model(3.9), &FireSettings::with_ftol(1e-8), &mut Silent).unwrap();
+        t.columns().to_vec()
+    };
+    let (a, b) = (run(), run());
+    assert!(a.iter().flatten().zip(b.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
+}

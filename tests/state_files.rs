@@ -1,0 +1,135 @@
+//! State files: round trip, and every kind of bad input rejected with the specific message.
+
+mod common;
+use common::jittered;
+use monolayer::state::{load_state, save_state, StateFile};
+use monolayer::terms::{Model, MonolayerParams};
+use std::path::PathBuf;
+use std::process::Command;
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("monolayer-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn error_of(file: &StateFile) -> String {
+    let err = file.clone().into_tissue().unwrap_err();
+    err.to_string()
+}
+
+fn valid() -> StateFile {
+    StateFile::from_tissue(&jittered(4, 4, 1.5, 0.05, 1), None)
+}
+
+#[test]
+fn round_trip_keeps_every_bit() {
+    let mut t = jittered(5, 6, 1.5, 0.05, 2);
+    let g: Vec<f64> = (0..t.n_junctions()).map(|k| k as f64 * 0.01 - 0.3).collect();
+    t.set_junction_tensions(Some(g)).unwrap();
+    let path = tmp("round_trip.json");
+    save_state(&path, &t, Some(serde_json::json!({"note": "test"}))).unwrap();
+    let back = load_state(&path).unwrap();
+    assert_eq!(back.cells(), t.cells());
+    assert!(back.columns().iter().flatten().zip(t.columns().iter().flatten()).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert_eq!(back.junction_tensions(), t.junction_tensions());
+    let mut m = Model::monolayer(&MonolayerParams::default(), 1.5);
+    assert_eq!(m.evaluation(&back).total.to_bits(), m.evaluation(&t).total.to_bits());
+}
+
+#[test]
+fn ring_index_out_of_range() {
+    let mut f = valid();
+    f.cells[3][2] = 999;
+    let msg = error_of(&f);
+    assert!(msg.contains("cell 3") && msg.contains("999") && msg.contains("0..=31"), "{msg}");
+}
+
+#[test]
+fn ring_too_short() {
+    let mut f = valid();
+    f.cells[5].truncate(2);
+    assert!(error_of(&f).contains("cell 5: ring has 2 columns, at least 3"));
+}
+
+#[test]
+fn junction_with_one_cell() {
+    let mut f = valid();
+    f.cells.remove(0);
+    let msg = error_of(&f);
+    assert!(msg.contains("belongs to this cell only") && msg.contains("exactly two cells"), "{msg}");
+}
+
+#[test]
+fn clockwise_ring() {
+    let mut f = valid();
+    f.cells[2].reverse();
+    let msg = error_of(&f);
+    assert!(msg.contains("counter-clockwise"), "{msg}");
+    let mut all = valid();
+    for r in &mut all.cells {
+        r.reverse();
+    }
+    assert!(error_of(&all).starts_with("cell 0: apical ring has signed area"));
+}
+
+#[test]
+fn bad_numbers_name_the_field() {
+    let mut f = valid();
+    f.h0 = -1.0;
+    assert!(error_of(&f).contains("h0 = -1 is out of range"));
+    let mut f = valid();
+    f.bbox[0] = 0.0;
+    assert!(error_of(&f).contains("box[0] (Lx) = 0"));
+    let mut f = valid();
+    f.columns[4][1] = f64::NAN;
+    assert!(error_of(&f).contains("columns"));
+    let mut f = valid();
+    f.junction_tensions = Some(vec![0.0; 3]);
+    assert!(error_of(&f).contains("junction_tensions has 3 entries, the tissue has 48 junctions"));
+}
+
+#[test]
+fn cli_rejects_bad_files_clearly_and_writes_nothing() {
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let bad = tmp("bad.json");
+    let mut f = valid();
+    f.cells[1][0] = 77;
+    std::fs::write(&bad, serde_json::to_string(&f).unwrap()).unwrap();
+    let out_path = tmp("never_written.json");
+    let out =
+        Command::new(exe).args(["relax", bad.to_str().unwrap(), "-o", out_path.to_str().unwrap()]).output().unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("cell 1: column index 77 is out of range"), "{stderr}");
+    assert!(!out_path.exists());
+    let missing = tmp("missing_field.json");
+    std::fs::write(&missing, r#"{"box": [1, 1], "columns": [], "cells": []}"#).unwrap();
+    let out = Command::new(exe).args(["energy", missing.to_str().unwrap()]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing field `h0`"));
+    let out = Command::new(exe).args(["honeycomb", "--ny", "5", "-o", out_path.to_str().unwrap()]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("ny = 5 is out of range: an even integer >= 4"));
+}
+
+#[test]
+fn cli_energy_json_reports_every_term_and_the_forces() {
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let path = tmp("hc.json");
+    let ok = Command::new(exe)
+        .args(["honeycomb", "--nx", "4", "--ny", "4", "--jitter", "0.05", "--seed", "3", "-o", path.to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let out = Command::new(exe).args(["energy", path.to_str().unwrap(), "--qa0", "3.9", "--json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = load_state(&path).unwrap();
+    let mut m = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.9 }, 1.5);
+    let e = m.evaluation(&t);
+    assert_eq!(v["total"].as_f64().unwrap(), e.reported);
+    let sum = v["lateral"].as_f64().unwrap() + v["perimeter"].as_f64().unwrap() + v["volume"].as_f64().unwrap();
+    assert!((sum - e.reported).abs() < 1e-12 * e.reported);
+    let forces = v["forces"].as_array().unwrap();
+    assert_eq!(forces.len(), t.n_columns());
+    assert_eq!(forces[7][2].as_f64().unwrap(), -e.gradient[7][2]);
+    assert!(v["mean_qa"].as_f64().unwrap() > 3.0);
+}
