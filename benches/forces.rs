@@ -27,7 +27,10 @@ fn terms(c: &mut Criterion) {
     use monolayer::terms::*;
     let tissue = honeycomb(&HoneycombSpec { nx: 32, ny: 32, h0: 1.5, jitter: 0.05, seed: 1 }).unwrap();
     let mut group = c.benchmark_group("terms_1024");
+    let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.81 };
     let models: Vec<(&str, Model)> = vec![
+        ("fused", Model::monolayer(&p, 1.5)),
+        ("separate", Model::separate(&p, 1.5)),
         ("lateral", Model::new().with(LateralTension::default())),
         ("perimeter", Model::new().with(ApicalPerimeterElasticity { kp: 10.0, p0: 3.1 })),
         ("volume", Model::new().with(VolumeElasticity { kv: 100.0, v0: 1.0 })),

@@ -191,3 +191,33 @@ fn box_is_the_honeycomb_box() {
     assert_eq!((t.n_cells(), t.n_columns(), t.n_junctions()), (1024, 2048, 3072));
     assert!((t.periodic_box().area() * 1.5 - 1024.0).abs() < 1e-9);
 }
+
+#[test]
+fn fused_kernel_matches_the_separate_terms() {
+    for (seed, h0, jitter, qa0) in [(31, 1.5, 0.05, 3.81), (32, 1.0, 0.14, 3.0), (33, 2.0, 0.1, 4.1)] {
+        let mut t = jittered(8, 6, h0, jitter, seed);
+        // Move part of the tissue by box vectors so that many cells straddle the boundary.
+        let bx = t.periodic_box();
+        for (i, c) in t.columns_mut().iter_mut().enumerate() {
+            if i % 5 == 0 {
+                c[0] += bx.lx;
+                c[2] += bx.lx;
+            }
+        }
+        t.recompile().unwrap();
+        let p = params(qa0);
+        let mut fused = Model::monolayer(&p, h0);
+        let mut separate = Model::separate(&p, h0);
+        assert_eq!(fused.term_names(), separate.term_names());
+        let (a, b) = (fused.evaluation(&t), separate.evaluation(&t));
+        for (x, y) in a.term_energies.iter().zip(&b.term_energies) {
+            assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{:?} vs {:?}", a.term_energies, b.term_energies);
+        }
+        let scale = b.max_force();
+        for (g, h) in a.gradient.iter().zip(&b.gradient) {
+            for d in 0..4 {
+                assert!((g[d] - h[d]).abs() <= 1e-11 * scale, "{g:?} vs {h:?}");
+            }
+        }
+    }
+}

@@ -20,7 +20,7 @@ const TOL: f64 = 1e-6;
 fn check(term: impl EnergyTerm + Clone + 'static) {
     for (name, t) in tissues() {
         let err = gradient_error(term.clone(), &t, 1e-6);
-        assert!(err <= TOL, "{}: {name}: relative gradient error {err:.3e} > {TOL:.0e}", term.name());
+        assert!(err <= TOL, "{}: {name}: relative gradient error {err:.3e} > {TOL:.0e}", term.components()[0]);
     }
 }
 
@@ -63,6 +63,16 @@ fn small_angle_gradient_on_sharp_corners() {
         let err = gradient_error(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 3.0 }, &t, 1e-6);
         assert!(err <= TOL, "small angle: {name}: relative gradient error {err:.3e}");
     }
+}
+
+#[test]
+fn fused_kernel_gradient() {
+    use monolayer::terms::ApicobasalKernel;
+    check(ApicobasalKernel {
+        lateral: LateralTension { tension: 1.0 },
+        perimeter: ApicalPerimeterElasticity { kp: 10.0, p0: 3.2 },
+        volume: VolumeElasticity { kv: 100.0, v0: 1.0 },
+    });
 }
 
 #[test]

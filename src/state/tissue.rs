@@ -129,7 +129,8 @@ impl Tissue {
     }
 
     /// Maps box and points by `x → sx·x`, `y → sy·y` (pure shear is `sx = ξ`, `sy = 1/ξ`; the
-    /// height rescaling of SPEC §4 is `sx = sy`). Periodic images are unchanged.
+    /// height rescaling of SPEC §4 is `sx = sy`). Periodic images are unchanged; the compiled
+    /// topology is rebuilt for the new box.
     pub fn scale_in_plane(&mut self, sx: f64, sy: f64) {
         self.bx = PeriodicBox::new(self.bx.lx * sx, self.bx.ly * sy);
         for col in &mut self.columns {
@@ -138,7 +139,7 @@ impl Tissue {
             col[1] *= sy;
             col[3] *= sy;
         }
-        self.topo.rescale_box(&self.bx);
+        self.recompile().expect("an affine map keeps a valid topology valid");
     }
 
     /// Changes the tissue height to `h0` (the planes move; in-plane points stay).

@@ -17,6 +17,11 @@ pub struct Junction {
     pub image: [i32; 2],
     /// `image` as a vector in the current box.
     pub shift: [f64; 2],
+    /// For each side `s` (cell `cells[s]`): the offset that takes the junction's coordinates
+    /// (`r[cols[0]]`, `r[cols[1]] + shift`) into that cell's frame, whose origin is the cell's
+    /// reference point (its mean basal point when the topology was compiled). Small cell-frame
+    /// coordinates keep every digit of the volume sums.
+    pub frames: [[f64; 2]; 2],
 }
 
 /// Junctions and cell rings in compressed (CSR) form.
@@ -38,6 +43,8 @@ pub struct Topology {
     pub ring_shift: Vec<[f64; 2]>,
     /// Junction of the edge leaving each ring entry.
     pub ring_junction: Vec<u32>,
+    /// Side of that junction the ring entry's cell is on (0: `cells[0]`, 1: `cells[1]`).
+    pub ring_side: Vec<u8>,
     /// Cells grouped into lane blocks of equal side count (see [`CellBlock`]).
     pub cell_blocks: Vec<CellBlock>,
     /// Ring entry of every (row, lane) slot of the cell blocks, `u32::MAX` for padding lanes;
@@ -81,6 +88,7 @@ impl Topology {
             ring_image: Vec::with_capacity(total),
             ring_shift: Vec::with_capacity(total),
             ring_junction: vec![u32::MAX; total],
+            ring_side: vec![0; total],
             cell_blocks: Vec::new(),
             slot_entry: Vec::new(),
             slot_col: Vec::new(),
@@ -129,6 +137,20 @@ impl Topology {
             }
             topo.ring_start.push(topo.ring_col.len() as u32);
         }
+        // Each cell's reference point: the mean of its unwrapped basal points.
+        let references: Vec<[f64; 2]> = (0..cells.len())
+            .map(|c| {
+                let r = topo.ring(c);
+                let n = r.len() as f64;
+                let mut m = [0.0; 2];
+                for e in r {
+                    let p = columns[topo.ring_col[e] as usize];
+                    m[0] += p[2] + topo.ring_shift[e][0];
+                    m[1] += p[3] + topo.ring_shift[e][1];
+                }
+                [m[0] / n, m[1] / n]
+            })
+            .collect();
         // Pair every directed edge with its reverse.
         for c in 0..cells.len() {
             let (s, e) = (topo.ring_start[c] as usize, topo.ring_start[c + 1] as usize);
@@ -155,11 +177,16 @@ impl Topology {
                 let j = topo.junctions.len() as u32;
                 topo.ring_junction[k] = j;
                 topo.ring_junction[rk] = j;
+                topo.ring_side[rk] = 1;
+                let shift = bx.shift(img_here);
+                let (r0, r1) = (references[c], references[other]);
+                let (s0, s1) = (topo.ring_shift[k], topo.ring_shift[rk]);
                 topo.junctions.push(Junction {
                     cols: [u, v],
                     cells: [c as u32, other as u32],
                     image: img_here,
-                    shift: bx.shift(img_here),
+                    shift,
+                    frames: [[s0[0] - r0[0], s0[1] - r0[1]], [s1[0] - shift[0] - r1[0], s1[1] - shift[1] - r1[1]]],
                 });
             }
         }
@@ -194,23 +221,6 @@ impl Topology {
                 self.slot_entry.push(row);
             }
             self.cell_blocks.push(CellBlock { sides: sides as u32, row_start, cells });
-        }
-    }
-
-    /// Recomputes the shift vectors for a new box (images are unchanged).
-    pub fn rescale_box(&mut self, bx: &PeriodicBox) {
-        for (s, i) in self.ring_shift.iter_mut().zip(&self.ring_image) {
-            *s = bx.shift(*i);
-        }
-        for j in &mut self.junctions {
-            j.shift = bx.shift(j.image);
-        }
-        for (shifts, entries) in self.slot_shift.iter_mut().zip(&self.slot_entry) {
-            for (s, &e) in shifts.iter_mut().zip(entries) {
-                if e != u32::MAX {
-                    *s = self.ring_shift[e as usize];
-                }
-            }
         }
     }
 

@@ -25,8 +25,8 @@ pub struct ApicalAreaElasticity {
 }
 
 impl EnergyTerm for ApicalAreaElasticity {
-    fn name(&self) -> &'static str {
-        "area"
+    fn components(&self) -> &'static [&'static str] {
+        &["area"]
     }
 
     fn element(&self) -> Element {

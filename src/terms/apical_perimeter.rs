@@ -30,8 +30,8 @@ pub struct ApicalPerimeterElasticity {
 }
 
 impl EnergyTerm for ApicalPerimeterElasticity {
-    fn name(&self) -> &'static str {
-        "perimeter"
+    fn components(&self) -> &'static [&'static str] {
+        &["perimeter"]
     }
 
     fn element(&self) -> Element {

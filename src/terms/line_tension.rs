@@ -18,8 +18,8 @@ use crate::state::LANES;
 pub struct LineTension;
 
 impl EnergyTerm for LineTension {
-    fn name(&self) -> &'static str {
-        "line_tension"
+    fn components(&self) -> &'static [&'static str] {
+        &["line_tension"]
     }
 
     fn element(&self) -> Element {

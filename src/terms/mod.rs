@@ -10,6 +10,7 @@
 
 mod apical_area;
 mod apical_perimeter;
+mod apicobasal;
 mod lateral;
 mod line_tension;
 mod small_angle;
@@ -18,6 +19,7 @@ mod workspace;
 
 pub use apical_area::ApicalAreaElasticity;
 pub use apical_perimeter::ApicalPerimeterElasticity;
+pub use apicobasal::ApicobasalKernel;
 pub use lateral::LateralTension;
 pub use line_tension::LineTension;
 pub use small_angle::SmallAngleRepulsion;
@@ -29,8 +31,9 @@ use std::fmt::Debug;
 
 /// One additive term of the energy `w`.
 pub trait EnergyTerm: Debug + Send + Sync {
-    /// The name under which the term's energy is reported (`lateral`, `perimeter`, `volume`, …).
-    fn name(&self) -> &'static str;
+    /// The names under which the term's energy is reported (`lateral`, `perimeter`, `volume`, …):
+    /// one per component; a fused term reports several.
+    fn components(&self) -> &'static [&'static str];
 
     /// Whether the term counts in the reported (physical) energy. Auxiliary terms that only guard
     /// the dynamics (the small-angle repulsion) return `false`.
@@ -53,6 +56,13 @@ pub trait EnergyTerm: Debug + Send + Sync {
     fn cell_block(&self, cells: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
         let _ = (cells, grad, scratch);
         [0.0; crate::state::LANES]
+    }
+
+    /// For whole-tissue terms (fused kernels that organise their own passes): adds `∇w` to `grad`
+    /// and writes the energy of each component into `energies` (one per [`EnergyTerm::components`]).
+    fn tissue(&self, tissue: &Tissue, ws: &mut Workspace, grad: &mut [[f64; 4]], energies: &mut [f64]) {
+        let _ = (tissue, ws, grad);
+        energies.fill(0.0);
     }
 }
 
@@ -158,8 +168,12 @@ pub fn max_point_norm(v: &[[f64; 4]]) -> f64 {
 #[derive(Debug, Default)]
 pub struct Model {
     terms: Vec<Box<dyn EnergyTerm>>,
+    /// Index of each term's first component in the energy list.
+    offsets: Vec<usize>,
+    components: Vec<&'static str>,
     junction_terms: Vec<usize>,
     cell_terms: Vec<usize>,
+    tissue_terms: Vec<usize>,
     ws: Workspace,
     acc: Vec<Lane>,
 }
@@ -178,16 +192,38 @@ impl Model {
 
     /// Adds a boxed term.
     pub fn push(&mut self, term: Box<dyn EnergyTerm>) {
+        let i = self.terms.len();
         match term.element() {
-            Element::Junction => self.junction_terms.push(self.terms.len()),
-            Element::Cell => self.cell_terms.push(self.terms.len()),
+            Element::Junction => self.junction_terms.push(i),
+            Element::Cell => self.cell_terms.push(i),
+            Element::Tissue => self.tissue_terms.push(i),
         }
+        let parts = term.components();
+        assert!(
+            matches!(term.element(), Element::Tissue) || parts.len() == 1,
+            "block terms report exactly one component"
+        );
+        self.offsets.push(self.components.len());
+        self.components.extend_from_slice(parts);
         self.terms.push(term);
     }
 
     /// The 3D model of SPEC §2: lateral tension, apical perimeter elasticity and volume
-    /// elasticity. A term whose modulus is zero is left out (and so costs nothing).
+    /// elasticity, as the fused [`ApicobasalKernel`]. A term whose modulus is zero is left out
+    /// (and so costs nothing): the model then falls back to the separate terms.
     pub fn monolayer(p: &MonolayerParams, h0: f64) -> Self {
+        if p.kp > 0.0 && p.kv > 0.0 {
+            return Self::new().with(ApicobasalKernel {
+                lateral: LateralTension::default(),
+                perimeter: ApicalPerimeterElasticity { kp: p.kp, p0: p.target_perimeter(h0) },
+                volume: VolumeElasticity { kv: p.kv, v0: 1.0 },
+            });
+        }
+        Self::separate(p, h0)
+    }
+
+    /// The 3D model as three separate terms (the reference the fused kernel is tested against).
+    pub fn separate(p: &MonolayerParams, h0: f64) -> Self {
         let mut m = Self::new().with(LateralTension::default());
         if p.kp > 0.0 {
             m = m.with(ApicalPerimeterElasticity { kp: p.kp, p0: p.target_perimeter(h0) });
@@ -210,14 +246,14 @@ impl Model {
         &self.terms
     }
 
-    /// Names of the terms, in order.
+    /// Names of the energy components, in the order of [`Evaluation::term_energies`].
     pub fn term_names(&self) -> Vec<&'static str> {
-        self.terms.iter().map(|t| t.name()).collect()
+        self.components.clone()
     }
 
-    /// Energy of the named term in an evaluation, or 0 if the model does not contain it.
+    /// Energy of the named component in an evaluation, or 0 if the model does not contain it.
     pub fn term_energy(&self, eval: &Evaluation, name: &str) -> f64 {
-        self.terms.iter().zip(&eval.term_energies).filter(|(t, _)| t.name() == name).map(|(_, e)| e).sum()
+        self.components.iter().zip(&eval.term_energies).filter(|(c, _)| **c == name).map(|(_, e)| e).sum()
     }
 
     /// Evaluates energy and gradient into `out` (buffers are reused).
@@ -230,7 +266,7 @@ impl Model {
         out.gradient.clear();
         out.gradient.resize(n, [0.0; 4]);
         self.acc.clear();
-        self.acc.resize(self.terms.len(), [0.0; LANES]);
+        self.acc.resize(self.components.len(), [0.0; LANES]);
         let topo = tissue.topology();
         let h0 = tissue.h0();
         if !self.junction_terms.is_empty() {
@@ -241,7 +277,7 @@ impl Model {
                 let block = JunctionBlock { index, len: js.len(), pos: &pos, h0, tissue };
                 for &ti in &self.junction_terms {
                     let e = self.terms[ti].junction_block(&block, &mut g);
-                    add_lanes(&mut self.acc[ti], &e);
+                    add_lanes(&mut self.acc[self.offsets[ti]], &e);
                 }
                 workspace::scatter_junctions(js, &g, &mut out.gradient);
             }
@@ -253,20 +289,26 @@ impl Model {
                 let cells = CellRows { pos: rows, mask: &mask, h0, block };
                 for &ti in &self.cell_terms {
                     let e = self.terms[ti].cell_block(&cells, grad, scratch);
-                    add_lanes(&mut self.acc[ti], &e);
+                    add_lanes(&mut self.acc[self.offsets[ti]], &e);
                 }
                 self.ws.scatter_cells(tissue, block, &mut out.gradient);
             }
         }
         out.term_energies.clear();
+        out.term_energies.extend(self.acc.iter().map(workspace::lane_total));
+        for &ti in &self.tissue_terms {
+            let (o, k) = (self.offsets[ti], self.terms[ti].components().len());
+            self.terms[ti].tissue(tissue, &mut self.ws, &mut out.gradient, &mut out.term_energies[o..o + k]);
+        }
         out.total = 0.0;
         out.reported = 0.0;
-        for (term, acc) in self.terms.iter().zip(&self.acc) {
-            let e = workspace::lane_total(acc);
-            out.term_energies.push(e);
-            out.total += e;
-            if term.reported() {
-                out.reported += e;
+        for (ti, term) in self.terms.iter().enumerate() {
+            let (o, k) = (self.offsets[ti], term.components().len());
+            for e in &out.term_energies[o..o + k] {
+                out.total += e;
+                if term.reported() {
+                    out.reported += e;
+                }
             }
         }
     }

@@ -30,8 +30,8 @@ impl Default for SmallAngleRepulsion {
 }
 
 impl EnergyTerm for SmallAngleRepulsion {
-    fn name(&self) -> &'static str {
-        "small_angle"
+    fn components(&self) -> &'static [&'static str] {
+        &["small_angle"]
     }
 
     fn reported(&self) -> bool {

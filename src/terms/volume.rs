@@ -31,8 +31,8 @@ pub struct VolumeElasticity {
 }
 
 impl EnergyTerm for VolumeElasticity {
-    fn name(&self) -> &'static str {
-        "volume"
+    fn components(&self) -> &'static [&'static str] {
+        &["volume"]
     }
 
     fn element(&self) -> Element {

@@ -23,6 +23,8 @@ pub enum Element {
     Junction,
     /// Cells: the term sees every cell's apical and basal rings.
     Cell,
+    /// The whole tissue: a fused kernel that organises its own passes.
+    Tissue,
 }
 
 /// Junction block coordinate slots: the face `(P_a, Q_a, Q_b, P_b)` of junction `P → Q`.
@@ -80,6 +82,8 @@ pub struct Workspace {
     row_grad: Vec<[Lane; 4]>,
     /// Per-row scratch for the cell terms (edge unit vectors and the like).
     pub(crate) scratch: Vec<[Lane; 4]>,
+    /// Buffers of the fused kernel.
+    pub(crate) fused: super::apicobasal::FusedBuffers,
 }
 
 /// Gathers junction block `index` (junctions `js`) of the tissue.

@@ -1,0 +1,267 @@
+//! The three terms of the 3D model fused into one junction-centric kernel.
+
+use super::jslot::*;
+use super::lateral::face_lanes;
+use super::{ApicalPerimeterElasticity, Element, EnergyTerm, Lane, LateralTension, VolumeElasticity, Workspace};
+use crate::simd_kernel;
+use crate::state::{Junction, Tissue, LANES};
+
+/// Lateral tension, apical perimeter elasticity and volume elasticity (SPEC §2) in one kernel,
+/// the model of every figure; energies are reported per component as by the separate terms
+/// ([`LateralTension`], [`ApicalPerimeterElasticity`], [`VolumeElasticity`]), which it matches to
+/// rounding (tested).
+///
+/// Everything is computed junction by junction, so no cell ring is ever gathered:
+///
+/// 1. per junction block (vectorised): the apical length `l_a` and the junction's two prismatoid
+///    volume contributions `t = a_X × m_Y + b_X × n_Y` (`m = a + ½b`, `n = b + ½a`), one per cell,
+///    each in that cell's frame (origin at the cell's reference point, see [`Junction::frames`]);
+/// 2. per cell (scalar, fixed order): `p_a = Σ l_a`, `v = (h0/6) Σ t`, the energies and the
+///    tensions `2 k_p (p_a − p_0)` and `2 k_V (v − 1)·h0/6`;
+/// 3. per junction block (vectorised): the lateral face, then `∂p_a/∂a = ∓ e` and
+///    `∂t/∂a_X = m_Y^⊥`, `∂t/∂b_X = n_Y^⊥`, `∂t/∂a_Y = −m_X^⊥`, `∂t/∂b_Y = −n_X^⊥` weighted by the
+///    two cells' tensions, scattered once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApicobasalKernel {
+    /// The lateral term.
+    pub lateral: LateralTension,
+    /// The apical perimeter term.
+    pub perimeter: ApicalPerimeterElasticity,
+    /// The volume term.
+    pub volume: VolumeElasticity,
+}
+
+/// Per-junction data of the fused kernel, kept between evaluations to avoid reallocation.
+#[derive(Debug, Default)]
+pub(crate) struct FusedBuffers {
+    /// Face corners (8 slots) and the two cell frames (x, y of side 0, then side 1).
+    pos: Vec<[Lane; 12]>,
+    /// Apical length per junction.
+    len: Vec<Lane>,
+    /// Volume contributions: blocks of side 0, then blocks of side 1.
+    t: Vec<Lane>,
+    /// Per cell: perimeter tension and volume tension.
+    cell: Vec<[f64; 2]>,
+    /// Per junction block: the tensions of both cells, per lane.
+    coef: Vec<[Lane; 3]>,
+}
+
+impl EnergyTerm for ApicobasalKernel {
+    fn components(&self) -> &'static [&'static str] {
+        &["lateral", "perimeter", "volume"]
+    }
+
+    fn element(&self) -> Element {
+        Element::Tissue
+    }
+
+    fn tissue(&self, t: &Tissue, ws: &mut Workspace, grad: &mut [[f64; 4]], energies: &mut [f64]) {
+        let topo = t.topology();
+        let cols = t.columns();
+        let nb = topo.junctions.len().div_ceil(LANES);
+        let buf = &mut ws.fused;
+        buf.pos.resize(nb, [[0.0; LANES]; 12]);
+        buf.len.resize(nb, [0.0; LANES]);
+        buf.t.resize(2 * nb, [0.0; LANES]);
+        buf.coef.resize(nb, [[0.0; LANES]; 3]);
+        // Pass 1: lengths and volume contributions.
+        let (t0, t1) = buf.t.split_at_mut(nb);
+        pass_one(cols, &topo.junctions, &mut buf.pos, &mut buf.len, t0, t1);
+        // Cell pass: perimeters, volumes, energies, tensions.
+        let (len, tv) = (buf.len.as_flattened(), buf.t.as_flattened());
+        let side_offset = nb * LANES;
+        let (kp, p0) = (self.perimeter.kp, self.perimeter.p0);
+        let (kv, v0, h6) = (self.volume.kv, self.volume.v0, t.h0() / 6.0);
+        buf.cell.resize(topo.n_cells(), [0.0; 2]);
+        let (mut ep, mut ev) = (0.0, 0.0);
+        for (c, tension) in buf.cell.iter_mut().enumerate() {
+            let (mut p, mut s) = (0.0, 0.0);
+            for e in topo.ring(c) {
+                let j = topo.ring_junction[e] as usize;
+                p += len[j];
+                s += tv[j + side_offset * topo.ring_side[e] as usize];
+            }
+            let (dp, dv) = (p - p0, h6 * s - v0);
+            ep += kp * dp * dp;
+            ev += kv * dv * dv;
+            *tension = [2.0 * kp * dp, 2.0 * kv * dv * h6];
+        }
+        // Pass 2: faces and all gradients.
+        let h0 = t.h0();
+        let (alpha, tension) = (0.25 * h0 * h0, self.lateral.tension);
+        let lateral = pass_two(&topo.junctions, &buf.pos, &buf.len, &buf.cell, &mut buf.coef, grad, alpha, tension);
+        energies[0] = super::workspace::lane_total(&lateral);
+        energies[1] = ep;
+        energies[2] = ev;
+    }
+}
+
+/// Face corners and cell frames of a block of junctions.
+#[inline]
+fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 12]) {
+    for (l, j) in js.iter().enumerate() {
+        let p = cols[j.cols[0] as usize];
+        let q = cols[j.cols[1] as usize];
+        pos[PAX][l] = p[0];
+        pos[PAY][l] = p[1];
+        pos[PBX][l] = p[2];
+        pos[PBY][l] = p[3];
+        pos[QAX][l] = q[0] + j.shift[0];
+        pos[QAY][l] = q[1] + j.shift[1];
+        pos[QBX][l] = q[2] + j.shift[0];
+        pos[QBY][l] = q[3] + j.shift[1];
+        pos[8][l] = j.frames[0][0];
+        pos[9][l] = j.frames[0][1];
+        pos[10][l] = j.frames[1][0];
+        pos[11][l] = j.frames[1][1];
+    }
+}
+
+/// The eight corner coordinates of a block shifted into a cell frame `(fx, fy)`.
+#[inline(always)]
+fn in_frame(p: &[Lane; 12], l: usize, fx: f64, fy: f64) -> [f64; 8] {
+    [
+        p[PAX][l] + fx,
+        p[PAY][l] + fy,
+        p[QAX][l] + fx,
+        p[QAY][l] + fy,
+        p[QBX][l] + fx,
+        p[QBY][l] + fy,
+        p[PBX][l] + fx,
+        p[PBY][l] + fy,
+    ]
+}
+
+/// Pass 1 over all junction blocks: gather, then apical lengths and volume contributions.
+///
+/// Everything is gathered before anything is computed: the gather writes lanes with scalar
+/// stores, and a vector load of a block whose stores are still in flight cannot be forwarded.
+/// Kept out of line: inlined into its caller it measured ~40% slower.
+#[inline(never)]
+fn pass_one(
+    cols: &[[f64; 4]],
+    junctions: &[Junction],
+    pos: &mut [[Lane; 12]],
+    len: &mut [Lane],
+    t0: &mut [Lane],
+    t1: &mut [Lane],
+) {
+    for (b, js) in junctions.chunks(LANES).enumerate() {
+        gather(cols, js, &mut pos[b]);
+    }
+    for (b, p) in pos.iter().enumerate() {
+        lengths_and_volumes(p, &mut len[b], &mut t0[b], &mut t1[b]);
+    }
+}
+
+/// Pass 2 over all junction blocks: both cells' tensions per lane, then faces, gradients and
+/// the scatter. Returns the lateral energy per lane. Out of line, as [`pass_one`].
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn pass_two(
+    junctions: &[Junction],
+    pos: &[[Lane; 12]],
+    len: &[Lane],
+    cell: &[[f64; 2]],
+    coef: &mut [[Lane; 3]],
+    grad: &mut [[f64; 4]],
+    alpha: f64,
+    tension: f64,
+) -> Lane {
+    for (c, js) in coef.iter_mut().zip(junctions.chunks(LANES)) {
+        for (l, j) in js.iter().enumerate() {
+            let (c0, c1) = (cell[j.cells[0] as usize], cell[j.cells[1] as usize]);
+            c[0][l] = c0[0] + c1[0];
+            c[1][l] = c0[1];
+            c[2][l] = c1[1];
+        }
+    }
+    let mut lateral = [0.0; LANES];
+    for (b, js) in junctions.chunks(LANES).enumerate() {
+        let mut g = [[0.0; LANES]; 8];
+        let e = faces_and_gradients(&pos[b], &len[b], &coef[b], &mut g, alpha, tension);
+        for l in 0..LANES {
+            lateral[l] += e[l];
+        }
+        super::workspace::scatter_junctions(js, &g, grad);
+    }
+    lateral
+}
+
+simd_kernel! {
+/// Apical lengths and the two volume contributions of one junction block.
+fn lengths_and_volumes(p: &[Lane; 12], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
+    for l in 0..LANES {
+        let (dx, dy) = (p[QAX][l] - p[PAX][l], p[QAY][l] - p[PAY][l]);
+        len[l] = (dx * dx + dy * dy).sqrt();
+        // Side 0 runs P → Q: t = a_P × m_Q + b_P × n_Q.
+        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[8][l], p[9][l]);
+        let (mqx, mqy, nqx, nqy) = (aqx + 0.5 * bqx, aqy + 0.5 * bqy, bqx + 0.5 * aqx, bqy + 0.5 * aqy);
+        t0[l] = (apx * mqy - apy * mqx) + (bpx * nqy - bpy * nqx);
+        // Side 1 runs Q → P: t = a_Q × m_P + b_Q × n_P.
+        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[10][l], p[11][l]);
+        let (mpx, mpy, npx, npy) = (apx + 0.5 * bpx, apy + 0.5 * bpy, bpx + 0.5 * apx, bpy + 0.5 * apy);
+        t1[l] = (aqx * mpy - aqy * mpx) + (bqx * npy - bqy * npx);
+    }
+}
+}
+
+/// Smallest length the perimeter gradient divides by.
+const LEN_FLOOR: f64 = 1e-300;
+
+simd_kernel! {
+/// Lateral faces, and the perimeter and volume gradients of one junction block, with
+/// `coef = [k_0 + k_1 (perimeter tensions), V_0, V_1 (volume tensions)]` per lane.
+fn faces_and_gradients(
+    p: &[Lane; 12],
+    len: &Lane,
+    coef: &[Lane; 3],
+    g: &mut [Lane; 8],
+    alpha: f64,
+    tension: f64,
+) -> Lane {
+    let mut corners = [[0.0; LANES]; 8];
+    corners.copy_from_slice(&p[..8]);
+    let energy = face_lanes(&corners, g, alpha, tension);
+    for l in 0..LANES {
+        // Perimeter: ∂l_a/∂a_Q = e = −∂l_a/∂a_P, shared by both cells.
+        let f = coef[0][l] / len[l].max(LEN_FLOOR);
+        let (ex, ey) = (f * (p[QAX][l] - p[PAX][l]), f * (p[QAY][l] - p[PAY][l]));
+        g[QAX][l] += ex;
+        g[QAY][l] += ey;
+        g[PAX][l] -= ex;
+        g[PAY][l] -= ey;
+        // Volume, side 0 (X = P, Y = Q), in cell 0's frame.
+        let v0 = coef[1][l];
+        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[8][l], p[9][l]);
+        let (mq, nq) = ([aqx + 0.5 * bqx, aqy + 0.5 * bqy], [bqx + 0.5 * aqx, bqy + 0.5 * aqy]);
+        let (mp, np) = ([apx + 0.5 * bpx, apy + 0.5 * bpy], [bpx + 0.5 * apx, bpy + 0.5 * apy]);
+        let mut gap = [v0 * mq[1], -v0 * mq[0]];
+        let mut gbp = [v0 * nq[1], -v0 * nq[0]];
+        let mut gaq = [-v0 * mp[1], v0 * mp[0]];
+        let mut gbq = [-v0 * np[1], v0 * np[0]];
+        // Side 1 (X = Q, Y = P), in cell 1's frame.
+        let v1 = coef[2][l];
+        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[10][l], p[11][l]);
+        let (mq, nq) = ([aqx + 0.5 * bqx, aqy + 0.5 * bqy], [bqx + 0.5 * aqx, bqy + 0.5 * aqy]);
+        let (mp, np) = ([apx + 0.5 * bpx, apy + 0.5 * bpy], [bpx + 0.5 * apx, bpy + 0.5 * apy]);
+        gaq[0] += v1 * mp[1];
+        gaq[1] -= v1 * mp[0];
+        gbq[0] += v1 * np[1];
+        gbq[1] -= v1 * np[0];
+        gap[0] -= v1 * mq[1];
+        gap[1] += v1 * mq[0];
+        gbp[0] -= v1 * nq[1];
+        gbp[1] += v1 * nq[0];
+        g[PAX][l] += gap[0];
+        g[PAY][l] += gap[1];
+        g[PBX][l] += gbp[0];
+        g[PBY][l] += gbp[1];
+        g[QAX][l] += gaq[0];
+        g[QAY][l] += gaq[1];
+        g[QBX][l] += gbq[0];
+        g[QBY][l] += gbq[1];
+    }
+    energy
+}
+}
