@@ -30,6 +30,7 @@ pub mod error;
 pub mod geometry;
 pub mod io_util;
 pub mod observables;
+pub mod protocols;
 pub mod provenance;
 pub mod simd;
 pub mod state;

@@ -42,6 +42,33 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Generate a disordered (or, at small σ, ordered) initial tissue: line-tension noise with T1s.
+    Disorder {
+        /// Cells along x.
+        #[arg(long, default_value_t = 32)]
+        nx: usize,
+        /// Rows along y (even).
+        #[arg(long, default_value_t = 32)]
+        ny: usize,
+        /// Stationary σ of the line tensions (0.35 disordered, 0.05 ordered).
+        #[arg(long, default_value_t = 0.35)]
+        sigma: f64,
+        /// Run time.
+        #[arg(long, default_value_t = 1000.0)]
+        t: f64,
+        /// Euler time step.
+        #[arg(long, default_value_t = 1e-3)]
+        dt: f64,
+        /// Seed of the noise (ChaCha8).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Rescale the result to this height (generated at h0 = 1.5).
+        #[arg(long, default_value_t = 1.5)]
+        h0: f64,
+        /// Output state file.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Print the energy per term, mean shape indices and max |force| of a state.
     Energy {
         /// State file.
@@ -126,6 +153,27 @@ fn main() -> Result<()> {
                 Provenance::new("honeycomb", json!({"nx": nx, "ny": ny, "h0": h0, "jitter": jitter, "seed": seed}));
             save_state(&output, &t, Some(prov.to_json()))?;
             eprintln!("wrote {} ({} cells, {} columns)", output.display(), t.n_cells(), t.n_columns());
+        }
+        Command::Disorder { nx, ny, sigma, t, dt, seed, h0, output } => {
+            let spec = monolayer::protocols::DisorderSpec {
+                sigma,
+                time: t,
+                dt,
+                ..monolayer::protocols::DisorderSpec::paper(nx, ny, seed)
+            };
+            let mut bar = Bar::steps(EulerSettings { dt, time: t, guard: StabilityGuard::default() }.steps());
+            let (mut tissue, report) = monolayer::protocols::generate_disorder(&spec, &mut bar)?;
+            bar.0.finish_and_clear();
+            if h0 != spec.h0 {
+                monolayer::protocols::rescale_height(&mut tissue, h0)?;
+            }
+            let mut prov = Provenance::new("disorder", json!({"spec": spec, "rescaled_h0": h0})).to_json();
+            prov["report"] = serde_json::to_value(&report)?;
+            save_state(&output, &tissue, Some(prov))?;
+            println!("t1_count   {}", report.t1_count);
+            println!("rho        {:.4}", report.shape.rho);
+            println!("sides      {:?}", report.shape.side_histogram);
+            eprintln!("wrote {}", output.display());
         }
         Command::Energy { state, params, json } => {
             let t = load_state(&state)?;

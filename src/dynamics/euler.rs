@@ -12,7 +12,8 @@ pub struct StabilityGuard {
     /// unstable. Default 0.05, a tenth of the hexagon edge at h0 = 1.5.
     pub max_step: f64,
     /// Consecutive energy rises (beyond rounding, `1e-10·max(1, |w|)`) that mark an unstable,
-    /// oscillating integration when no noise is injected. Default 5; 0 disables the check.
+    /// oscillating integration when no noise is injected; a step with a topology event restarts
+    /// the count. Default 5; 0 disables the check.
     pub rises: u32,
 }
 
@@ -95,11 +96,15 @@ pub fn euler(
             col[2] -= dt * g[2];
             col[3] -= dt * g[3];
         }
-        events += hook.after_step(tissue, t, dt)?;
+        let step_events = hook.after_step(tissue, t, dt)?;
+        events += step_events;
         let previous = eval.total;
         model.evaluate(tissue, &mut eval);
         check_finite("euler", &eval, step, t, dt)?;
-        if check_rises {
+        if step_events > 0 {
+            // A topology change moves the energy by a jump of its own; count rises afresh.
+            rises = 0;
+        } else if check_rises {
             if eval.total > previous + 1e-10 * previous.abs().max(1.0) {
                 if rises == 0 {
                     rise_from = previous;

@@ -7,9 +7,11 @@
 
 mod euler;
 mod fire;
+mod tissue_dynamics;
 
 pub use euler::{euler, EulerSettings, StabilityGuard};
 pub use fire::{fire, FireSettings};
+pub use tissue_dynamics::{junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
 
 use crate::error::DynamicsError;
 use crate::state::Tissue;

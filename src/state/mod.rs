@@ -3,12 +3,14 @@
 mod honeycomb;
 mod io;
 mod periodic_box;
+mod t1;
 mod tissue;
 mod topology;
 
 pub use honeycomb::{hexagon_edge, honeycomb, HoneycombSpec};
 pub use io::{load_state, save_state, StateFile};
 pub use periodic_box::PeriodicBox;
+pub use t1::{FourFold, JunctionMap, T1Refusal};
 pub use tissue::Tissue;
 pub use topology::{CellBlock, Junction, Topology, LANES};
 

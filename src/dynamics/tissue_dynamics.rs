@@ -1,0 +1,207 @@
+//! What happens between integration steps: T1 transitions and line-tension noise (SPEC §3–4).
+
+use super::StepHook;
+use crate::error::DynamicsError;
+use crate::state::{FourFold, Tissue};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// T1 parameters (SPEC §3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct T1Settings {
+    /// Merge a junction when `ℓ = (l_a + l_b)/2` falls below this and decreased since the
+    /// previous step (default 0.01).
+    pub threshold: f64,
+    /// Lifetime of a 4-fold column before it resolves (default 0.02).
+    pub t4: f64,
+    /// Distance of the two new basal points at resolution (default 0.001).
+    pub split: f64,
+}
+
+impl Default for T1Settings {
+    fn default() -> Self {
+        Self { threshold: 0.01, t4: 0.02, split: 0.001 }
+    }
+}
+
+/// Ornstein–Uhlenbeck line tensions, `dγ = −γ/τ dt + sqrt(2σ²/τ) dW` (SPEC §2).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LineTensionNoise {
+    /// Stationary standard deviation σ.
+    pub sigma: f64,
+    /// Correlation time τ_m (default 1).
+    pub tau: f64,
+}
+
+/// The between-steps dynamics of a scene: T1s if `t1` is set, OU line tensions if `noise` is set.
+/// Each is computed only when enabled.
+///
+/// Random numbers (initial and fresh tensions, noise increments) come from one ChaCha8 stream
+/// seeded by the scene, drawn in junction order: the same scene and seed give the same bits.
+#[derive(Clone, Debug)]
+pub struct TissueDynamics {
+    t1: Option<T1Settings>,
+    noise: Option<LineTensionNoise>,
+    rng: ChaCha8Rng,
+    four_fold: Vec<FourFold>,
+    prev_len: Vec<f64>,
+    t1_count: u64,
+    initialised: bool,
+}
+
+impl TissueDynamics {
+    /// Dynamics with the given effects and seed.
+    pub fn new(t1: Option<T1Settings>, noise: Option<LineTensionNoise>, seed: u64) -> Self {
+        Self {
+            t1,
+            noise,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            four_fold: Vec::new(),
+            prev_len: Vec::new(),
+            t1_count: 0,
+            initialised: false,
+        }
+    }
+
+    /// Prepares a tissue: with noise, draws `γ(0) ~ N(0, σ²)` on every junction unless the tissue
+    /// already carries tensions; with T1s, records the junction lengths.
+    pub fn init(&mut self, tissue: &mut Tissue) {
+        if let Some(n) = self.noise {
+            if tissue.junction_tensions().is_none() {
+                let g: Vec<f64> = (0..tissue.n_junctions()).map(|_| n.sigma * self.normal()).collect();
+                tissue.set_junction_tensions(Some(g)).expect("one tension per junction");
+            }
+        }
+        if self.t1.is_some() {
+            self.prev_len = junction_lengths(tissue);
+        }
+        self.initialised = true;
+    }
+
+    /// T1 transitions completed so far (merges).
+    pub fn t1_count(&self) -> u64 {
+        self.t1_count
+    }
+
+    /// The 4-fold columns waiting to resolve.
+    pub fn four_fold(&self) -> &[FourFold] {
+        &self.four_fold
+    }
+
+    /// Adopts 4-fold columns made elsewhere (e.g. by a T1-barrier protocol).
+    pub fn push_four_fold(&mut self, ff: FourFold) {
+        self.four_fold.push(ff);
+    }
+
+    /// Resolves every 4-fold column now, whatever its age (SPEC: "resolve all 4-fold columns").
+    pub fn resolve_all(&mut self, tissue: &mut Tissue) -> Result<usize, DynamicsError> {
+        let pending = std::mem::take(&mut self.four_fold);
+        let n = pending.len();
+        for ff in &pending {
+            self.resolve(tissue, ff);
+        }
+        Ok(n)
+    }
+
+    fn normal(&mut self) -> f64 {
+        StandardNormal.sample(&mut self.rng)
+    }
+
+    fn resolve(&mut self, tissue: &mut Tissue, ff: &FourFold) {
+        let split = self.t1.map_or(T1Settings::default().split, |s| s.split);
+        let sigma = self.noise.map_or(0.0, |n| n.sigma);
+        let rng = &mut self.rng;
+        let mut fresh = || sigma * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng);
+        let map = tissue.resolve_four_fold(ff, split, &mut fresh).expect("a recorded 4-fold column resolves");
+        self.remap_lengths(tissue, &map);
+    }
+
+    fn remap_lengths(&mut self, tissue: &Tissue, map: &[Option<u32>]) {
+        if self.t1.is_none() {
+            return;
+        }
+        let now = junction_lengths(tissue);
+        self.prev_len = map.iter().zip(&now).map(|(m, &l)| m.map_or(l, |i| self.prev_len[i as usize])).collect();
+    }
+
+    fn t1_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64, s: T1Settings) -> u64 {
+        // Resolve the 4-fold columns whose time is up.
+        let (due, keep): (Vec<FourFold>, Vec<FourFold>) =
+            std::mem::take(&mut self.four_fold).into_iter().partition(|f| t - f.since >= s.t4 - 1e-9 * dt);
+        self.four_fold = keep;
+        for ff in &due {
+            self.resolve(tissue, ff);
+        }
+        // Merge junctions that are short and shrinking.
+        let len = junction_lengths(tissue);
+        let candidates: Vec<(u32, u32)> = tissue
+            .topology()
+            .junctions
+            .iter()
+            .zip(len.iter().zip(&self.prev_len))
+            .filter(|(_, (&l, &p))| l < s.threshold && l < p)
+            .map(|(j, _)| (j.cols[0], j.cols[1]))
+            .collect();
+        self.prev_len = len;
+        let mut merges = 0;
+        for pair in candidates {
+            let index: BTreeMap<(u32, u32), usize> =
+                tissue.topology().junctions.iter().enumerate().map(|(i, j)| ((j.cols[0], j.cols[1]), i)).collect();
+            let Some(&j) = index.get(&pair) else { continue };
+            let column_cells = tissue.column_cells();
+            if let Ok((ff, map)) = tissue.merge_junction(j, t, &column_cells) {
+                self.remap_lengths(tissue, &map);
+                self.four_fold.push(ff);
+                merges += 1;
+            }
+        }
+        self.t1_count += merges;
+        merges
+    }
+}
+
+impl StepHook for TissueDynamics {
+    fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, DynamicsError> {
+        if !self.initialised {
+            self.init(tissue);
+        }
+        if let Some(n) = self.noise {
+            // Euler–Maruyama with the simulation step: γ ← γ − γ/τ Δt + sqrt(2σ²Δt/τ) ξ.
+            let decay = dt / n.tau;
+            let kick = (2.0 * n.sigma * n.sigma * dt / n.tau).sqrt();
+            let count = tissue.n_junctions();
+            let xi: Vec<f64> = (0..count).map(|_| self.normal()).collect();
+            if let Some(g) = tissue.junction_tensions_mut() {
+                for (g, x) in g.iter_mut().zip(xi) {
+                    *g += -*g * decay + kick * x;
+                }
+            }
+        }
+        match self.t1 {
+            Some(s) => Ok(self.t1_step(tissue, t, dt, s)),
+            None => Ok(0),
+        }
+    }
+
+    fn injects_energy(&self) -> bool {
+        self.noise.is_some()
+    }
+}
+
+/// `ℓ = (l_a + l_b)/2` of every junction.
+pub fn junction_lengths(t: &Tissue) -> Vec<f64> {
+    let cols = t.columns();
+    t.topology()
+        .junctions
+        .iter()
+        .map(|j| {
+            let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
+            let la = (q[0] + j.shift[0] - p[0]).hypot(q[1] + j.shift[1] - p[1]);
+            let lb = (q[2] + j.shift[0] - p[2]).hypot(q[3] + j.shift[1] - p[3]);
+            0.5 * (la + lb)
+        })
+        .collect()
+}

@@ -1,0 +1,101 @@
+//! Initial tissues (SPEC §4): disorder from line-tension fluctuations with T1s.
+
+use crate::dynamics::{euler, EulerSettings, LineTensionNoise, Observer, StabilityGuard, T1Settings, TissueDynamics};
+use crate::error::StateError;
+use crate::observables::ShapeSummary;
+use crate::state::{honeycomb, HoneycombSpec, Tissue};
+use crate::terms::{LateralTension, LineTension, Model, VolumeElasticity};
+use serde::{Deserialize, Serialize};
+
+/// Disorder generation: from the regular honeycomb, lateral tension and volume elasticity
+/// (`k_p = 0`), OU line tensions of strength σ, T1s on, Euler for `time`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DisorderSpec {
+    /// Cells along x.
+    pub nx: usize,
+    /// Rows along y (even).
+    pub ny: usize,
+    /// Height (the paper generates at 1.5 and rescales).
+    pub h0: f64,
+    /// Stationary σ of the line tensions: 0.35 disordered (ρ ≈ 0.54 on 1024 cells), 0.05 ordered.
+    pub sigma: f64,
+    /// Correlation time τ_m.
+    pub tau: f64,
+    /// Volume modulus.
+    pub kv: f64,
+    /// Run time t (default 1000).
+    pub time: f64,
+    /// Euler step (default 10⁻³).
+    pub dt: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+    /// T1 parameters.
+    pub t1: T1Settings,
+}
+
+impl DisorderSpec {
+    /// The paper's disordered tissue of `nx × ny` cells (σ = 0.35).
+    pub fn paper(nx: usize, ny: usize, seed: u64) -> Self {
+        Self {
+            nx,
+            ny,
+            h0: 1.5,
+            sigma: 0.35,
+            tau: 1.0,
+            kv: 100.0,
+            time: 1000.0,
+            dt: 1e-3,
+            seed,
+            t1: T1Settings::default(),
+        }
+    }
+
+    /// Checks the ranges, naming the field.
+    pub fn validate(&self) -> Result<(), StateError> {
+        use StateError::OutOfRange;
+        if !(self.sigma.is_finite() && self.sigma >= 0.0) {
+            return Err(OutOfRange { field: "sigma", value: self.sigma, allowed: "a finite number >= 0" });
+        }
+        if !(self.tau.is_finite() && self.tau > 0.0) {
+            return Err(OutOfRange { field: "tau", value: self.tau, allowed: "a finite number > 0" });
+        }
+        EulerSettings { dt: self.dt, time: self.time, guard: StabilityGuard::default() }.validate()
+    }
+}
+
+/// What a disorder run produced.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DisorderReport {
+    /// T1 transitions during the run.
+    pub t1_count: u64,
+    /// 4-fold columns still pending at the end (resolved before the tissue is returned).
+    pub resolved_at_end: usize,
+    /// Shape summary of the final tissue (ρ, side histogram, …).
+    pub shape: ShapeSummary,
+}
+
+/// Runs the disorder protocol. Pending 4-fold columns at the end are resolved, so the returned
+/// tissue has 3-fold columns only; its junction tensions are kept in the state.
+pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> anyhow::Result<(Tissue, DisorderReport)> {
+    spec.validate()?;
+    let mut tissue = honeycomb(&HoneycombSpec::regular(spec.nx, spec.ny, spec.h0))?;
+    let mut model =
+        Model::new().with(LateralTension::default()).with(VolumeElasticity { kv: spec.kv, v0: 1.0 }).with(LineTension);
+    let noise = (spec.sigma > 0.0).then_some(LineTensionNoise { sigma: spec.sigma, tau: spec.tau });
+    let mut dynamics = TissueDynamics::new(Some(spec.t1), noise, spec.seed);
+    dynamics.init(&mut tissue);
+    let settings = EulerSettings { dt: spec.dt, time: spec.time, guard: StabilityGuard::default() };
+    euler(&mut tissue, &mut model, &settings, &mut dynamics, observer)?;
+    let resolved_at_end = dynamics.resolve_all(&mut tissue)?;
+    let report = DisorderReport { t1_count: dynamics.t1_count(), resolved_at_end, shape: ShapeSummary::of(&tissue) };
+    Ok((tissue, report))
+}
+
+/// Rescales a tissue made at one height to `h0`: x and y by `sqrt(h_old / h0)` (SPEC §4:
+/// `sqrt(1.5/h0)` from the generation height), which keeps every volume.
+pub fn rescale_height(tissue: &mut Tissue, h0: f64) -> Result<(), StateError> {
+    let f = (tissue.h0() / h0).sqrt();
+    tissue.set_h0(h0)?;
+    tissue.scale_in_plane(f, f);
+    Ok(())
+}

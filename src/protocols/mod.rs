@@ -1,0 +1,5 @@
+//! Protocols of SPEC §4–5: how the paper's tissues are made and measured.
+
+mod disorder;
+
+pub use disorder::{generate_disorder, rescale_height, DisorderReport, DisorderSpec};

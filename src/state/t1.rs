@@ -1,0 +1,227 @@
+//! Paired apical–basal T1 transitions through 4-fold columns (SPEC §3), as operations on the
+//! tissue's rings. When to perform them is the dynamics' business ([`crate::dynamics::TissueDynamics`]).
+//!
+//! A junction `u → v` (cell `c0` on its left, `c1` on its right, `e_u` and `e_v` the third cells
+//! at its two ends) **merges** into one 4-fold column: `u` is kept at the midpoints of the old
+//! apical and basal edges, `v` becomes a spare; `c0` and `c1` lose a side. Around the 4-fold
+//! column the cells are, counter-clockwise, `c0, e_u, c1, e_v`. It **resolves** into the new
+//! topology: `e_u` and `e_v` become neighbours through a new junction `w1 → w2` (`w1 = u` stays in
+//! `c0`, `w2` = the spare goes to `c1`), whose basal points lie `split` apart along the normal of
+//! the old junction, centred on the 4-fold basal point, each apical point keeping the 4-fold
+//! column's apical–basal offset. `e_u` and `e_v` gain a side: 6,6,6,6 → 5,5,7,7.
+
+use super::Tissue;
+use crate::error::StateError;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A 4-fold column waiting to be resolved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FourFold {
+    /// The 4-fold column (`u` of the merged junction).
+    pub column: u32,
+    /// The spare column (`v`), unused until the resolution reuses it.
+    pub spare: u32,
+    /// `[c0, c1]`: the cells the old junction separated.
+    pub separated: [u32; 2],
+    /// `[e_u, e_v]`: the cells that become neighbours at resolution.
+    pub joined: [u32; 2],
+    /// Unit normal of the old junction pointing into `c0` (left of `u → v`, basal edge).
+    pub normal: [f64; 2],
+    /// Time of the merge.
+    pub since: f64,
+}
+
+/// Why a junction was not merged.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum T1Refusal {
+    /// An end of the junction is already 4-fold (or otherwise not 3-fold).
+    #[error("junction {0}: an end is not a 3-fold column")]
+    NotThreeFold(usize),
+    /// A cell would be left with fewer than 3 sides.
+    #[error("junction {junction}: cell {cell} has only 3 sides")]
+    Triangle {
+        /// Junction index.
+        junction: usize,
+        /// The triangular cell.
+        cell: u32,
+    },
+    /// The cells at the two ends coincide (tiny periodic tissues).
+    #[error("junction {0}: the same cell sits at both ends")]
+    SameEnds(usize),
+}
+
+/// Old junction index of each new junction (`None`: created by the operation).
+pub type JunctionMap = Vec<Option<u32>>;
+
+impl Tissue {
+    /// Cells incident to every column (in ring order of the cells).
+    pub fn column_cells(&self) -> Vec<Vec<u32>> {
+        let mut cc = vec![Vec::with_capacity(3); self.n_columns()];
+        for (c, ring) in self.cells().iter().enumerate() {
+            for &col in ring {
+                cc[col as usize].push(c as u32);
+            }
+        }
+        cc
+    }
+
+    /// Merges junction `j` into a 4-fold column at time `t`. Junction tensions, if present, follow
+    /// their junctions; `fresh` is not called (a merge creates no junction). Returns the 4-fold
+    /// record and the map from new to old junction indices.
+    pub fn merge_junction(
+        &mut self,
+        j: usize,
+        t: f64,
+        column_cells: &[Vec<u32>],
+    ) -> Result<(FourFold, JunctionMap), T1Refusal> {
+        let jn = self.topology().junctions[j];
+        let [u, v] = jn.cols;
+        let [c0, c1] = jn.cells;
+        if column_cells[u as usize].len() != 3 || column_cells[v as usize].len() != 3 {
+            return Err(T1Refusal::NotThreeFold(j));
+        }
+        for c in [c0, c1] {
+            if self.cells()[c as usize].len() <= 3 {
+                return Err(T1Refusal::Triangle { junction: j, cell: c });
+            }
+        }
+        let third = |col: u32| *column_cells[col as usize].iter().find(|&&c| c != c0 && c != c1).expect("3-fold");
+        let (eu, ev) = (third(u), third(v));
+        if eu == ev {
+            return Err(T1Refusal::SameEnds(j));
+        }
+        // Geometry: u moves to the midpoints; the normal points into c0 (left of u → v).
+        let (pu, pv) = (self.columns()[u as usize], self.columns()[v as usize]);
+        let s = jn.shift;
+        let (bx, by) = (pv[2] + s[0] - pu[2], pv[3] + s[1] - pu[3]);
+        let bl = bx.hypot(by).max(f64::MIN_POSITIVE);
+        let normal = [-by / bl, bx / bl];
+        let merged = [
+            0.5 * (pu[0] + pv[0] + s[0]),
+            0.5 * (pu[1] + pv[1] + s[1]),
+            0.5 * (pu[2] + pv[2] + s[0]),
+            0.5 * (pu[3] + pv[3] + s[1]),
+        ];
+        let mut cells = self.cells().to_vec();
+        for c in [c0, c1] {
+            cells[c as usize].retain(|&x| x != v);
+        }
+        for x in cells[ev as usize].iter_mut() {
+            if *x == v {
+                *x = u;
+            }
+        }
+        let rename = |k: (u32, u32)| {
+            if k.0 == v {
+                (u, k.1)
+            } else if k.1 == v {
+                (k.0, u)
+            } else {
+                k
+            }
+        };
+        let map = self.apply_ring_edit(cells, rename, &[(u, merged)]);
+        let ff = FourFold { column: u, spare: v, separated: [c0, c1], joined: [eu, ev], normal, since: t };
+        Ok((ff, map))
+    }
+
+    /// Resolves a 4-fold column into the new topology (module docs). New junction tensions, if
+    /// the tissue has tensions, are drawn with `fresh`.
+    pub fn resolve_four_fold(
+        &mut self,
+        ff: &FourFold,
+        split: f64,
+        fresh: &mut dyn FnMut() -> f64,
+    ) -> Result<JunctionMap, StateError> {
+        let (w, w2) = (ff.column, ff.spare);
+        let [_, c1] = ff.separated;
+        let [eu, ev] = ff.joined;
+        let mut cells = self.cells().to_vec();
+        // c1's neighbours of w: their junctions move to w2.
+        let ring1 = &cells[c1 as usize];
+        let k = ring1.iter().position(|&x| x == w).expect("c1 holds the 4-fold column");
+        let n1 = ring1.len();
+        let (before, after) = (ring1[(k + n1 - 1) % n1], ring1[(k + 1) % n1]);
+        cells[c1 as usize][k] = w2;
+        let ku = cells[eu as usize].iter().position(|&x| x == w).expect("e_u holds the 4-fold column");
+        cells[eu as usize].insert(ku, w2);
+        let kv = cells[ev as usize].iter().position(|&x| x == w).expect("e_v holds the 4-fold column");
+        cells[ev as usize].insert(kv + 1, w2);
+        let p = self.columns()[w as usize];
+        let h = 0.5 * split;
+        let (ox, oy) = (p[0] - p[2], p[1] - p[3]);
+        let b1 = [p[2] + h * ff.normal[0], p[3] + h * ff.normal[1]];
+        let b2 = [p[2] - h * ff.normal[0], p[3] - h * ff.normal[1]];
+        let rename = move |k: (u32, u32)| {
+            let other = if k.0 == w {
+                k.1
+            } else if k.1 == w {
+                k.0
+            } else {
+                return k;
+            };
+            if other == before || other == after {
+                if k.0 == w {
+                    (w2, k.1)
+                } else {
+                    (k.0, w2)
+                }
+            } else {
+                k
+            }
+        };
+        let map = self.apply_ring_edit(
+            cells,
+            rename,
+            &[(w, [b1[0] + ox, b1[1] + oy, b1[0], b1[1]]), (w2, [b2[0] + ox, b2[1] + oy, b2[0], b2[1]])],
+        );
+        if let Some(g) = self.junction_tensions_mut() {
+            for (k, m) in map.iter().enumerate() {
+                if m.is_none() {
+                    g[k] = fresh();
+                }
+            }
+        }
+        Ok(map)
+    }
+
+    /// Replaces the rings, moves the named columns, recompiles, and carries junction tensions
+    /// over by column-pair identity (after `rename`). New junctions get tension 0 here (the caller
+    /// draws fresh ones). Returns the new-to-old junction map.
+    fn apply_ring_edit(
+        &mut self,
+        cells: Vec<Vec<u32>>,
+        rename: impl Fn((u32, u32)) -> (u32, u32),
+        moves: &[(u32, [f64; 4])],
+    ) -> JunctionMap {
+        let key = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
+        let old: BTreeMap<(u32, u32), u32> = self
+            .topology()
+            .junctions
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let (a, b) = rename((j.cols[0], j.cols[1]));
+                (key(a, b), i as u32)
+            })
+            .collect();
+        for &(c, p) in moves {
+            self.columns_mut()[c as usize] = p;
+        }
+        let old_tensions = self.junction_tensions().map(<[f64]>::to_vec);
+        self.set_cells(cells, None).expect("a T1 keeps the topology valid");
+        let map: JunctionMap =
+            self.topology().junctions.iter().map(|j| old.get(&key(j.cols[0], j.cols[1])).copied()).collect();
+        if let Some(g) = old_tensions {
+            let carried = map.iter().map(|m| m.map_or(0.0, |i| g[i as usize])).collect();
+            self.set_junction_tensions(Some(carried)).expect("one tension per junction");
+        }
+        map
+    }
+
+    /// Live columns: those some cell uses (spares of 4-fold columns are not).
+    pub fn live_columns(&self) -> usize {
+        self.column_cells().iter().filter(|c| !c.is_empty()).count()
+    }
+}
