@@ -69,6 +69,14 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Run a named hard case (numerical stability scene) and print its JSON report.
+    HardCase {
+        /// The case; omit to list them.
+        name: Option<String>,
+        /// Seed of the disordered start.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Print the energy per term, mean shape indices and max |force| of a state.
     Energy {
         /// State file.
@@ -174,6 +182,17 @@ fn main() -> Result<()> {
             println!("rho        {:.4}", report.shape.rho);
             println!("sides      {:?}", report.shape.side_histogram);
             eprintln!("wrote {}", output.display());
+        }
+        Command::HardCase { name: None, .. } => {
+            for c in monolayer::protocols::hard_cases::HARD_CASES {
+                println!("{:<20} {}", c.name, c.about);
+            }
+        }
+        Command::HardCase { name: Some(name), seed } => {
+            let case = monolayer::protocols::hard_cases::hard_case(&name)?;
+            let report = case.run(seed)?;
+            let prov = Provenance::new("hard-case", json!({"name": name, "seed": seed}));
+            println!("{}", serde_json::to_string_pretty(&json!({"report": report, "provenance": prov}))?);
         }
         Command::Energy { state, params, json } => {
             let t = load_state(&state)?;

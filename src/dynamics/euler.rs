@@ -9,17 +9,20 @@ use crate::terms::{Evaluation, Model};
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StabilityGuard {
     /// Largest displacement of any point in one step (`Δt·max|F|`) before the step is declared
-    /// unstable. Default 0.05, a tenth of the hexagon edge at h0 = 1.5.
+    /// unstable. Default 0.2 (0.4 hexagon edges at h0 = 1.5): a bound against garbage only, since
+    /// legitimately violent starts (many simultaneous T1s, a new q_a0) reach forces of ~10².
     pub max_step: f64,
-    /// Consecutive energy rises (beyond rounding, `1e-10·max(1, |w|)`) that mark an unstable,
-    /// oscillating integration when no noise is injected; a step with a topology event restarts
-    /// the count. Default 5; 0 disables the check.
-    pub rises: u32,
+    /// Without noise the energy of a stable Euler run decreases, and an unstable one grows
+    /// exponentially: the run is declared unstable when the energy exceeds its lowest value since
+    /// the last topology event by more than `max_rise·max(1, |w_min|)`. Default 1e-4, far above
+    /// the bounded chattering of a discontinuous force (the small-angle term at its threshold
+    /// angle, ~3e-6) and passed within steps by a genuine instability. 0 disables the check.
+    pub max_rise: f64,
 }
 
 impl Default for StabilityGuard {
     fn default() -> Self {
-        Self { max_step: 0.05, rises: 5 }
+        Self { max_step: 0.2, max_rise: 1e-4 }
     }
 }
 
@@ -68,13 +71,13 @@ pub fn euler(
     let dt = settings.dt;
     let n_steps = settings.steps();
     let guard = settings.guard;
-    let check_rises = guard.rises > 0 && !hook.injects_energy();
+    let check_rise = guard.max_rise > 0.0 && !hook.injects_energy();
+    hook.start(tissue);
     let mut eval = Evaluation::default();
     model.evaluate(tissue, &mut eval);
     check_finite("euler", &eval, 0, 0.0, dt)?;
     let mut events = 0;
-    let mut rises = 0u32;
-    let mut rise_from = eval.total;
+    let mut lowest = eval.total;
     for step in 1..=n_steps {
         let t = step as f64 * dt;
         let disp = dt * eval.max_force();
@@ -98,31 +101,23 @@ pub fn euler(
         }
         let step_events = hook.after_step(tissue, t, dt)?;
         events += step_events;
-        let previous = eval.total;
         model.evaluate(tissue, &mut eval);
         check_finite("euler", &eval, step, t, dt)?;
         if step_events > 0 {
-            // A topology change moves the energy by a jump of its own; count rises afresh.
-            rises = 0;
-        } else if check_rises {
-            if eval.total > previous + 1e-10 * previous.abs().max(1.0) {
-                if rises == 0 {
-                    rise_from = previous;
-                }
-                rises += 1;
-                if rises >= guard.rises {
-                    return Err(DynamicsError::Unstable {
-                        dt,
-                        step,
-                        t,
-                        reason: format!(
-                            "energy rose for {rises} consecutive steps, from {rise_from:.10e} to {:.10e}",
-                            eval.total
-                        ),
-                    });
-                }
-            } else {
-                rises = 0;
+            // A topology change moves the energy by a jump of its own: measure rises afresh.
+            lowest = eval.total;
+        } else if check_rise {
+            lowest = lowest.min(eval.total);
+            if eval.total - lowest > guard.max_rise * lowest.abs().max(1.0) {
+                return Err(DynamicsError::Unstable {
+                    dt,
+                    step,
+                    t,
+                    reason: format!(
+                        "energy rose from its minimum {lowest:.10e} to {:.10e} without noise or topology change",
+                        eval.total
+                    ),
+                });
             }
         }
         observer.observe(step, t, &eval);

@@ -34,14 +34,20 @@ pub struct RelaxReport {
     pub term_energies: Vec<(String, f64)>,
     /// Largest in-plane force on a point at the end.
     pub max_force: f64,
-    /// Topology events counted by the step hook (T1 transitions).
+    /// Topology events reported by the step hook (merges and resolutions of 4-fold columns).
     pub events: u64,
 }
 
 /// Work done between integration steps: noise updates, topology changes.
 pub trait StepHook {
+    /// Called once before the first step (records the state the hook compares against).
+    fn start(&mut self, tissue: &mut Tissue) {
+        let _ = tissue;
+    }
+
     /// Called after every position update at time `t` (after the step); returns the number of
-    /// topology events it performed. It may change the tissue's topology.
+    /// topology events it performed (each a discontinuity of the energy). It may change the
+    /// tissue's topology.
     fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, DynamicsError>;
 
     /// Whether the hook injects energy (noise), which disables the monotone-energy check.

@@ -67,7 +67,8 @@ impl TissueDynamics {
     }
 
     /// Prepares a tissue: with noise, draws `γ(0) ~ N(0, σ²)` on every junction unless the tissue
-    /// already carries tensions; with T1s, records the junction lengths.
+    /// already carries tensions; with T1s, records the junction lengths. Integrators call it
+    /// through [`StepHook::start`]; calling it again re-records the lengths.
     pub fn init(&mut self, tissue: &mut Tissue) {
         if let Some(n) = self.noise {
             if tissue.junction_tensions().is_none() {
@@ -81,7 +82,7 @@ impl TissueDynamics {
         self.initialised = true;
     }
 
-    /// T1 transitions completed so far (merges).
+    /// T1 transitions so far (merges; a step's event count adds the resolutions).
     pub fn t1_count(&self) -> u64 {
         self.t1_count
     }
@@ -132,6 +133,7 @@ impl TissueDynamics {
         let (due, keep): (Vec<FourFold>, Vec<FourFold>) =
             std::mem::take(&mut self.four_fold).into_iter().partition(|f| t - f.since >= s.t4 - 1e-9 * dt);
         self.four_fold = keep;
+        let resolved = due.len() as u64;
         for ff in &due {
             self.resolve(tissue, ff);
         }
@@ -147,27 +149,35 @@ impl TissueDynamics {
             .collect();
         self.prev_len = len;
         let mut merges = 0;
+        let mut index: Option<BTreeMap<(u32, u32), usize>> = None;
         for pair in candidates {
-            let index: BTreeMap<(u32, u32), usize> =
-                tissue.topology().junctions.iter().enumerate().map(|(i, j)| ((j.cols[0], j.cols[1]), i)).collect();
-            let Some(&j) = index.get(&pair) else { continue };
+            // Junction indices change with every merge: look the pair up in the current topology.
+            let current = index.get_or_insert_with(|| {
+                tissue.topology().junctions.iter().enumerate().map(|(i, j)| ((j.cols[0], j.cols[1]), i)).collect()
+            });
+            let Some(&j) = current.get(&pair) else { continue };
             let column_cells = tissue.column_cells();
             if let Ok((ff, map)) = tissue.merge_junction(j, t, &column_cells) {
                 self.remap_lengths(tissue, &map);
                 self.four_fold.push(ff);
                 merges += 1;
+                index = None;
             }
         }
         self.t1_count += merges;
-        merges
+        merges + resolved
     }
 }
 
 impl StepHook for TissueDynamics {
-    fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, DynamicsError> {
+    fn start(&mut self, tissue: &mut Tissue) {
         if !self.initialised {
             self.init(tissue);
         }
+    }
+
+    fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, DynamicsError> {
+        self.start(tissue);
         if let Some(n) = self.noise {
             // Euler–Maruyama with the simulation step: γ ← γ − γ/τ Δt + sqrt(2σ²Δt/τ) ξ.
             let decay = dt / n.tau;
@@ -199,8 +209,9 @@ pub fn junction_lengths(t: &Tissue) -> Vec<f64> {
         .iter()
         .map(|j| {
             let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
-            let la = (q[0] + j.shift[0] - p[0]).hypot(q[1] + j.shift[1] - p[1]);
-            let lb = (q[2] + j.shift[0] - p[2]).hypot(q[3] + j.shift[1] - p[3]);
+            let (ax, ay) = (q[0] + j.shift[0] - p[0], q[1] + j.shift[1] - p[1]);
+            let (bx, by) = (q[2] + j.shift[0] - p[2], q[3] + j.shift[1] - p[3]);
+            let (la, lb) = ((ax * ax + ay * ay).sqrt(), (bx * bx + by * by).sqrt());
             0.5 * (la + lb)
         })
         .collect()

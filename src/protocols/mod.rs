@@ -1,5 +1,6 @@
 //! Protocols of SPEC §4–5: how the paper's tissues are made and measured.
 
 mod disorder;
+pub mod hard_cases;
 
 pub use disorder::{generate_disorder, rescale_height, DisorderReport, DisorderSpec};

@@ -2,7 +2,6 @@
 
 use super::PeriodicBox;
 use crate::error::StateError;
-use std::collections::BTreeMap;
 
 /// A junction: the edge between two vertex columns shared by two cells. Its lateral face is the
 /// quadrilateral `(a_i, a_j, b_j, b_i)` with `i = cols[0]`, `j = cols[1]`.
@@ -94,8 +93,9 @@ impl Topology {
             slot_col: Vec::new(),
             slot_shift: Vec::new(),
         };
-        // Directed edge (from, to) -> flat ring entry index.
-        let mut directed: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+        // Directed edges bucketed by their start column: (to, flat ring entry). Columns have a
+        // handful of edges, so a scan of the bucket is the fastest exact lookup.
+        let mut directed: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n_cols];
         topo.ring_start.push(0);
         for (c, ring) in cells.iter().enumerate() {
             if ring.len() < 3 {
@@ -124,8 +124,12 @@ impl Topology {
                 if next == col {
                     return Err(StateError::RepeatedColumn { cell: c, column: col as usize });
                 }
-                if directed.insert((col, next), start + k).is_some() {
-                    return Err(StateError::DuplicateEdge { cell: c, from: col as usize, to: next as usize });
+                if (next as usize) < n_cols {
+                    let bucket = &mut directed[col as usize];
+                    if bucket.iter().any(|&(to, _)| to == next) {
+                        return Err(StateError::DuplicateEdge { cell: c, from: col as usize, to: next as usize });
+                    }
+                    bucket.push((next, (start + k) as u32));
                 }
             }
             // The ring must close without winding around the torus.
@@ -160,7 +164,7 @@ impl Topology {
                 }
                 let next = if k + 1 == e { s } else { k + 1 };
                 let (u, v) = (topo.ring_col[k], topo.ring_col[next]);
-                let Some(&rk) = directed.get(&(v, u)) else {
+                let Some(rk) = directed[v as usize].iter().find(|&&(to, _)| to == u).map(|&(_, e)| e as usize) else {
                     return Err(StateError::UnpairedJunction { cell: c, from: u as usize, to: v as usize });
                 };
                 let other = topo.cell_of_entry(rk);
@@ -196,8 +200,13 @@ impl Topology {
 
     /// Groups cells by side count (stable in cell index) into blocks of [`LANES`] cells.
     fn build_cell_blocks(&mut self, n_cols: usize) {
-        let mut order: Vec<u32> = (0..self.n_cells() as u32).collect();
-        order.sort_by_key(|&c| (self.ring(c as usize).len(), c));
+        // Counting sort by side count, stable in cell index.
+        let max_sides = (0..self.n_cells()).map(|c| self.ring(c).len()).max().unwrap_or(0);
+        let mut by_sides: Vec<Vec<u32>> = vec![Vec::new(); max_sides + 1];
+        for c in 0..self.n_cells() {
+            by_sides[self.ring(c).len()].push(c as u32);
+        }
+        let order: Vec<u32> = by_sides.into_iter().flatten().collect();
         let mut i = 0;
         while i < order.len() {
             let sides = self.ring(order[i] as usize).len();

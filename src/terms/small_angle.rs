@@ -13,8 +13,12 @@ use crate::state::LANES;
 /// with `e₁`, `e₂` the two apical edges of the cell that start at the corner, α ∈ [0, π] their
 /// unsigned angle. Only corners sharper than `α0` contribute (`cos α > cos α0`), pushing their edges
 /// apart. It is auxiliary: it acts in the dynamics but is never part of the reported energy.
-/// The Heaviside step makes `w_α` jump by `k_α cos α0` at `α = α0`; the gradient is exact away from
-/// that threshold.
+///
+/// **Continuity.** The paper's form jumps by `k_α cos α0` whenever a corner crosses `α0`, so the
+/// total energy would not decrease monotonically along the flow and the Euler stability guard
+/// would mistake a few closing corners for an instability. This term therefore evaluates
+/// `k_α H(α0 − α) (cos α − cos α0)`: the same force everywhere (a constant per active corner), a
+/// continuous energy. The difference never reaches a reported energy, which excludes this term.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SmallAngleRepulsion {
     /// Modulus `k_α` (default 1).
@@ -65,7 +69,7 @@ simd_kernel! {
                 // Active corners only; padding lanes and zero-length edges are masked out.
                 let active = cos > cos0 && q1 > 0.0 && q2 > 0.0;
                 let w = if active { k_alpha * mask[l] } else { 0.0 };
-                energy[l] += w * cos;
+                energy[l] += w * (cos - cos0);
                 let (c1, c2) = (cos / q1.max(f64::MIN_POSITIVE), cos / q2.max(f64::MIN_POSITIVE));
                 let g1 = [w * (e2[0] * inv - c1 * e1[0]), w * (e2[1] * inv - c1 * e1[1])];
                 let g2 = [w * (e1[0] * inv - c2 * e2[0]), w * (e1[1] * inv - c2 * e2[1])];
