@@ -24,3 +24,15 @@ bench:
 # Instructions per 1024-cell evaluation under callgrind, against the committed budget.
 kernel-budget:
     .ci/kernel_budget.sh
+
+# A disordered initial tissue (SPEC §4): line-tension noise with T1s, k_p = 0, t = 1000.
+disorder NX="32" NY="32" SIGMA="0.35" SEED="1":
+    cargo run --release -- disorder --nx {{NX}} --ny {{NY}} --sigma {{SIGMA}} --seed {{SEED}} -o target/disorder.json
+
+# A numerical-stability scene; without NAME, the list.
+hard-case NAME="":
+    cargo run --release -- hard-case {{NAME}}
+
+# Slow: σ = 0.35 on 1024 cells gives ρ ≈ 0.54 (SPEC §4); prints the value.
+rho-check:
+    cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture
