@@ -43,8 +43,7 @@ fn side_counts(t: &Tissue, cells: &[u32]) -> Vec<usize> {
 fn a_single_t1_by_hand_on_a_honeycomb() {
     let mut t = honeycomb(&HoneycombSpec::regular(6, 6, 1.5)).unwrap();
     let j = 10;
-    let cc = t.column_cells();
-    let (ff, _) = t.merge_junction(j, 0.0, &cc).unwrap();
+    let (ff, _) = t.merge_junction(j, 0.0).unwrap();
     let four = [ff.separated[0], ff.separated[1], ff.joined[0], ff.joined[1]];
     assert_eq!(side_counts(&t, &four), vec![5, 5, 6, 6]);
     assert_eq!(t.column_cells()[ff.column as usize].len(), 4);
@@ -74,16 +73,14 @@ fn a_single_t1_by_hand_on_a_honeycomb() {
 #[test]
 fn refused_t1s_leave_the_tissue_untouched() {
     let mut t = honeycomb(&HoneycombSpec::regular(6, 6, 1.5)).unwrap();
-    let cc = t.column_cells();
-    let (ff, _) = t.merge_junction(0, 0.0, &cc).unwrap();
+    let (ff, _) = t.merge_junction(0, 0.0).unwrap();
     // Every junction touching the 4-fold column is refused.
-    let cc = t.column_cells();
     let touching: Vec<usize> =
         (0..t.n_junctions()).filter(|&k| t.topology().junctions[k].cols.contains(&ff.column)).collect();
     assert_eq!(touching.len(), 4);
     for k in touching {
         let before = t.cells().to_vec();
-        assert!(t.merge_junction(k, 0.0, &cc).is_err());
+        assert!(t.merge_junction(k, 0.0).is_err());
         assert_eq!(t.cells(), &before[..]);
     }
 }

@@ -156,8 +156,7 @@ impl TissueDynamics {
                 tissue.topology().junctions.iter().enumerate().map(|(i, j)| ((j.cols[0], j.cols[1]), i)).collect()
             });
             let Some(&j) = current.get(&pair) else { continue };
-            let column_cells = tissue.column_cells();
-            if let Ok((ff, map)) = tissue.merge_junction(j, t, &column_cells) {
+            if let Ok((ff, map)) = tissue.merge_junction(j, t) {
                 self.remap_lengths(tissue, &map);
                 self.four_fold.push(ff);
                 merges += 1;

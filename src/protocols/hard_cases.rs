@@ -146,8 +146,7 @@ fn held_four_fold(seed: u64) -> Result<Value> {
     let s = EulerSettings { dt: 1e-3, time: 20.0, guard: StabilityGuard::default() };
     euler(&mut t, &mut model, &s, &mut d, &mut Silent)?;
     d.resolve_all(&mut t)?;
-    let cc = t.column_cells();
-    let merged = (0..t.n_junctions()).any(|j| t.merge_junction(j, 0.0, &cc).is_ok());
+    let merged = (0..t.n_junctions()).any(|j| t.merge_junction(j, 0.0).is_ok());
     assert!(merged, "a relaxed disordered tissue has a mergeable junction");
     let four = t.column_cells().iter().filter(|c| c.len() == 4).count();
     let r = euler(&mut t, &mut model, &s, &mut crate::dynamics::NoHook, &mut Silent)?;

@@ -13,7 +13,6 @@
 use super::Tissue;
 use crate::error::StateError;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 
 /// A 4-fold column waiting to be resolved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -69,16 +68,12 @@ impl Tissue {
     /// Merges junction `j` into a 4-fold column at time `t`. Junction tensions, if present, follow
     /// their junctions; `fresh` is not called (a merge creates no junction). Returns the 4-fold
     /// record and the map from new to old junction indices.
-    pub fn merge_junction(
-        &mut self,
-        j: usize,
-        t: f64,
-        column_cells: &[Vec<u32>],
-    ) -> Result<(FourFold, JunctionMap), T1Refusal> {
-        let jn = self.topology().junctions[j];
+    pub fn merge_junction(&mut self, j: usize, t: f64) -> Result<(FourFold, JunctionMap), T1Refusal> {
+        let topo = self.topology();
+        let jn = topo.junctions[j];
         let [u, v] = jn.cols;
         let [c0, c1] = jn.cells;
-        if column_cells[u as usize].len() != 3 || column_cells[v as usize].len() != 3 {
+        if topo.column_degree[u as usize] != 3 || topo.column_degree[v as usize] != 3 {
             return Err(T1Refusal::NotThreeFold(j));
         }
         for c in [c0, c1] {
@@ -86,9 +81,21 @@ impl Tissue {
                 return Err(T1Refusal::Triangle { junction: j, cell: c });
             }
         }
-        let third = |col: u32| *column_cells[col as usize].iter().find(|&&c| c != c0 && c != c1).expect("3-fold");
-        let (eu, ev) = (third(u), third(v));
-        if eu == ev {
+        // In c0's ring the edge u → v is junction j: the edge entering u is shared with e_u, the
+        // edge leaving v with e_v.
+        let ring = topo.ring(c0 as usize);
+        let n = ring.len();
+        let k = ring.clone().position(|e| topo.ring_junction[e] == j as u32).expect("c0 holds junction j");
+        let other = |e: usize| {
+            let jj = topo.junctions[topo.ring_junction[e] as usize];
+            if jj.cells[0] == c0 {
+                jj.cells[1]
+            } else {
+                jj.cells[0]
+            }
+        };
+        let (eu, ev) = (other(ring.start + (k + n - 1) % n), other(ring.start + (k + 1) % n));
+        if eu == ev || eu == c1 || ev == c1 {
             return Err(T1Refusal::SameEnds(j));
         }
         // Geometry: u moves to the midpoints; the normal points into c0 (left of u → v).
@@ -103,15 +110,14 @@ impl Tissue {
             0.5 * (pu[2] + pv[2] + s[0]),
             0.5 * (pu[3] + pv[3] + s[1]),
         ];
-        let mut cells = self.cells().to_vec();
+        let mut edits = Vec::with_capacity(3);
         for c in [c0, c1] {
-            cells[c as usize].retain(|&x| x != v);
+            let mut r = self.cells()[c as usize].clone();
+            r.retain(|&x| x != v);
+            edits.push((c, r));
         }
-        for x in cells[ev as usize].iter_mut() {
-            if *x == v {
-                *x = u;
-            }
-        }
+        let r = self.cells()[ev as usize].iter().map(|&x| if x == v { u } else { x }).collect();
+        edits.push((ev, r));
         let rename = |k: (u32, u32)| {
             if k.0 == v {
                 (u, k.1)
@@ -121,7 +127,7 @@ impl Tissue {
                 k
             }
         };
-        let map = self.apply_ring_edit(cells, rename, &[(u, merged)]);
+        let map = self.apply_ring_edit(edits, rename, &[(u, merged)]);
         let ff = FourFold { column: u, spare: v, separated: [c0, c1], joined: [eu, ev], normal, since: t };
         Ok((ff, map))
     }
@@ -137,17 +143,19 @@ impl Tissue {
         let (w, w2) = (ff.column, ff.spare);
         let [_, c1] = ff.separated;
         let [eu, ev] = ff.joined;
-        let mut cells = self.cells().to_vec();
         // c1's neighbours of w: their junctions move to w2.
-        let ring1 = &cells[c1 as usize];
+        let mut ring1 = self.cells()[c1 as usize].clone();
         let k = ring1.iter().position(|&x| x == w).expect("c1 holds the 4-fold column");
         let n1 = ring1.len();
         let (before, after) = (ring1[(k + n1 - 1) % n1], ring1[(k + 1) % n1]);
-        cells[c1 as usize][k] = w2;
-        let ku = cells[eu as usize].iter().position(|&x| x == w).expect("e_u holds the 4-fold column");
-        cells[eu as usize].insert(ku, w2);
-        let kv = cells[ev as usize].iter().position(|&x| x == w).expect("e_v holds the 4-fold column");
-        cells[ev as usize].insert(kv + 1, w2);
+        ring1[k] = w2;
+        let mut ring_u = self.cells()[eu as usize].clone();
+        let ku = ring_u.iter().position(|&x| x == w).expect("e_u holds the 4-fold column");
+        ring_u.insert(ku, w2);
+        let mut ring_v = self.cells()[ev as usize].clone();
+        let kv = ring_v.iter().position(|&x| x == w).expect("e_v holds the 4-fold column");
+        ring_v.insert(kv + 1, w2);
+        let edits = vec![(c1, ring1), (eu, ring_u), (ev, ring_v)];
         let p = self.columns()[w as usize];
         let h = 0.5 * split;
         let (ox, oy) = (p[0] - p[2], p[1] - p[3]);
@@ -172,7 +180,7 @@ impl Tissue {
             }
         };
         let map = self.apply_ring_edit(
-            cells,
+            edits,
             rename,
             &[(w, [b1[0] + ox, b1[1] + oy, b1[0], b1[1]]), (w2, [b2[0] + ox, b2[1] + oy, b2[0], b2[1]])],
         );
@@ -186,33 +194,54 @@ impl Tissue {
         Ok(map)
     }
 
-    /// Replaces the rings, moves the named columns, recompiles, and carries junction tensions
-    /// over by column-pair identity (after `rename`). New junctions get tension 0 here (the caller
-    /// draws fresh ones). Returns the new-to-old junction map.
+    /// Replaces the edited rings, moves the named columns, recompiles, and carries junction
+    /// tensions over by column-pair identity (after `rename`). New junctions get tension 0 here
+    /// (the caller draws fresh ones). Returns the new-to-old junction map.
     fn apply_ring_edit(
         &mut self,
-        cells: Vec<Vec<u32>>,
+        edits: Vec<(u32, Vec<u32>)>,
         rename: impl Fn((u32, u32)) -> (u32, u32),
         moves: &[(u32, [f64; 4])],
     ) -> JunctionMap {
-        let key = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
-        let old: BTreeMap<(u32, u32), u32> = self
+        // Old junctions under their new names, bucketed by their smaller column (counting sort).
+        let n_cols = self.n_columns();
+        let keyed: Vec<(u32, u32)> = self
             .topology()
             .junctions
             .iter()
-            .enumerate()
-            .map(|(i, j)| {
+            .map(|j| {
                 let (a, b) = rename((j.cols[0], j.cols[1]));
-                (key(a, b), i as u32)
+                (a.min(b), a.max(b))
             })
             .collect();
+        let mut start = vec![0u32; n_cols + 1];
+        for &(a, _) in &keyed {
+            start[a as usize + 1] += 1;
+        }
+        for c in 0..n_cols {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut bucket = vec![(0u32, 0u32); keyed.len()];
+        for (i, &(a, b)) in keyed.iter().enumerate() {
+            bucket[fill[a as usize] as usize] = (b, i as u32);
+            fill[a as usize] += 1;
+        }
         for &(c, p) in moves {
             self.columns_mut()[c as usize] = p;
         }
         let old_tensions = self.junction_tensions().map(<[f64]>::to_vec);
-        self.set_cells(cells, None).expect("a T1 keeps the topology valid");
-        let map: JunctionMap =
-            self.topology().junctions.iter().map(|j| old.get(&key(j.cols[0], j.cols[1])).copied()).collect();
+        self.replace_rings(edits).expect("a T1 keeps the topology valid");
+        let map: JunctionMap = self
+            .topology()
+            .junctions
+            .iter()
+            .map(|j| {
+                let (a, b) = (j.cols[0].min(j.cols[1]), j.cols[0].max(j.cols[1]));
+                let range = start[a as usize] as usize..start[a as usize + 1] as usize;
+                bucket[range].iter().find(|&&(o, _)| o == b).map(|&(_, i)| i)
+            })
+            .collect();
         if let Some(g) = old_tensions {
             let carried = map.iter().map(|m| m.map_or(0.0, |i| g[i as usize])).collect();
             self.set_junction_tensions(Some(carried)).expect("one tension per junction");

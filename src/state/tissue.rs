@@ -165,6 +165,28 @@ impl Tissue {
         self.set_junction_tensions(tensions)
     }
 
+    /// Replaces the rings of some cells in place and recompiles; on a validation error the old
+    /// rings are restored. Junction tensions must be re-supplied by the caller.
+    pub(super) fn replace_rings(&mut self, edits: Vec<(u32, Vec<u32>)>) -> Result<(), StateError> {
+        let mut old = Vec::with_capacity(edits.len());
+        for (c, ring) in edits {
+            old.push((c, std::mem::replace(&mut self.cells[c as usize], ring)));
+        }
+        self.tensions = None;
+        match Topology::compile(&self.bx, &self.columns, &self.cells) {
+            Ok(topo) => {
+                self.topo = topo;
+                Ok(())
+            }
+            Err(e) => {
+                for (c, ring) in old {
+                    self.cells[c as usize] = ring;
+                }
+                Err(e)
+            }
+        }
+    }
+
     /// Unwrapped apical and basal points of cell `c`'s ring, in the cell's own frame.
     pub fn cell_points(&self, c: usize) -> impl Iterator<Item = [f64; 4]> + '_ {
         self.topo.ring(c).map(move |e| {

@@ -54,6 +54,9 @@ pub struct Topology {
     pub slot_col: Vec<[u32; LANES]>,
     /// Periodic shift of every slot (zero for padding).
     pub slot_shift: Vec<[[f64; 2]; LANES]>,
+    /// Number of cells at every column (3 in a regular tissue, 4 at a 4-fold column, 0 for a
+    /// spare column).
+    pub column_degree: Vec<u32>,
 }
 
 /// Number of lanes of the kernel's structure-of-arrays blocks.
@@ -92,11 +95,10 @@ impl Topology {
             slot_entry: Vec::new(),
             slot_col: Vec::new(),
             slot_shift: Vec::new(),
+            column_degree: Vec::new(),
         };
-        // Directed edges bucketed by their start column: (to, flat ring entry). Columns have a
-        // handful of edges, so a scan of the bucket is the fastest exact lookup.
-        let mut directed: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n_cols];
-        topo.ring_start.push(0);
+        // Validate, and count the cells at every column (its out-degree in the directed edge set).
+        let mut degree = vec![0u32; n_cols];
         for (c, ring) in cells.iter().enumerate() {
             if ring.len() < 3 {
                 return Err(StateError::ShortRing { cell: c, len: ring.len() });
@@ -105,7 +107,20 @@ impl Topology {
                 if col as usize >= n_cols {
                     return Err(StateError::ColumnOutOfRange { cell: c, column: col as usize, n_columns: n_cols });
                 }
+                degree[col as usize] += 1;
             }
+        }
+        // Directed edges in flat buckets by start column (CSR): (to, flat ring entry). Columns have
+        // a handful of edges, so a scan of the bucket is the fastest exact lookup.
+        let mut bucket_start = Vec::with_capacity(n_cols + 1);
+        bucket_start.push(0u32);
+        for d in &degree {
+            bucket_start.push(bucket_start.last().unwrap() + d);
+        }
+        let mut fill: Vec<u32> = bucket_start[..n_cols].to_vec();
+        let mut directed = vec![(u32::MAX, u32::MAX); total];
+        topo.ring_start.push(0);
+        for (c, ring) in cells.iter().enumerate() {
             let start = topo.ring_col.len();
             let mut image = [0i32; 2];
             for k in 0..ring.len() {
@@ -124,13 +139,12 @@ impl Topology {
                 if next == col {
                     return Err(StateError::RepeatedColumn { cell: c, column: col as usize });
                 }
-                if (next as usize) < n_cols {
-                    let bucket = &mut directed[col as usize];
-                    if bucket.iter().any(|&(to, _)| to == next) {
-                        return Err(StateError::DuplicateEdge { cell: c, from: col as usize, to: next as usize });
-                    }
-                    bucket.push((next, (start + k) as u32));
+                let b = bucket_start[col as usize] as usize..fill[col as usize] as usize;
+                if directed[b].iter().any(|&(to, _)| to == next) {
+                    return Err(StateError::DuplicateEdge { cell: c, from: col as usize, to: next as usize });
                 }
+                directed[fill[col as usize] as usize] = (next, (start + k) as u32);
+                fill[col as usize] += 1;
             }
             // The ring must close without winding around the torus.
             let last = columns[*ring.last().unwrap() as usize];
@@ -155,6 +169,13 @@ impl Topology {
                 [m[0] / n, m[1] / n]
             })
             .collect();
+        // Owner cell of every ring entry.
+        let mut entry_cell = vec![0u32; total];
+        for c in 0..cells.len() {
+            for e in topo.ring(c) {
+                entry_cell[e] = c as u32;
+            }
+        }
         // Pair every directed edge with its reverse.
         for c in 0..cells.len() {
             let (s, e) = (topo.ring_start[c] as usize, topo.ring_start[c + 1] as usize);
@@ -164,10 +185,11 @@ impl Topology {
                 }
                 let next = if k + 1 == e { s } else { k + 1 };
                 let (u, v) = (topo.ring_col[k], topo.ring_col[next]);
-                let Some(rk) = directed[v as usize].iter().find(|&&(to, _)| to == u).map(|&(_, e)| e as usize) else {
+                let b = bucket_start[v as usize] as usize..bucket_start[v as usize + 1] as usize;
+                let Some(rk) = directed[b].iter().find(|&&(to, _)| to == u).map(|&(_, e)| e as usize) else {
                     return Err(StateError::UnpairedJunction { cell: c, from: u as usize, to: v as usize });
                 };
-                let other = topo.cell_of_entry(rk);
+                let other = entry_cell[rk] as usize;
                 if other == c {
                     return Err(StateError::SelfNeighbour { cell: c, from: u as usize, to: v as usize });
                 }
@@ -195,6 +217,7 @@ impl Topology {
             }
         }
         topo.build_cell_blocks(n_cols);
+        topo.column_degree = degree;
         Ok(topo)
     }
 
@@ -202,11 +225,19 @@ impl Topology {
     fn build_cell_blocks(&mut self, n_cols: usize) {
         // Counting sort by side count, stable in cell index.
         let max_sides = (0..self.n_cells()).map(|c| self.ring(c).len()).max().unwrap_or(0);
-        let mut by_sides: Vec<Vec<u32>> = vec![Vec::new(); max_sides + 1];
+        let mut first = vec![0usize; max_sides + 2];
         for c in 0..self.n_cells() {
-            by_sides[self.ring(c).len()].push(c as u32);
+            first[self.ring(c).len() + 1] += 1;
         }
-        let order: Vec<u32> = by_sides.into_iter().flatten().collect();
+        for k in 1..first.len() {
+            first[k] += first[k - 1];
+        }
+        let mut order = vec![0u32; self.n_cells()];
+        for c in 0..self.n_cells() {
+            let slot = &mut first[self.ring(c).len()];
+            order[*slot] = c as u32;
+            *slot += 1;
+        }
         let mut i = 0;
         while i < order.len() {
             let sides = self.ring(order[i] as usize).len();

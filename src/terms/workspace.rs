@@ -186,5 +186,14 @@ impl Workspace {
 /// Sum of the lanes in a fixed order.
 #[inline]
 pub(crate) fn lane_total(v: &Lane) -> f64 {
-    ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]))
+    // Pairwise in a fixed order, for any power-of-two lane count.
+    let mut w = *v;
+    let mut n = LANES;
+    while n > 1 {
+        n /= 2;
+        for l in 0..n {
+            w[l] += w[l + n];
+        }
+    }
+    w[0]
 }
