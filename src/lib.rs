@@ -25,6 +25,7 @@
 // the form the vectoriser turns into packed instructions.
 #![allow(clippy::needless_range_loop)]
 
+pub mod cache;
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
@@ -32,6 +33,7 @@ pub mod io_util;
 pub mod observables;
 pub mod protocols;
 pub mod provenance;
+pub mod scene;
 pub mod simd;
 pub mod state;
 pub mod terms;

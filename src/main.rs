@@ -69,6 +69,21 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Run scenes (TOML files), through the run cache, in parallel; print their observables.
+    Run {
+        /// Scene files.
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+        /// Cache folder.
+        #[arg(long, default_value = "cache")]
+        cache: PathBuf,
+        /// Recompute even if cached.
+        #[arg(long)]
+        force: bool,
+        /// Parallel runs (results are identical to a serial run).
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
+    },
     /// Run a named hard case (numerical stability scene) and print its JSON report.
     HardCase {
         /// The case; omit to list them.
@@ -182,6 +197,37 @@ fn main() -> Result<()> {
             println!("rho        {:.4}", report.shape.rho);
             println!("sides      {:?}", report.shape.side_histogram);
             eprintln!("wrote {}", output.display());
+        }
+        Command::Run { scenes, cache, force, jobs } => {
+            let mut parsed = Vec::new();
+            for p in &scenes {
+                let text = std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("reading {}: {e}", p.display()))?;
+                parsed.push(
+                    monolayer::scene::Scene::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", p.display()))?,
+                );
+            }
+            let cache = monolayer::cache::RunCache::new(cache);
+            let bar = ProgressBar::new(parsed.len() as u64);
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {pos}/{len} runs  [{elapsed_precise} < {eta_precise}]")
+                    .expect("valid template"),
+            );
+            let results = cache.run_all(&parsed, jobs, force, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            for ((path, scene), r) in scenes.iter().zip(&parsed).zip(&results) {
+                println!(
+                    "{}  key {}  q_a {:.6} ± {:.6}  q_b {:.6} ± {:.6}  ρ {:.4}  w {:.10}  T1s {}",
+                    path.display(),
+                    monolayer::cache::RunCache::key(scene),
+                    r.shape.qa.mean,
+                    r.shape.qa.sd,
+                    r.shape.qb.mean,
+                    r.shape.qb.sd,
+                    r.shape.rho,
+                    r.energy,
+                    r.t1_count
+                );
+            }
         }
         Command::HardCase { name: None, .. } => {
             for c in monolayer::protocols::hard_cases::HARD_CASES {

@@ -1,0 +1,161 @@
+//! The run cache: every finished run on disk, keyed by what determines its result.
+//!
+//! An entry is `ROOT/runs/<key>.json` holding the scene, the code versions and the result;
+//! initial tissues made by disorder generation are entries of their own under `ROOT/tissues/`,
+//! shared by every scene that starts from them. The key is a 64-bit FNV-1a hash of the scene's
+//! canonical TOML, the crate version and [`PHYSICS_VERSION`]; an entry is served only if the
+//! scene and versions stored in it equal the request, so neither a hash collision nor an edited
+//! scene can return a stale result. Entries are written to a temporary file and renamed: an
+//! interrupted run leaves nothing that looks finished, and every finished run survives.
+
+use crate::dynamics::Silent;
+use crate::io_util::write_atomic;
+use crate::provenance::Provenance;
+use crate::scene::{RunResult, Scene, TissueSource};
+use crate::state::{StateFile, Tissue};
+use anyhow::{Context, Result};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Version of the physics: bump it whenever a change alters the numbers a run produces, so that
+/// every cached run is recomputed. (The crate version is part of the key as well.)
+pub const PHYSICS_VERSION: u32 = 1;
+
+/// FNV-1a, 64 bit: a stable hash (unlike `std`'s, it is specified and never changes).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+#[derive(Serialize, Deserialize)]
+struct Entry<S, R> {
+    request: S,
+    crate_version: String,
+    physics_version: u32,
+    result: R,
+    provenance: Provenance,
+}
+
+/// A run cache rooted at a folder.
+#[derive(Clone, Debug)]
+pub struct RunCache {
+    root: PathBuf,
+}
+
+impl RunCache {
+    /// A cache in `root` (created on first write).
+    pub fn new(root: impl Into<PathBuf>) -> Self {
+        Self { root: root.into() }
+    }
+
+    /// The cache folder.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    fn key_of(text: &str) -> String {
+        let material = format!("{text}\ncrate {}\nphysics {PHYSICS_VERSION}\n", env!("CARGO_PKG_VERSION"));
+        format!("{:016x}", fnv1a64(material.as_bytes()))
+    }
+
+    /// The key of a scene.
+    pub fn key(scene: &Scene) -> String {
+        Self::key_of(&scene.to_toml())
+    }
+
+    /// Path of a scene's entry.
+    pub fn run_path(&self, scene: &Scene) -> PathBuf {
+        self.root.join("runs").join(format!("{}.json", Self::key(scene)))
+    }
+
+    fn load<S: PartialEq + for<'de> Deserialize<'de>, R: for<'de> Deserialize<'de>>(
+        path: &Path,
+        request: &S,
+    ) -> Option<R> {
+        let text = std::fs::read_to_string(path).ok()?;
+        let e: Entry<S, R> = serde_json::from_str(&text).ok()?;
+        (e.request == *request && e.crate_version == env!("CARGO_PKG_VERSION") && e.physics_version == PHYSICS_VERSION)
+            .then_some(e.result)
+    }
+
+    fn store<S: Serialize, R: Serialize>(path: &Path, request: &S, result: &R, producer: &str) -> Result<()> {
+        let e = Entry {
+            request,
+            crate_version: env!("CARGO_PKG_VERSION").to_string(),
+            physics_version: PHYSICS_VERSION,
+            result,
+            provenance: Provenance::new(producer, serde_json::to_value(request)?),
+        };
+        write_atomic(path, serde_json::to_string(&e)?.as_bytes())
+    }
+
+    /// The cached result of a scene, if present and valid.
+    pub fn get(&self, scene: &Scene) -> Option<RunResult> {
+        Self::load(&self.run_path(scene), scene)
+    }
+
+    /// The initial tissue of a source: disorder tissues are computed once and cached.
+    pub fn tissue(&self, source: &TissueSource, force: bool) -> Result<Tissue> {
+        let TissueSource::Disorder(spec) = source else { return source.build() };
+        let text = toml::to_string(source).expect("plain data");
+        let path = self.root.join("tissues").join(format!("{}.json", Self::key_of(&text)));
+        if !force {
+            if let Some(state) = Self::load::<TissueSource, StateFile>(&path, source) {
+                return Ok(state.into_tissue()?);
+            }
+        }
+        let (tissue, _) = crate::protocols::generate_disorder(spec, &mut Silent)?;
+        Self::store(&path, source, &StateFile::from_tissue(&tissue, None), "disorder")?;
+        Ok(tissue)
+    }
+
+    /// Runs a scene, or returns its cached result; `force` recomputes (and overwrites).
+    pub fn run(&self, scene: &Scene, force: bool) -> Result<(RunResult, bool)> {
+        if !force {
+            if let Some(r) = self.get(scene) {
+                return Ok((r, true));
+            }
+        }
+        let tissue = self.tissue(&scene.tissue, false)?;
+        let result = scene.run_from(tissue, &mut Silent)?;
+        Self::store(&self.run_path(scene), scene, &result, "scene")?;
+        Ok((result, false))
+    }
+
+    /// Runs many scenes on `jobs` threads (results in input order, bit-identical to a serial
+    /// run: every run is independent and deterministic). Shared initial tissues are made first,
+    /// once each. `on_done` is called as runs finish (for progress bars).
+    pub fn run_all(
+        &self,
+        scenes: &[Scene],
+        jobs: usize,
+        force: bool,
+        on_done: &(dyn Fn() + Sync),
+    ) -> Result<Vec<RunResult>> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().context("thread pool")?;
+        let mut sources: Vec<&TissueSource> = Vec::new();
+        for s in scenes {
+            if matches!(s.tissue, TissueSource::Disorder(_)) && !sources.contains(&&s.tissue) {
+                sources.push(&s.tissue);
+            }
+        }
+        pool.install(|| {
+            sources.par_iter().map(|src| self.tissue(src, force).map(|_| ())).collect::<Result<Vec<()>>>()
+        })?;
+        pool.install(|| {
+            scenes
+                .par_iter()
+                .map(|s| {
+                    let r = self.run(s, force).map(|(r, _)| r);
+                    on_done();
+                    r
+                })
+                .collect()
+        })
+    }
+}

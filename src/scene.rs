@@ -1,0 +1,310 @@
+//! Scenes: complete, serialisable descriptions of one simulation.
+//!
+//! A scene names its initial tissue, the energy terms and parameters, and a list of stages, each
+//! with its integrator and its topology mode (T1s on or frozen). The model built from a scene
+//! holds only the terms it enables and each stage computes only the effects it enables: a frozen
+//! stage does no T1 bookkeeping, a scene without the angle term never evaluates it. Scenes
+//! round-trip through TOML, which is also their cache key (see [`crate::cache`]).
+//!
+//! ```toml
+//! seed = 1
+//!
+//! [tissue]
+//! kind = "honeycomb"
+//! nx = 12
+//! ny = 12
+//! h0 = 1.5
+//! jitter = 0.05
+//!
+//! [model]
+//! qa0 = 3.0
+//!
+//! [[stages]]
+//! integrator = { kind = "fire", ftol = 1e-8 }
+//! ```
+
+use crate::dynamics::{
+    euler, fire, EulerSettings, FireSettings, NoHook, Observer, RelaxReport, StabilityGuard, T1Settings, TissueDynamics,
+};
+use crate::error::StateError;
+use crate::observables::{self_overlapping_cells, ShapeSummary};
+use crate::protocols::{generate_disorder, rescale_height, DisorderSpec};
+use crate::state::{honeycomb, HoneycombSpec, StateFile, Tissue};
+use crate::terms::{ApeParams, Model, MonolayerParams, SmallAngleRepulsion};
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+
+/// Where a scene's tissue comes from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TissueSource {
+    /// A (perturbed) honeycomb.
+    Honeycomb {
+        /// Cells along x.
+        nx: usize,
+        /// Rows along y.
+        ny: usize,
+        /// Height.
+        h0: f64,
+        /// Uniform perturbation of every coordinate.
+        #[serde(default)]
+        jitter: f64,
+        /// Seed of the perturbation.
+        #[serde(default)]
+        seed: u64,
+    },
+    /// A disordered or ordered tissue from line-tension noise (SPEC §4); cached on its own.
+    Disorder(DisorderSpec),
+}
+
+impl TissueSource {
+    /// Builds the tissue (expensive for disorder: prefer [`crate::cache::RunCache::tissue`]).
+    pub fn build(&self) -> Result<Tissue> {
+        match self {
+            TissueSource::Honeycomb { nx, ny, h0, jitter, seed } => {
+                Ok(honeycomb(&HoneycombSpec { nx: *nx, ny: *ny, h0: *h0, jitter: *jitter, seed: *seed })?)
+            }
+            TissueSource::Disorder(spec) => Ok(generate_disorder(spec, &mut crate::dynamics::Silent)?.0),
+        }
+    }
+}
+
+/// The small-angle repulsion's parameters, when a scene enables it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AngleSpec {
+    /// Modulus `k_α`.
+    #[serde(default = "one")]
+    pub k_alpha: f64,
+    /// Threshold `α0`.
+    #[serde(default = "alpha0")]
+    pub alpha0: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn alpha0() -> f64 {
+    0.05
+}
+fn kp_default() -> f64 {
+    10.0
+}
+fn kv_default() -> f64 {
+    100.0
+}
+
+/// Energy terms and parameters of a scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    /// Apical perimeter modulus (default 10; 0 leaves the term out).
+    #[serde(default = "kp_default")]
+    pub kp: f64,
+    /// Volume modulus (default 100).
+    #[serde(default = "kv_default")]
+    pub kv: f64,
+    /// Apical target shape index.
+    pub qa0: f64,
+    /// The small-angle repulsion, if enabled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub small_angle: Option<AngleSpec>,
+    /// Simulate the matched 2D APE model on the apical layer instead of the 3D model.
+    #[serde(default)]
+    pub ape_2d: bool,
+}
+
+impl ModelSpec {
+    /// The model with exactly the enabled terms.
+    pub fn build(&self, h0: f64) -> Result<Model, StateError> {
+        let p = MonolayerParams { kp: self.kp, kv: self.kv, qa0: self.qa0 };
+        p.validate()?;
+        let mut m = if self.ape_2d {
+            if self.kp <= 0.0 {
+                return Err(StateError::OutOfRange { field: "model.kp", value: self.kp, allowed: "> 0 with ape_2d" });
+            }
+            Model::ape_2d(&ApeParams::matched(&p, h0))
+        } else {
+            Model::monolayer(&p, h0)
+        };
+        if let Some(a) = self.small_angle {
+            m = m.with(SmallAngleRepulsion { k_alpha: a.k_alpha, alpha0: a.alpha0 });
+        }
+        Ok(m)
+    }
+}
+
+/// How a stage integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Explicit Euler for a time.
+    Euler {
+        /// Time step.
+        dt: f64,
+        /// Duration.
+        time: f64,
+    },
+    /// FIRE to a force tolerance (fixed topology only).
+    Fire {
+        /// Tolerance on max |F|.
+        ftol: f64,
+        /// Iteration budget.
+        #[serde(default = "max_steps")]
+        max_steps: u64,
+    },
+}
+
+fn max_steps() -> u64 {
+    1_000_000
+}
+
+/// One stage of a scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stage {
+    /// The integrator.
+    pub integrator: Integrator,
+    /// T1 transitions during the stage; absent = fixed topology.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t1: Option<T1Settings>,
+    /// Resolve every pending 4-fold column at the end of the stage.
+    #[serde(default)]
+    pub resolve_four_fold: bool,
+}
+
+/// A complete simulation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Seed of the scene's own random numbers (the tissue source carries its own).
+    #[serde(default)]
+    pub seed: u64,
+    /// Initial tissue.
+    pub tissue: TissueSource,
+    /// Rescale the initial tissue to this height (SPEC §4), if set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rescale_h0: Option<f64>,
+    /// Energy terms.
+    pub model: ModelSpec,
+    /// Stages, run in order.
+    pub stages: Vec<Stage>,
+}
+
+/// What a scene produced: the reduced observables and the final state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Shape summary of the final tissue.
+    pub shape: ShapeSummary,
+    /// Reported energy per component at the end.
+    pub energies: Vec<(String, f64)>,
+    /// Reported total energy at the end.
+    pub energy: f64,
+    /// One report per stage.
+    pub stages: Vec<RelaxReport>,
+    /// T1 transitions over all stages.
+    pub t1_count: u64,
+    /// 4-fold columns left at the end.
+    pub four_fold: usize,
+    /// Cells with self-overlapping apical polygons at the end.
+    pub self_overlapping: usize,
+    /// The final state.
+    pub state: StateFile,
+}
+
+impl Scene {
+    /// Parses a scene from TOML; errors name the offending field.
+    pub fn from_toml(text: &str) -> Result<Self> {
+        let s: Scene = toml::from_str(text).context("invalid scene")?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The scene as TOML (the canonical text its cache key hashes).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scene is plain data")
+    }
+
+    /// Checks ranges that serde cannot, naming the field.
+    pub fn validate(&self) -> Result<(), StateError> {
+        if self.stages.is_empty() {
+            return Err(StateError::OutOfRange { field: "stages", value: 0.0, allowed: "at least one stage" });
+        }
+        for st in &self.stages {
+            match st.integrator {
+                Integrator::Euler { dt, time } => {
+                    EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
+                }
+                Integrator::Fire { ftol, max_steps } => {
+                    FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?;
+                    if st.t1.is_some() {
+                        return Err(StateError::OutOfRange {
+                            field: "stages.t1",
+                            value: 1.0,
+                            allowed: "absent for FIRE stages (a minimiser has no trajectory for T1s)",
+                        });
+                    }
+                }
+            }
+        }
+        MonolayerParams { kp: self.model.kp, kv: self.model.kv, qa0: self.model.qa0 }.validate()
+    }
+
+    /// Runs the scene from a given initial tissue (see [`crate::cache::RunCache`] for the cached,
+    /// shared initial tissues).
+    pub fn run_from(&self, mut tissue: Tissue, observer: &mut dyn Observer) -> Result<RunResult> {
+        self.validate()?;
+        if let Some(h0) = self.rescale_h0 {
+            rescale_height(&mut tissue, h0)?;
+        }
+        let mut model = self.model.build(tissue.h0())?;
+        let mut reports = Vec::new();
+        let (mut t1_count, mut four_fold) = (0, 0);
+        for st in &self.stages {
+            let report = match st.integrator {
+                Integrator::Euler { dt, time } => {
+                    let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
+                    match st.t1 {
+                        Some(t1) => {
+                            let mut d = TissueDynamics::new(Some(t1), None, self.seed);
+                            let r = euler(&mut tissue, &mut model, &s, &mut d, observer)?;
+                            t1_count += d.t1_count();
+                            if st.resolve_four_fold {
+                                d.resolve_all(&mut tissue)?;
+                            } else {
+                                four_fold = d.four_fold().len();
+                            }
+                            r
+                        }
+                        None => euler(&mut tissue, &mut model, &s, &mut NoHook, observer)?,
+                    }
+                }
+                Integrator::Fire { ftol, max_steps } => fire(
+                    &mut tissue,
+                    &mut model,
+                    &FireSettings { ftol, max_steps, ..FireSettings::default() },
+                    observer,
+                )?,
+            };
+            reports.push(report);
+        }
+        let eval = model.evaluation(&tissue);
+        let names = model.term_names();
+        let energies = names
+            .iter()
+            .zip(&eval.term_energies)
+            .filter(|(n, _)| **n != "small_angle")
+            .map(|(n, e)| (n.to_string(), *e))
+            .collect();
+        Ok(RunResult {
+            shape: ShapeSummary::of(&tissue),
+            energies,
+            energy: eval.reported,
+            stages: reports,
+            t1_count,
+            four_fold,
+            self_overlapping: self_overlapping_cells(&tissue),
+            state: StateFile::from_tissue(&tissue, None),
+        })
+    }
+}

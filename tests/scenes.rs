@@ -1,0 +1,136 @@
+//! Scenes and the run cache: TOML round trip, only enabled terms, cache hits, no stale entries,
+//! parallel = serial.
+
+use monolayer::cache::RunCache;
+use monolayer::protocols::DisorderSpec;
+use monolayer::scene::*;
+
+fn tmpdir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("monolayer-scenes-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn relax_scene(qa0: f64) -> Scene {
+    Scene {
+        seed: 1,
+        tissue: TissueSource::Honeycomb { nx: 6, ny: 6, h0: 1.5, jitter: 0.05, seed: 2 },
+        rescale_h0: None,
+        model: ModelSpec { kp: 10.0, kv: 100.0, qa0, small_angle: None, ape_2d: false },
+        stages: vec![Stage {
+            integrator: Integrator::Fire { ftol: 1e-9, max_steps: 100_000 },
+            t1: None,
+            resolve_four_fold: false,
+        }],
+    }
+}
+
+#[test]
+fn scenes_round_trip_through_toml() {
+    let mut s = relax_scene(3.9);
+    s.tissue = TissueSource::Disorder(DisorderSpec { time: 5.0, ..DisorderSpec::paper(12, 12, 3) });
+    s.rescale_h0 = Some(2.0);
+    s.model.small_angle = Some(AngleSpec { k_alpha: 1.0, alpha0: 0.05 });
+    s.stages.insert(
+        0,
+        Stage {
+            integrator: Integrator::Euler { dt: 1e-3, time: 10.0 },
+            t1: Some(monolayer::dynamics::T1Settings::default()),
+            resolve_four_fold: true,
+        },
+    );
+    let text = s.to_toml();
+    assert_eq!(Scene::from_toml(&text).unwrap(), s, "{text}");
+    let doc = "seed = 1\n[tissue]\nkind = \"honeycomb\"\nnx = 12\nny = 12\nh0 = 1.5\njitter = 0.05\n\n[model]\nqa0 = 3.0\n\n[[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\n";
+    let parsed = Scene::from_toml(doc).unwrap();
+    assert_eq!(parsed.model.kp, 10.0);
+    assert_eq!(parsed.model.kv, 100.0);
+}
+
+#[test]
+fn bad_scenes_name_the_field() {
+    let unknown = "[tissue]\nkind = \"honeycomb\"\nnx = 6\nny = 6\nh0 = 1.5\n[model]\nqa0 = 3.0\nkpp = 1.0\n[[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\n";
+    let msg = format!("{:#}", Scene::from_toml(unknown).unwrap_err());
+    assert!(msg.contains("kpp"), "{msg}");
+    let bad_dt = "[tissue]\nkind = \"honeycomb\"\nnx = 6\nny = 6\nh0 = 1.5\n[model]\nqa0 = 3.0\n[[stages]]\nintegrator = { kind = \"euler\", dt = -1.0, time = 1.0 }\n";
+    assert!(format!("{:#}", Scene::from_toml(bad_dt).unwrap_err()).contains("dt = -1 is out of range"));
+    let fire_t1 = "[tissue]\nkind = \"honeycomb\"\nnx = 6\nny = 6\nh0 = 1.5\n[model]\nqa0 = 3.0\n[[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\nt1 = { threshold = 0.01, t4 = 0.02, split = 0.001 }\n";
+    assert!(format!("{:#}", Scene::from_toml(fire_t1).unwrap_err()).contains("stages.t1"));
+}
+
+#[test]
+fn the_model_holds_only_the_enabled_terms() {
+    let mut m = relax_scene(3.0).model;
+    assert_eq!(m.build(1.5).unwrap().term_names(), vec!["lateral", "perimeter", "volume"]);
+    m.kp = 0.0;
+    assert_eq!(m.build(1.5).unwrap().term_names(), vec!["lateral", "volume"]);
+    m.kp = 10.0;
+    m.small_angle = Some(AngleSpec { k_alpha: 1.0, alpha0: 0.05 });
+    assert_eq!(m.build(1.5).unwrap().term_names(), vec!["lateral", "perimeter", "volume", "small_angle"]);
+    m.small_angle = None;
+    m.ape_2d = true;
+    assert_eq!(m.build(1.5).unwrap().term_names(), vec!["perimeter", "area"]);
+}
+
+#[test]
+fn the_cache_serves_finished_runs_and_never_a_stale_one() {
+    let cache = RunCache::new(tmpdir("cache"));
+    let s = relax_scene(3.5);
+    let (a, hit) = cache.run(&s, false).unwrap();
+    assert!(!hit);
+    let (b, hit) = cache.run(&s, false).unwrap();
+    assert!(hit);
+    assert_eq!(a, b);
+    // A changed scene has another key and is computed afresh.
+    let s2 = relax_scene(3.6);
+    assert_ne!(RunCache::key(&s), RunCache::key(&s2));
+    assert!(cache.get(&s2).is_none());
+    // An entry whose stored scene differs from the request is not served, even under its key.
+    let (c, _) = cache.run(&s2, false).unwrap();
+    std::fs::copy(cache.run_path(&s2), cache.run_path(&s)).unwrap();
+    assert!(cache.get(&s).is_none(), "a mismatched entry was served");
+    let (d, hit) = cache.run(&s, false).unwrap();
+    assert!(!hit && d == a && d != c);
+    // A truncated (interrupted) entry is not served either.
+    std::fs::write(cache.run_path(&s), "{\"request\": ").unwrap();
+    assert!(cache.get(&s).is_none());
+    // --force recomputes.
+    let (_, hit) = cache.run(&s, true).unwrap();
+    assert!(!hit);
+}
+
+#[test]
+fn parallel_runs_equal_serial_runs_bit_for_bit() {
+    let scenes: Vec<Scene> = [3.0, 3.4, 3.8, 4.0].iter().map(|&q| relax_scene(q)).collect();
+    let serial = RunCache::new(tmpdir("serial")).run_all(&scenes, 1, false, &|| {}).unwrap();
+    let parallel = RunCache::new(tmpdir("parallel")).run_all(&scenes, 2, false, &|| {}).unwrap();
+    assert_eq!(serial, parallel);
+    for (r, s) in serial.iter().zip(&scenes) {
+        assert!(r.stages[0].max_force <= 1e-9);
+        assert!(r.shape.qa.mean > 3.7 || s.model.qa0 < 3.72);
+    }
+}
+
+#[test]
+fn disorder_tissues_are_made_once_and_shared() {
+    let cache = RunCache::new(tmpdir("shared"));
+    let src = TissueSource::Disorder(DisorderSpec { time: 2.0, ..DisorderSpec::paper(12, 12, 9) });
+    let scenes: Vec<Scene> = [3.0, 3.9]
+        .iter()
+        .map(|&q| Scene {
+            tissue: src.clone(),
+            stages: vec![Stage {
+                integrator: Integrator::Euler { dt: 1e-3, time: 1.0 },
+                t1: None,
+                resolve_four_fold: false,
+            }],
+            ..relax_scene(q)
+        })
+        .collect();
+    cache.run_all(&scenes, 2, false, &|| {}).unwrap();
+    let tissues = std::fs::read_dir(cache.root().join("tissues")).unwrap().count();
+    assert_eq!(tissues, 1);
+    let direct = src.build().unwrap();
+    let cached = cache.tissue(&src, false).unwrap();
+    assert_eq!(direct.columns(), cached.columns());
+}
