@@ -274,11 +274,6 @@ impl Topology {
     pub fn ring(&self, c: usize) -> std::ops::Range<usize> {
         self.ring_start[c] as usize..self.ring_start[c + 1] as usize
     }
-
-    /// The cell that owns flat ring entry `e` (binary search; not for hot loops).
-    pub fn cell_of_entry(&self, e: usize) -> usize {
-        self.ring_start.partition_point(|&s| s as usize <= e) - 1
-    }
 }
 
 #[inline]

@@ -100,16 +100,7 @@ impl EnergyTerm for ApicobasalKernel {
 #[inline]
 fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 12]) {
     for (l, j) in js.iter().enumerate() {
-        let p = cols[j.cols[0] as usize];
-        let q = cols[j.cols[1] as usize];
-        pos[PAX][l] = p[0];
-        pos[PAY][l] = p[1];
-        pos[PBX][l] = p[2];
-        pos[PBY][l] = p[3];
-        pos[QAX][l] = q[0] + j.shift[0];
-        pos[QAY][l] = q[1] + j.shift[1];
-        pos[QBX][l] = q[2] + j.shift[0];
-        pos[QBY][l] = q[3] + j.shift[1];
+        super::workspace::write_corners(cols, j, l, pos);
         pos[8][l] = j.frames[0][0];
         pos[9][l] = j.frames[0][1];
         pos[10][l] = j.frames[1][0];

@@ -89,20 +89,27 @@ pub struct Workspace {
 /// Gathers junction block `index` (junctions `js`) of the tissue.
 #[inline]
 pub(crate) fn gather_junctions(t: &Tissue, js: &[crate::state::Junction], pos: &mut [Lane; 8]) {
-    use jslot::*;
     let cols = t.columns();
     for (l, j) in js.iter().enumerate() {
-        let p = cols[j.cols[0] as usize];
-        let q = cols[j.cols[1] as usize];
-        pos[PAX][l] = p[0];
-        pos[PAY][l] = p[1];
-        pos[PBX][l] = p[2];
-        pos[PBY][l] = p[3];
-        pos[QAX][l] = q[0] + j.shift[0];
-        pos[QAY][l] = q[1] + j.shift[1];
-        pos[QBX][l] = q[2] + j.shift[0];
-        pos[QBY][l] = q[3] + j.shift[1];
+        write_corners(cols, j, l, pos);
     }
+}
+
+/// Writes lane `l` of the face corners (slots of [`jslot`]) of junction `j` into `pos[..8]`,
+/// the second column unwrapped by the junction's periodic shift.
+#[inline(always)]
+pub(crate) fn write_corners(cols: &[[f64; 4]], j: &crate::state::Junction, l: usize, pos: &mut [Lane]) {
+    use jslot::*;
+    let p = cols[j.cols[0] as usize];
+    let q = cols[j.cols[1] as usize];
+    pos[PAX][l] = p[0];
+    pos[PAY][l] = p[1];
+    pos[PBX][l] = p[2];
+    pos[PBY][l] = p[3];
+    pos[QAX][l] = q[0] + j.shift[0];
+    pos[QAY][l] = q[1] + j.shift[1];
+    pos[QBX][l] = q[2] + j.shift[0];
+    pos[QBY][l] = q[3] + j.shift[1];
 }
 
 /// Adds a junction block's gradient to the columns.
