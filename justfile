@@ -36,3 +36,11 @@ hard-case NAME="":
 # Slow: σ = 0.35 on 1024 cells gives ρ ≈ 0.54 (SPEC §4); prints the value.
 rho-check:
     cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture
+
+# Fig. 1 d, e at a preset (smoke, quick, paper): figures/fig1de.svg and .csv.
+fig1 PRESET="quick":
+    cargo run --release -- figure fig1de --preset {{PRESET}}
+
+# Every implemented figure.
+figures PRESET="quick":
+    cargo run --release -- figure fig1de --preset {{PRESET}}

@@ -28,6 +28,7 @@
 pub mod cache;
 pub mod dynamics;
 pub mod error;
+pub mod figures;
 pub mod geometry;
 pub mod io_util;
 pub mod observables;

@@ -84,6 +84,29 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         jobs: usize,
     },
+    /// Compute and render a figure (`--list` shows them).
+    Figure {
+        /// Figure id.
+        id: Option<String>,
+        /// Fidelity preset.
+        #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
+        preset: monolayer::figures::Preset,
+        /// List the figures and their runs per preset.
+        #[arg(long)]
+        list: bool,
+        /// Cache folder.
+        #[arg(long, default_value = "cache")]
+        cache: PathBuf,
+        /// Output folder.
+        #[arg(short, long, default_value = "figures")]
+        output: PathBuf,
+        /// Parallel runs.
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
+        /// Recompute cached runs.
+        #[arg(long)]
+        force: bool,
+    },
     /// Run a named hard case (numerical stability scene) and print its JSON report.
     HardCase {
         /// The case; omit to list them.
@@ -228,6 +251,30 @@ fn main() -> Result<()> {
                     r.t1_count
                 );
             }
+        }
+        Command::Figure { list: true, .. } | Command::Figure { id: None, .. } => {
+            use monolayer::figures::{Preset, FIGURES};
+            for f in FIGURES {
+                let runs: Vec<String> = [Preset::Smoke, Preset::Quick, Preset::Paper]
+                    .iter()
+                    .map(|&p| format!("{p:?}: {} runs", (f.scenes)(p).len()))
+                    .collect();
+                println!("{:<8} {}  [{}]", f.id, f.about, runs.join(", "));
+            }
+        }
+        Command::Figure { id: Some(id), preset, cache, output, jobs, force, .. } => {
+            let def = monolayer::figures::figure(&id)?;
+            let cache = monolayer::cache::RunCache::new(cache);
+            let n = (def.scenes)(preset).len() as u64;
+            let bar = ProgressBar::new(n);
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {pos}/{len} runs  [{elapsed_precise} < {eta_precise}]")
+                    .expect("valid template"),
+            );
+            let (svg, csv) =
+                monolayer::figures::make_figure(def, preset, &cache, jobs, force, &output, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            println!("wrote {} and {}", svg.display(), csv.display());
         }
         Command::HardCase { name: None, .. } => {
             for c in monolayer::protocols::hard_cases::HARD_CASES {

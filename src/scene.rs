@@ -171,6 +171,16 @@ pub struct Stage {
     /// Resolve every pending 4-fold column at the end of the stage.
     #[serde(default)]
     pub resolve_four_fold: bool,
+    /// How often an Euler stage that the stability guard stops is restarted from its initial
+    /// state with Δt halved (default 2). The paper's Δt = 10⁻³ is beyond the local stability
+    /// limit when the small-angle term acts on a sharp corner with short edges (measured at
+    /// q_a0 = 3.81 on the disordered 144-cell tissue); the Δt used is in the stage's report.
+    #[serde(default = "two")]
+    pub halvings: u32,
+}
+
+fn two() -> u32 {
+    2
 }
 
 /// A complete simulation.
@@ -263,20 +273,37 @@ impl Scene {
         for st in &self.stages {
             let report = match st.integrator {
                 Integrator::Euler { dt, time } => {
-                    let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
-                    match st.t1 {
-                        Some(t1) => {
-                            let mut d = TissueDynamics::new(Some(t1), None, self.seed);
-                            let r = euler(&mut tissue, &mut model, &s, &mut d, observer)?;
-                            t1_count += d.t1_count();
-                            if st.resolve_four_fold {
-                                d.resolve_all(&mut tissue)?;
-                            } else {
-                                four_fold = d.four_fold().len();
+                    let start = tissue.clone();
+                    let mut dt_used = dt;
+                    let mut attempt = 0;
+                    loop {
+                        let s = EulerSettings { dt: dt_used, time, guard: StabilityGuard::default() };
+                        let run = match st.t1 {
+                            Some(t1) => {
+                                let mut d = TissueDynamics::new(Some(t1), None, self.seed);
+                                euler(&mut tissue, &mut model, &s, &mut d, observer).map(|r| (r, Some(d)))
                             }
-                            r
+                            None => euler(&mut tissue, &mut model, &s, &mut NoHook, observer).map(|r| (r, None)),
+                        };
+                        match run {
+                            Ok((r, d)) => {
+                                if let Some(mut d) = d {
+                                    t1_count += d.t1_count();
+                                    if st.resolve_four_fold {
+                                        d.resolve_all(&mut tissue)?;
+                                    } else {
+                                        four_fold = d.four_fold().len();
+                                    }
+                                }
+                                break r;
+                            }
+                            Err(crate::error::DynamicsError::Unstable { .. }) if attempt < st.halvings => {
+                                tissue = start.clone();
+                                dt_used *= 0.5;
+                                attempt += 1;
+                            }
+                            Err(e) => return Err(e.into()),
                         }
-                        None => euler(&mut tissue, &mut model, &s, &mut NoHook, observer)?,
                     }
                 }
                 Integrator::Fire { ftol, max_steps } => fire(

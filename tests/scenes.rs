@@ -21,6 +21,7 @@ fn relax_scene(qa0: f64) -> Scene {
             integrator: Integrator::Fire { ftol: 1e-9, max_steps: 100_000 },
             t1: None,
             resolve_four_fold: false,
+            halvings: 2,
         }],
     }
 }
@@ -37,6 +38,7 @@ fn scenes_round_trip_through_toml() {
             integrator: Integrator::Euler { dt: 1e-3, time: 10.0 },
             t1: Some(monolayer::dynamics::T1Settings::default()),
             resolve_four_fold: true,
+            halvings: 2,
         },
     );
     let text = s.to_toml();
@@ -123,6 +125,7 @@ fn disorder_tissues_are_made_once_and_shared() {
                 integrator: Integrator::Euler { dt: 1e-3, time: 1.0 },
                 t1: None,
                 resolve_four_fold: false,
+                halvings: 2,
             }],
             ..relax_scene(q)
         })

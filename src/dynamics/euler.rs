@@ -122,5 +122,7 @@ pub fn euler(
         }
         observer.observe(step, t, &eval);
     }
-    Ok(report("euler", model, &eval, n_steps, n_steps + 1, n_steps as f64 * dt, events))
+    let mut r = report("euler", model, &eval, n_steps, n_steps + 1, n_steps as f64 * dt, events);
+    r.dt = Some(dt);
+    Ok(r)
 }

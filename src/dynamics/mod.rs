@@ -36,6 +36,9 @@ pub struct RelaxReport {
     pub max_force: f64,
     /// Topology events reported by the step hook (merges and resolutions of 4-fold columns).
     pub events: u64,
+    /// The Euler time step used (`None` for FIRE).
+    #[serde(default)]
+    pub dt: Option<f64>,
 }
 
 /// Work done between integration steps: noise updates, topology changes.
@@ -119,5 +122,6 @@ pub(crate) fn report(
             .collect(),
         max_force: eval.max_force(),
         events,
+        dt: None,
     }
 }
