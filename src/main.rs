@@ -230,11 +230,7 @@ fn main() -> Result<()> {
                 );
             }
             let cache = monolayer::cache::RunCache::new(cache);
-            let bar = ProgressBar::new(parsed.len() as u64);
-            bar.set_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} runs  [{elapsed_precise} < {eta_precise}]")
-                    .expect("valid template"),
-            );
+            let bar = Bar::runs(parsed.len() as u64).0;
             let results = cache.run_all(&parsed, jobs, force, &|| bar.inc(1))?;
             bar.finish_and_clear();
             for ((path, scene), r) in scenes.iter().zip(&parsed).zip(&results) {
@@ -266,11 +262,7 @@ fn main() -> Result<()> {
             let def = monolayer::figures::figure(&id)?;
             let cache = monolayer::cache::RunCache::new(cache);
             let n = (def.scenes)(preset).len() as u64;
-            let bar = ProgressBar::new(n);
-            bar.set_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} runs  [{elapsed_precise} < {eta_precise}]")
-                    .expect("valid template"),
-            );
+            let bar = Bar::runs(n).0;
             let (svg, csv) =
                 monolayer::figures::make_figure(def, preset, &cache, jobs, force, &output, &|| bar.inc(1))?;
             bar.finish_and_clear();
@@ -372,6 +364,15 @@ impl Bar {
         let b = ProgressBar::new(n);
         b.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {msg}  [{elapsed_precise} < {eta_precise}]")
+                .expect("valid template"),
+        );
+        Self(b)
+    }
+
+    fn runs(n: u64) -> Self {
+        let b = ProgressBar::new(n);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} runs  [{elapsed_precise} < {eta_precise}]")
                 .expect("valid template"),
         );
         Self(b)
