@@ -38,3 +38,38 @@ fn fig1de_smoke_reproduces_the_shape_index_claims() {
     make_figure(def, Preset::Smoke, &cache, 2, false, &dir.join("out"), &|| {}).unwrap();
     assert_eq!(std::fs::read_dir(dir.join("cache").join("runs")).unwrap().count(), before);
 }
+
+/// Golden values of Fig. 1 d, e at the smoke preset: every reduced observable the figure plots,
+/// at stated precisions (q: 1e-6, ρ: 1e-4, energy: 1e-6). Same build, same seeds, same bits; a
+/// change here is a change in the physics or its numerics, reviewed with `cargo insta review`.
+#[test]
+fn fig1de_smoke_golden_values() {
+    let def = figure("fig1de").unwrap();
+    let scenes = (def.scenes)(Preset::Smoke);
+    let dir = std::env::temp_dir().join(format!("monolayer-golden-{}", std::process::id()));
+    let results = RunCache::new(dir).run_all(&scenes, 2, false, &|| {}).unwrap();
+    let mut text = String::from("preset smoke; tissue seed 1, scene seed 1 (DisorderSpec::paper(12, 12, 1), t = 10)\n");
+    text.push_str("tissue       qa0   qa_mean   qa_sd     qb_mean   qb_sd     rho     energy        T1s\n");
+    for (s, r) in scenes.iter().zip(&results) {
+        let kind = match &s.tissue {
+            monolayer::scene::TissueSource::Disorder(d) if d.sigma > 0.1 => "disordered",
+            _ => "ordered",
+        };
+        text.push_str(&format!(
+            "{kind:<12} {:<5} {:.6}  {:.6}  {:.6}  {:.6}  {:.4}  {:<12.6}  {}\n",
+            s.model.qa0,
+            r.shape.qa.mean,
+            r.shape.qa.sd,
+            r.shape.qb.mean,
+            r.shape.qb.sd,
+            r.shape.rho,
+            r.energy,
+            r.t1_count
+        ));
+    }
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../golden");
+    settings.set_prepend_module_to_snapshot(false);
+    settings.set_description("Fig. 1 d,e reduced observables at the smoke preset");
+    settings.bind(|| insta::assert_snapshot!("fig1de_smoke", text));
+}
