@@ -73,3 +73,45 @@ fn fig1de_smoke_golden_values() {
     settings.set_description("Fig. 1 d,e reduced observables at the smoke preset");
     settings.bind(|| insta::assert_snapshot!("fig1de_smoke", text));
 }
+
+/// SPEC §8 claims 1–2 at the `quick` preset (28 runs, ~1.6 min on 2 cores), with stated margins.
+#[test]
+fn paper_claims_one_and_two_at_quick() {
+    let def = figure("fig1de").unwrap();
+    let scenes = (def.scenes)(Preset::Quick);
+    let dir = std::env::temp_dir().join(format!("monolayer-quick-{}", std::process::id()));
+    let results = RunCache::new(dir).run_all(&scenes, 2, false, &|| {}).unwrap();
+    let at = |ordered: bool, q: f64| {
+        let (_, r) = scenes
+            .iter()
+            .zip(&results)
+            .find(|(s, _)| {
+                let is_ordered = matches!(&s.tissue, monolayer::scene::TissueSource::Disorder(d) if d.sigma < 0.1);
+                is_ordered == ordered && s.model.qa0 == q
+            })
+            .unwrap();
+        (r.shape.qa.mean, r.shape.qb.mean)
+    };
+    // Claim 1 (disordered): q_a < q_b below ≈ 3.81 (margin 0.02), equal near 3.81 (within 0.03),
+    // q_a > q_b above with q_a following q_a0 (within 0.02).
+    for q in [1.5, 2.0, 2.5, 3.0, 3.5] {
+        let (qa, qb) = at(false, q);
+        assert!(qa + 0.02 < qb, "disordered {q}: q_a {qa} q_b {qb}");
+    }
+    let (qa, qb) = at(false, 3.81);
+    assert!((qa - qb).abs() < 0.03, "disordered 3.81: q_a {qa} q_b {qb}");
+    for q in [3.95, 4.0] {
+        let (qa, qb) = at(false, q);
+        assert!(qa > qb + 0.05 && (qa - q).abs() < 0.02, "disordered {q}: q_a {qa} q_b {qb}");
+    }
+    // Claim 2 (ordered): the regular honeycomb (q = 3.7224) up to 3.72, then q_a > q_b.
+    let hex = (8.0 * 3f64.sqrt()).sqrt();
+    for q in [1.5, 2.5, 3.5, 3.72] {
+        let (qa, qb) = at(true, q);
+        assert!((qa - hex).abs() < 1e-4 && (qb - hex).abs() < 1e-4, "ordered {q}: {qa} {qb}");
+    }
+    for q in [3.81, 3.95, 4.0] {
+        let (qa, qb) = at(true, q);
+        assert!(qa > qb + 0.05, "ordered {q}: q_a {qa} q_b {qb}");
+    }
+}
