@@ -46,10 +46,8 @@ pub struct Topology {
     pub ring_side: Vec<u8>,
     /// Cells grouped into lane blocks of equal side count (see [`CellBlock`]).
     pub cell_blocks: Vec<CellBlock>,
-    /// Ring entry of every (row, lane) slot of the cell blocks, `u32::MAX` for padding lanes;
-    /// block `b` owns rows `cell_blocks[b].row_start ..` `+ sides`.
-    pub slot_entry: Vec<[u32; LANES]>,
-    /// Column of every slot; padding lanes name the dummy column `n_columns`, whose gradient
+    /// Column of every (row, lane) slot of the cell blocks (block `b` owns rows
+    /// `cell_blocks[b].row_start ..` `+ sides`); padding lanes name the dummy column `n_columns`, whose gradient
     /// row the kernel discards, so gathers and scatters need no branches.
     pub slot_col: Vec<[u32; LANES]>,
     /// Periodic shift of every slot (zero for padding).
@@ -68,7 +66,7 @@ pub const LANES: usize = 8;
 pub struct CellBlock {
     /// Side count shared by the block's cells.
     pub sides: u32,
-    /// First row of the block in [`Topology::slot_entry`].
+    /// First row of the block in [`Topology::slot_col`].
     pub row_start: u32,
     /// The cells, `u32::MAX` for padding lanes.
     pub cells: [u32; LANES],
@@ -92,7 +90,6 @@ impl Topology {
             ring_junction: vec![u32::MAX; total],
             ring_side: vec![0; total],
             cell_blocks: Vec::new(),
-            slot_entry: Vec::new(),
             slot_col: Vec::new(),
             slot_shift: Vec::new(),
             column_degree: Vec::new(),
@@ -248,7 +245,7 @@ impl Topology {
                 l += 1;
                 i += 1;
             }
-            let row_start = self.slot_entry.len() as u32;
+            let row_start = self.slot_col.len() as u32;
             for k in 0..sides {
                 let mut row = [u32::MAX; LANES];
                 for (lane, &c) in cells.iter().enumerate() {
@@ -258,7 +255,6 @@ impl Topology {
                 }
                 self.slot_col.push(row.map(|e| if e == u32::MAX { n_cols as u32 } else { self.ring_col[e as usize] }));
                 self.slot_shift.push(row.map(|e| if e == u32::MAX { [0.0; 2] } else { self.ring_shift[e as usize] }));
-                self.slot_entry.push(row);
             }
             self.cell_blocks.push(CellBlock { sides: sides as u32, row_start, cells });
         }
