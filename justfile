@@ -37,10 +37,38 @@ hard-case NAME="":
 rho-check:
     cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture
 
-# Fig. 1 d, e at a preset (smoke, quick, paper): figures/fig1de.svg and .csv.
+# Fig. 1 b-i at a preset (smoke, quick, paper): figures/fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv).
 fig1 PRESET="quick":
-    cargo run --release -- figure fig1de --preset {{PRESET}}
+    cargo run --release -- figure fig1 --preset {{PRESET}}
 
-# Every implemented figure.
+# Fig. 2 (Lewis law).
+fig2 PRESET="quick":
+    cargo run --release -- figure fig2 --preset {{PRESET}}
+
+# Fig. S1 (tilings without and with the small-angle term).
+figS1 PRESET="quick":
+    cargo run --release -- figure figS1 --preset {{PRESET}}
+
+# Fig. S2 (tilings: disordered at 3.81, ordered at 3 and 3.95).
+figS2 PRESET="quick":
+    cargo run --release -- figure figS2 --preset {{PRESET}}
+
+# Fig. S3 (shape indices for k_p = 1 ... 0.001).
+figS3 PRESET="quick":
+    cargo run --release -- figure figS3 --preset {{PRESET}}
+
+# Fig. S4 (shape indices for three initial disorders).
+figS4 PRESET="quick":
+    cargo run --release -- figure figS4 --preset {{PRESET}}
+
+# Fig. S5 (Lewis law at 3.81, n0 vs q_a0).
+figS5 PRESET="quick":
+    cargo run --release -- figure figS5 --preset {{PRESET}}
+
+# Every implemented figure (runs are shared through the cache).
 figures PRESET="quick":
-    cargo run --release -- figure fig1de --preset {{PRESET}}
+    cargo run --release -- figure all --preset {{PRESET}}
+
+# The figures, their runs per preset and their last build.
+list:
+    cargo run --release -- figure --list

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 /// Version of the physics: bump it whenever a change alters the numbers a run produces, so that
 /// every cached run is recomputed. (The crate version is part of the key as well.)
-pub const PHYSICS_VERSION: u32 = 1;
+pub const PHYSICS_VERSION: u32 = 3;
 
 /// FNV-1a, 64 bit: a stable hash (unlike `std`'s, it is specified and never changes).
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
@@ -101,6 +101,9 @@ impl RunCache {
 
     /// The initial tissue of a source: disorder tissues are computed once and cached.
     pub fn tissue(&self, source: &TissueSource, force: bool) -> Result<Tissue> {
+        if let TissueSource::Relaxed { scene } = source {
+            return Ok(self.run(scene, force)?.0.state.into_tissue()?);
+        }
         let TissueSource::Disorder(spec) = source else { return source.build() };
         let text = toml::to_string(source).expect("plain data");
         let path = self.root.join("tissues").join(format!("{}.json", Self::key_of(&text)));
@@ -122,7 +125,9 @@ impl RunCache {
             }
         }
         let tissue = self.tissue(&scene.tissue, false)?;
-        let result = scene.run_from(tissue, &mut Silent)?;
+        let result = scene
+            .run_from(tissue, &mut Silent)
+            .with_context(|| format!("run {} ({})", Self::key(scene), scene.describe()))?;
         Self::store(&self.run_path(scene), scene, &result, "scene")?;
         Ok((result, false))
     }
@@ -138,15 +143,29 @@ impl RunCache {
         on_done: &(dyn Fn() + Sync),
     ) -> Result<Vec<RunResult>> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().context("thread pool")?;
-        let mut sources: Vec<&TissueSource> = Vec::new();
-        for s in scenes {
-            if matches!(s.tissue, TissueSource::Disorder(_)) && !sources.contains(&&s.tissue) {
-                sources.push(&s.tissue);
+        // Shared initial tissues first, once each, innermost first: disorder tissues, then the
+        // scenes whose end states other scenes start from.
+        let mut levels: Vec<Vec<&TissueSource>> = vec![Vec::new(), Vec::new()];
+        fn collect<'a>(src: &'a TissueSource, levels: &mut Vec<Vec<&'a TissueSource>>) {
+            match src {
+                TissueSource::Disorder(_) if !levels[0].contains(&src) => levels[0].push(src),
+                TissueSource::Relaxed { scene } => {
+                    collect(&scene.tissue, levels);
+                    if !levels[1].contains(&src) {
+                        levels[1].push(src);
+                    }
+                }
+                _ => {}
             }
         }
-        pool.install(|| {
-            sources.par_iter().map(|src| self.tissue(src, force).map(|_| ())).collect::<Result<Vec<()>>>()
-        })?;
+        for s in scenes {
+            collect(&s.tissue, &mut levels);
+        }
+        for level in &levels {
+            pool.install(|| {
+                level.par_iter().map(|src| self.tissue(src, force).map(|_| ())).collect::<Result<Vec<()>>>()
+            })?;
+        }
         pool.install(|| {
             scenes
                 .par_iter()

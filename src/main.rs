@@ -86,7 +86,7 @@ enum Command {
     },
     /// Compute and render a figure (`--list` shows them).
     Figure {
-        /// Figure id.
+        /// Figure id, a group (`fig1` = Fig. 1 b–i) or `all`.
         id: Option<String>,
         /// Fidelity preset.
         #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
@@ -248,25 +248,38 @@ fn main() -> Result<()> {
                 );
             }
         }
-        Command::Figure { list: true, .. } | Command::Figure { id: None, .. } => {
-            use monolayer::figures::{Preset, FIGURES};
+        Command::Figure { list: true, output, .. } | Command::Figure { id: None, output, .. } => {
+            use monolayer::figures::{distinct_runs, last_build, Preset, FIGURES, GROUPS};
+            let presets = [Preset::Smoke, Preset::Quick, Preset::Paper];
+            println!("{:<8} {:<20} {:<18} content", "id", "runs smoke/quick/paper", "last build");
             for f in FIGURES {
-                let runs: Vec<String> = [Preset::Smoke, Preset::Quick, Preset::Paper]
-                    .iter()
-                    .map(|&p| format!("{p:?}: {} runs", (f.scenes)(p).len()))
-                    .collect();
-                println!("{:<8} {}  [{}]", f.id, f.about, runs.join(", "));
+                let runs: Vec<String> = presets.iter().map(|&p| (f.scenes)(p).len().to_string()).collect();
+                let last = last_build(&output, f.id).map_or("-".into(), |(p, s)| format!("{p}, {s:.0} s"));
+                println!("{:<8} {:<20} {:<18} {}", f.id, runs.join(" / "), last, f.about);
             }
+            let all: Vec<_> = FIGURES.iter().collect();
+            let distinct: Vec<String> = presets.iter().map(|&p| distinct_runs(&all, p).to_string()).collect();
+            println!(
+                "\nall figures share runs through the cache: {} distinct runs (smoke/quick/paper)",
+                distinct.join(" / ")
+            );
+            for (g, ids) in GROUPS {
+                println!("group {g}: {}", ids.join(", "));
+            }
+            println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
         }
         Command::Figure { id: Some(id), preset, cache, output, jobs, force, .. } => {
-            let def = monolayer::figures::figure(&id)?;
+            let defs = monolayer::figures::figures(&id)?;
             let cache = monolayer::cache::RunCache::new(cache);
-            let n = (def.scenes)(preset).len() as u64;
-            let bar = Bar::runs(n).0;
-            let (svg, csv) =
-                monolayer::figures::make_figure(def, preset, &cache, jobs, force, &output, &|| bar.inc(1))?;
+            let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
+            let bar = Bar::runs(n as u64).0;
+            for def in defs {
+                bar.set_message(def.id);
+                let (svg, csv) =
+                    monolayer::figures::make_figure(def, preset, &cache, jobs, force, &output, &|| bar.inc(1))?;
+                bar.suspend(|| println!("wrote {} and {}", svg.display(), csv.display()));
+            }
             bar.finish_and_clear();
-            println!("wrote {} and {}", svg.display(), csv.display());
         }
         Command::HardCase { name: None, .. } => {
             for c in monolayer::protocols::hard_cases::HARD_CASES {
@@ -372,7 +385,7 @@ impl Bar {
     fn runs(n: u64) -> Self {
         let b = ProgressBar::new(n);
         b.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} runs  [{elapsed_precise} < {eta_precise}]")
+            ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg}  [{elapsed_precise} < {eta_precise}]")
                 .expect("valid template"),
         );
         Self(b)

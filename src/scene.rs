@@ -24,7 +24,8 @@
 //! ```
 
 use crate::dynamics::{
-    euler, fire, EulerSettings, FireSettings, NoHook, Observer, RelaxReport, StabilityGuard, T1Settings, TissueDynamics,
+    euler, EulerSettings, FireSettings, NoHook, Observer, Prismatic, RelaxReport, StabilityGuard, StepHook, T1Settings,
+    TissueDynamics,
 };
 use crate::error::StateError;
 use crate::observables::{self_overlapping_cells, ShapeSummary};
@@ -55,6 +56,12 @@ pub enum TissueSource {
     },
     /// A disordered or ordered tissue from line-tension noise (SPEC §4); cached on its own.
     Disorder(DisorderSpec),
+    /// The end state of another scene (e.g. the mechanics preparation shared by the shear and
+    /// T1-barrier protocols); served from that scene's cached run.
+    Relaxed {
+        /// The scene whose final state this is.
+        scene: Box<Scene>,
+    },
 }
 
 impl TissueSource {
@@ -65,6 +72,9 @@ impl TissueSource {
                 Ok(honeycomb(&HoneycombSpec { nx: *nx, ny: *ny, h0: *h0, jitter: *jitter, seed: *seed })?)
             }
             TissueSource::Disorder(spec) => Ok(generate_disorder(spec, &mut crate::dynamics::Silent)?.0),
+            TissueSource::Relaxed { scene } => {
+                Ok(scene.run_from(scene.tissue.build()?, &mut crate::dynamics::Silent)?.state.into_tissue()?)
+            }
         }
     }
 }
@@ -79,8 +89,15 @@ pub struct AngleSpec {
     /// Threshold `α0`.
     #[serde(default = "alpha0")]
     pub alpha0: f64,
+    /// Corners with an apical edge shorter than this are inactive (default 0.01, the T1
+    /// threshold; see [`SmallAngleRepulsion`]).
+    #[serde(default = "min_edge")]
+    pub min_edge: f64,
 }
 
+fn min_edge() -> f64 {
+    0.01
+}
 fn one() -> f64 {
     1.0
 }
@@ -109,7 +126,8 @@ pub struct ModelSpec {
     /// The small-angle repulsion, if enabled.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub small_angle: Option<AngleSpec>,
-    /// Simulate the matched 2D APE model on the apical layer instead of the 3D model.
+    /// Simulate the matched 2D APE model (paper Eq. 3, without its constant C) on the apical
+    /// layer instead of the 3D model; the basal layer is kept a copy of the apical one.
     #[serde(default)]
     pub ape_2d: bool,
 }
@@ -128,7 +146,7 @@ impl ModelSpec {
             Model::monolayer(&p, h0)
         };
         if let Some(a) = self.small_angle {
-            m = m.with(SmallAngleRepulsion { k_alpha: a.k_alpha, alpha0: a.alpha0 });
+            m = m.with(SmallAngleRepulsion { k_alpha: a.k_alpha, alpha0: a.alpha0, min_edge: a.min_edge });
         }
         Ok(m)
     }
@@ -183,6 +201,38 @@ fn two() -> u32 {
     2
 }
 
+/// A measurement on the scene's final state (SPEC §5 mechanics); at fixed topology.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Protocol {
+    /// Pure shear `x → ξx, y → y/ξ` at each strain, relaxed, Δw per term, harmonic fit.
+    PureShear {
+        /// The strains ξ.
+        strains: Vec<f64>,
+        /// How every state is relaxed (the reference too).
+        relax: Integrator,
+    },
+    /// T1 barriers of `junctions` junctions drawn with `seed`.
+    T1Barrier {
+        /// How many junctions.
+        junctions: usize,
+        /// Seed of the draw (ChaCha8).
+        seed: u64,
+        /// How every state is relaxed (the reference too).
+        relax: Integrator,
+    },
+}
+
+/// What a [`Protocol`] measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Measurement {
+    /// Pure shear.
+    PureShear(crate::protocols::mechanics::ShearResult),
+    /// T1 barriers.
+    T1Barrier(crate::protocols::mechanics::BarrierResult),
+}
+
 /// A complete simulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -198,12 +248,18 @@ pub struct Scene {
     /// Energy terms.
     pub model: ModelSpec,
     /// Stages, run in order.
+    #[serde(default)]
     pub stages: Vec<Stage>,
+    /// A measurement on the final state, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub protocol: Option<Protocol>,
 }
 
 /// What a scene produced: the reduced observables and the final state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
+    /// Shape summary of the initial tissue (after any height rescaling), e.g. its ρ.
+    pub initial: ShapeSummary,
     /// Shape summary of the final tissue.
     pub shape: ShapeSummary,
     /// Reported energy per component at the end.
@@ -220,6 +276,9 @@ pub struct RunResult {
     pub self_overlapping: usize,
     /// The final state.
     pub state: StateFile,
+    /// What the scene's protocol measured, if it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measurement: Option<Measurement>,
 }
 
 impl Scene {
@@ -235,10 +294,67 @@ impl Scene {
         toml::to_string(self).expect("a scene is plain data")
     }
 
+    /// A one-line description for messages: tissue, height and the model's parameters.
+    pub fn describe(&self) -> String {
+        let tissue = match &self.tissue {
+            TissueSource::Honeycomb { nx, ny, jitter, .. } => format!("honeycomb {nx}x{ny}, jitter {jitter}"),
+            TissueSource::Disorder(d) => format!("disorder {}x{}, sigma {}, t {}", d.nx, d.ny, d.sigma, d.time),
+            TissueSource::Relaxed { scene } => format!("end of [{}]", scene.describe()),
+        };
+        let m = &self.model;
+        let protocol = match &self.protocol {
+            None => String::new(),
+            Some(Protocol::PureShear { strains, .. }) => format!(", pure shear at {} strains", strains.len()),
+            Some(Protocol::T1Barrier { junctions, .. }) => format!(", T1 barriers of {junctions} junctions"),
+        };
+        format!(
+            "{tissue}, h0 {}, kp {}, kv {}, qa0 {}{}{}{protocol}",
+            self.rescale_h0.map_or("as generated".into(), |h| h.to_string()),
+            m.kp,
+            m.kv,
+            m.qa0,
+            if m.small_angle.is_some() { ", small-angle term" } else { "" },
+            if m.ape_2d { ", 2D APE" } else { "" }
+        )
+    }
+
     /// Checks ranges that serde cannot, naming the field.
     pub fn validate(&self) -> Result<(), StateError> {
-        if self.stages.is_empty() {
-            return Err(StateError::OutOfRange { field: "stages", value: 0.0, allowed: "at least one stage" });
+        if self.stages.is_empty() && self.protocol.is_none() {
+            return Err(StateError::OutOfRange {
+                field: "stages",
+                value: 0.0,
+                allowed: "at least one stage (or a protocol)",
+            });
+        }
+        let relax = match &self.protocol {
+            Some(Protocol::PureShear { strains, relax }) => {
+                if strains.len() < 3 || strains.iter().any(|x| !(x.is_finite() && *x > 0.5 && *x < 2.0)) {
+                    return Err(StateError::OutOfRange {
+                        field: "protocol.strains",
+                        value: strains.len() as f64,
+                        allowed: "at least 3 strains, each in (0.5, 2)",
+                    });
+                }
+                Some(relax)
+            }
+            Some(Protocol::T1Barrier { junctions, relax, .. }) => {
+                if *junctions == 0 {
+                    return Err(StateError::OutOfRange { field: "protocol.junctions", value: 0.0, allowed: ">= 1" });
+                }
+                Some(relax)
+            }
+            None => None,
+        };
+        if let Some(relax) = relax {
+            match *relax {
+                Integrator::Euler { dt, time } => {
+                    EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
+                }
+                Integrator::Fire { ftol, max_steps } => {
+                    FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?
+                }
+            }
         }
         for st in &self.stages {
             match st.integrator {
@@ -267,6 +383,12 @@ impl Scene {
         if let Some(h0) = self.rescale_h0 {
             rescale_height(&mut tissue, h0)?;
         }
+        // The 2D APE model acts on the apical layer; its basal layer is kept a copy (prisms).
+        let prism = self.model.ape_2d;
+        if prism {
+            tissue.make_prismatic();
+        }
+        let initial = ShapeSummary::of(&tissue);
         let mut model = self.model.build(tissue.h0())?;
         let mut reports = Vec::new();
         let (mut t1_count, mut four_fold) = (0, 0);
@@ -278,16 +400,20 @@ impl Scene {
                     let mut attempt = 0;
                     loop {
                         let s = EulerSettings { dt: dt_used, time, guard: StabilityGuard::default() };
-                        let run = match st.t1 {
-                            Some(t1) => {
-                                let mut d = TissueDynamics::new(Some(t1), None, self.seed);
-                                euler(&mut tissue, &mut model, &s, &mut d, observer).map(|r| (r, Some(d)))
-                            }
-                            None => euler(&mut tissue, &mut model, &s, &mut NoHook, observer).map(|r| (r, None)),
+                        let mut dynamics = st.t1.map(|t1| TissueDynamics::new(Some(t1), None, self.seed));
+                        let mut frozen = NoHook;
+                        let hook: &mut dyn StepHook = match dynamics.as_mut() {
+                            Some(d) => d,
+                            None => &mut frozen,
+                        };
+                        let run = if prism {
+                            euler(&mut tissue, &mut model, &s, &mut Prismatic(hook), observer)
+                        } else {
+                            euler(&mut tissue, &mut model, &s, hook, observer)
                         };
                         match run {
-                            Ok((r, d)) => {
-                                if let Some(mut d) = d {
+                            Ok(r) => {
+                                if let Some(mut d) = dynamics {
                                     t1_count += d.t1_count();
                                     if st.resolve_four_fold {
                                         d.resolve_all(&mut tissue)?;
@@ -306,15 +432,42 @@ impl Scene {
                         }
                     }
                 }
-                Integrator::Fire { ftol, max_steps } => fire(
-                    &mut tissue,
-                    &mut model,
-                    &FireSettings { ftol, max_steps, ..FireSettings::default() },
-                    observer,
-                )?,
+                Integrator::Fire { .. } => {
+                    // Fixed-topology minimisation that handles closing edges (see relax_fixed).
+                    let r = crate::protocols::mechanics::relax_fixed(&mut tissue, &mut model, &st.integrator, prism)?;
+                    let eval = model.evaluation(&tissue);
+                    let names = model.term_names();
+                    RelaxReport {
+                        integrator: "fire".into(),
+                        steps: r.steps,
+                        evaluations: r.steps + 1,
+                        time: 0.0,
+                        energy: eval.reported,
+                        term_energies: names
+                            .iter()
+                            .zip(&eval.term_energies)
+                            .map(|(n, e)| (n.to_string(), *e))
+                            .collect(),
+                        max_force: r.max_force,
+                        events: (r.collapsed + r.tied) as u64,
+                        dt: None,
+                    }
+                }
             };
+            if prism {
+                tissue.make_prismatic();
+            }
             reports.push(report);
         }
+        let measurement = match &self.protocol {
+            None => None,
+            Some(Protocol::PureShear { strains, relax }) => Some(Measurement::PureShear(
+                crate::protocols::mechanics::pure_shear(&tissue, &mut model, strains, relax, prism)?,
+            )),
+            Some(Protocol::T1Barrier { junctions, seed, relax }) => Some(Measurement::T1Barrier(
+                crate::protocols::mechanics::t1_barriers(&tissue, &mut model, *junctions, *seed, relax, prism)?,
+            )),
+        };
         let eval = model.evaluation(&tissue);
         let names = model.term_names();
         let energies = names
@@ -324,6 +477,7 @@ impl Scene {
             .map(|(n, e)| (n.to_string(), *e))
             .collect();
         Ok(RunResult {
+            initial,
             shape: ShapeSummary::of(&tissue),
             energies,
             energy: eval.reported,
@@ -332,6 +486,7 @@ impl Scene {
             four_fold,
             self_overlapping: self_overlapping_cells(&tissue),
             state: StateFile::from_tissue(&tissue, None),
+            measurement,
         })
     }
 }

@@ -92,7 +92,8 @@ fn right_prisms_have_ape_energy_plus_constant() {
 #[test]
 fn forces_sum_to_zero_and_translations_leave_energy_unchanged() {
     let t = jittered(8, 8, 1.5, 0.08, 21);
-    let mut model = Model::monolayer(&params(3.8), 1.5).with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 2.5 });
+    let mut model =
+        Model::monolayer(&params(3.8), 1.5).with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 2.5, min_edge: 0.01 });
     let e = model.evaluation(&t);
     let mut sum = [0.0; 4];
     for g in &e.gradient {
@@ -220,4 +221,20 @@ fn fused_kernel_matches_the_separate_terms() {
             }
         }
     }
+}
+
+/// The fused kernel keeps buffers between evaluations: evaluating a tissue after one with more
+/// junctions (a T1 merge removes one) must give what a fresh model gives. Before the fix, a
+/// stale padding lane added one face of the previous tissue to the lateral energy.
+#[test]
+fn fused_kernel_energy_does_not_depend_on_the_previous_evaluation() {
+    let t = common::jittered(6, 6, 1.5, 0.05, 3); // 108 junctions: 13.5 blocks of 8
+    let mut merged = t.clone();
+    merged.merge_junction(5, 0.0).unwrap();
+    let p = params(3.6);
+    let mut used = Model::monolayer(&p, 1.5);
+    used.evaluation(&t);
+    let (a, b) = (used.evaluation(&merged), Model::monolayer(&p, 1.5).evaluation(&merged));
+    assert_eq!(a.term_energies, b.term_energies);
+    assert_eq!(a.gradient, b.gradient);
 }

@@ -60,9 +60,39 @@ fn small_angle_gradient_on_sharp_corners() {
     // A threshold far above every corner angle makes every corner active, so the smooth branch
     // of the term is checked everywhere (the Heaviside step itself has no gradient).
     for (name, t) in tissues() {
-        let err = gradient_error(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 3.0 }, &t, 1e-6);
+        let err = gradient_error(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 3.0, min_edge: 0.01 }, &t, 1e-6);
         assert!(err <= TOL, "small angle: {name}: relative gradient error {err:.3e}");
     }
+}
+
+/// An apical edge shrunk to 10⁻⁴ (its basal partner untouched): the angle force at its far end
+/// grows as `1/ℓ` without the `min_edge` cutoff and stays below `k_α / min_edge` with it.
+#[test]
+fn small_angle_force_stays_bounded_at_a_vanishing_apical_edge() {
+    let mut t = jittered(4, 4, 1.5, 0.0, 0);
+    let ring = t.cells()[0].clone();
+    let (a, b) = (ring[0] as usize, ring[1] as usize);
+    let pa = t.columns()[a];
+    let shift = {
+        // Move column b's apical point to 10⁻⁴ from column a's, turned 50° off the edge so the
+        // corners at the 3-fold vertex no longer balance (same periodic image).
+        let pb = t.columns()[b];
+        let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
+        let l = (dx * dx + dy * dy).sqrt();
+        let (c, s) = (50f64.to_radians().cos(), 50f64.to_radians().sin());
+        let (ux, uy) = ((c * dx - s * dy) / l, (s * dx + c * dy) / l);
+        [pa[0] + 1e-4 * ux - pb[0], pa[1] + 1e-4 * uy - pb[1]]
+    };
+    t.columns_mut()[b][0] += shift[0];
+    t.columns_mut()[b][1] += shift[1];
+    let max_force = |min_edge: f64| {
+        let mut m = Model::new().with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 3.1, min_edge });
+        let e = m.evaluation(&t);
+        e.gradient.iter().map(|g| (g[0] * g[0] + g[1] * g[1]).sqrt()).fold(0.0, f64::max)
+    };
+    let (with, without) = (max_force(0.01), max_force(0.0));
+    assert!(with < 1.0 / 0.01, "with the cutoff: {with}");
+    assert!(without > 1e3, "without the cutoff the force diverges: {without}");
 }
 
 #[test]

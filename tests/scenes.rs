@@ -23,6 +23,7 @@ fn relax_scene(qa0: f64) -> Scene {
             resolve_four_fold: false,
             halvings: 2,
         }],
+        protocol: None,
     }
 }
 
@@ -31,7 +32,7 @@ fn scenes_round_trip_through_toml() {
     let mut s = relax_scene(3.9);
     s.tissue = TissueSource::Disorder(DisorderSpec { time: 5.0, ..DisorderSpec::paper(12, 12, 3) });
     s.rescale_h0 = Some(2.0);
-    s.model.small_angle = Some(AngleSpec { k_alpha: 1.0, alpha0: 0.05 });
+    s.model.small_angle = Some(AngleSpec { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 });
     s.stages.insert(
         0,
         Stage {
@@ -67,7 +68,7 @@ fn the_model_holds_only_the_enabled_terms() {
     m.kp = 0.0;
     assert_eq!(m.build(1.5).unwrap().term_names(), vec!["lateral", "volume"]);
     m.kp = 10.0;
-    m.small_angle = Some(AngleSpec { k_alpha: 1.0, alpha0: 0.05 });
+    m.small_angle = Some(AngleSpec { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 });
     assert_eq!(m.build(1.5).unwrap().term_names(), vec!["lateral", "perimeter", "volume", "small_angle"]);
     m.small_angle = None;
     m.ape_2d = true;
@@ -127,6 +128,7 @@ fn disorder_tissues_are_made_once_and_shared() {
                 resolve_four_fold: false,
                 halvings: 2,
             }],
+            protocol: None,
             ..relax_scene(q)
         })
         .collect();

@@ -14,7 +14,7 @@ fn all_simd_levels_give_identical_bits() {
     for cap in [SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512] {
         let used = set_level(cap);
         let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.9 }, 1.5)
-            .with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 2.0 })
+            .with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 2.0, min_edge: 0.01 })
             .with(LineTension)
             .with(ApicalAreaElasticity { ka: 225.0, a0: 0.66 });
         let e = model.evaluation(&t);

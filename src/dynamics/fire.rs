@@ -82,10 +82,78 @@ pub fn fire(
     s: &FireSettings,
     observer: &mut dyn Observer,
 ) -> Result<RelaxReport, DynamicsError> {
+    fire_tied(tissue, model, s, observer, &[])
+}
+
+/// Points of one layer that move as one body: a closed apical or basal edge (see
+/// [`crate::protocols::mechanics::relax_fixed`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Tie {
+    /// The two columns.
+    pub cols: [u32; 2],
+    /// 0: apical points, 1: basal points.
+    pub layer: usize,
+}
+
+/// Replaces the gradient of every cluster of tied points by the cluster mean, so that tied
+/// points (starting at rest) get identical velocities and keep their offsets.
+fn apply_ties(grad: &mut [[f64; 4]], ties: &[Tie]) {
+    if ties.is_empty() {
+        return;
+    }
+    for layer in 0..2 {
+        // Union-find over the columns of this layer's ties (few: a map suffices).
+        let mut parent: std::collections::BTreeMap<u32, u32> = std::collections::BTreeMap::new();
+        fn root(p: &std::collections::BTreeMap<u32, u32>, x: u32) -> u32 {
+            let mut r = x;
+            while let Some(&q) = p.get(&r) {
+                if q == r {
+                    break;
+                }
+                r = q;
+            }
+            r
+        }
+        for t in ties.iter().filter(|t| t.layer == layer) {
+            for c in t.cols {
+                parent.entry(c).or_insert(c);
+            }
+            let (a, b) = (root(&parent, t.cols[0]), root(&parent, t.cols[1]));
+            if a != b {
+                parent.insert(a.max(b), a.min(b));
+            }
+        }
+        let mut sums: std::collections::BTreeMap<u32, ([f64; 2], usize)> = std::collections::BTreeMap::new();
+        let members: Vec<(u32, u32)> = parent.keys().map(|&c| (c, root(&parent, c))).collect();
+        let o = 2 * layer;
+        for &(c, r) in &members {
+            let e = sums.entry(r).or_insert(([0.0; 2], 0));
+            e.0[0] += grad[c as usize][o];
+            e.0[1] += grad[c as usize][o + 1];
+            e.1 += 1;
+        }
+        for &(c, r) in &members {
+            let (s, k) = sums[&r];
+            grad[c as usize][o] = s[0] / k as f64;
+            grad[c as usize][o + 1] = s[1] / k as f64;
+        }
+    }
+}
+
+/// [`fire`] with some points tied into rigid clusters (their gradients averaged): the
+/// minimisation is then over the positions that keep every tie's offset.
+pub fn fire_tied(
+    tissue: &mut Tissue,
+    model: &mut Model,
+    s: &FireSettings,
+    observer: &mut dyn Observer,
+    ties: &[Tie],
+) -> Result<RelaxReport, DynamicsError> {
     let n = tissue.n_columns();
     let mut v = vec![[0.0f64; 4]; n];
     let mut eval = Evaluation::default();
     model.evaluate(tissue, &mut eval);
+    apply_ties(&mut eval.gradient, ties);
     check_finite("fire", &eval, 0, 0.0, s.dt_start)?;
     let (mut dt, mut alpha) = (s.dt_start, s.alpha_start);
     let (mut n_pos, mut n_neg) = (0u32, 0u32);
@@ -143,6 +211,7 @@ pub fn fire(
         }
         time += dt;
         model.evaluate(tissue, &mut eval);
+        apply_ties(&mut eval.gradient, ties);
         evaluations += 1;
         check_finite("fire", &eval, steps, time, dt)?;
         observer.observe(steps, time, &eval);

@@ -10,7 +10,7 @@ mod fire;
 mod tissue_dynamics;
 
 pub use euler::{euler, EulerSettings, StabilityGuard};
-pub use fire::{fire, FireSettings};
+pub use fire::{fire, fire_tied, FireSettings, Tie};
 pub use tissue_dynamics::{junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
 
 use crate::error::DynamicsError;
@@ -66,6 +66,42 @@ pub struct NoHook;
 impl StepHook for NoHook {
     fn after_step(&mut self, _: &mut Tissue, _: f64, _: f64) -> Result<u64, DynamicsError> {
         Ok(0)
+    }
+}
+
+impl<H: StepHook + ?Sized> StepHook for &mut H {
+    fn start(&mut self, tissue: &mut Tissue) {
+        (**self).start(tissue)
+    }
+
+    fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, DynamicsError> {
+        (**self).after_step(tissue, t, dt)
+    }
+
+    fn injects_energy(&self) -> bool {
+        (**self).injects_energy()
+    }
+}
+
+/// A hook that keeps the tissue prismatic (basal layer = apical layer, see
+/// [`Tissue::make_prismatic`]) before delegating to `inner`: the 2D APE model, whose energy
+/// depends on the apical points only, with T1s decided on apical lengths.
+#[derive(Debug, Clone)]
+pub struct Prismatic<H>(pub H);
+
+impl<H: StepHook> StepHook for Prismatic<H> {
+    fn start(&mut self, tissue: &mut Tissue) {
+        tissue.make_prismatic();
+        self.0.start(tissue);
+    }
+
+    fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, DynamicsError> {
+        tissue.make_prismatic();
+        self.0.after_step(tissue, t, dt)
+    }
+
+    fn injects_energy(&self) -> bool {
+        self.0.injects_energy()
     }
 }
 

@@ -1,15 +1,37 @@
 //! Figures: each a module that names the seeded scenes it needs at a preset and renders SVG from
 //! their results. Runs go through the [`RunCache`], so a figure reuses every run another figure
-//! (or an interrupted attempt) already finished.
+//! (or an interrupted attempt) already finished: the shape sweeps are built in one place
+//! ([`sweep`]), and Fig. 1 b, c, 2, S2 and S5 only read runs of Fig. 1 d, e.
 //!
 //! | id | content | module |
 //! | --- | --- | --- |
+//! | `fig1bc` | Fig. 1 b, c: apical and basal tilings at q_a0 = 3 and 3.95 | [`fig1bc`] |
 //! | `fig1de` | Fig. 1 d, e: mean ± sd of q_a, q_b vs q_a0, disordered and ordered | [`fig1de`] |
+//! | `fig1fg` | Fig. 1 f, g: collapse of mean q_a, q_b for h0 = 1, 1.5, 2 | [`fig1fg`] |
+//! | `fig1hi` | Fig. 1 h, i: 3D energy vs the matched 2D APE model | [`fig1hi`] |
+//! | `fig2` | Fig. 2: Lewis law at q_a0 = 3 and 3.95 | [`fig2`] |
+//! | `figS1` | Fig. S1: tilings without and with the small-angle term, overlap counts | [`figs1`] |
+//! | `figS2` | Fig. S2: tilings, disordered at 3.81, ordered at 3 and 3.95 | [`figs2`] |
+//! | `figS3` | Fig. S3: shape indices for k_p = 1 … 0.001 | [`figs3`] |
+//! | `figS4` | Fig. S4: shape indices for three initial disorders | [`figs4`] |
+//! | `figS5` | Fig. S5: Lewis law at 3.81, n0 vs q_a0 | [`figs5`] |
 //!
-//! The other figures of SPEC §6 are not implemented yet.
+//! Groups ([`GROUPS`]): `fig1` is Fig. 1 b–i. The mechanics figures (3, S6–S10) do not exist yet.
 
+pub mod fig1bc;
 pub mod fig1de;
+pub mod fig1fg;
+pub mod fig1hi;
+pub mod fig2;
+pub mod figs1;
+pub mod figs2;
+pub mod figs3;
+pub mod figs4;
+pub mod figs5;
+mod lewis;
 mod plot;
+pub mod sweep;
+mod tilings;
 
 use crate::cache::RunCache;
 use crate::provenance::Provenance;
@@ -45,18 +67,65 @@ pub struct FigureDef {
     pub render: Render,
 }
 
-/// Every figure.
-pub const FIGURES: &[FigureDef] = &[fig1de::FIGURE];
+/// Every figure, in the paper's order.
+pub const FIGURES: &[FigureDef] = &[
+    fig1bc::FIGURE,
+    fig1de::FIGURE,
+    fig1fg::FIGURE,
+    fig1hi::FIGURE,
+    fig2::FIGURE,
+    figs1::FIGURE,
+    figs2::FIGURE,
+    figs3::FIGURE,
+    figs4::FIGURE,
+    figs5::FIGURE,
+];
+
+/// Names for several figures at once: `fig1` is the paper's Fig. 1 b–i, `all` every figure.
+pub const GROUPS: &[(&str, &[&str])] = &[("fig1", &["fig1bc", "fig1de", "fig1fg", "fig1hi"])];
 
 /// Looks a figure up by id.
 pub fn figure(id: &str) -> Result<&'static FigureDef> {
     match FIGURES.iter().find(|f| f.id == id) {
         Some(f) => Ok(f),
         None => bail!(
-            "unknown figure {id:?}; the figures are: {}",
-            FIGURES.iter().map(|f| f.id).collect::<Vec<_>>().join(", ")
+            "unknown figure {id:?}; the figures are: {}; the groups: {}, all",
+            FIGURES.iter().map(|f| f.id).collect::<Vec<_>>().join(", "),
+            GROUPS.iter().map(|g| g.0).collect::<Vec<_>>().join(", ")
         ),
     }
+}
+
+/// The figures an id names: one figure, a group of [`GROUPS`], or `all`.
+pub fn figures(id: &str) -> Result<Vec<&'static FigureDef>> {
+    if id == "all" {
+        return Ok(FIGURES.iter().collect());
+    }
+    match GROUPS.iter().find(|g| g.0 == id) {
+        Some((_, ids)) => ids.iter().map(|i| figure(i)).collect(),
+        None => Ok(vec![figure(id)?]),
+    }
+}
+
+/// A plotters error as an [`anyhow::Error`].
+pub(crate) fn plot_error<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("plotting: {e}")
+}
+
+/// Distinct runs the figures need at a preset (figures share runs through the cache).
+pub fn distinct_runs(defs: &[&FigureDef], preset: Preset) -> usize {
+    let keys: std::collections::BTreeSet<String> =
+        defs.iter().flat_map(|d| (d.scenes)(preset)).map(|s| RunCache::key(&s)).collect();
+    keys.len()
+}
+
+/// Preset and wall time recorded in the provenance header of a figure's CSV, if it exists.
+pub fn last_build(out: &Path, id: &str) -> Option<(String, f64)> {
+    let text = std::fs::read_to_string(out.join(format!("{id}.csv"))).ok()?;
+    let json: String = text.lines().take_while(|l| l.starts_with('#')).map(|l| &l[1..]).collect::<Vec<_>>().join("\n");
+    let v: serde_json::Value = serde_json::from_str(&json).ok()?;
+    let p = v.get("parameters")?;
+    Some((p.get("preset")?.as_str()?.to_string(), p.get("wall_seconds")?.as_f64()?))
 }
 
 /// Computes (or loads) a figure's runs and writes `OUT/<id>.svg` and `OUT/<id>.csv`, the CSV

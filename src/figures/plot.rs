@@ -69,3 +69,263 @@ pub fn shape_index_panel<DB: DrawingBackend>(
         .draw()?;
     Ok(())
 }
+
+/// Which plane of the monolayer a tiling panel shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layer {
+    /// The apical plane (z = h0).
+    Apical,
+    /// The basal plane (z = 0).
+    Basal,
+}
+
+/// Fill colour of a cell with `n` sides (the same in every tiling of the suite).
+pub fn side_color(n: usize) -> RGBColor {
+    match n {
+        0..=3 => RGBColor(120, 60, 160),
+        4 => RGBColor(245, 195, 50),
+        5 => RGBColor(235, 120, 95),
+        6 => RGBColor(232, 232, 232),
+        7 => RGBColor(110, 185, 110),
+        8 => RGBColor(80, 130, 215),
+        _ => RGBColor(40, 50, 125),
+    }
+}
+
+/// A tiling panel (Fig. 1 b, c; S1; S2): the cells of one plane in the window
+/// `[0, w] × [0, h]` of the periodic box, coloured by side count, with their periodic images
+/// where they cross the window's edge.
+pub fn tiling_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    tissue: &crate::state::Tissue,
+    layer: Layer,
+    window: (f64, f64),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let bx = tissue.periodic_box();
+    let (w, h) = window;
+    let mut chart =
+        ChartBuilder::on(area).caption(title, ("sans-serif", 18)).margin(6).build_cartesian_2d(0.0..w, 0.0..h)?;
+    chart.plotting_area().fill(&WHITE)?;
+    let (ox, oy) = if layer == Layer::Apical { (0, 1) } else { (2, 3) };
+    for c in 0..tissue.n_cells() {
+        let pts: Vec<(f64, f64)> = tissue.cell_points(c).map(|p| (p[ox], p[oy])).collect();
+        let n = pts.len() as f64;
+        let (cx, cy) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+        // Shift the cell's centre into the box, then draw the images that reach the window.
+        let (sx, sy) = (-bx.lx * (cx / bx.lx).floor(), -bx.ly * (cy / bx.ly).floor());
+        let reach = pts.iter().map(|p| (p.0 - cx).abs().max((p.1 - cy).abs())).fold(0.0, f64::max);
+        for i in -1..=1 {
+            for j in -1..=1 {
+                let (dx, dy) = (sx + i as f64 * bx.lx, sy + j as f64 * bx.ly);
+                let (x, y) = (cx + dx, cy + dy);
+                if x + reach < 0.0 || x - reach > w || y + reach < 0.0 || y - reach > h {
+                    continue;
+                }
+                let poly: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 + dx, p.1 + dy)).collect();
+                chart.draw_series(std::iter::once(Polygon::new(poly.clone(), side_color(pts.len()).filled())))?;
+                let mut ring = poly;
+                ring.push(ring[0]);
+                chart.draw_series(std::iter::once(PathElement::new(ring, BLACK.stroke_width(1))))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The window of a tiling panel: the whole box up to 144 cells, else the part of it that holds
+/// about 144 cells (the paper shows "a part of the model tissue").
+pub fn tiling_window(tissue: &crate::state::Tissue) -> (f64, f64) {
+    let bx = tissue.periodic_box();
+    let f = (144.0 / tissue.n_cells() as f64).min(1.0).sqrt();
+    (bx.lx * f, bx.ly * f)
+}
+
+/// A legend strip of the side-count colours, `n = 4 … 9+`.
+pub fn side_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (w, h) = area.dim_in_pixel();
+    let labels = ["≤3", "4", "5", "6", "7", "8", "≥9"];
+    let step = w as i32 / (labels.len() as i32 + 1);
+    area.draw(&Text::new("sides:", (8, h as i32 / 2 - 8), ("sans-serif", 16)))?;
+    for (k, l) in labels.iter().enumerate() {
+        let x = step * (k as i32 + 1);
+        let n = if k == 0 { 3 } else { k + 3 };
+        area.draw(&Rectangle::new([(x, h as i32 / 2 - 9), (x + 18, h as i32 / 2 + 9)], side_color(n).filled()))?;
+        area.draw(&Rectangle::new([(x, h as i32 / 2 - 9), (x + 18, h as i32 / 2 + 9)], BLACK))?;
+        area.draw(&Text::new(*l, (x + 24, h as i32 / 2 - 8), ("sans-serif", 16)))?;
+    }
+    Ok(())
+}
+
+/// One curve of an [`xy_panel`].
+pub struct Curve {
+    /// Legend label.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// Points `(x, y)`.
+    pub points: Vec<(f64, f64)>,
+    /// How it is drawn.
+    pub style: Style,
+}
+
+/// How a [`Curve`] is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// Solid line with markers.
+    Line,
+    /// Dashed line, no markers.
+    Dashed,
+    /// Markers only (scatter).
+    Points,
+}
+
+/// Axes of an [`xy_panel`].
+pub struct Axes<'a> {
+    /// Panel title.
+    pub title: &'a str,
+    /// x-axis label.
+    pub x_desc: &'a str,
+    /// y-axis label.
+    pub y_desc: &'a str,
+    /// x range.
+    pub x_range: (f64, f64),
+    /// y range.
+    pub y_range: (f64, f64),
+    /// Draw the reference lines at q_a0 = 3.72 (dashed) and 3.81 (dotted).
+    pub reference_lines: bool,
+    /// Where the legend goes.
+    pub legend: SeriesLabelPosition,
+}
+
+/// A panel of curves with markers.
+pub fn xy_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    axes: &Axes,
+    curves: &[Curve],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let Axes { title, x_desc, y_desc, x_range, y_range, reference_lines, .. } = *axes;
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()?;
+    let (y0, y1) = y_range;
+    if reference_lines {
+        chart.draw_series(DashedLineSeries::new(vec![(3.72, y0), (3.72, y1)], 8, 5, BLACK.stroke_width(1)))?;
+        chart.draw_series(DashedLineSeries::new(vec![(3.81, y0), (3.81, y1)], 2, 4, BLACK.stroke_width(1)))?;
+    }
+    let inside = |&(x, y): &(f64, f64)| x >= x_range.0 && x <= x_range.1 && y >= y0 && y <= y1;
+    for c in curves {
+        let color = c.color;
+        let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2));
+        if c.style == Style::Points {
+            let s =
+                chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 4, color.filled())))?;
+            if !c.label.is_empty() {
+                s.label(c.label.as_str()).legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+            }
+        } else if c.style == Style::Dashed {
+            let s = chart.draw_series(DashedLineSeries::new(c.points.clone(), 6, 4, color.stroke_width(2)))?;
+            if !c.label.is_empty() {
+                s.label(c.label.as_str()).legend(legend);
+            }
+        } else {
+            let s = chart.draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))?;
+            if !c.label.is_empty() {
+                s.label(c.label.as_str()).legend(legend);
+            }
+            chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 3, color.filled())))?;
+        }
+    }
+    if !curves.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(axes.legend.clone())
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// One side of a Lewis-law panel: `(n, count, mean A/Ā, sd)` and the fitted slope.
+pub struct LewisSeries {
+    /// Legend label.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// `(n, count, mean, sd)` per side count.
+    pub points: Vec<(usize, usize, f64, f64)>,
+    /// Fitted slope `1/(6 − n0)`; the fit line is `1 + s (n − 6)`.
+    pub slope: f64,
+}
+
+/// A Lewis-law panel (Fig. 2, S5 a): mean relative area vs side count with standard-deviation
+/// bars, disc areas proportional to the frequency of n, and the fit line.
+pub fn lewis_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    series: &[LewisSeries],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let ns = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+    let (nmin, nmax) = ns.fold((usize::MAX, 0), |(a, b), n| (a.min(n), b.max(n)));
+    let ys = series.iter().flat_map(|s| s.points.iter().flat_map(|p| [p.2 - p.3, p.2 + p.3]));
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
+    let total: usize = series.first().map_or(1, |s| s.points.iter().map(|p| p.1).sum());
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
+        .build_cartesian_2d(nmin as f64 - 0.6..nmax as f64 + 0.6, (lo - 0.05).min(0.6)..(hi + 0.05).max(1.4))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("number of sides n")
+        .y_desc("mean area A(n)/Ā")
+        .x_labels(nmax - nmin + 3)
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()?;
+    for (k, s) in series.iter().enumerate() {
+        let color = s.color;
+        // Offset the two sides a little so their bars do not overlap.
+        let off = (k as f64 - 0.5 * (series.len() as f64 - 1.0)) * 0.12;
+        let (a, b) = (nmin as f64 - 0.5, nmax as f64 + 0.5);
+        chart
+            .draw_series(LineSeries::new([a, b].map(|n| (n, 1.0 + s.slope * (n - 6.0))), color.stroke_width(2)))?
+            .label(s.label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        for &(n, count, m, sd) in &s.points {
+            let x = n as f64 + off;
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(x, m - sd), (x, m + sd)],
+                color.stroke_width(1),
+            )))?;
+            let r = (32.0 * (count as f64 / total as f64).sqrt()).max(2.0) as i32;
+            chart.draw_series(std::iter::once(Circle::new((x, m), r, color.mix(0.55).filled())))?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()?;
+    Ok(())
+}

@@ -2,5 +2,6 @@
 
 mod disorder;
 pub mod hard_cases;
+pub mod mechanics;
 
 pub use disorder::{generate_disorder, rescale_height, DisorderReport, DisorderSpec};

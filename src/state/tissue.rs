@@ -142,6 +142,16 @@ impl Tissue {
         self.recompile().expect("an affine map keeps a valid topology valid");
     }
 
+    /// Moves every basal point onto its apical point: right prisms. The 2D APE model lives on the
+    /// apical layer; keeping the basal layer a copy lets it reuse the column machinery (T1
+    /// lengths `ℓ = (l_a + l_b)/2` become the apical lengths). Periodic images are unchanged.
+    pub fn make_prismatic(&mut self) {
+        for col in &mut self.columns {
+            col[2] = col[0];
+            col[3] = col[1];
+        }
+    }
+
     /// Changes the tissue height to `h0` (the planes move; in-plane points stay).
     pub fn set_h0(&mut self, h0: f64) -> Result<(), StateError> {
         positive_finite("h0", h0)?;

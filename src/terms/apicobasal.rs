@@ -99,6 +99,12 @@ impl EnergyTerm for ApicobasalKernel {
 /// Face corners and cell frames of a block of junctions.
 #[inline]
 fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 12]) {
+    // Padding lanes of a last, partial block are zeroed: the buffers persist between
+    // evaluations, and a lane left from a tissue with more junctions (e.g. before a T1 merge)
+    // would otherwise add a stale face to the lateral energy.
+    for row in pos.iter_mut() {
+        row[js.len()..].fill(0.0);
+    }
     for (l, j) in js.iter().enumerate() {
         super::workspace::write_corners(cols, j, l, pos);
         pos[8][l] = j.frames[0][0];
@@ -160,6 +166,9 @@ fn pass_two(
     tension: f64,
 ) -> Lane {
     for (c, js) in coef.iter_mut().zip(junctions.chunks(LANES)) {
+        for row in c.iter_mut() {
+            row[js.len()..].fill(0.0);
+        }
         for (l, j) in js.iter().enumerate() {
             let (c0, c1) = (cell[j.cells[0] as usize], cell[j.cells[1] as usize]);
             c[0][l] = c0[0] + c1[0];

@@ -19,17 +19,28 @@ use crate::state::LANES;
 /// would mistake a few closing corners for an instability. This term therefore evaluates
 /// `k_α H(α0 − α) (cos α − cos α0)`: the same force everywhere (a constant per active corner), a
 /// continuous energy. The difference never reaches a reported energy, which excludes this term.
+///
+/// **Vanishing edges.** The force on the far end of an edge of length ℓ is `k_α sin α / ℓ`: it
+/// diverges as an apical edge shrinks to nothing, and the angle of a zero-length edge has no
+/// meaning. An apical edge can do so while its junction is still too long to merge (the T1
+/// criterion is the mean `(l_a + l_b)/2`): measured on the disordered 144-cell tissue at
+/// q_a0 = 3.95, an apical edge of 2·10⁻⁵ beside a basal one of 0.026 gave |F| ≈ 2·10³ and
+/// stopped Euler at every Δt down to 3·10⁻⁵. Corners with an edge shorter than `min_edge`
+/// (default 0.01, the T1 threshold) are therefore inactive; the energy jumps by at most
+/// `k_α (1 − cos α0)` = 1.2·10⁻³ there, and the force stays below `k_α sin α0 / min_edge`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SmallAngleRepulsion {
     /// Modulus `k_α` (default 1).
     pub k_alpha: f64,
     /// Threshold angle `α0` (default 0.05).
     pub alpha0: f64,
+    /// Corners with an apical edge shorter than this are inactive (default 0.01).
+    pub min_edge: f64,
 }
 
 impl Default for SmallAngleRepulsion {
     fn default() -> Self {
-        Self { k_alpha: 1.0, alpha0: 0.05 }
+        Self { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 }
     }
 }
 
@@ -47,13 +58,13 @@ impl EnergyTerm for SmallAngleRepulsion {
     }
 
     fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], _: &mut [[Lane; 4]]) -> Lane {
-        angle_block(c.pos, c.mask, grad, self.k_alpha, self.alpha0.cos())
+        angle_block(c.pos, c.mask, grad, self.k_alpha, self.alpha0.cos(), self.min_edge * self.min_edge)
     }
 }
 
 simd_kernel! {
     /// Small-angle repulsion energy and gradient of one cell block.
-    fn angle_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], k_alpha: f64, cos0: f64) -> Lane {
+    fn angle_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], k_alpha: f64, cos0: f64, q_min: f64) -> Lane {
         let n = pos.len();
         let grad = &mut grad[..n];
         let mut energy = [0.0; LANES];
@@ -66,8 +77,8 @@ simd_kernel! {
                 let (q1, q2) = (e1[0] * e1[0] + e1[1] * e1[1], e2[0] * e2[0] + e2[1] * e2[1]);
                 let inv = 1.0 / (q1 * q2).sqrt().max(f64::MIN_POSITIVE);
                 let cos = (e1[0] * e2[0] + e1[1] * e2[1]) * inv;
-                // Active corners only; padding lanes and zero-length edges are masked out.
-                let active = cos > cos0 && q1 > 0.0 && q2 > 0.0;
+                // Active corners only; padding lanes and (nearly) vanishing edges are masked out.
+                let active = cos > cos0 && q1 > q_min && q2 > q_min && q1 > 0.0 && q2 > 0.0;
                 let w = if active { k_alpha * mask[l] } else { 0.0 };
                 energy[l] += w * (cos - cos0);
                 let (c1, c2) = (cos / q1.max(f64::MIN_POSITIVE), cos / q2.max(f64::MIN_POSITIVE));

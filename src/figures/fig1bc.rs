@@ -1,0 +1,41 @@
+//! Fig. 1 b, c: the apical (top) and basal (bottom) planes of the disordered tissue relaxed at
+//! q_a0 = 3 (b) and 3.95 (c), cells coloured by side count. Below 3.81 the apical tiling looks
+//! solid-like and the basal one fluid-like; at 3.95 the roles swap.
+//!
+//! Runs: two scenes of [`ShapeSweep::DISORDERED`] (shared with Fig. 1 d).
+
+use super::sweep::{at, ShapeSweep};
+use super::tilings::{render as render_tilings, TilingPanel};
+use super::{FigureDef, Preset};
+use crate::scene::{RunResult, Scene};
+use anyhow::{Context, Result};
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "fig1bc",
+    about: "Fig. 1 b, c: apical and basal tilings of the disordered tissue at q_a0 = 3 and 3.95",
+    scenes,
+    render,
+};
+
+const QA0: [f64; 2] = [3.0, 3.95];
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    QA0.iter().map(|&q| ShapeSweep::DISORDERED.scene(preset, q)).collect()
+}
+
+fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+    let panels = QA0
+        .iter()
+        .zip(["b", "c"])
+        .map(|(&q, letter)| {
+            Ok(TilingPanel {
+                letter,
+                caption: format!("qₐ⁰ = {q} ({preset:?})"),
+                result: at(scenes, results, q).context("missing run")?,
+                qa0: q,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    render_tilings(&panels)
+}

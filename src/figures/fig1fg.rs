@@ -1,0 +1,92 @@
+//! Fig. 1 f, g: collapse of the mean apical (f) and basal (g) shape indices of the disordered
+//! tissue for cell heights h0 = 1, 1.5 and 2 at equal q_a0 (SPEC §8 claim 3).
+//!
+//! Runs: [`ShapeSweep::DISORDERED`] over the shape grid at each height; the initial tissue is the
+//! h0 = 1.5 one rescaled in plane by `sqrt(1.5/h0)` (SPEC §4), and h0 = 1.5 is Fig. 1 d's sweep.
+
+use super::plot::{xy_panel, Axes, Curve, Style};
+use super::sweep::{chunks, grid, ShapeSweep};
+use super::{plot_error, FigureDef, Preset};
+use crate::scene::{RunResult, Scene};
+use anyhow::Result;
+use plotters::prelude::*;
+use std::fmt::Write;
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "fig1fg",
+    about: "Fig. 1 f, g: mean q_a (f) and q_b (g) vs q_a0 for h0 = 1, 1.5, 2",
+    scenes,
+    render,
+};
+
+/// The heights and their colours.
+pub const HEIGHTS: [(f64, RGBColor); 3] =
+    [(1.0, RGBColor(230, 130, 20)), (1.5, RGBColor(30, 30, 30)), (2.0, RGBColor(20, 150, 150))];
+
+fn sweep(h0: f64) -> ShapeSweep {
+    ShapeSweep { h0, ..ShapeSweep::DISORDERED }
+}
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    HEIGHTS.iter().flat_map(|&(h0, _)| sweep(h0).scenes(preset, &grid(preset))).collect()
+}
+
+fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+    let g = grid(preset);
+    let mut csv = String::from("h0,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,inverted\n");
+    let (mut apical, mut basal) = (Vec::new(), Vec::new());
+    for (&(h0, color), (sc, rs)) in HEIGHTS.iter().zip(chunks(scenes, results, g.len())) {
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for (s, r) in sc.iter().zip(rs) {
+            let (qa, qb) = (r.shape.qa, r.shape.qb);
+            writeln!(
+                csv,
+                "{h0},{},{},{},{},{},{},{}",
+                s.model.qa0, qa.mean, qa.sd, qb.mean, qb.sd, r.shape.rho, r.shape.inverted
+            )?;
+            a.push((s.model.qa0, qa.mean));
+            b.push((s.model.qa0, qb.mean));
+        }
+        let label = format!("h₀ = {h0}");
+        apical.push(Curve { label: label.clone(), color, points: a, style: Style::Line });
+        basal.push(Curve { label, color, points: b, style: Style::Line });
+    }
+    let ys = apical.iter().chain(&basal).flat_map(|c| c.points.iter().map(|p| p.1));
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let y = ((lo - 0.05).min(3.6), (hi + 0.05).max(4.0));
+    let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
+    let diagonal = |label: &str| Curve {
+        label: label.into(),
+        color: BLACK,
+        points: vec![(x.0.max(y.0), x.0.max(y.0)), (x.1.min(y.1), x.1.min(y.1))],
+        style: Style::Dashed,
+    };
+    apical.push(diagonal("q = qₐ⁰"));
+    basal.push(diagonal("q = qₐ⁰"));
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1200, 520)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let areas = root.split_evenly((1, 2));
+        let panels = [
+            ("f", "apical", "mean apical shape index qₐ", apical),
+            ("g", "basal", "mean basal shape index q_b", basal),
+        ];
+        for (area, (letter, side, y_desc, curves)) in areas.iter().zip(panels) {
+            let title = format!("{letter}   {side}, disordered ({preset:?} preset)");
+            let axes = Axes {
+                title: &title,
+                x_desc: "target shape index qₐ⁰",
+                y_desc,
+                x_range: x,
+                y_range: y,
+                reference_lines: true,
+                legend: SeriesLabelPosition::UpperLeft,
+            };
+            xy_panel(area, &axes, &curves).map_err(plot_error)?;
+        }
+        root.present().map_err(plot_error)?;
+    }
+    Ok((svg, csv))
+}

@@ -1,0 +1,145 @@
+//! Fig. 1 h, i: energy per cell of the 3D tissue against the matched 2D APE model (paper Eq. 3:
+//! `k_p' = k_p`, `p0' = p_a0 − h0/(4 k_p)`, `k_a = k_V h0²`, `a0 = 1/h0`, plus the constant
+//! `C = N_c k_p (p_a0² − p0'²)`), for a disordered (h) and an ordered (i) tissue. The lower
+//! panels show the difference `w_3D − w_2D` per cell (SPEC §8 claim 4: never positive).
+//!
+//! - Disordered: the 2D APE model is simulated from the same initial tissue's apical layer, with
+//!   its own T1s and the same protocol (the small-angle term is a 3D auxiliary and is off in 2D).
+//! - Ordered: the 2D energy is exact. A regular hexagonal tiling at fixed box has perimeter
+//!   `p_hex = sqrt(8√3 a0)` per cell; while `p0' ≤ p_hex` the regular lattice is the 2D
+//!   minimum (its energy is evaluated by the suite's own 2D model on the regular honeycomb); above,
+//!   every cell can reach its target perimeter and area and the 2D energy is its lower bound C.
+//!   The switch is at `q_a0 = 3.7224 + h0^{3/2}/(4 k_p)` (3.768 at the default parameters), not
+//!   exactly at 3.72: the offset is the `h0/(4 k_p)` of `p0'`.
+//!
+//! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] (shared with Fig. 1 d, e) and the
+//! disordered sweep in the 2D model.
+
+use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
+use super::sweep::{chunks, grid, ShapeSweep};
+use super::{plot_error, FigureDef, Preset};
+use crate::scene::{RunResult, Scene};
+use crate::state::{honeycomb, HoneycombSpec};
+use crate::terms::{ApeParams, Model, MonolayerParams};
+use anyhow::Result;
+use plotters::prelude::*;
+use std::fmt::Write;
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "fig1hi",
+    about: "Fig. 1 h, i: energy of the 3D tissue vs the matched 2D APE model, disordered (h), ordered (i)",
+    scenes,
+    render,
+};
+
+/// The 2D APE sweep on the disordered tissue.
+pub const APE_2D: ShapeSweep = ShapeSweep { ape_2d: true, small_angle: false, ..ShapeSweep::DISORDERED };
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    let g = grid(preset);
+    [ShapeSweep::DISORDERED, APE_2D, ShapeSweep::ORDERED].iter().flat_map(|s| s.scenes(preset, &g)).collect()
+}
+
+/// The 2D APE energy per cell (constant C included) of the ordered tissue: the regular
+/// hexagonal lattice while its perimeter exceeds the target, else the lower bound C.
+pub fn ordered_ape_energy_per_cell(model: &crate::scene::ModelSpec, nx: usize, ny: usize, h0: f64) -> Result<f64> {
+    let p = MonolayerParams { kp: model.kp, kv: model.kv, qa0: model.qa0 };
+    let ape = ApeParams::matched(&p, h0);
+    let tissue = honeycomb(&HoneycombSpec { nx, ny, h0, jitter: 0.0, seed: 0 })?;
+    let n = tissue.n_cells() as f64;
+    let c = ApeParams::constant(&p, h0, tissue.n_cells()) / n;
+    let p_hex = (8.0 * 3f64.sqrt() / h0).sqrt();
+    Ok(if ape.p0 <= p_hex { Model::ape_2d(&ape).evaluation(&tissue).reported / n + c } else { c })
+}
+
+/// `(q_a0, w_3D, w_2D)` per cell.
+type EnergyPoints = Vec<(f64, f64, f64)>;
+
+fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+    let g = grid(preset);
+    let mut csv = String::from("tissue,qa0,w3d_per_cell,w2d_per_cell,c_per_cell,w2d_source\n");
+    let parts = chunks(scenes, results, g.len());
+    let (d3, d2, o3) = (parts[0], parts[1], parts[2]);
+    let mut rows: Vec<(&str, EnergyPoints)> = Vec::new();
+    let mut dis = Vec::new();
+    for ((s, r3), r2) in d3.0.iter().zip(d3.1).zip(d2.1) {
+        let n = r3.state.cells.len();
+        let p = MonolayerParams { kp: s.model.kp, kv: s.model.kv, qa0: s.model.qa0 };
+        let c = ApeParams::constant(&p, r3.state.h0, n) / n as f64;
+        let (w3, w2) = (r3.energy / n as f64, r2.energy / n as f64 + c);
+        writeln!(csv, "disordered,{},{w3},{w2},{c},simulated", s.model.qa0)?;
+        dis.push((s.model.qa0, w3, w2));
+    }
+    rows.push(("disordered", dis));
+    let mut ord = Vec::new();
+    for (s, r3) in o3.0.iter().zip(o3.1) {
+        let n = r3.state.cells.len();
+        let spec = match &s.tissue {
+            crate::scene::TissueSource::Disorder(d) => *d,
+            _ => unreachable!("the ordered sweep starts from a disorder-protocol tissue"),
+        };
+        let w2 = ordered_ape_energy_per_cell(&s.model, spec.nx, spec.ny, r3.state.h0)?;
+        let p = MonolayerParams { kp: s.model.kp, kv: s.model.kv, qa0: s.model.qa0 };
+        let c = ApeParams::constant(&p, r3.state.h0, n) / n as f64;
+        let w3 = r3.energy / n as f64;
+        writeln!(csv, "ordered,{},{w3},{w2},{c},exact", s.model.qa0)?;
+        ord.push((s.model.qa0, w3, w2));
+    }
+    rows.push(("ordered", ord));
+    let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1200, 900)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let areas = root.split_evenly((2, 2));
+        for (k, ((label, pts), letter)) in rows.iter().zip(["h", "i"]).enumerate() {
+            let two_d = if k == 0 { "2D APE + C (simulated)" } else { "2D APE + C (exact)" };
+            let curves = [
+                Curve {
+                    label: "3D model".into(),
+                    color: APICAL,
+                    points: pts.iter().map(|p| (p.0, p.1)).collect(),
+                    style: Style::Line,
+                },
+                Curve {
+                    label: two_d.into(),
+                    color: BASAL,
+                    points: pts.iter().map(|p| (p.0, p.2)).collect(),
+                    style: Style::Line,
+                },
+            ];
+            let ys = pts.iter().flat_map(|p| [p.1, p.2]);
+            let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+            let pad = 0.05 * (hi - lo);
+            let title = format!("{letter}   {label} ({preset:?} preset)");
+            let axes = Axes {
+                title: &title,
+                x_desc: "target shape index qₐ⁰",
+                y_desc: "energy per cell w/N_c",
+                x_range: x,
+                y_range: (lo - pad, hi + pad),
+                reference_lines: true,
+                legend: SeriesLabelPosition::UpperRight,
+            };
+            xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
+            let diff: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1 - p.2)).collect();
+            let (dlo, dhi) = diff.iter().fold((0f64, 0f64), |(l, h), p| (l.min(p.1), h.max(p.1)));
+            let pad = 0.08 * (dhi - dlo).max(1e-3);
+            let curves = [Curve { label: "w₃D − w₂D".into(), color: BLACK, points: diff, style: Style::Line }];
+            let title = format!("{letter}   3D minus 2D");
+            let axes = Axes {
+                title: &title,
+                x_desc: "target shape index qₐ⁰",
+                y_desc: "(w₃D − w₂D)/N_c",
+                x_range: x,
+                y_range: (dlo - pad, dhi + pad),
+                reference_lines: true,
+                legend: SeriesLabelPosition::LowerRight,
+            };
+            xy_panel(&areas[k + 2], &axes, &curves).map_err(plot_error)?;
+        }
+        root.present().map_err(plot_error)?;
+    }
+    Ok((svg, csv))
+}

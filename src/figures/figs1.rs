@@ -1,0 +1,36 @@
+//! Fig. S1: the disordered tissue at q_a0 = 3.95 relaxed without (a) and with (b) the auxiliary
+//! small-angle repulsion, which prevents most self-overlapping cells; the CSV counts the cells
+//! whose apical polygon intersects itself.
+//!
+//! Runs: [`ShapeSweep::DISORDERED`] at 3.95 (shared with Fig. 1) and the same without the term.
+
+use super::sweep::ShapeSweep;
+use super::tilings::{render as render_tilings, TilingPanel};
+use super::{FigureDef, Preset};
+use crate::scene::{RunResult, Scene};
+use anyhow::Result;
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "figS1",
+    about: "Fig. S1: tilings at q_a0 = 3.95 without (a) and with (b) the small-angle term; overlap counts",
+    scenes,
+    render,
+};
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    let without = ShapeSweep { small_angle: false, ..ShapeSweep::DISORDERED };
+    vec![without.scene(preset, 3.95), ShapeSweep::DISORDERED.scene(preset, 3.95)]
+}
+
+fn render(preset: Preset, _: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+    let panels: Vec<TilingPanel> = results
+        .iter()
+        .zip([("a", "without"), ("b", "with")])
+        .map(|(result, (letter, what))| {
+            let caption = format!("{what} angle term, {} overlapping ({preset:?})", result.self_overlapping);
+            TilingPanel { letter, caption, result, qa0: 3.95 }
+        })
+        .collect();
+    render_tilings(&panels)
+}

@@ -1,0 +1,46 @@
+//! Fig. S2: tilings of (a) the disordered tissue at q_a0 = 3.81, where cells are nearly
+//! prismatic, and of the ordered tissue at 3 (b) and 3.95 (c), the latter two without the
+//! small-angle term (as in the paper).
+//!
+//! Runs: shared with Fig. 1 d, e.
+
+use super::sweep::ShapeSweep;
+use super::tilings::{render as render_tilings, TilingPanel};
+use super::{FigureDef, Preset};
+use crate::scene::{RunResult, Scene};
+use anyhow::Result;
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "figS2",
+    about: "Fig. S2: tilings, disordered at q_a0 = 3.81 (a), ordered at 3 (b) and 3.95 (c)",
+    scenes,
+    render,
+};
+
+const PANELS: [(&str, &str, bool, f64); 3] =
+    [("a", "disordered", false, 3.81), ("b", "ordered", true, 3.0), ("c", "ordered", true, 3.95)];
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    PANELS
+        .iter()
+        .map(|&(_, _, ordered, q)| {
+            let sweep = if ordered { ShapeSweep::ORDERED } else { ShapeSweep::DISORDERED };
+            sweep.scene(preset, q)
+        })
+        .collect()
+}
+
+fn render(preset: Preset, _: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+    let panels: Vec<TilingPanel> = PANELS
+        .iter()
+        .zip(results)
+        .map(|(&(letter, what, _, q), result)| TilingPanel {
+            letter,
+            caption: format!("{what}, qₐ⁰ = {q} ({preset:?})"),
+            result,
+            qa0: q,
+        })
+        .collect();
+    render_tilings(&panels)
+}

@@ -1,0 +1,73 @@
+//! Fig. S3: mean apical and basal shape indices vs q_a0 for k_p = 1, 0.1, 0.01, 0.001, for the
+//! disordered (a–d) and the ordered (e–h) tissue; shaded: standard deviation over cells.
+//!
+//! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] with each k_p over the coarse
+//! grid ([`super::sweep::coarse_grid`]: every 0.5 plus 3.72, 3.81, 3.95 at `quick`).
+
+use super::fig1de::{band_range, bands};
+use super::plot::{shape_index_panel, Band, APICAL, BASAL};
+use super::sweep::{chunks, coarse_grid, ShapeSweep};
+use super::{plot_error, FigureDef, Preset};
+use crate::scene::{RunResult, Scene};
+use anyhow::Result;
+use plotters::prelude::*;
+use std::fmt::Write;
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "figS3",
+    about: "Fig. S3: mean q_a, q_b vs q_a0 for k_p = 1, 0.1, 0.01, 0.001, disordered (a-d) and ordered (e-h)",
+    scenes,
+    render,
+};
+
+/// The perimeter moduli of the panels.
+pub const KP: [f64; 4] = [1.0, 0.1, 0.01, 0.001];
+
+fn sweeps() -> Vec<(&'static str, ShapeSweep)> {
+    let mut out = Vec::new();
+    for (label, base) in [("disordered", ShapeSweep::DISORDERED), ("ordered", ShapeSweep::ORDERED)] {
+        out.extend(KP.iter().map(|&kp| (label, ShapeSweep { kp, ..base })));
+    }
+    out
+}
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    sweeps().iter().flat_map(|(_, s)| s.scenes(preset, &coarse_grid(preset))).collect()
+}
+
+fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+    let g = coarse_grid(preset);
+    let mut csv = String::from("tissue,kp,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
+    let mut panels = Vec::new();
+    for ((label, sweep), (sc, rs)) in sweeps().iter().zip(chunks(scenes, results, g.len())) {
+        for (s, r) in sc.iter().zip(rs) {
+            let (qa, qb) = (r.shape.qa, r.shape.qb);
+            writeln!(
+                csv,
+                "{label},{},{},{},{},{},{},{},{},{}",
+                sweep.kp, s.model.qa0, qa.mean, qa.sd, qb.mean, qb.sd, r.shape.rho, r.t1_count, r.shape.inverted
+            )?;
+        }
+        panels.push((*label, sweep.kp, bands(sc, rs)));
+    }
+    let y = band_range(panels.iter().flat_map(|(_, _, (a, b))| a.iter().chain(b)));
+    let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1800, 900)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let letters = ["a", "b", "c", "d", "e", "f", "g", "h"];
+        for ((area, (label, kp, (apical, basal))), letter) in root.split_evenly((2, 4)).iter().zip(panels).zip(letters)
+        {
+            let bands = [
+                Band { label: "apical qₐ", color: APICAL, points: apical },
+                Band { label: "basal q_b", color: BASAL, points: basal },
+            ];
+            shape_index_panel(area, &format!("{letter}   kₚ = {kp}, {label} ({preset:?})"), x, y, &bands)
+                .map_err(plot_error)?;
+        }
+        root.present().map_err(plot_error)?;
+    }
+    Ok((svg, csv))
+}

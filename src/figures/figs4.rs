@@ -1,0 +1,90 @@
+//! Fig. S4: mean apical and basal shape indices vs q_a0 for three initial tissues with
+//! fractions of non-hexagonal cells ρ ≈ 0.35 (a), 0.46 (b) and 0.58 (c); the panels show the σ
+//! that made each tissue and its measured ρ.
+//!
+//! The paper does not state its σ values. They are calibrated here per preset, because ρ
+//! depends on σ, on the disorder time and (through sample noise) on the tissue: at `quick` and
+//! `smoke` on the 144-cell, t = 100 protocol with seed 1 (measured ρ = 0.361, 0.465, 0.569 for
+//! σ = 0.19, 0.25, 0.4; σ = 0.16, 0.17, 0.18, 0.2 gave 0.028, 0.069, 0.153, 0.424: ρ rises
+//! steeply once rearrangements set in); at `paper` from 256-cell, t = 1000 runs with seeds 1 and 2, which gave
+//! ρ = 0 (σ = 0.15), 0.36 (0.2), 0.455 (0.25), 0.578 (0.4), beside the paper's σ = 0.35 →
+//! ρ = 0.548 on 1024 cells; hence σ = 0.2, 0.25, 0.4 there too. The figure reports the ρ it got.
+//!
+//! Runs: [`ShapeSweep::DISORDERED`] with each σ over the coarse grid.
+
+use super::fig1de::{band_range, bands};
+use super::plot::{shape_index_panel, Band, APICAL, BASAL};
+use super::sweep::{chunks, coarse_grid, ShapeSweep};
+use super::{plot_error, FigureDef, Preset};
+use crate::scene::{RunResult, Scene};
+use anyhow::Result;
+use plotters::prelude::*;
+use std::fmt::Write;
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "figS4",
+    about: "Fig. S4: mean q_a, q_b vs q_a0 for initial disorder ρ ≈ 0.35, 0.46, 0.58",
+    scenes,
+    render,
+};
+
+/// `(target ρ, σ)` of the three panels at a preset.
+pub fn levels(preset: Preset) -> [(f64, f64); 3] {
+    match preset {
+        Preset::Paper => [(0.35, PAPER_SIGMA[0]), (0.46, PAPER_SIGMA[1]), (0.58, PAPER_SIGMA[2])],
+        Preset::Quick | Preset::Smoke => [(0.35, 0.19), (0.46, 0.25), (0.58, 0.4)],
+    }
+}
+
+/// σ for ρ ≈ 0.35, 0.46, 0.58 at the paper's protocol (see the module documentation).
+pub const PAPER_SIGMA: [f64; 3] = [0.2, 0.25, 0.4];
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    levels(preset)
+        .iter()
+        .flat_map(|&(_, sigma)| ShapeSweep { sigma, ..ShapeSweep::DISORDERED }.scenes(preset, &coarse_grid(preset)))
+        .collect()
+}
+
+fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+    let g = coarse_grid(preset);
+    let mut csv = String::from("sigma,initial_rho,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
+    let mut panels = Vec::new();
+    for (&(_, sigma), (sc, rs)) in levels(preset).iter().zip(chunks(scenes, results, g.len())) {
+        let rho0 = rs[0].initial.rho;
+        let inverted = rs.iter().filter(|r| r.shape.inverted > 0).count();
+        for (s, r) in sc.iter().zip(rs) {
+            let (qa, qb) = (r.shape.qa, r.shape.qb);
+            writeln!(
+                csv,
+                "{sigma},{},{},{},{},{},{},{},{},{}",
+                r.initial.rho, s.model.qa0, qa.mean, qa.sd, qb.mean, qb.sd, r.shape.rho, r.t1_count, r.shape.inverted
+            )?;
+        }
+        panels.push((sigma, rho0, inverted, bands(sc, rs)));
+    }
+    let y = band_range(panels.iter().flat_map(|(_, _, _, (a, b))| a.iter().chain(b)));
+    let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1500, 520)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        for ((area, (sigma, rho0, inverted, (apical, basal))), letter) in
+            root.split_evenly((1, 3)).iter().zip(panels).zip(["a", "b", "c"])
+        {
+            let bands = [
+                Band { label: "apical qₐ", color: APICAL, points: apical },
+                Band { label: "basal q_b", color: BASAL, points: basal },
+            ];
+            let mut title = format!("{letter}   ρ = {rho0:.3} (σ = {sigma}, {preset:?})");
+            if inverted > 0 {
+                // Say so on the panel: those cells are left out of the means (CSV column).
+                title.push_str(&format!(", inverted cells at {inverted} q_a0"));
+            }
+            shape_index_panel(area, &title, x, y, &bands).map_err(plot_error)?;
+        }
+        root.present().map_err(plot_error)?;
+    }
+    Ok((svg, csv))
+}

@@ -1,0 +1,137 @@
+//! The shape-relaxation sweeps shared by Fig. 1, 2 and S1–S5 (SPEC §5): one scene per target
+//! shape index, built identically wherever a figure needs it, so that the run cache serves a run
+//! to every figure that plots it (Fig. 2 and S5 reuse the Fig. 1 d sweep, Fig. 1 b, c and S2
+//! its end states).
+//!
+//! | preset | tissue | disorder t | relaxation t | q_a0 grid | coarse grid (S3, S4) |
+//! | --- | --- | --- | --- | --- | --- |
+//! | `paper` | 32 × 32 | 1000 | 1000 | 1.5–4.0 step 0.1, 3.72, 3.81, 3.95 (29) | the full grid |
+//! | `quick` | 12 × 12 | 100 | 100 | 1.5–4.0 step 0.25, 3.72, 3.81, 3.95 (14) | 1.5–4.0 step 0.5, 3.72, 3.81, 3.95 (9) |
+//! | `smoke` | 12 × 12 | 10 | 5 | 3.0, 3.5, 3.72, 3.81, 3.95 | 3.0, 3.81, 3.95 |
+//!
+//! Every relaxation is Euler at Δt = 10⁻³ with T1s on (restarted at Δt/2 if the stability guard
+//! trips, see [`crate::scene::Stage::halvings`]); k_p = 10, k_V = 100, h0 = 1.5 unless a sweep
+//! says otherwise. What `quick` trades is measured by the cost study (not yet).
+
+use super::Preset;
+use crate::dynamics::T1Settings;
+use crate::protocols::DisorderSpec;
+use crate::scene::{AngleSpec, Integrator, ModelSpec, RunResult, Scene, Stage, TissueSource};
+
+/// σ of the disordered initial tissue (ρ ≈ 0.54 on 1024 cells).
+pub const SIGMA_DISORDERED: f64 = 0.35;
+/// σ of the ordered initial tissue (too small for rearrangements).
+pub const SIGMA_ORDERED: f64 = 0.05;
+
+/// One shape-relaxation sweep over q_a0: everything but q_a0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShapeSweep {
+    /// σ of the line-tension noise that made the initial tissue (SPEC §4).
+    pub sigma: f64,
+    /// Cell height (the initial tissue is made at 1.5 and rescaled, SPEC §4).
+    pub h0: f64,
+    /// Apical perimeter modulus.
+    pub kp: f64,
+    /// The auxiliary small-angle repulsion (on for disordered tissues in the paper, off for
+    /// ordered ones and for Fig. S1 a).
+    pub small_angle: bool,
+    /// The matched 2D APE model instead of the 3D one (Fig. 1 h).
+    pub ape_2d: bool,
+}
+
+impl ShapeSweep {
+    /// The paper's disordered sweep (Fig. 1 d).
+    pub const DISORDERED: Self = Self { sigma: SIGMA_DISORDERED, h0: 1.5, kp: 10.0, small_angle: true, ape_2d: false };
+    /// The paper's ordered sweep (Fig. 1 e), without the angle term.
+    pub const ORDERED: Self = Self { sigma: SIGMA_ORDERED, small_angle: false, ..Self::DISORDERED };
+
+    /// Whether the initial tissue is the ordered one.
+    pub fn is_ordered(&self) -> bool {
+        self.sigma < 0.1
+    }
+
+    /// The initial tissue's disorder protocol at a preset (generated at h0 = 1.5).
+    pub fn disorder(&self, preset: Preset) -> DisorderSpec {
+        let (n, t) = match preset {
+            Preset::Paper => (32, 1000.0),
+            Preset::Quick => (12, 100.0),
+            Preset::Smoke => (12, 10.0),
+        };
+        DisorderSpec { time: t, sigma: self.sigma, ..DisorderSpec::paper(n, n, 1) }
+    }
+
+    /// The scene at one q_a0.
+    pub fn scene(&self, preset: Preset, qa0: f64) -> Scene {
+        Scene {
+            seed: 1,
+            tissue: TissueSource::Disorder(self.disorder(preset)),
+            rescale_h0: (self.h0 != 1.5).then_some(self.h0),
+            model: ModelSpec {
+                kp: self.kp,
+                kv: 100.0,
+                qa0,
+                small_angle: self.small_angle.then_some(AngleSpec { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 }),
+                ape_2d: self.ape_2d,
+            },
+            stages: vec![Stage {
+                integrator: Integrator::Euler { dt: 1e-3, time: relaxation_time(preset) },
+                t1: Some(T1Settings::default()),
+                resolve_four_fold: false,
+                halvings: 2,
+            }],
+            protocol: None,
+        }
+    }
+
+    /// The scenes over a grid, in grid order.
+    pub fn scenes(&self, preset: Preset, grid: &[f64]) -> Vec<Scene> {
+        grid.iter().map(|&q| self.scene(preset, q)).collect()
+    }
+}
+
+/// Relaxation time per preset.
+pub fn relaxation_time(preset: Preset) -> f64 {
+    match preset {
+        Preset::Paper => 1000.0,
+        Preset::Quick => 100.0,
+        Preset::Smoke => 5.0,
+    }
+}
+
+fn rounded(mut q: Vec<f64>) -> Vec<f64> {
+    // Round to the grid's printed precision so that keys do not depend on float accumulation.
+    q = q.into_iter().map(|x| (x * 100.0).round() / 100.0).collect();
+    q.sort_by(f64::total_cmp);
+    q.dedup();
+    q
+}
+
+/// The q_a0 grid of the shape sweeps (SPEC §6): 1.5–4.0 plus 3.72, 3.81, 3.95.
+pub fn grid(preset: Preset) -> Vec<f64> {
+    let mut q: Vec<f64> = match preset {
+        Preset::Paper => (0..=25).map(|k| 1.5 + 0.1 * k as f64).collect(),
+        Preset::Quick => (0..=10).map(|k| 1.5 + 0.25 * k as f64).collect(),
+        Preset::Smoke => vec![3.0, 3.5],
+    };
+    q.extend([3.72, 3.81, 3.95]);
+    rounded(q)
+}
+
+/// The coarser grid of the many-sweep figures (S3, S4) at `quick` and `smoke`.
+pub fn coarse_grid(preset: Preset) -> Vec<f64> {
+    match preset {
+        Preset::Paper => grid(preset),
+        Preset::Quick => rounded((0..=5).map(|k| 1.5 + 0.5 * k as f64).chain([3.72, 3.81, 3.95]).collect()),
+        Preset::Smoke => vec![3.0, 3.81, 3.95],
+    }
+}
+
+/// The result of the scene at `qa0` in a sweep's slice of a figure's scenes and results.
+pub fn at<'a>(scenes: &[Scene], results: &'a [RunResult], qa0: f64) -> Option<&'a RunResult> {
+    scenes.iter().zip(results).find(|(s, _)| s.model.qa0 == qa0).map(|(_, r)| r)
+}
+
+/// Splits a figure's results into consecutive sweeps of `n` runs each.
+pub fn chunks<'a>(scenes: &'a [Scene], results: &'a [RunResult], n: usize) -> Vec<(&'a [Scene], &'a [RunResult])> {
+    scenes.chunks(n).zip(results.chunks(n)).collect()
+}

@@ -1,0 +1,555 @@
+//! Mechanics protocols (SPEC §5, Supplement Sec. II): the pure-shear modulus and T1 energy
+//! barriers of a prepared tissue, at fixed topology, with every energy split by term.
+//!
+//! Both start from a reference state (the end of a preparation scene: relaxation with T1s,
+//! every 4-fold column resolved, relaxation at fixed topology) and relax every deformed state at
+//! fixed topology with the same [`Integrator`] (Euler for a time, as in the paper, or FIRE to a
+//! stated force tolerance). The reference is re-relaxed with that integrator first, so that Δw
+//! compares states relaxed alike.
+
+use crate::dynamics::{euler, fire_tied, EulerSettings, FireSettings, NoHook, Prismatic, Silent, StabilityGuard, Tie};
+use crate::error::DynamicsError;
+use crate::scene::Integrator;
+use crate::state::Tissue;
+use crate::terms::Model;
+use rand::seq::index::sample;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// Length unit of the mechanics plots: the edge of the regular hexagon of unit volume at height
+/// h0, `l0 = sqrt(2/(3√3 h0))`.
+pub fn l0(h0: f64) -> f64 {
+    (2.0 / (3.0 * 3f64.sqrt() * h0)).sqrt()
+}
+
+/// Energy unit of the mechanics plots: the lateral energy of that junction, `w0 = l0 h0`.
+pub fn w0(h0: f64) -> f64 {
+    l0(h0) * h0
+}
+
+/// Edges shorter than this, left by a FIRE relaxation that stalls, are taken to be closing
+/// (see [`relax_fixed`]); the T1 threshold.
+pub const CLOSING: f64 = 0.01;
+
+/// Length at which a closing edge is held (not zero: the kernels need a direction).
+pub const HELD: f64 = 1e-9;
+
+/// What a fixed-topology relaxation did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FixedRelaxation {
+    /// Largest force left (on tied points: their cluster's mean force).
+    pub max_force: f64,
+    /// Steps taken (all rounds).
+    pub steps: u64,
+    /// Junctions held closed on both sides (4-fold columns in all but name).
+    pub collapsed: usize,
+    /// Edges held closed (apical and basal counted apart), at length [`HELD`].
+    pub tied: usize,
+}
+
+/// A fixed-topology relaxation. `prismatic` keeps the basal layer a copy of the apical one
+/// (2D APE model).
+///
+/// **Closing edges (FIRE).** At fixed topology an edge that "wants" to vanish has its energy
+/// minimum on the boundary, length 0, where the lateral and perimeter energies (∝ length) have a
+/// cusp: no state has zero force, and FIRE stalls with the two points chattering around each
+/// other. (Euler, run for a fixed time as in the paper, chatters too, with an energy error of
+/// order `F²Δt`.) In the 3D model this happens on one side alone as well: an apical edge closing
+/// while its basal partner stays open. So when FIRE stalls, every edge shorter than [`CLOSING`]
+/// (apical and basal apart) is closed to [`HELD`] about its midpoint and its two points are tied
+/// ([`crate::dynamics::fire_tied`]: they move as one), and FIRE goes on. A junction held on both
+/// sides is a 4-fold column in all but name. The tied problem is smooth, so FIRE converges; the
+/// energy differs from the boundary minimum by at most `|F| · HELD`. At convergence every tie is
+/// checked: if the force pulls its points apart (by more than `ftol`), the tie is released and
+/// FIRE resumes, so a short edge that wants to stay open is not kept closed. Up to 16 rounds; a
+/// stall without short edges is an error.
+pub fn relax_fixed(
+    tissue: &mut Tissue,
+    model: &mut Model,
+    how: &Integrator,
+    prismatic: bool,
+) -> anyhow::Result<FixedRelaxation> {
+    let mut out = FixedRelaxation::default();
+    let (ftol, max_steps) = match *how {
+        Integrator::Euler { dt, time } => {
+            let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
+            let r = if prismatic {
+                euler(tissue, model, &s, &mut Prismatic(NoHook), &mut Silent)?
+            } else {
+                euler(tissue, model, &s, &mut NoHook, &mut Silent)?
+            };
+            if prismatic {
+                tissue.make_prismatic();
+            }
+            return Ok(FixedRelaxation { max_force: r.max_force, steps: r.steps, ..out });
+        }
+        Integrator::Fire { ftol, max_steps } => (ftol, max_steps),
+    };
+    let settings = FireSettings { ftol, max_steps, ..FireSettings::default() };
+    let mut ties: Vec<Tie> = Vec::new();
+    for _round in 0..16 {
+        let run = fire_tied(tissue, model, &settings, &mut Silent, &ties);
+        if prismatic {
+            tissue.make_prismatic();
+        }
+        match run {
+            Ok(report) => {
+                out.steps += report.steps;
+                out.max_force = report.max_force;
+                let opening = opening_ties(tissue, model, &ties, ftol);
+                if opening.is_empty() {
+                    out.tied = ties.len();
+                    out.collapsed =
+                        ties.iter().filter(|t| t.layer == 0 && ties.contains(&Tie { layer: 1, ..**t })).count();
+                    return Ok(out);
+                }
+                ties.retain(|t| !opening.contains(t));
+            }
+            Err(DynamicsError::NotConverged { steps, .. }) => {
+                out.steps += steps;
+                if close_short_edges(tissue, &mut ties, prismatic) == 0 {
+                    return Err(run.unwrap_err().into());
+                }
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+    anyhow::bail!("fixed-topology relaxation: edges kept closing and opening after 16 rounds")
+}
+
+/// The image offset of column `b` seen from column `a` across a junction between them.
+fn junction_shift(tissue: &Tissue, cols: [u32; 2]) -> Option<[f64; 2]> {
+    tissue.topology().junctions.iter().find_map(|j| {
+        if j.cols == cols {
+            Some(j.shift)
+        } else if j.cols == [cols[1], cols[0]] {
+            Some([-j.shift[0], -j.shift[1]])
+        } else {
+            None
+        }
+    })
+}
+
+/// Ties whose points the forces pull apart: relative force along the edge above `ftol`.
+fn opening_ties(tissue: &Tissue, model: &mut Model, ties: &[Tie], ftol: f64) -> Vec<Tie> {
+    if ties.is_empty() {
+        return Vec::new();
+    }
+    let g = model.evaluation(tissue).gradient;
+    let cols = tissue.columns();
+    ties.iter()
+        .filter(|t| {
+            let Some(s) = junction_shift(tissue, t.cols) else { return true };
+            let (a, b, o) = (t.cols[0] as usize, t.cols[1] as usize, 2 * t.layer);
+            let u = [cols[b][o] + s[0] - cols[a][o], cols[b][o + 1] + s[1] - cols[a][o + 1]];
+            let l = (u[0] * u[0] + u[1] * u[1]).sqrt().max(f64::MIN_POSITIVE);
+            // Force on b minus force on a, along a → b (forces are −∇w).
+            let rel = -((g[b][o] - g[a][o]) * u[0] + (g[b][o + 1] - g[a][o + 1]) * u[1]) / l;
+            rel > ftol
+        })
+        .copied()
+        .collect()
+}
+
+/// Closes every edge shorter than [`CLOSING`] that is not tied yet to [`HELD`] about its
+/// midpoint and ties it; returns how many.
+fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool) -> usize {
+    let cols = tissue.columns();
+    let short: Vec<([u32; 2], [f64; 2], f64, f64)> = tissue
+        .topology()
+        .junctions
+        .iter()
+        .map(|j| {
+            let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
+            let la = (q[0] + j.shift[0] - p[0]).hypot(q[1] + j.shift[1] - p[1]);
+            let lb = (q[2] + j.shift[0] - p[2]).hypot(q[3] + j.shift[1] - p[3]);
+            (j.cols, j.shift, la, lb)
+        })
+        .filter(|e| e.2 < CLOSING || e.3 < CLOSING)
+        .collect();
+    let mut fresh = 0;
+    for (pair, s, la, lb) in short {
+        for (layer, l) in [(0, la), (1, lb)] {
+            if prismatic && layer == 1 {
+                continue; // the basal layer of the 2D model is a copy
+            }
+            let tie = Tie { cols: pair, layer };
+            if l < CLOSING && !ties.contains(&tie) {
+                let (a, b, o) = (pair[0] as usize, pair[1] as usize, 2 * layer);
+                let cols = tissue.columns_mut();
+                let (pa, pb) = ([cols[a][o], cols[a][o + 1]], [cols[b][o] + s[0], cols[b][o + 1] + s[1]]);
+                let m = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+                let d = [pb[0] - pa[0], pb[1] - pa[1]];
+                let len = d[0].hypot(d[1]);
+                let u = if len > 0.0 { [d[0] / len, d[1] / len] } else { [1.0, 0.0] };
+                cols[a][o] = m[0] - 0.5 * HELD * u[0];
+                cols[a][o + 1] = m[1] - 0.5 * HELD * u[1];
+                cols[b][o] = m[0] + 0.5 * HELD * u[0] - s[0];
+                cols[b][o + 1] = m[1] + 0.5 * HELD * u[1] - s[1];
+                ties.push(tie);
+                fresh += 1;
+            }
+        }
+    }
+    if prismatic {
+        tissue.make_prismatic();
+    }
+    fresh
+}
+
+/// Reported energy of every term, in the model's order (auxiliary terms excluded).
+pub fn term_energies(tissue: &Tissue, model: &mut Model) -> Vec<(String, f64)> {
+    let e = model.evaluation(tissue);
+    model
+        .term_names()
+        .iter()
+        .zip(&e.term_energies)
+        .filter(|(n, _)| **n != "small_angle")
+        .map(|(n, v)| (n.to_string(), *v))
+        .collect()
+}
+
+/// The least-squares fit `Δw = G (ξ − ξ0)²/2 + w̃` with standard errors.
+///
+/// Fitted as `a + b x + c x²` in the centred, scaled variable `x = (ξ − 1)/s` (s the largest
+/// |ξ − 1|): a fit in powers of ξ itself is ill-conditioned and loses the small-strain digits.
+/// Then `G = 2c/s²`, `ξ0 = 1 − s b/(2c)`, `w̃ = a − b²/(4c)`; their standard errors follow from the
+/// parameter covariance `σ² (XᵀX)⁻¹`, `σ² = RSS/(n − 3)`, by the delta method.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HarmonicFit {
+    /// Modulus G (extensive: the whole tissue's energy).
+    pub g: f64,
+    /// Optimal strain ξ0.
+    pub xi0: f64,
+    /// Offset w̃.
+    pub w_tilde: f64,
+    /// Standard error of G.
+    pub se_g: f64,
+    /// Standard error of ξ0.
+    pub se_xi0: f64,
+    /// Standard error of w̃.
+    pub se_w_tilde: f64,
+    /// Root-mean-square residual of the fit.
+    pub rms_residual: f64,
+}
+
+impl HarmonicFit {
+    /// Fits `(ξ, Δw)` points (at least 3 distinct ξ; with 3 the errors are zero).
+    pub fn fit(points: &[(f64, f64)]) -> Self {
+        let s = points.iter().map(|p| (p.0 - 1.0).abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        // Normal equations of [1, x, x²].
+        let mut m = [[0.0; 3]; 3];
+        let mut r = [0.0; 3];
+        for &(xi, y) in points {
+            let x = (xi - 1.0) / s;
+            let v = [1.0, x, x * x];
+            for i in 0..3 {
+                r[i] += v[i] * y;
+                for j in 0..3 {
+                    m[i][j] += v[i] * v[j];
+                }
+            }
+        }
+        let inv = inverse3(&m);
+        let coef: Vec<f64> = (0..3).map(|i| (0..3).map(|j| inv[i][j] * r[j]).sum()).collect();
+        let (a, b, c) = (coef[0], coef[1], coef[2]);
+        let rss: f64 = points
+            .iter()
+            .map(|&(xi, y)| {
+                let x = (xi - 1.0) / s;
+                let d = y - (a + b * x + c * x * x);
+                d * d
+            })
+            .sum();
+        let n = points.len() as f64;
+        let sigma2 = if n > 3.0 { rss / (n - 3.0) } else { 0.0 };
+        let cov = |i: usize, j: usize| sigma2 * inv[i][j];
+        // Gradients of (G, ξ0, w̃) with respect to (a, b, c).
+        let grads = [
+            [0.0, 0.0, 2.0 / (s * s)],
+            [0.0, -s / (2.0 * c), s * b / (2.0 * c * c)],
+            [1.0, -b / (2.0 * c), b * b / (4.0 * c * c)],
+        ];
+        let se = |g: &[f64; 3]| {
+            let mut v = 0.0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    v += g[i] * cov(i, j) * g[j];
+                }
+            }
+            v.max(0.0).sqrt()
+        };
+        Self {
+            g: 2.0 * c / (s * s),
+            xi0: 1.0 - s * b / (2.0 * c),
+            w_tilde: a - b * b / (4.0 * c),
+            se_g: se(&grads[0]),
+            se_xi0: se(&grads[1]),
+            se_w_tilde: se(&grads[2]),
+            rms_residual: (rss / n).sqrt(),
+        }
+    }
+}
+
+fn inverse3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    // Adjugate over determinant; cofactor (i, j) from the rows and columns other than i, j.
+    let others = |k: usize| match k {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    let cofactor = |i: usize, j: usize| {
+        let ((r0, r1), (c0, c1)) = (others(i), others(j));
+        let minor = m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
+        if (i + j) % 2 == 0 {
+            minor
+        } else {
+            -minor
+        }
+    };
+    let det = (0..3).map(|j| m[0][j] * cofactor(0, j)).sum::<f64>();
+    let mut inv = [[0.0; 3]; 3];
+    for (i, row) in inv.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = cofactor(j, i) / det;
+        }
+    }
+    inv
+}
+
+/// One strained state of the pure-shear protocol.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShearPoint {
+    /// Strain ξ (`x → ξx`, `y → y/ξ`).
+    pub xi: f64,
+    /// `Δw(ξ) = w(ξ) − w`, the whole tissue.
+    pub dw: f64,
+    /// Δw per reported term, in the model's order.
+    pub dw_terms: Vec<f64>,
+    /// How its relaxation went.
+    pub relaxation: FixedRelaxation,
+}
+
+/// Result of the pure-shear protocol.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShearResult {
+    /// The reported terms, in order.
+    pub terms: Vec<String>,
+    /// Energy of each term in the (re-relaxed) reference state.
+    pub reference: Vec<f64>,
+    /// How the reference state's re-relaxation went.
+    pub reference_relaxation: FixedRelaxation,
+    /// The strained states, in the order of the strains.
+    pub points: Vec<ShearPoint>,
+    /// Fit of the total Δw.
+    pub fit: HarmonicFit,
+    /// Fit of each term's Δw (per-term moduli G_a, G_p, G_v).
+    pub term_fits: Vec<HarmonicFit>,
+}
+
+/// Pure shear (SPEC §5): for every ξ, map box and points `x → ξx, y → y/ξ` from the reference,
+/// relax at fixed topology, record Δw per term; then fit.
+pub fn pure_shear(
+    reference: &Tissue,
+    model: &mut Model,
+    strains: &[f64],
+    how: &Integrator,
+    prismatic: bool,
+) -> anyhow::Result<ShearResult> {
+    let mut base = reference.clone();
+    let reference_relaxation = relax_fixed(&mut base, model, how, prismatic)?;
+    let reference_energies = term_energies(&base, model);
+    let terms: Vec<String> = reference_energies.iter().map(|t| t.0.clone()).collect();
+    let w_ref: Vec<f64> = reference_energies.iter().map(|t| t.1).collect();
+    let mut points = Vec::with_capacity(strains.len());
+    for &xi in strains {
+        let mut t = base.clone();
+        t.scale_in_plane(xi, 1.0 / xi);
+        let relaxation = relax_fixed(&mut t, model, how, prismatic)?;
+        let w: Vec<f64> = term_energies(&t, model).iter().map(|t| t.1).collect();
+        let dw_terms: Vec<f64> = w.iter().zip(&w_ref).map(|(a, b)| a - b).collect();
+        // Sum the differences, not the totals: keeps the small-strain digits.
+        let dw = dw_terms.iter().sum();
+        points.push(ShearPoint { xi, dw, dw_terms, relaxation });
+    }
+    let fit = HarmonicFit::fit(&points.iter().map(|p| (p.xi, p.dw)).collect::<Vec<_>>());
+    let term_fits = (0..terms.len())
+        .map(|k| HarmonicFit::fit(&points.iter().map(|p| (p.xi, p.dw_terms[k])).collect::<Vec<_>>()))
+        .collect();
+    Ok(ShearResult { terms, reference: w_ref, reference_relaxation, points, fit, term_fits })
+}
+
+/// The T1 barrier of one junction.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JunctionBarrier {
+    /// Junction index in the reference state.
+    pub junction: usize,
+    /// Its length `ℓ = (l_a + l_b)/2` in the reference state.
+    pub length: f64,
+    /// Why the contraction was refused (then every other field is zero).
+    pub refused: Option<String>,
+    /// `δw = w_4 − w` (4-fold column on both sides, relaxed), total.
+    pub dw4: f64,
+    /// δw per reported term.
+    pub dw4_terms: Vec<f64>,
+    /// `w' − w` after the T1 is completed and relaxed, total.
+    pub dw_after: f64,
+    /// `w' − w` per reported term.
+    pub dw_after_terms: Vec<f64>,
+    /// Length of the new junction after relaxation (0 if it collapsed).
+    pub new_length: f64,
+    /// How the relaxation of the 4-fold state went.
+    pub four_fold: FixedRelaxation,
+    /// How the relaxation after the T1 went.
+    pub after: FixedRelaxation,
+}
+
+/// Result of the T1-barrier protocol.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BarrierResult {
+    /// The reported terms, in order.
+    pub terms: Vec<String>,
+    /// Energy of each term in the (re-relaxed) reference state.
+    pub reference: Vec<f64>,
+    /// Junctions in the reference state.
+    pub n_junctions: usize,
+    /// One entry per sampled junction, in sampling order.
+    pub junctions: Vec<JunctionBarrier>,
+}
+
+/// The junctions the barrier protocol samples: `count` distinct indices of `0..n`, drawn with
+/// ChaCha8 seeded by `seed` (sorted, so the order does not depend on the sampler's internals).
+pub fn sample_junctions(n: usize, count: usize, seed: u64) -> Vec<usize> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut v = sample(&mut rng, n, count.min(n)).into_vec();
+    v.sort_unstable();
+    v
+}
+
+/// T1 barriers (SPEC §5): for each sampled junction, contract it to a 4-fold column on both
+/// sides at once, relax at fixed topology (`δw`), then resolve the column the other way (the T1
+/// completed), relax again (`w' − w`, new length `l'`).
+pub fn t1_barriers(
+    reference: &Tissue,
+    model: &mut Model,
+    count: usize,
+    seed: u64,
+    how: &Integrator,
+    prismatic: bool,
+) -> anyhow::Result<BarrierResult> {
+    let mut base = reference.clone();
+    relax_fixed(&mut base, model, how, prismatic)?;
+    let reference_energies = term_energies(&base, model);
+    let terms: Vec<String> = reference_energies.iter().map(|t| t.0.clone()).collect();
+    let w_ref: Vec<f64> = reference_energies.iter().map(|t| t.1).collect();
+    let lengths = crate::dynamics::junction_lengths(&base);
+    let picks = sample_junctions(base.n_junctions(), count, seed);
+    let mut junctions = Vec::with_capacity(picks.len());
+    let diff = |t: &Tissue, model: &mut Model| -> Vec<f64> {
+        term_energies(t, model).iter().zip(&w_ref).map(|(a, b)| a.1 - b).collect()
+    };
+    for j in picks {
+        let mut t = base.clone();
+        let ff = match t.merge_junction(j, 0.0) {
+            Ok((ff, _)) => ff,
+            Err(e) => {
+                junctions.push(JunctionBarrier {
+                    junction: j,
+                    length: lengths[j],
+                    refused: Some(e.to_string()),
+                    dw4: 0.0,
+                    dw4_terms: vec![0.0; terms.len()],
+                    dw_after: 0.0,
+                    dw_after_terms: vec![0.0; terms.len()],
+                    new_length: 0.0,
+                    four_fold: FixedRelaxation::default(),
+                    after: FixedRelaxation::default(),
+                });
+                continue;
+            }
+        };
+        if prismatic {
+            t.make_prismatic();
+        }
+        let four_fold = relax_fixed(&mut t, model, how, prismatic)?;
+        let dw4_terms = diff(&t, model);
+        let split = crate::dynamics::T1Settings::default().split;
+        t.resolve_four_fold(&ff, split, &mut || 0.0)?;
+        let after = relax_fixed(&mut t, model, how, prismatic)?;
+        let dw_after_terms = diff(&t, model);
+        // The new junction joins the 4-fold column and its spare; gone if it collapsed again.
+        let new = t.topology().junctions.iter().position(|jn| {
+            let c = jn.cols;
+            (c[0] == ff.column && c[1] == ff.spare) || (c[0] == ff.spare && c[1] == ff.column)
+        });
+        junctions.push(JunctionBarrier {
+            junction: j,
+            length: lengths[j],
+            refused: None,
+            dw4: dw4_terms.iter().sum(),
+            dw4_terms,
+            dw_after: dw_after_terms.iter().sum(),
+            dw_after_terms,
+            new_length: new.map_or(0.0, |k| crate::dynamics::junction_lengths(&t)[k]),
+            four_fold,
+            after,
+        });
+    }
+    Ok(BarrierResult { terms, reference: w_ref, n_junctions: base.n_junctions(), junctions })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_harmonic_fit_recovers_synthetic_parameters() {
+        let (g, xi0, wt) = (37.5, 1.0042, -0.013);
+        let pts: Vec<(f64, f64)> = (0..13)
+            .map(|k| {
+                let xi = 0.97 + 0.005 * k as f64;
+                (xi, g * (xi - xi0) * (xi - xi0) / 2.0 + wt)
+            })
+            .collect();
+        let f = HarmonicFit::fit(&pts);
+        assert!((f.g - g).abs() < 1e-9 * g, "{f:?}");
+        assert!((f.xi0 - xi0).abs() < 1e-12, "{f:?}");
+        assert!((f.w_tilde - wt).abs() < 1e-12, "{f:?}");
+        assert!(f.rms_residual < 1e-13 && f.se_g < 1e-9, "{f:?}");
+    }
+
+    #[test]
+    fn fit_errors_grow_with_noise() {
+        // Deterministic "noise" ±ε on a parabola: the standard error of G is of order ε/s².
+        let pts: Vec<(f64, f64)> = (0..13)
+            .map(|k| {
+                let xi = 0.97 + 0.005 * k as f64;
+                let eps = if k % 2 == 0 { 1e-6 } else { -1e-6 };
+                (xi, 10.0 * (xi - 1.0) * (xi - 1.0) / 2.0 + eps)
+            })
+            .collect();
+        let f = HarmonicFit::fit(&pts);
+        assert!((f.g - 10.0).abs() < 0.05, "{f:?}");
+        assert!(f.se_g > 1e-4 && f.se_g < 1e-2, "{f:?}");
+        assert!((f.rms_residual - 1e-6).abs() < 2e-7, "{f:?}");
+    }
+
+    #[test]
+    fn junction_samples_are_distinct_sorted_and_seeded() {
+        let a = sample_junctions(432, 44, 7);
+        assert_eq!(a.len(), 44);
+        assert!(a.windows(2).all(|w| w[0] < w[1]) && a[43] < 432);
+        assert_eq!(a, sample_junctions(432, 44, 7));
+        assert_ne!(a, sample_junctions(432, 44, 8));
+    }
+
+    #[test]
+    fn units() {
+        // The regular hexagon of area 1/h0 has edge l0.
+        let h0 = 1.5;
+        let l = l0(h0);
+        assert!((1.5 * 3f64.sqrt() * l * l - 1.0 / h0).abs() < 1e-15);
+        assert!((w0(h0) - l * h0).abs() < 1e-15);
+    }
+}

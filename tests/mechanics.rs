@@ -1,0 +1,91 @@
+//! Mechanics protocols (SPEC §5): exact results for the regular hexagonal lattice.
+
+use monolayer::protocols::mechanics::{l0, pure_shear, t1_barriers, HarmonicFit};
+use monolayer::scene::Integrator;
+use monolayer::state::{honeycomb, HoneycombSpec};
+use monolayer::terms::{ApeParams, Model, MonolayerParams};
+
+fn strains() -> Vec<f64> {
+    (0..13).map(|k| 0.97 + 0.005 * k as f64).collect()
+}
+
+/// The regular hexagonal 2D APE lattice at fixed area, sheared by `x → ξx, y → y/ξ` with the
+/// internal (sublattice) relaxation: every vertex keeps 120° angles (the Fermat point of its three
+/// neighbours), and the three neighbours of a vertex form a triangle whose sides are lattice
+/// vectors `F d_k`, `|d_k| = √3 l`, at 120°, of invariant area `3√3 l²/4`. The Fermat sum
+/// `S² = ½ Σ|F d_k|² + 2√3 Δ = (9/4) l² (ξ² + ξ⁻²) + (9/2) l²` gives `S = (3/2) l (ξ + 1/ξ)`, so
+/// each cell's perimeter is `p(ξ) = 3 l (ξ + 1/ξ)` and its area is unchanged:
+/// `Δw(ξ) = N k_p [(p(ξ) − p0')² − (6l − p0')²]`, `G = w''(1) = 2 N k_p (6l − p0') · 6l`
+/// (for `p0' < 6l`, the rigid regime).
+#[test]
+fn regular_hexagonal_ape_lattice_has_the_analytic_shear_modulus() {
+    let h0 = 1.5;
+    for qa0 in [3.0, 3.5] {
+        let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0 };
+        let ape = ApeParams::matched(&p, h0);
+        let t = honeycomb(&HoneycombSpec { nx: 12, ny: 12, h0, jitter: 0.0, seed: 0 }).unwrap();
+        let n = t.n_cells() as f64;
+        let mut model = Model::ape_2d(&ape);
+        let how = Integrator::Fire { ftol: 1e-11, max_steps: 1_000_000 };
+        let r = pure_shear(&t, &mut model, &strains(), &how, true).unwrap();
+        let l = l0(h0);
+        let exact = |xi: f64| {
+            let pxi = 3.0 * l * (xi + 1.0 / xi);
+            n * ape.kp * ((pxi - ape.p0).powi(2) - (6.0 * l - ape.p0).powi(2))
+        };
+        for pt in &r.points {
+            let e = exact(pt.xi);
+            assert!((pt.dw - e).abs() <= 1e-6 * e.abs() + 1e-9, "q0 {qa0}, ξ {}: Δw {} vs exact {e}", pt.xi, pt.dw);
+            assert!(pt.relaxation.max_force <= 1e-11 && pt.relaxation.collapsed == 0, "{:?}", pt.relaxation);
+        }
+        // The protocol's fit of its measurements equals the same fit of the exact curve to 1e-6.
+        let exact_fit = HarmonicFit::fit(&strains().iter().map(|&x| (x, exact(x))).collect::<Vec<_>>());
+        assert!((r.fit.g - exact_fit.g).abs() <= 1e-6 * exact_fit.g, "q0 {qa0}: G {} vs {}", r.fit.g, exact_fit.g);
+        // Δw depends on ξ + 1/ξ, symmetric in ln ξ, not in ξ: the fit's ξ0 is off 1 by the cubic
+        // term, identically for the exact curve.
+        assert!((r.fit.xi0 - exact_fit.xi0).abs() < 1e-6, "ξ0 {} vs {}", r.fit.xi0, exact_fit.xi0);
+        // ... and the curvature w''(1) itself, measured with strains of ±10⁻³: the quadratic
+        // fit's bias from the quartic term of Δw is then ~(10⁻³)², far below the 1e-5 asked.
+        // (Over ±3 % that bias is 2e-3: a property of the fit, shared by the exact curve.)
+        let g = 2.0 * n * ape.kp * (6.0 * l - ape.p0) * 6.0 * l;
+        let small: Vec<f64> = (-2..=2).map(|k| 1.0 + 5e-4 * k as f64).collect();
+        let r_small = pure_shear(&t, &mut model, &small, &how, true).unwrap();
+        assert!((r_small.fit.g - g).abs() <= 1e-5 * g, "q0 {qa0}: G {} vs analytic {g}", r_small.fit.g);
+        // The area term does not act: pure shear keeps every cell's area.
+        let area = r.terms.iter().position(|t| t == "area").unwrap();
+        assert!(r.term_fits[area].g.abs() < 1e-6 * g, "{:?}", r.term_fits[area]);
+    }
+}
+
+/// In a regular honeycomb (3D model, prisms), junctions related by a lattice translation have the
+/// same T1 barrier: the protocol is exact to round-off under the tissue's symmetries (36 of the
+/// 108 junctions of a 6 × 6 tissue; the three orientations differ slightly, as the rectangular
+/// periodic box is not symmetric under 120° rotations).
+#[test]
+fn t1_barriers_of_equivalent_junctions_in_a_regular_honeycomb_agree() {
+    let h0 = 1.5;
+    let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 };
+    let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0, jitter: 0.0, seed: 0 }).unwrap();
+    let mut model = Model::monolayer(&p, h0);
+    let how = Integrator::Fire { ftol: 1e-10, max_steps: 1_000_000 };
+    let r = t1_barriers(&t, &mut model, 36, 1, &how, false).unwrap();
+    // Group junctions by orientation (angle of the apical edge modulo π).
+    let cols = t.columns();
+    let mut groups: std::collections::BTreeMap<i64, Vec<f64>> = Default::default();
+    for jb in &r.junctions {
+        let j = &t.topology().junctions[jb.junction];
+        assert!(jb.refused.is_none(), "{:?}", jb.refused);
+        assert!(jb.dw4 > 0.0, "δw {}", jb.dw4);
+        let (a, b) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
+        let ang = (b[1] + j.shift[1] - a[1]).atan2(b[0] + j.shift[0] - a[0]).rem_euclid(std::f64::consts::PI);
+        groups.entry((ang * 1000.0).round() as i64 % 3142).or_default().push(jb.dw4);
+    }
+    assert_eq!(groups.len(), 3, "{:?}", groups.keys());
+    assert!(groups.values().all(|v| v.len() >= 2), "every orientation sampled twice: {groups:?}");
+    let means: Vec<f64> = groups.values().map(|v| v.iter().sum::<f64>() / v.len() as f64).collect();
+    for v in groups.values() {
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+        assert!(hi - lo <= 1e-8 * hi, "translation-equivalent junctions: {lo} .. {hi}");
+    }
+    println!("mean δw per orientation: {means:?}");
+}
