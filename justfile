@@ -45,6 +45,10 @@ fig1 PRESET="quick":
 fig2 PRESET="quick":
     cargo run --release -- figure fig2 --preset {{PRESET}}
 
+# Fig. 3 (shear modulus and T1 barriers, 3D and 2D).
+fig3 PRESET="quick":
+    cargo run --release -- figure fig3 --preset {{PRESET}}
+
 # Fig. S1 (tilings without and with the small-angle term).
 figS1 PRESET="quick":
     cargo run --release -- figure figS1 --preset {{PRESET}}
@@ -64,6 +68,26 @@ figS4 PRESET="quick":
 # Fig. S5 (Lewis law at 3.81, n0 vs q_a0).
 figS5 PRESET="quick":
     cargo run --release -- figure figS5 --preset {{PRESET}}
+
+# Fig. S6 (per-term shear energies and moduli).
+figS6 PRESET="quick":
+    cargo run --release -- figure figS6 --preset {{PRESET}}
+
+# Fig. S7 (energy and new length after the T1).
+figS7 PRESET="quick":
+    cargo run --release -- figure figS7 --preset {{PRESET}}
+
+# Fig. S8 (per-term T1 barriers).
+figS8 PRESET="quick":
+    cargo run --release -- figure figS8 --preset {{PRESET}}
+
+# Fig. S9 (h0-scaled perimeter parts).
+figS9 PRESET="quick":
+    cargo run --release -- figure figS9 --preset {{PRESET}}
+
+# Fig. S10 (ordered tissue mechanics).
+figS10 PRESET="quick":
+    cargo run --release -- figure figS10 --preset {{PRESET}}
 
 # Every implemented figure (runs are shared through the cache).
 figures PRESET="quick":

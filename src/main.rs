@@ -91,7 +91,8 @@ enum Command {
         /// Fidelity preset.
         #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
         preset: monolayer::figures::Preset,
-        /// List the figures and their runs per preset.
+        /// List the figures, their runs per preset and last build; with an ID, that figure's
+        /// scenes at the preset.
         #[arg(long)]
         list: bool,
         /// Cache folder.
@@ -246,6 +247,16 @@ fn main() -> Result<()> {
                     r.energy,
                     r.t1_count
                 );
+            }
+        }
+        Command::Figure { list: true, id: Some(id), preset, .. } => {
+            // The scenes of one figure (or group) at a preset: cache key and description.
+            for def in monolayer::figures::figures(&id)? {
+                let scenes = (def.scenes)(preset);
+                println!("{} at {preset:?}: {} runs", def.id, scenes.len());
+                for s in scenes {
+                    println!("  {}  {}", monolayer::cache::RunCache::key(&s), s.describe());
+                }
             }
         }
         Command::Figure { list: true, output, .. } | Command::Figure { id: None, output, .. } => {

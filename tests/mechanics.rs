@@ -89,3 +89,71 @@ fn t1_barriers_of_equivalent_junctions_in_a_regular_honeycomb_agree() {
     }
     println!("mean δw per orientation: {means:?}");
 }
+
+/// SPEC §8 claims 6, 7 and 11 at the `quick` preset (h0 = 1.5; about 2 min on 2 cores): the 3D
+/// tissue's shear modulus is finite at every q_a0 of the grid, its T1 barriers are positive on
+/// every sampled junction at 3.95, and the matched 2D APE model loses both above the transition.
+#[test]
+fn paper_claims_six_seven_eleven_at_quick() {
+    use monolayer::cache::RunCache;
+    use monolayer::figures::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
+    use monolayer::figures::Preset;
+    let p = Preset::Quick;
+    let g = grid(p);
+    let (d3, d2) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D);
+    let mut scenes: Vec<_> = g.iter().flat_map(|&q| [d3.shear(p, q), d2.shear(p, q)]).collect();
+    scenes.extend([d3.barrier(p, 3.6), d3.barrier(p, 3.95), d2.barrier(p, 3.6), d2.barrier(p, 3.95)]);
+    let dir = std::env::temp_dir().join(format!("monolayer-mech-quick-{}", std::process::id()));
+    let results = RunCache::new(dir).run_all(&scenes, 2, false, &|| {}).unwrap();
+    let w0 = monolayer::protocols::mechanics::w0(1.5);
+    let modulus = |k: usize| shear_of(&results[k]).unwrap().fit;
+    for (i, &q) in g.iter().enumerate() {
+        let (f3, f2) = (modulus(2 * i), modulus(2 * i + 1));
+        // Claim 6: G finite and resolved (G > 5 standard errors) at every q_a0.
+        assert!(f3.g > 5.0 * f3.se_g && f3.g / w0 > 50.0, "claim 6 at {q}: 3D G/w0 {} ± {}", f3.g / w0, f3.se_g / w0);
+        // Claim 11: the 2D modulus collapses above the transition (below 5 % of the 3D one
+        // from 3.95 on), and is comparable to the 3D one deep in the solid phase (3.0: > 50 %).
+        if q >= 3.95 {
+            assert!(f2.g < 0.05 * f3.g, "claim 11 at {q}: 2D G {} vs 3D {}", f2.g, f3.g);
+        }
+        if q == 3.0 {
+            assert!(f2.g > 0.5 * f3.g, "claim 11 at {q}: 2D G {} vs 3D {}", f2.g, f3.g);
+        }
+    }
+    let n = 2 * g.len();
+    let b3 = barrier_of(&results[n + 1]).unwrap();
+    // Claim 7: δw > 0 on every sampled junction at 3.95; the mean stays finite.
+    for j in b3.junctions.iter().filter(|j| j.refused.is_none()) {
+        assert!(j.dw4 > 0.0, "claim 7: junction {} has δw = {}", j.junction, j.dw4);
+    }
+    let (m3, _) = barrier_stats(b3, None);
+    let (m2, _) = barrier_stats(barrier_of(&results[n + 3]).unwrap(), None);
+    let (m2_low, _) = barrier_stats(barrier_of(&results[n + 2]).unwrap(), None);
+    assert!(m3 / w0 > 0.1, "claim 7: mean 3D barrier {} w0", m3 / w0);
+    // Claim 11: the 2D barrier nearly vanishes at 3.95 (below 30 % of the 3D one, and below a
+    // third of its own value at 3.6).
+    assert!(m2 < 0.3 * m3 && m2 < m2_low / 3.0, "claim 11: 2D barrier {m2} vs 3D {m3}, 2D at 3.6 {m2_low}");
+}
+
+/// SPEC §8 claim 10 at `quick`: the ordered tissue is solid too: a finite, resolved shear modulus
+/// at every q_a0 of the grid, and positive T1 barriers on every sampled junction at 3.95
+/// (about 2 min on 2 cores).
+#[test]
+fn paper_claim_ten_at_quick() {
+    use monolayer::cache::RunCache;
+    use monolayer::figures::mech::{barrier_of, grid, shear_of, MechanicsSweep};
+    use monolayer::figures::Preset;
+    let p = Preset::Quick;
+    let o = MechanicsSweep::ORDERED;
+    let mut scenes: Vec<_> = grid(p).iter().map(|&q| o.shear(p, q)).collect();
+    scenes.push(o.barrier(p, 3.95));
+    let dir = std::env::temp_dir().join(format!("monolayer-ordered-quick-{}", std::process::id()));
+    let results = RunCache::new(dir).run_all(&scenes, 2, false, &|| {}).unwrap();
+    let w0 = monolayer::protocols::mechanics::w0(1.5);
+    for (q, r) in grid(p).iter().zip(&results) {
+        let f = shear_of(r).unwrap().fit;
+        assert!(f.g > 5.0 * f.se_g && f.g / w0 > 50.0, "claim 10 at {q}: G/w0 {} ± {}", f.g / w0, f.se_g / w0);
+    }
+    let b = barrier_of(results.last().unwrap()).unwrap();
+    assert!(b.junctions.iter().filter(|j| j.refused.is_none()).all(|j| j.dw4 > 0.0), "claim 10: {b:?}");
+}

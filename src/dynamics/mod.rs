@@ -34,7 +34,9 @@ pub struct RelaxReport {
     pub term_energies: Vec<(String, f64)>,
     /// Largest in-plane force on a point at the end.
     pub max_force: f64,
-    /// Topology events reported by the step hook (merges and resolutions of 4-fold columns).
+    /// Topology events reported by the step hook (merges and resolutions of 4-fold columns);
+    /// for FIRE stages of a scene, the closing edges held closed (see
+    /// [`crate::protocols::mechanics::relax_fixed`]).
     pub events: u64,
     /// The Euler time step used (`None` for FIRE).
     #[serde(default)]

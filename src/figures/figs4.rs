@@ -80,7 +80,7 @@ fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(St
             let mut title = format!("{letter}   ρ = {rho0:.3} (σ = {sigma}, {preset:?})");
             if inverted > 0 {
                 // Say so on the panel: those cells are left out of the means (CSV column).
-                title.push_str(&format!(", inverted cells at {inverted} q_a0"));
+                title.push_str(&format!(", inverted cells at {inverted} qₐ⁰"));
             }
             shape_index_panel(area, &title, x, y, &bands).map_err(plot_error)?;
         }

@@ -10,25 +10,31 @@
 //! | `fig1fg` | Fig. 1 f, g: collapse of mean q_a, q_b for h0 = 1, 1.5, 2 | [`fig1fg`] |
 //! | `fig1hi` | Fig. 1 h, i: 3D energy vs the matched 2D APE model | [`fig1hi`] |
 //! | `fig2` | Fig. 2: Lewis law at q_a0 = 3 and 3.95 | [`fig2`] |
+//! | `fig3` | Fig. 3: shear modulus and T1 barriers, 3D and the matched 2D APE model | [`fig3`] |
 //! | `figS1` | Fig. S1: tilings without and with the small-angle term, overlap counts | [`figs1`] |
 //! | `figS2` | Fig. S2: tilings, disordered at 3.81, ordered at 3 and 3.95 | [`figs2`] |
 //! | `figS3` | Fig. S3: shape indices for k_p = 1 … 0.001 | [`figs3`] |
 //! | `figS4` | Fig. S4: shape indices for three initial disorders | [`figs4`] |
 //! | `figS5` | Fig. S5: Lewis law at 3.81, n0 vs q_a0 | [`figs5`] |
 //!
-//! Groups ([`GROUPS`]): `fig1` is Fig. 1 b–i. The mechanics figures (3, S6–S10) do not exist yet.
+//! | `figS6` … `figS10` | the Supplement's mechanics figures | [`figs_mech`] |
+//!
+//! Groups ([`GROUPS`]): `fig1` is Fig. 1 b–i.
 
 pub mod fig1bc;
 pub mod fig1de;
 pub mod fig1fg;
 pub mod fig1hi;
 pub mod fig2;
+pub mod fig3;
 pub mod figs1;
 pub mod figs2;
 pub mod figs3;
 pub mod figs4;
 pub mod figs5;
+pub mod figs_mech;
 mod lewis;
+pub mod mech;
 mod plot;
 pub mod sweep;
 mod tilings;
@@ -74,11 +80,17 @@ pub const FIGURES: &[FigureDef] = &[
     fig1fg::FIGURE,
     fig1hi::FIGURE,
     fig2::FIGURE,
+    fig3::FIGURE,
     figs1::FIGURE,
     figs2::FIGURE,
     figs3::FIGURE,
     figs4::FIGURE,
     figs5::FIGURE,
+    figs_mech::FIGURE_S6,
+    figs_mech::FIGURE_S7,
+    figs_mech::FIGURE_S8,
+    figs_mech::FIGURE_S9,
+    figs_mech::FIGURE_S10,
 ];
 
 /// Names for several figures at once: `fig1` is the paper's Fig. 1 b–i, `all` every figure.

@@ -46,6 +46,8 @@ pub struct FixedRelaxation {
     pub collapsed: usize,
     /// Edges held closed (apical and basal counted apart), at length [`HELD`].
     pub tied: usize,
+    /// The Euler Δt used (`None` for FIRE).
+    pub dt: Option<f64>,
 }
 
 /// A fixed-topology relaxation. `prismatic` keeps the basal layer a copy of the apical one
@@ -73,16 +75,41 @@ pub fn relax_fixed(
     let mut out = FixedRelaxation::default();
     let (ftol, max_steps) = match *how {
         Integrator::Euler { dt, time } => {
-            let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
-            let r = if prismatic {
-                euler(tissue, model, &s, &mut Prismatic(NoHook), &mut Silent)?
-            } else {
-                euler(tissue, model, &s, &mut NoHook, &mut Silent)?
-            };
-            if prismatic {
-                tissue.make_prismatic();
+            // At fixed topology a closing edge makes the energy non-monotone at its cusp (Euler
+            // chatters there with rises of order F²Δt: measured after a 2D T1 resolution whose
+            // new junction closes again), which is not an instability: the energy-rise check is
+            // off, the step-size and finiteness checks stay. A step that is too large restarts
+            // with Δt halved (up to 3 times), as in scene stages.
+            let start = tissue.clone();
+            let mut dt_used = dt;
+            for attempt in 0..=3 {
+                let guard = StabilityGuard { max_rise: 0.0, ..StabilityGuard::default() };
+                let s = EulerSettings { dt: dt_used, time, guard };
+                let r = if prismatic {
+                    euler(tissue, model, &s, &mut Prismatic(NoHook), &mut Silent)
+                } else {
+                    euler(tissue, model, &s, &mut NoHook, &mut Silent)
+                };
+                match r {
+                    Ok(r) => {
+                        if prismatic {
+                            tissue.make_prismatic();
+                        }
+                        return Ok(FixedRelaxation {
+                            max_force: r.max_force,
+                            steps: r.steps,
+                            dt: Some(dt_used),
+                            ..out
+                        });
+                    }
+                    Err(DynamicsError::Unstable { .. }) if attempt < 3 => {
+                        *tissue = start.clone();
+                        dt_used *= 0.5;
+                    }
+                    Err(e) => return Err(e.into()),
+                }
             }
-            return Ok(FixedRelaxation { max_force: r.max_force, steps: r.steps, ..out });
+            unreachable!("the last attempt returns")
         }
         Integrator::Fire { ftol, max_steps } => (ftol, max_steps),
     };

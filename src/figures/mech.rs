@@ -1,0 +1,163 @@
+//! The mechanics sweeps shared by Fig. 3 and S6–S10 (SPEC §5): a preparation scene per
+//! (tissue, height, model, q_a0), and the pure-shear and T1-barrier scenes that start from its end
+//! state ([`TissueSource::Relaxed`]), so both protocols share one preparation through the cache.
+//!
+//! | preset | tissue | T1 stage | fixed-topology relaxations | q_a0 grid | strains | junctions |
+//! | --- | --- | --- | --- | --- | --- | --- |
+//! | `paper` | 12 × 12, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | 3.0–4.0 step 0.1, 3.95 | 13 in [0.97, 1.03] | 44 |
+//! | `quick` | 12 × 12, t = 100 | Euler Δt = 10⁻³, t = 100 | Euler Δt = 10⁻³, t = 50 | 3.0, 3.4, 3.6, 3.8, 3.95, 4.0 | 13 in [0.97, 1.03] | 8 |
+//! | `smoke` | 12 × 12, t = 10 | Euler Δt = 10⁻³, t = 5 | Euler Δt = 10⁻³, t = 2 | 3.6, 3.95 | 5 in [0.97, 1.03] | 4 |
+//!
+//! The mechanics tissue is the disorder protocol with σ = 0.3 (ρ ≈ 0.49 in the Supplement; the
+//! measured ρ is in every output) or the ordered one (σ = 0.05); no small-angle term, as in the
+//! paper. The preparation relaxes with T1s, resolves every 4-fold column, and relaxes at fixed
+//! topology; the 2D APE model (matched parameters) is prepared the same way on the apical layer.
+
+use super::Preset;
+use crate::dynamics::T1Settings;
+use crate::protocols::DisorderSpec;
+use crate::scene::{Integrator, ModelSpec, Protocol, RunResult, Scene, Stage, TissueSource};
+
+/// σ of the disordered mechanics tissue.
+pub const SIGMA_MECHANICS: f64 = 0.3;
+
+/// One mechanics sweep over q_a0: everything but q_a0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MechanicsSweep {
+    /// The ordered tissue (σ = 0.05) instead of the disordered one.
+    pub ordered: bool,
+    /// Cell height.
+    pub h0: f64,
+    /// The matched 2D APE model instead of the 3D one.
+    pub ape_2d: bool,
+}
+
+impl MechanicsSweep {
+    /// The disordered 3D sweep at h0 = 1.5.
+    pub const DISORDERED: Self = Self { ordered: false, h0: 1.5, ape_2d: false };
+    /// The ordered 3D sweep (Fig. S10).
+    pub const ORDERED: Self = Self { ordered: true, ..Self::DISORDERED };
+    /// The matched 2D APE model on the disordered tissue (the contrast of SPEC §8 claim 11).
+    pub const APE_2D: Self = Self { ape_2d: true, ..Self::DISORDERED };
+
+    fn disorder(&self, preset: Preset) -> DisorderSpec {
+        let time = match preset {
+            Preset::Paper => 1000.0,
+            Preset::Quick => 100.0,
+            Preset::Smoke => 10.0,
+        };
+        let sigma = if self.ordered { super::sweep::SIGMA_ORDERED } else { SIGMA_MECHANICS };
+        DisorderSpec { time, sigma, ..DisorderSpec::paper(12, 12, 1) }
+    }
+
+    /// The preparation scene at one q_a0.
+    pub fn preparation(&self, preset: Preset, qa0: f64) -> Scene {
+        let (dt, time) = match preset {
+            Preset::Paper => (1e-4, 1000.0),
+            Preset::Quick => (1e-3, 100.0),
+            Preset::Smoke => (1e-3, 5.0),
+        };
+        Scene {
+            seed: 1,
+            tissue: TissueSource::Disorder(self.disorder(preset)),
+            rescale_h0: (self.h0 != 1.5).then_some(self.h0),
+            model: ModelSpec { kp: 10.0, kv: 100.0, qa0, small_angle: None, ape_2d: self.ape_2d },
+            stages: vec![
+                Stage {
+                    integrator: Integrator::Euler { dt, time },
+                    t1: Some(T1Settings::default()),
+                    resolve_four_fold: true,
+                    halvings: 2,
+                },
+                Stage { integrator: relaxation(preset), t1: None, resolve_four_fold: false, halvings: 2 },
+            ],
+            protocol: None,
+        }
+    }
+
+    fn measuring(&self, preset: Preset, qa0: f64, protocol: Protocol) -> Scene {
+        let prep = self.preparation(preset, qa0);
+        Scene {
+            seed: 1,
+            tissue: TissueSource::Relaxed { scene: Box::new(prep.clone()) },
+            rescale_h0: None,
+            model: prep.model,
+            stages: Vec::new(),
+            protocol: Some(protocol),
+        }
+    }
+
+    /// The pure-shear scene at one q_a0.
+    pub fn shear(&self, preset: Preset, qa0: f64) -> Scene {
+        self.measuring(preset, qa0, Protocol::PureShear { strains: strains(preset), relax: relaxation(preset) })
+    }
+
+    /// The T1-barrier scene at one q_a0.
+    pub fn barrier(&self, preset: Preset, qa0: f64) -> Scene {
+        let junctions = match preset {
+            Preset::Paper => 44,
+            Preset::Quick => 8,
+            Preset::Smoke => 4,
+        };
+        self.measuring(preset, qa0, Protocol::T1Barrier { junctions, seed: 1, relax: relaxation(preset) })
+    }
+}
+
+/// The fixed-topology relaxation of a preset (stated in every output through the scene).
+///
+/// FIRE is not used for the 3D mechanics presets: on prepared disordered tissues it stalls
+/// (thousands of consecutive uphill steps at its smallest Δt) where no edge is closing, with
+/// |F| ≈ 0.2 on junctions of length 0.1 next to self-overlapping cells, where lateral faces are
+/// nearly folded (measured at h0 = 1, q_a0 = 3.95); Euler, the paper's integrator, goes on
+/// lowering the energy there. `quick` therefore runs Euler at Δt = 10⁻³ for t = 50.
+pub fn relaxation(preset: Preset) -> Integrator {
+    match preset {
+        Preset::Paper => Integrator::Euler { dt: 1e-4, time: 1000.0 },
+        Preset::Quick => Integrator::Euler { dt: 1e-3, time: 50.0 },
+        Preset::Smoke => Integrator::Euler { dt: 1e-3, time: 2.0 },
+    }
+}
+
+/// The strains ξ of a preset.
+pub fn strains(preset: Preset) -> Vec<f64> {
+    let n = if preset == Preset::Smoke { 5 } else { 13 };
+    (0..n).map(|k| 0.97 + 0.06 * k as f64 / (n - 1) as f64).map(|x| (x * 1e4).round() / 1e4).collect()
+}
+
+/// The q_a0 grid of the mechanics sweeps (SPEC §6: 3.0 to 4.0 step 0.1 plus 3.95).
+pub fn grid(preset: Preset) -> Vec<f64> {
+    let q: Vec<f64> = match preset {
+        Preset::Paper => (0..=10).map(|k| 3.0 + 0.1 * k as f64).chain([3.95]).collect(),
+        Preset::Quick => vec![3.0, 3.4, 3.6, 3.8, 3.95, 4.0],
+        Preset::Smoke => vec![3.6, 3.95],
+    };
+    let mut q: Vec<f64> = q.into_iter().map(|x| (x * 100.0).round() / 100.0).collect();
+    q.sort_by(f64::total_cmp);
+    q.dedup();
+    q
+}
+
+/// The shear result of a run.
+pub fn shear_of(r: &RunResult) -> anyhow::Result<&crate::protocols::mechanics::ShearResult> {
+    match &r.measurement {
+        Some(crate::scene::Measurement::PureShear(s)) => Ok(s),
+        _ => anyhow::bail!("not a pure-shear run"),
+    }
+}
+
+/// The barrier result of a run.
+pub fn barrier_of(r: &RunResult) -> anyhow::Result<&crate::protocols::mechanics::BarrierResult> {
+    match &r.measurement {
+        Some(crate::scene::Measurement::T1Barrier(b)) => Ok(b),
+        _ => anyhow::bail!("not a T1-barrier run"),
+    }
+}
+
+/// Mean and standard deviation of the barriers δw (total, or of term `k`) over the junctions
+/// whose contraction was not refused.
+pub fn barrier_stats(b: &crate::protocols::mechanics::BarrierResult, term: Option<usize>) -> (f64, f64) {
+    let xs: Vec<f64> =
+        b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| term.map_or(j.dw4, |k| j.dw4_terms[k])).collect();
+    let m = crate::observables::MeanSd::of(xs.iter().copied());
+    (m.mean, m.sd)
+}
