@@ -139,3 +139,40 @@ fn disorder_tissues_are_made_once_and_shared() {
     let cached = cache.tissue(&src, false).unwrap();
     assert_eq!(direct.columns(), cached.columns());
 }
+
+/// A mechanics scene: its tissue is another scene's end state, served from that scene's cached
+/// run; it round-trips through TOML; bad protocol parameters name the field.
+#[test]
+fn mechanics_scenes_start_from_a_cached_end_state() {
+    let prep = relax_scene(3.6);
+    let shear = Scene {
+        seed: 1,
+        tissue: TissueSource::Relaxed { scene: Box::new(prep.clone()) },
+        rescale_h0: None,
+        model: prep.model.clone(),
+        stages: Vec::new(),
+        protocol: Some(Protocol::PureShear {
+            strains: vec![0.99, 1.0, 1.01],
+            relax: Integrator::Fire { ftol: 1e-9, max_steps: 100_000 },
+        }),
+    };
+    assert_eq!(Scene::from_toml(&shear.to_toml()).unwrap(), shear, "{}", shear.to_toml());
+    let cache = RunCache::new(tmpdir("mechanics"));
+    let r = cache.run_all(std::slice::from_ref(&shear), 1, false, &|| {}).unwrap();
+    // The preparation was run once and stored; the shear started from its final state.
+    let p = cache.get(&prep).expect("the preparation is cached");
+    assert_eq!(r[0].initial, p.shape);
+    let Some(Measurement::PureShear(s)) = &r[0].measurement else { panic!("a shear measurement") };
+    assert_eq!(s.points.len(), 3);
+    assert!(s.fit.g > 0.0 && s.points.iter().all(|q| q.relaxation.max_force <= 1e-9), "{s:?}");
+    // Bad inputs.
+    let mut bad = shear.clone();
+    bad.protocol =
+        Some(Protocol::PureShear { strains: vec![1.0], relax: Integrator::Fire { ftol: 1e-9, max_steps: 10 } });
+    assert!(bad.validate().unwrap_err().to_string().contains("protocol.strains"));
+    bad.protocol =
+        Some(Protocol::T1Barrier { junctions: 0, seed: 1, relax: Integrator::Fire { ftol: 1e-9, max_steps: 10 } });
+    assert!(bad.validate().unwrap_err().to_string().contains("protocol.junctions"));
+    bad.protocol = None;
+    assert!(bad.validate().unwrap_err().to_string().contains("stages"));
+}
