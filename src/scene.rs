@@ -436,22 +436,10 @@ impl Scene {
                     // Fixed-topology minimisation that handles closing edges (see relax_fixed).
                     let r = crate::protocols::mechanics::relax_fixed(&mut tissue, &mut model, &st.integrator, prism)?;
                     let eval = model.evaluation(&tissue);
-                    let names = model.term_names();
-                    RelaxReport {
-                        integrator: "fire".into(),
-                        steps: r.steps,
-                        evaluations: r.steps + 1,
-                        time: 0.0,
-                        energy: eval.reported,
-                        term_energies: names
-                            .iter()
-                            .zip(&eval.term_energies)
-                            .map(|(n, e)| (n.to_string(), *e))
-                            .collect(),
-                        max_force: r.max_force,
-                        events: (r.collapsed + r.tied) as u64,
-                        dt: None,
-                    }
+                    let events = (r.collapsed + r.tied) as u64;
+                    // The force that counts is the tied one (a held edge's mean force).
+                    let report = crate::dynamics::report("fire", &model, &eval, r.steps, r.steps + 1, 0.0, events);
+                    RelaxReport { max_force: r.max_force, ..report }
                 }
             };
             if prism {
@@ -469,13 +457,7 @@ impl Scene {
             )),
         };
         let eval = model.evaluation(&tissue);
-        let names = model.term_names();
-        let energies = names
-            .iter()
-            .zip(&eval.term_energies)
-            .filter(|(n, _)| **n != "small_angle")
-            .map(|(n, e)| (n.to_string(), *e))
-            .collect();
+        let energies = model.reported_energies(&eval);
         Ok(RunResult {
             initial,
             shape: ShapeSummary::of(&tissue),

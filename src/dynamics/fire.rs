@@ -95,25 +95,23 @@ pub struct Tie {
     pub layer: usize,
 }
 
-/// Replaces the gradient of every cluster of tied points by the cluster mean, so that tied
-/// points (starting at rest) get identical velocities and keep their offsets.
-fn apply_ties(grad: &mut [[f64; 4]], ties: &[Tie]) {
-    if ties.is_empty() {
-        return;
-    }
-    for layer in 0..2 {
-        // Union-find over the columns of this layer's ties (few: a map suffices).
-        let mut parent: std::collections::BTreeMap<u32, u32> = std::collections::BTreeMap::new();
-        fn root(p: &std::collections::BTreeMap<u32, u32>, x: u32) -> u32 {
-            let mut r = x;
-            while let Some(&q) = p.get(&r) {
-                if q == r {
-                    break;
-                }
-                r = q;
+/// The clusters of tied points: `(layer, columns)`, columns ascending, from the ties by
+/// union-find. Built once per minimisation (the ties do not change within one).
+fn tie_clusters(ties: &[Tie]) -> Vec<(usize, Vec<u32>)> {
+    use std::collections::BTreeMap;
+    fn root(p: &BTreeMap<u32, u32>, x: u32) -> u32 {
+        let mut r = x;
+        while let Some(&q) = p.get(&r) {
+            if q == r {
+                break;
             }
-            r
+            r = q;
         }
+        r
+    }
+    let mut out = Vec::new();
+    for layer in 0..2 {
+        let mut parent: BTreeMap<u32, u32> = BTreeMap::new();
         for t in ties.iter().filter(|t| t.layer == layer) {
             for c in t.cols {
                 parent.entry(c).or_insert(c);
@@ -123,19 +121,29 @@ fn apply_ties(grad: &mut [[f64; 4]], ties: &[Tie]) {
                 parent.insert(a.max(b), a.min(b));
             }
         }
-        let mut sums: std::collections::BTreeMap<u32, ([f64; 2], usize)> = std::collections::BTreeMap::new();
-        let members: Vec<(u32, u32)> = parent.keys().map(|&c| (c, root(&parent, c))).collect();
-        let o = 2 * layer;
-        for &(c, r) in &members {
-            let e = sums.entry(r).or_insert(([0.0; 2], 0));
-            e.0[0] += grad[c as usize][o];
-            e.0[1] += grad[c as usize][o + 1];
-            e.1 += 1;
+        let mut clusters: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
+        for &c in parent.keys() {
+            clusters.entry(root(&parent, c)).or_default().push(c);
         }
-        for &(c, r) in &members {
-            let (s, k) = sums[&r];
-            grad[c as usize][o] = s[0] / k as f64;
-            grad[c as usize][o + 1] = s[1] / k as f64;
+        out.extend(clusters.into_values().map(|m| (layer, m)));
+    }
+    out
+}
+
+/// Replaces the gradient of every cluster of tied points by the cluster mean, so that tied
+/// points (starting at rest) get identical velocities and keep their offsets.
+fn apply_ties(grad: &mut [[f64; 4]], clusters: &[(usize, Vec<u32>)]) {
+    for (layer, members) in clusters {
+        let o = 2 * layer;
+        let mut sum = [0.0; 2];
+        for &c in members {
+            sum[0] += grad[c as usize][o];
+            sum[1] += grad[c as usize][o + 1];
+        }
+        let k = members.len() as f64;
+        for &c in members {
+            grad[c as usize][o] = sum[0] / k;
+            grad[c as usize][o + 1] = sum[1] / k;
         }
     }
 }
@@ -151,9 +159,10 @@ pub fn fire_tied(
 ) -> Result<RelaxReport, DynamicsError> {
     let n = tissue.n_columns();
     let mut v = vec![[0.0f64; 4]; n];
+    let clusters = tie_clusters(ties);
     let mut eval = Evaluation::default();
     model.evaluate(tissue, &mut eval);
-    apply_ties(&mut eval.gradient, ties);
+    apply_ties(&mut eval.gradient, &clusters);
     check_finite("fire", &eval, 0, 0.0, s.dt_start)?;
     let (mut dt, mut alpha) = (s.dt_start, s.alpha_start);
     let (mut n_pos, mut n_neg) = (0u32, 0u32);
@@ -211,7 +220,7 @@ pub fn fire_tied(
         }
         time += dt;
         model.evaluate(tissue, &mut eval);
-        apply_ties(&mut eval.gradient, ties);
+        apply_ties(&mut eval.gradient, &clusters);
         evaluations += 1;
         check_finite("fire", &eval, steps, time, dt)?;
         observer.observe(steps, time, &eval);

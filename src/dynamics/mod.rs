@@ -11,7 +11,7 @@ mod tissue_dynamics;
 
 pub use euler::{euler, EulerSettings, StabilityGuard};
 pub use fire::{fire, fire_tied, FireSettings, Tie};
-pub use tissue_dynamics::{junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
+pub use tissue_dynamics::{junction_edge_lengths, junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
 
 use crate::error::DynamicsError;
 use crate::state::Tissue;

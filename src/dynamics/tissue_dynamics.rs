@@ -202,6 +202,11 @@ impl StepHook for TissueDynamics {
 
 /// `ℓ = (l_a + l_b)/2` of every junction.
 pub fn junction_lengths(t: &Tissue) -> Vec<f64> {
+    junction_edge_lengths(t).iter().map(|&[la, lb]| 0.5 * (la + lb)).collect()
+}
+
+/// Apical and basal edge lengths `[l_a, l_b]` of every junction, in junction order.
+pub fn junction_edge_lengths(t: &Tissue) -> Vec<[f64; 2]> {
     let cols = t.columns();
     t.topology()
         .junctions
@@ -210,8 +215,7 @@ pub fn junction_lengths(t: &Tissue) -> Vec<f64> {
             let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
             let (ax, ay) = (q[0] + j.shift[0] - p[0], q[1] + j.shift[1] - p[1]);
             let (bx, by) = (q[2] + j.shift[0] - p[2], q[3] + j.shift[1] - p[3]);
-            let (la, lb) = ((ax * ax + ay * ay).sqrt(), (bx * bx + by * by).sqrt());
-            0.5 * (la + lb)
+            [(ax * ax + ay * ay).sqrt(), (bx * bx + by * by).sqrt()]
         })
         .collect()
 }

@@ -21,7 +21,7 @@ pub const FIGURE: FigureDef = FigureDef {
 const QA0: [f64; 2] = [3.0, 3.95];
 
 fn scenes(preset: Preset) -> Vec<Scene> {
-    QA0.iter().map(|&q| ShapeSweep::DISORDERED.scene(preset, q)).collect()
+    ShapeSweep::DISORDERED.scenes(preset, &QA0)
 }
 
 fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {

@@ -182,18 +182,14 @@ fn opening_ties(tissue: &Tissue, model: &mut Model, ties: &[Tie], ftol: f64) -> 
 /// Closes every edge shorter than [`CLOSING`] that is not tied yet to [`HELD`] about its
 /// midpoint and ties it; returns how many.
 fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool) -> usize {
-    let cols = tissue.columns();
+    let lengths = crate::dynamics::junction_edge_lengths(tissue);
     let short: Vec<([u32; 2], [f64; 2], f64, f64)> = tissue
         .topology()
         .junctions
         .iter()
-        .map(|j| {
-            let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
-            let la = (q[0] + j.shift[0] - p[0]).hypot(q[1] + j.shift[1] - p[1]);
-            let lb = (q[2] + j.shift[0] - p[2]).hypot(q[3] + j.shift[1] - p[3]);
-            (j.cols, j.shift, la, lb)
-        })
-        .filter(|e| e.2 < CLOSING || e.3 < CLOSING)
+        .zip(lengths)
+        .filter(|(_, [la, lb])| *la < CLOSING || *lb < CLOSING)
+        .map(|(j, [la, lb])| (j.cols, j.shift, la, lb))
         .collect();
     let mut fresh = 0;
     for (pair, s, la, lb) in short {
@@ -228,13 +224,7 @@ fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool) 
 /// Reported energy of every term, in the model's order (auxiliary terms excluded).
 pub fn term_energies(tissue: &Tissue, model: &mut Model) -> Vec<(String, f64)> {
     let e = model.evaluation(tissue);
-    model
-        .term_names()
-        .iter()
-        .zip(&e.term_energies)
-        .filter(|(n, _)| **n != "small_angle")
-        .map(|(n, v)| (n.to_string(), *v))
-        .collect()
+    model.reported_energies(&e)
 }
 
 /// The least-squares fit `Δw = G (ξ − ξ0)²/2 + w̃` with standard errors.

@@ -102,8 +102,10 @@ fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 12]) {
     // Padding lanes of a last, partial block are zeroed: the buffers persist between
     // evaluations, and a lane left from a tissue with more junctions (e.g. before a T1 merge)
     // would otherwise add a stale face to the lateral energy.
-    for row in pos.iter_mut() {
-        row[js.len()..].fill(0.0);
+    if js.len() < LANES {
+        for row in pos.iter_mut() {
+            row[js.len()..].fill(0.0);
+        }
     }
     for (l, j) in js.iter().enumerate() {
         super::workspace::write_corners(cols, j, l, pos);
@@ -166,8 +168,10 @@ fn pass_two(
     tension: f64,
 ) -> Lane {
     for (c, js) in coef.iter_mut().zip(junctions.chunks(LANES)) {
-        for row in c.iter_mut() {
-            row[js.len()..].fill(0.0);
+        if js.len() < LANES {
+            for row in c.iter_mut() {
+                row[js.len()..].fill(0.0);
+            }
         }
         for (l, j) in js.iter().enumerate() {
             let (c0, c1) = (cell[j.cells[0] as usize], cell[j.cells[1] as usize]);

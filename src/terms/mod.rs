@@ -251,6 +251,19 @@ impl Model {
         self.components.clone()
     }
 
+    /// Energy of every component of the reported terms (auxiliary terms such as the small-angle
+    /// guard left out), in the model's order.
+    pub fn reported_energies(&self, eval: &Evaluation) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        for (ti, term) in self.terms.iter().enumerate().filter(|(_, t)| t.reported()) {
+            let o = self.offsets[ti];
+            for (k, name) in term.components().iter().enumerate() {
+                out.push((name.to_string(), eval.term_energies[o + k]));
+            }
+        }
+        out
+    }
+
     /// Energy of the named component in an evaluation, or 0 if the model does not contain it.
     pub fn term_energy(&self, eval: &Evaluation, name: &str) -> f64 {
         self.components.iter().zip(&eval.term_energies).filter(|(c, _)| **c == name).map(|(_, e)| e).sum()

@@ -78,7 +78,8 @@ simd_kernel! {
                 let inv = 1.0 / (q1 * q2).sqrt().max(f64::MIN_POSITIVE);
                 let cos = (e1[0] * e2[0] + e1[1] * e2[1]) * inv;
                 // Active corners only; padding lanes and (nearly) vanishing edges are masked out.
-                let active = cos > cos0 && q1 > q_min && q2 > q_min && q1 > 0.0 && q2 > 0.0;
+                // (q_min = min_edge² ≥ 0, so this also excludes zero-length edges.)
+                let active = cos > cos0 && q1 > q_min && q2 > q_min;
                 let w = if active { k_alpha * mask[l] } else { 0.0 };
                 energy[l] += w * (cos - cos0);
                 let (c1, c2) = (cos / q1.max(f64::MIN_POSITIVE), cos / q2.max(f64::MIN_POSITIVE));
