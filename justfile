@@ -33,6 +33,18 @@ disorder NX="32" NY="32" SIGMA="0.35" SEED="1":
 hard-case NAME="":
     cargo run --release -- hard-case {{NAME}}
 
+# The runs FIGURES need at PRESET that the cache lacks, one line each, to plan.txt.
+plan FIGURES PRESET="quick":
+    cargo run --release -- plan {{FIGURES}} --preset {{PRESET}} -o plan.txt
+
+# A SLURM job array for FIGURES at PRESET in slurm/ (then: bash slurm/submit.sh).
+slurm FIGURES PRESET="paper":
+    cargo run --release -- slurm {{FIGURES}} --preset {{PRESET}} --dir slurm
+
+# A real SLURM on localhost (installs slurm-wlm and munge): a smoke figure's arrays vs a local build.
+slurm-test FIGURE="figS10":
+    .ci/slurm-test {{FIGURE}}
+
 # Slow: σ = 0.35 on 1024 cells gives ρ ≈ 0.54 (SPEC §4); prints the value.
 rho-check:
     cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture

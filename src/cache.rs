@@ -39,6 +39,10 @@ struct Entry<S, R> {
     physics_version: u32,
     result: R,
     provenance: Provenance,
+    /// Wall time of the computation in seconds (not part of the result: it calibrates the cost
+    /// estimates of [`crate::plan`]). Absent in entries written before it was recorded.
+    #[serde(default)]
+    wall_seconds: Option<f64>,
 }
 
 /// A run cache rooted at a folder.
@@ -83,13 +87,20 @@ impl RunCache {
             .then_some(e.result)
     }
 
-    fn store<S: Serialize, R: Serialize>(path: &Path, request: &S, result: &R, producer: &str) -> Result<()> {
+    fn store<S: Serialize, R: Serialize>(
+        path: &Path,
+        request: &S,
+        result: &R,
+        producer: &str,
+        wall_seconds: f64,
+    ) -> Result<()> {
         let e = Entry {
             request,
             crate_version: env!("CARGO_PKG_VERSION").to_string(),
             physics_version: PHYSICS_VERSION,
             result,
             provenance: Provenance::new(producer, serde_json::to_value(request)?),
+            wall_seconds: Some(wall_seconds),
         };
         write_atomic(path, serde_json::to_string(&e)?.as_bytes())
     }
@@ -99,22 +110,55 @@ impl RunCache {
         Self::load(&self.run_path(scene), scene)
     }
 
+    /// The key of a tissue source (the cache entry of a disorder tissue).
+    pub fn tissue_key(source: &TissueSource) -> String {
+        Self::key_of(&toml::to_string(source).expect("plain data"))
+    }
+
+    /// Path of a tissue source's entry (only disorder tissues are stored).
+    pub fn tissue_path(&self, source: &TissueSource) -> PathBuf {
+        self.root.join("tissues").join(format!("{}.json", Self::tissue_key(source)))
+    }
+
+    /// Whether the cache holds a valid entry for a disorder tissue.
+    pub fn has_tissue(&self, source: &TissueSource) -> bool {
+        Self::load::<TissueSource, StateFile>(&self.tissue_path(source), source).is_some()
+    }
+
+    /// Wall time recorded with a scene's entry, if the entry exists and recorded one.
+    pub fn wall_seconds(&self, scene: &Scene) -> Option<f64> {
+        let text = std::fs::read_to_string(self.run_path(scene)).ok()?;
+        let e: Entry<serde::de::IgnoredAny, serde::de::IgnoredAny> = serde_json::from_str(&text).ok()?;
+        e.wall_seconds
+    }
+
     /// The initial tissue of a source: disorder tissues are computed once and cached.
     pub fn tissue(&self, source: &TissueSource, force: bool) -> Result<Tissue> {
         if let TissueSource::Relaxed { scene } = source {
             return Ok(self.run(scene, force)?.0.state.into_tissue()?);
         }
         let TissueSource::Disorder(spec) = source else { return source.build() };
-        let text = toml::to_string(source).expect("plain data");
-        let path = self.root.join("tissues").join(format!("{}.json", Self::key_of(&text)));
+        let path = self.tissue_path(source);
         if !force {
             if let Some(state) = Self::load::<TissueSource, StateFile>(&path, source) {
                 return Ok(state.into_tissue()?);
             }
         }
+        let start = std::time::Instant::now();
         let (tissue, _) = crate::protocols::generate_disorder(spec, &mut Silent)?;
-        Self::store(&path, source, &StateFile::from_tissue(&tissue, None), "disorder")?;
+        let wall = start.elapsed().as_secs_f64();
+        Self::store(&path, source, &StateFile::from_tissue(&tissue, None), "disorder", wall)?;
         Ok(tissue)
+    }
+
+    /// Every scene's cached result, in order, or the number of scenes missing from the cache.
+    pub fn get_all(&self, scenes: &[Scene]) -> std::result::Result<Vec<RunResult>, usize> {
+        let found: Vec<Option<RunResult>> = scenes.iter().map(|s| self.get(s)).collect();
+        let missing = found.iter().filter(|r| r.is_none()).count();
+        if missing > 0 {
+            return Err(missing);
+        }
+        Ok(found.into_iter().flatten().collect())
     }
 
     /// Runs a scene, or returns its cached result; `force` recomputes (and overwrites).
@@ -125,10 +169,12 @@ impl RunCache {
             }
         }
         let tissue = self.tissue(&scene.tissue, false)?;
+        let start = std::time::Instant::now();
         let result = scene
             .run_from(tissue, &mut Silent)
             .with_context(|| format!("run {} ({})", Self::key(scene), scene.describe()))?;
-        Self::store(&self.run_path(scene), scene, &result, "scene")?;
+        let wall = start.elapsed().as_secs_f64();
+        Self::store(&self.run_path(scene), scene, &result, "scene", wall)?;
         Ok((result, false))
     }
 

@@ -10,7 +10,9 @@
 //! - [`terms`]: the energy terms, one type each, and the [`terms::Model`] that sums those a scene
 //!   enables;
 //! - [`dynamics`]: explicit Euler and FIRE, with blow-up detection;
-//! - [`observables`]: the reduced numbers the figures plot.
+//! - [`observables`]: the reduced numbers the figures plot;
+//! - [`scene`], [`cache`], [`figures`]: seeded scenes, the run cache and the figure registry;
+//! - [`plan`], [`slurm`]: the runs figures need as plan lines, and SLURM job arrays over them.
 //!
 //! ```
 //! use monolayer::{honeycomb, HoneycombSpec, terms::{Model, MonolayerParams}};
@@ -32,10 +34,12 @@ pub mod figures;
 pub mod geometry;
 pub mod io_util;
 pub mod observables;
+pub mod plan;
 pub mod protocols;
 pub mod provenance;
 pub mod scene;
 pub mod simd;
+pub mod slurm;
 pub mod state;
 pub mod terms;
 

@@ -69,25 +69,107 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
-    /// Run scenes (TOML files), through the run cache, in parallel; print their observables.
+    /// Run scenes (TOML files) through the run cache, in parallel, and print their observables;
+    /// or, with `--plan FILE --index I`, exactly one line of a plan (a cluster task).
     Run {
         /// Scene files.
-        #[arg(required = true)]
         scenes: Vec<PathBuf>,
+        /// Scene file (the same as a positional one; may repeat).
+        #[arg(long = "scene")]
+        scene: Vec<PathBuf>,
+        /// A plan written by `monolayer plan` or `monolayer slurm`.
+        #[arg(long, requires = "index", conflicts_with_all = ["scenes", "scene"])]
+        plan: Option<PathBuf>,
+        /// The plan line to execute (from 0; comment lines do not count).
+        #[arg(long, requires = "plan")]
+        index: Option<usize>,
         /// Cache folder.
         #[arg(long, default_value = "cache")]
         cache: PathBuf,
         /// Recompute even if cached.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "plan")]
         force: bool,
         /// Parallel runs (results are identical to a serial run).
         #[arg(long, default_value_t = 2)]
         jobs: usize,
     },
+    /// List the runs figures need that the cache lacks, one self-contained line each, by level.
+    Plan {
+        /// Figure ids or groups (`fig1`, `all`).
+        #[arg(required = true)]
+        ids: Vec<String>,
+        /// Fidelity preset.
+        #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
+        preset: monolayer::figures::Preset,
+        /// Cache folder.
+        #[arg(long, default_value = "cache")]
+        cache: PathBuf,
+        /// List every run, cached or not.
+        #[arg(long)]
+        all: bool,
+        /// Only the lines of this dependency level (0 first; run the levels in order).
+        #[arg(long)]
+        level: Option<u32>,
+        /// Output file (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Write a SLURM job array for the runs figures need (plan.txt, array.sbatch, submit.sh).
+    Slurm {
+        /// Figure ids or groups (`fig1`, `all`).
+        #[arg(required = true)]
+        ids: Vec<String>,
+        /// Fidelity preset.
+        #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
+        preset: monolayer::figures::Preset,
+        /// Cache folder (on a filesystem every node shares).
+        #[arg(long, default_value = "cache")]
+        cache: PathBuf,
+        /// Folder of the scripts, the plan and the task logs.
+        #[arg(long, default_value = "slurm")]
+        dir: PathBuf,
+        /// Folder the assembly writes the figures to.
+        #[arg(short, long, default_value = "figures")]
+        output: PathBuf,
+        /// Plan every run, cached or not.
+        #[arg(long)]
+        all: bool,
+        /// Tasks of one array running at once (`--array=…%MAX`).
+        #[arg(long, default_value_t = 32)]
+        max_parallel: usize,
+        /// Tasks per array at most (the cluster's MaxArraySize); longer levels are split.
+        #[arg(long, default_value_t = 1000)]
+        max_array: usize,
+        /// Wall time per task (SLURM format), instead of the estimate.
+        #[arg(long)]
+        time: Option<String>,
+        /// Memory per task.
+        #[arg(long, default_value = "1G")]
+        mem: String,
+        /// Safety factor on the estimated time per task.
+        #[arg(long, default_value_t = 3.0)]
+        safety: f64,
+        /// Seconds per cell-evaluation for the estimate (default: calibrated from the cache's
+        /// recorded wall times, else 1.5e-7).
+        #[arg(long)]
+        seconds_per_work: Option<f64>,
+        /// Partition.
+        #[arg(long)]
+        partition: Option<String>,
+        /// Account.
+        #[arg(long)]
+        account: Option<String>,
+        /// Further #SBATCH option, verbatim (may repeat), e.g. `--sbatch=--qos=short`.
+        #[arg(long = "sbatch")]
+        extra: Vec<String>,
+        /// The monolayer binary the tasks run (default: this one).
+        #[arg(long)]
+        binary: Option<PathBuf>,
+    },
     /// Compute and render a figure (`--list` shows them).
     Figure {
-        /// Figure id, a group (`fig1` = Fig. 1 b–i) or `all`.
-        id: Option<String>,
+        /// Figure ids, groups (`fig1` = Fig. 1 b–i) or `all`.
+        ids: Vec<String>,
         /// Fidelity preset.
         #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
         preset: monolayer::figures::Preset,
@@ -105,8 +187,12 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         jobs: usize,
         /// Recompute cached runs.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "cache_only")]
         force: bool,
+        /// Only assemble from the cache (after a cluster run); fail, counting them, if runs are
+        /// missing.
+        #[arg(long)]
+        cache_only: bool,
     },
     /// Run a named hard case (numerical stability scene) and print its JSON report.
     HardCase {
@@ -222,9 +308,32 @@ fn main() -> Result<()> {
             println!("sides      {:?}", report.shape.side_histogram);
             eprintln!("wrote {}", output.display());
         }
-        Command::Run { scenes, cache, force, jobs } => {
+        Command::Run { plan: Some(plan), index: Some(index), cache, .. } => {
+            let text =
+                std::fs::read_to_string(&plan).map_err(|e| anyhow::anyhow!("reading {}: {e}", plan.display()))?;
+            let parsed =
+                monolayer::plan::Plan::parse(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", plan.display()))?;
+            let line = parsed.line(index)?;
+            let cache = monolayer::cache::RunCache::new(cache);
+            let start = std::time::Instant::now();
+            let computed = line.job.execute(&cache)?;
+            println!(
+                "{} {} {} ({}): {} in {:.1} s",
+                line.job.kind(),
+                index,
+                line.job.key(),
+                line.job.describe(),
+                if computed { "computed" } else { "already cached" },
+                start.elapsed().as_secs_f64()
+            );
+        }
+        Command::Run { scenes, scene, cache, force, jobs, .. } => {
+            let files: Vec<PathBuf> = scenes.into_iter().chain(scene).collect();
+            if files.is_empty() {
+                bail!("no scene given: pass scene files (or --scene FILE), or --plan FILE --index I");
+            }
             let mut parsed = Vec::new();
-            for p in &scenes {
+            for p in &files {
                 let text = std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("reading {}: {e}", p.display()))?;
                 parsed.push(
                     monolayer::scene::Scene::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", p.display()))?,
@@ -234,7 +343,7 @@ fn main() -> Result<()> {
             let bar = Bar::runs(parsed.len() as u64).0;
             let results = cache.run_all(&parsed, jobs, force, &|| bar.inc(1))?;
             bar.finish_and_clear();
-            for ((path, scene), r) in scenes.iter().zip(&parsed).zip(&results) {
+            for ((path, scene), r) in files.iter().zip(&parsed).zip(&results) {
                 println!(
                     "{}  key {}  q_a {:.6} ± {:.6}  q_b {:.6} ± {:.6}  ρ {:.4}  w {:.10}  T1s {}",
                     path.display(),
@@ -249,9 +358,96 @@ fn main() -> Result<()> {
                 );
             }
         }
-        Command::Figure { list: true, id: Some(id), preset, .. } => {
-            // The scenes of one figure (or group) at a preset: cache key and description.
-            for def in monolayer::figures::figures(&id)? {
+        Command::Plan { ids, preset, cache, all, level, output } => {
+            let defs = figure_defs(&ids)?;
+            let cache = monolayer::cache::RunCache::new(cache);
+            let mut plan = monolayer::plan::Plan::for_figures(&defs, preset, &cache, all);
+            if let Some(l) = level {
+                plan = plan.level(l);
+            }
+            let text = plan.to_text(&plan_comments(&ids, preset, &cache, all, level));
+            match output {
+                Some(path) => {
+                    monolayer::io_util::write_atomic(&path, text.as_bytes())?;
+                    eprintln!("wrote {} ({} jobs, {} runs)", path.display(), plan.len(), plan.runs());
+                }
+                None => print!("{text}"),
+            }
+        }
+        Command::Slurm {
+            ids,
+            preset,
+            cache,
+            dir,
+            output,
+            all,
+            max_parallel,
+            max_array,
+            time,
+            mem,
+            safety,
+            seconds_per_work,
+            partition,
+            account,
+            extra,
+            binary,
+        } => {
+            let defs = figure_defs(&ids)?;
+            let cache = monolayer::cache::RunCache::new(std::path::absolute(&cache)?);
+            let plan = monolayer::plan::Plan::for_figures(&defs, preset, &cache, all);
+            let calibrated = monolayer::plan::calibrate(&cache);
+            let rate = seconds_per_work.or(calibrated).unwrap_or(monolayer::plan::DEFAULT_SECONDS_PER_WORK);
+            let options = monolayer::slurm::SlurmOptions {
+                max_parallel,
+                max_array,
+                time,
+                mem,
+                safety,
+                seconds_per_work: rate,
+                partition,
+                account,
+                extra,
+                binary: match binary {
+                    Some(b) => std::path::absolute(b)?,
+                    None => std::env::current_exe()?,
+                },
+                cache: cache.root().to_path_buf(),
+                figures_out: std::path::absolute(&output)?,
+                workdir: std::env::current_dir()?,
+            };
+            let mut comments = plan_comments(&ids, preset, &cache, all, None);
+            comments.push(format!(
+                "time estimate: {rate:.3e} s per cell-evaluation ({}) x safety {safety} + {} s",
+                if seconds_per_work.is_some() {
+                    "given"
+                } else if calibrated.is_some() {
+                    "calibrated from the cache"
+                } else {
+                    "default"
+                },
+                monolayer::slurm::MARGIN_SECONDS
+            ));
+            let files = monolayer::slurm::write_scripts(&dir, &plan, &comments, &ids, preset.name(), &options)?;
+            println!("wrote {}, {} and {}", files.plan.display(), files.sbatch.display(), files.submit.display());
+            for c in &files.chunks {
+                println!(
+                    "  level {}: plan lines {}-{} ({} tasks), {} per task",
+                    c.level,
+                    c.offset,
+                    c.offset + c.tasks - 1,
+                    c.tasks,
+                    c.time
+                );
+            }
+            if plan.is_empty() {
+                println!("nothing to compute: every run is in the cache");
+            }
+            println!("submit:   bash {}", files.submit.display());
+            println!("assemble: {}", files.assemble);
+        }
+        Command::Figure { list: true, ids, preset, .. } if !ids.is_empty() => {
+            // The scenes of figures (or groups) at a preset: cache key and description.
+            for def in figure_defs(&ids)? {
                 let scenes = (def.scenes)(preset);
                 println!("{} at {preset:?}: {} runs", def.id, scenes.len());
                 for s in scenes {
@@ -259,7 +455,7 @@ fn main() -> Result<()> {
                 }
             }
         }
-        Command::Figure { list: true, output, .. } | Command::Figure { id: None, output, .. } => {
+        Command::Figure { ids, output, .. } if ids.is_empty() => {
             use monolayer::figures::{distinct_runs, last_build, Preset, FIGURES, GROUPS};
             let presets = [Preset::Smoke, Preset::Quick, Preset::Paper];
             println!("{:<8} {:<20} {:<18} content", "id", "runs smoke/quick/paper", "last build");
@@ -279,15 +475,25 @@ fn main() -> Result<()> {
             }
             println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
         }
-        Command::Figure { id: Some(id), preset, cache, output, jobs, force, .. } => {
-            let defs = monolayer::figures::figures(&id)?;
+        Command::Figure { ids, preset, cache, output, jobs, force, cache_only, .. } => {
+            let defs = figure_defs(&ids)?;
             let cache = monolayer::cache::RunCache::new(cache);
+            let runs = if cache_only {
+                // Check every figure first, so that nothing is written unless all can be.
+                let scenes: Vec<_> = defs.iter().flat_map(|d| (d.scenes)(preset)).collect();
+                if let Err(missing) = cache.get_all(&scenes) {
+                    let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
+                    bail!(monolayer::figures::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
+                }
+                monolayer::figures::Runs::CacheOnly
+            } else {
+                monolayer::figures::Runs::Compute { jobs, force }
+            };
             let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
             let bar = Bar::runs(n as u64).0;
             for def in defs {
                 bar.set_message(def.id);
-                let (svg, csv) =
-                    monolayer::figures::make_figure(def, preset, &cache, jobs, force, &output, &|| bar.inc(1))?;
+                let (svg, csv) = monolayer::figures::make_figure(def, preset, &cache, runs, &output, &|| bar.inc(1))?;
                 bar.suspend(|| println!("wrote {} and {}", svg.display(), csv.display()));
             }
             bar.finish_and_clear();
@@ -348,6 +554,44 @@ fn main() -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The figures named by ids and groups, each once, in the order given.
+fn figure_defs(ids: &[String]) -> Result<Vec<&'static monolayer::figures::FigureDef>> {
+    let mut defs: Vec<&'static monolayer::figures::FigureDef> = Vec::new();
+    for id in ids {
+        for d in monolayer::figures::figures(id)? {
+            if !defs.iter().any(|e| e.id == d.id) {
+                defs.push(d);
+            }
+        }
+    }
+    Ok(defs)
+}
+
+/// The provenance lines of a plan.
+fn plan_comments(
+    ids: &[String],
+    preset: monolayer::figures::Preset,
+    cache: &monolayer::cache::RunCache,
+    all: bool,
+    level: Option<u32>,
+) -> Vec<String> {
+    let (crate_version, git) = monolayer::provenance::code_version();
+    vec![
+        format!(
+            "monolayer plan of {} at preset {}; {}{}",
+            ids.join(" "),
+            preset.name(),
+            if all { "every run" } else { "the runs the cache lacks" },
+            level.map_or(String::new(), |l| format!(", level {l} only"))
+        ),
+        format!(
+            "cache {}; crate {crate_version}, physics {}, git {git}",
+            cache.root().display(),
+            monolayer::cache::PHYSICS_VERSION
+        ),
+    ]
 }
 
 fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> Result<()> {

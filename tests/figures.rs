@@ -2,7 +2,7 @@
 //! values) and the paper's claims 1–5 of SPEC §8 at the quick preset.
 
 use monolayer::cache::RunCache;
-use monolayer::figures::{figure, make_figure, sweep, Preset, FIGURES};
+use monolayer::figures::{figure, make_figure, sweep, Preset, Runs, FIGURES};
 use monolayer::observables::lewis_laws;
 use monolayer::scene::{RunResult, Scene};
 
@@ -35,7 +35,9 @@ fn every_figure_at_smoke_matches_its_golden_values() {
     settings.set_snapshot_path("../golden");
     settings.set_prepend_module_to_snapshot(false);
     for def in FIGURES {
-        let (svg, csv) = make_figure(def, Preset::Smoke, &cache, 2, false, &dir.join("out"), &|| {}).unwrap();
+        let (svg, csv) =
+            make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("out"), &|| {})
+                .unwrap();
         let svg = std::fs::read_to_string(svg).unwrap();
         assert!(svg.starts_with("<svg") && svg.len() > 5000, "{}: svg", def.id);
         let csv = std::fs::read_to_string(csv).unwrap();
@@ -57,7 +59,8 @@ fn every_figure_at_smoke_matches_its_golden_values() {
     }
     let before = std::fs::read_dir(dir.join("cache").join("runs")).unwrap().count();
     for def in FIGURES {
-        make_figure(def, Preset::Smoke, &cache, 2, false, &dir.join("out"), &|| {}).unwrap();
+        make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("out"), &|| {})
+            .unwrap();
     }
     assert_eq!(std::fs::read_dir(dir.join("cache").join("runs")).unwrap().count(), before, "every run was cached");
 }

@@ -58,6 +58,17 @@ pub enum Preset {
     Paper,
 }
 
+impl Preset {
+    /// The preset's name on the command line (`smoke`, `quick`, `paper`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Smoke => "smoke",
+            Preset::Quick => "quick",
+            Preset::Paper => "paper",
+        }
+    }
+}
+
 /// A figure's renderer: `(svg, csv body)` from its scenes and their results, in the same order.
 pub type Render = fn(Preset, &[Scene], &[RunResult]) -> Result<(String, String)>;
 
@@ -131,6 +142,19 @@ pub fn distinct_runs(defs: &[&FigureDef], preset: Preset) -> usize {
     keys.len()
 }
 
+/// The error of a cache-only build that lacks runs: how many, and the command that lists them.
+pub fn missing_runs_message(ids: &[&str], preset: Preset, cache: &RunCache, missing: usize, total: usize) -> String {
+    let preset = preset.name();
+    format!(
+        "{missing} of the {total} runs of {} at preset {preset} are not in the cache {}; list them with \
+         `monolayer plan {} --preset {preset} --cache {} -o plan.txt`",
+        ids.join(", "),
+        cache.root().display(),
+        ids.join(" "),
+        cache.root().display()
+    )
+}
+
 /// Preset and wall time recorded in the provenance header of a figure's CSV, if it exists.
 pub fn last_build(out: &Path, id: &str) -> Option<(String, f64)> {
     let text = std::fs::read_to_string(out.join(format!("{id}.csv"))).ok()?;
@@ -140,20 +164,40 @@ pub fn last_build(out: &Path, id: &str) -> Option<(String, f64)> {
     Some((p.get("preset")?.as_str()?.to_string(), p.get("wall_seconds")?.as_f64()?))
 }
 
+/// Where a figure's runs come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Runs {
+    /// Run what the cache lacks on `jobs` threads; `force` recomputes every run.
+    Compute {
+        /// Parallel runs.
+        jobs: usize,
+        /// Recompute cached runs.
+        force: bool,
+    },
+    /// Only read the cache (after a cluster filled it); a missing run is an error that counts them
+    /// and names the `monolayer plan` command that lists them.
+    CacheOnly,
+}
+
 /// Computes (or loads) a figure's runs and writes `OUT/<id>.svg` and `OUT/<id>.csv`, the CSV
 /// headed by `#` lines of provenance. Returns the two paths.
 pub fn make_figure(
     def: &FigureDef,
     preset: Preset,
     cache: &RunCache,
-    jobs: usize,
-    force: bool,
+    runs: Runs,
     out: &Path,
     on_done: &(dyn Fn() + Sync),
 ) -> Result<(PathBuf, PathBuf)> {
     let start = std::time::Instant::now();
     let scenes = (def.scenes)(preset);
-    let results = cache.run_all(&scenes, jobs, force, on_done)?;
+    let results = match runs {
+        Runs::Compute { jobs, force } => cache.run_all(&scenes, jobs, force, on_done)?,
+        Runs::CacheOnly => match cache.get_all(&scenes) {
+            Ok(r) => r,
+            Err(missing) => bail!(missing_runs_message(&[def.id], preset, cache, missing, scenes.len())),
+        },
+    };
     let (svg, csv) = (def.render)(preset, &scenes, &results)?;
     let prov = Provenance::new(
         def.id,

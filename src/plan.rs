@@ -1,0 +1,354 @@
+//! Plans: the work a set of figures needs, one self-contained line per job, for running beyond one
+//! machine (a SLURM job array, `xargs -P`, GNU parallel) on top of the [`RunCache`].
+//!
+//! A job is either a shared initial tissue (disorder generation, cached under `tissues/`) or one
+//! scene run (cached under `runs/`). A job's *level* is its depth in the dependency graph: a
+//! disorder tissue and a scene that starts from a honeycomb are level 0, a scene that starts from
+//! a level-`l` job is level `l + 1` (a mechanics protocol starts from the end state of its
+//! preparation, which starts from a disorder tissue: levels 0, 1, 2). Jobs of one level are
+//! independent of each other; running the levels in order never computes anything twice.
+//!
+//! One plan line is `level <TAB> kind <TAB> key <TAB> JSON`, with `kind` `tissue` or `run` and
+//! the JSON the whole tissue source or scene, so a line needs nothing but the binary and the
+//! cache folder. Lines starting with `#` are comments (the provenance of the plan). The order is
+//! stable: by level, then in the order the figures name their scenes. Parsing a line recomputes
+//! its key: a plan made by a build with another crate or physics version is refused, since its
+//! results would be stored under keys the assembling build never reads.
+//!
+//! Executing a line ([`Job::execute`]) stores its result through the cache's atomic rename, so any
+//! number of processes may run lines (the same line too) on one shared folder at once: the last
+//! rename of identical content wins, and a process killed halfway leaves no finished-looking file.
+//! A run whose dependency is missing computes it first, so even an unordered execution is correct
+//! (only slower).
+
+use crate::cache::RunCache;
+use crate::figures::{FigureDef, Preset};
+use crate::scene::{Integrator, Protocol, Scene, TissueSource};
+use anyhow::{bail, Context, Result};
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+use std::ops::Range;
+
+/// One unit of work: a shared initial tissue or a scene run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Job {
+    /// A disorder tissue shared by the scenes that start from it.
+    Tissue(TissueSource),
+    /// A scene run.
+    Run(Scene),
+}
+
+/// FIRE has no fixed length: its cost estimate assumes this many evaluations per minimisation
+/// (the iteration budget `max_steps` is a bound, not an estimate).
+pub const FIRE_EVALUATIONS: u64 = 20_000;
+
+fn integrator_evaluations(i: &Integrator) -> u64 {
+    match *i {
+        Integrator::Euler { dt, time } => (time / dt).round() as u64,
+        Integrator::Fire { max_steps, .. } => max_steps.min(FIRE_EVALUATIONS),
+    }
+}
+
+/// Cells of the tissue a source starts from.
+fn cells(source: &TissueSource) -> usize {
+    match source {
+        TissueSource::Honeycomb { nx, ny, .. } => nx * ny,
+        TissueSource::Disorder(d) => d.nx * d.ny,
+        TissueSource::Relaxed { scene } => cells(&scene.tissue),
+    }
+}
+
+/// Force evaluations a scene performs (stages and protocol), estimated without running it.
+pub fn scene_evaluations(scene: &Scene) -> u64 {
+    let stages: u64 = scene.stages.iter().map(|s| integrator_evaluations(&s.integrator)).sum();
+    let protocol = match &scene.protocol {
+        None => 0,
+        // The reference state and every strained state are relaxed.
+        Some(Protocol::PureShear { strains, relax }) => (strains.len() as u64 + 1) * integrator_evaluations(relax),
+        // The reference, then per junction the contracted and the resolved state.
+        Some(Protocol::T1Barrier { junctions, relax, .. }) => {
+            (2 * *junctions as u64 + 1) * integrator_evaluations(relax)
+        }
+    };
+    stages + protocol
+}
+
+impl Job {
+    /// `tissue` or `run`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Job::Tissue(_) => "tissue",
+            Job::Run(_) => "run",
+        }
+    }
+
+    /// The cache key of the job's entry.
+    pub fn key(&self) -> String {
+        match self {
+            Job::Tissue(t) => RunCache::tissue_key(t),
+            Job::Run(s) => RunCache::key(s),
+        }
+    }
+
+    /// A one-line description for messages.
+    pub fn describe(&self) -> String {
+        match self {
+            Job::Tissue(TissueSource::Disorder(d)) => {
+                format!("disorder {}x{}, sigma {}, t {}, seed {}", d.nx, d.ny, d.sigma, d.time, d.seed)
+            }
+            Job::Tissue(t) => format!("{t:?}"),
+            Job::Run(s) => s.describe(),
+        }
+    }
+
+    /// Whether the cache holds the job's finished result.
+    pub fn is_cached(&self, cache: &RunCache) -> bool {
+        match self {
+            Job::Tissue(t) => cache.has_tissue(t),
+            Job::Run(s) => cache.get(s).is_some(),
+        }
+    }
+
+    /// Runs the job through the cache; `true` if it computed, `false` if the result was cached.
+    pub fn execute(&self, cache: &RunCache) -> Result<bool> {
+        match self {
+            Job::Tissue(t) => {
+                let cached = cache.has_tissue(t);
+                cache.tissue(t, false)?;
+                Ok(!cached)
+            }
+            Job::Run(s) => Ok(!cache.run(s, false)?.1),
+        }
+    }
+
+    /// Work in cell-evaluations (force evaluations × cells): the unit of the time estimates.
+    pub fn work(&self) -> f64 {
+        match self {
+            Job::Tissue(TissueSource::Disorder(d)) => (d.time / d.dt).round() * (d.nx * d.ny) as f64,
+            Job::Tissue(_) => 0.0,
+            Job::Run(s) => scene_evaluations(s) as f64 * cells(&s.tissue) as f64,
+        }
+    }
+
+    fn json(&self) -> String {
+        match self {
+            Job::Tissue(t) => serde_json::to_string(t),
+            Job::Run(s) => serde_json::to_string(s),
+        }
+        .expect("plain data")
+    }
+}
+
+/// One line of a plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanLine {
+    /// Depth in the dependency graph (see the module docs).
+    pub level: u32,
+    /// The work.
+    pub job: Job,
+}
+
+/// The jobs a set of figures needs, in a stable order (by level, then as the figures name them).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Plan {
+    /// The lines; indices count from 0.
+    pub lines: Vec<PlanLine>,
+}
+
+/// Level of the job that makes a source, if any (honeycombs are built on the spot).
+fn source_level(source: &TissueSource) -> Option<u32> {
+    match source {
+        TissueSource::Honeycomb { .. } => None,
+        TissueSource::Disorder(_) => Some(0),
+        TissueSource::Relaxed { scene } => Some(scene_level(scene)),
+    }
+}
+
+fn scene_level(scene: &Scene) -> u32 {
+    source_level(&scene.tissue).map_or(0, |l| l + 1)
+}
+
+impl Plan {
+    /// The jobs the scenes need: with `all`, every job; otherwise the scenes missing from the
+    /// cache and those of their dependencies that are missing too.
+    pub fn for_scenes(scenes: &[Scene], cache: &RunCache, all: bool) -> Self {
+        let mut seen = BTreeSet::new();
+        let mut lines = Vec::new();
+        // Dependencies are pushed before the scene that needs them; the stable sort by level
+        // below keeps the first-appearance order within a level.
+        fn visit(
+            job: Job,
+            level: u32,
+            cache: &RunCache,
+            all: bool,
+            seen: &mut BTreeSet<String>,
+            lines: &mut Vec<PlanLine>,
+        ) {
+            if !seen.insert(job.key()) || (!all && job.is_cached(cache)) {
+                return;
+            }
+            if let Job::Run(s) = &job {
+                match &s.tissue {
+                    TissueSource::Disorder(_) => visit(Job::Tissue(s.tissue.clone()), 0, cache, all, seen, lines),
+                    TissueSource::Relaxed { scene } => {
+                        let l = scene_level(scene);
+                        visit(Job::Run((**scene).clone()), l, cache, all, seen, lines)
+                    }
+                    TissueSource::Honeycomb { .. } => {}
+                }
+            }
+            lines.push(PlanLine { level, job });
+        }
+        for s in scenes {
+            visit(Job::Run(s.clone()), scene_level(s), cache, all, &mut seen, &mut lines);
+        }
+        lines.sort_by_key(|l| l.level);
+        Self { lines }
+    }
+
+    /// The jobs the figures need at a preset (see [`Plan::for_scenes`]).
+    pub fn for_figures(defs: &[&FigureDef], preset: Preset, cache: &RunCache, all: bool) -> Self {
+        let scenes: Vec<Scene> = defs.iter().flat_map(|d| (d.scenes)(preset)).collect();
+        Self::for_scenes(&scenes, cache, all)
+    }
+
+    /// Only the lines of one level (indices renumbered from 0).
+    pub fn level(&self, level: u32) -> Self {
+        Self { lines: self.lines.iter().filter(|l| l.level == level).cloned().collect() }
+    }
+
+    /// The levels present and the index range of each, in order.
+    pub fn levels(&self) -> Vec<(u32, Range<usize>)> {
+        let mut out: Vec<(u32, Range<usize>)> = Vec::new();
+        for (i, l) in self.lines.iter().enumerate() {
+            match out.last_mut() {
+                Some((lv, r)) if *lv == l.level => r.end = i + 1,
+                _ => out.push((l.level, i..i + 1)),
+            }
+        }
+        out
+    }
+
+    /// Number of lines.
+    pub fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    /// Whether there is nothing to do.
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
+    /// Number of scene runs (not counting shared tissues).
+    pub fn runs(&self) -> usize {
+        self.lines.iter().filter(|l| matches!(l.job, Job::Run(_))).count()
+    }
+
+    /// The plan as text: `comments` (each prefixed with `# `), a format line, then one line per job.
+    pub fn to_text(&self, comments: &[String]) -> String {
+        let mut out = String::new();
+        for c in comments {
+            let _ = writeln!(out, "# {c}");
+        }
+        let levels: Vec<String> =
+            self.levels().iter().map(|(l, r)| format!("level {l}: lines {}-{}", r.start, r.end - 1)).collect();
+        let _ = writeln!(
+            out,
+            "# {} jobs ({} runs); {}",
+            self.len(),
+            self.runs(),
+            if levels.is_empty() { "nothing to do".into() } else { levels.join(", ") }
+        );
+        let _ = writeln!(
+            out,
+            "# line: level<TAB>kind<TAB>key<TAB>JSON; run line I with `monolayer run --plan FILE --index I`"
+        );
+        for l in &self.lines {
+            let _ = writeln!(out, "{}\t{}\t{}\t{}", l.level, l.job.kind(), l.job.key(), l.job.json());
+        }
+        out
+    }
+
+    /// Parses a plan; every line's key is checked against this build.
+    pub fn parse(text: &str) -> Result<Self> {
+        let mut lines = Vec::new();
+        for (n, raw) in text.lines().enumerate() {
+            if raw.starts_with('#') || raw.trim().is_empty() {
+                continue;
+            }
+            let ctx = || format!("plan line {} (file line {})", lines.len(), n + 1);
+            let mut fields = raw.splitn(4, '\t');
+            let (Some(level), Some(kind), Some(key), Some(json)) =
+                (fields.next(), fields.next(), fields.next(), fields.next())
+            else {
+                bail!("{}: expected level<TAB>kind<TAB>key<TAB>JSON", ctx());
+            };
+            let level: u32 = level.parse().with_context(|| format!("{}: level {level:?}", ctx()))?;
+            let job = match kind {
+                "tissue" => Job::Tissue(serde_json::from_str(json).with_context(ctx)?),
+                "run" => {
+                    let s: Scene = serde_json::from_str(json).with_context(ctx)?;
+                    s.validate().with_context(ctx)?;
+                    Job::Run(s)
+                }
+                other => bail!("{}: kind {other:?}, allowed: tissue, run", ctx()),
+            };
+            if job.key() != key {
+                bail!(
+                    "{}: key {key} is not this build's key {} of the job (crate {}, physics {}); the plan was \
+                     made by another version: make it again with this binary",
+                    ctx(),
+                    job.key(),
+                    env!("CARGO_PKG_VERSION"),
+                    crate::cache::PHYSICS_VERSION
+                );
+            }
+            lines.push(PlanLine { level, job });
+        }
+        Ok(Self { lines })
+    }
+
+    /// Line `index`, or an error naming the allowed range.
+    pub fn line(&self, index: usize) -> Result<&PlanLine> {
+        match self.lines.get(index) {
+            Some(l) => Ok(l),
+            None if self.lines.is_empty() => bail!("--index {index}: the plan has no lines"),
+            None => bail!("--index {index} is out of range: the plan has lines 0..={}", self.lines.len() - 1),
+        }
+    }
+}
+
+/// Seconds per cell-evaluation assumed when the cache has nothing to calibrate from: the median
+/// [`calibrate`] gave, 1.47e-7 s, over the 40 `quick` runs of Fig. 1 d, e and S10 computed with 2
+/// jobs on the development machine (2 shared x86-64 cores), integrator, T1 bookkeeping and
+/// protocol overhead included; rounded up.
+pub const DEFAULT_SECONDS_PER_WORK: f64 = 1.5e-7;
+
+/// Calibrates seconds per cell-evaluation from the cache: the median over the finished entries
+/// that recorded their wall time and took at least a second. `None` if fewer than 3 such entries.
+pub fn calibrate(cache: &RunCache) -> Option<f64> {
+    let dir = cache.root().join("runs");
+    let mut rates = Vec::new();
+    for entry in std::fs::read_dir(dir).ok()?.flatten() {
+        let path = entry.path();
+        if path.extension().and_then(|e| e.to_str()) != Some("json") {
+            continue;
+        }
+        #[derive(serde::Deserialize)]
+        struct Timed {
+            request: Scene,
+            wall_seconds: Option<f64>,
+        }
+        let Ok(text) = std::fs::read_to_string(&path) else { continue };
+        let Ok(t) = serde_json::from_str::<Timed>(&text) else { continue };
+        let work = Job::Run(t.request).work();
+        if let Some(w) = t.wall_seconds.filter(|&w| w >= 1.0 && work > 0.0) {
+            rates.push(w / work);
+        }
+    }
+    if rates.len() < 3 {
+        return None;
+    }
+    rates.sort_by(f64::total_cmp);
+    Some(rates[rates.len() / 2])
+}

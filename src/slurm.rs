@@ -1,0 +1,316 @@
+//! SLURM job arrays for a [`Plan`]: an sbatch script that runs one plan line per array task, and
+//! a submission script that submits the plan level by level, each level's arrays starting only
+//! after the previous level's succeeded (`--dependency=afterok`), then the assembly of the figures
+//! from the cache (`monolayer figure … --cache-only`). SLURM does all the scheduling; the suite
+//! only writes the scripts.
+//!
+//! Per-task time is the largest estimate among the array's jobs: work (cell-evaluations, see
+//! [`crate::plan::Job::work`]) × seconds per cell-evaluation (calibrated from the cache's recorded
+//! wall times, or [`crate::plan::DEFAULT_SECONDS_PER_WORK`]) × a safety factor, plus a fixed
+//! margin for start-up, rounded up to whole minutes. Every value can be overridden.
+
+use crate::plan::Plan;
+use anyhow::{bail, Result};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// What the generated scripts ask SLURM for.
+#[derive(Clone, Debug)]
+pub struct SlurmOptions {
+    /// At most this many tasks of one array run at once (`%MAX`).
+    pub max_parallel: usize,
+    /// Largest number of tasks per array (SLURM's `MaxArraySize` is 1001 by default); longer
+    /// levels are split into several arrays.
+    pub max_array: usize,
+    /// Wall time per task (`--time`), overriding the estimate.
+    pub time: Option<String>,
+    /// Memory per task (`--mem`).
+    pub mem: String,
+    /// Safety factor on the estimated time.
+    pub safety: f64,
+    /// Seconds per cell-evaluation used by the estimate.
+    pub seconds_per_work: f64,
+    /// Partition (`--partition`), if any.
+    pub partition: Option<String>,
+    /// Account (`--account`), if any.
+    pub account: Option<String>,
+    /// Further `#SBATCH` options, verbatim (e.g. `--qos=short`).
+    pub extra: Vec<String>,
+    /// The `monolayer` binary the tasks run (absolute).
+    pub binary: PathBuf,
+    /// The cache folder on the shared filesystem (absolute).
+    pub cache: PathBuf,
+    /// Where the figures are assembled (absolute).
+    pub figures_out: PathBuf,
+    /// Working directory of the tasks (absolute).
+    pub workdir: PathBuf,
+}
+
+impl SlurmOptions {
+    /// Checks the options, naming the field.
+    pub fn validate(&self) -> Result<()> {
+        if self.max_parallel == 0 {
+            bail!("--max-parallel = 0 is out of range: allowed >= 1");
+        }
+        if self.max_array == 0 {
+            bail!("--max-array = 0 is out of range: allowed >= 1");
+        }
+        if !(self.safety.is_finite() && self.safety >= 1.0) {
+            bail!("--safety = {} is out of range: allowed >= 1", self.safety);
+        }
+        if !(self.seconds_per_work.is_finite() && self.seconds_per_work > 0.0) {
+            bail!("--seconds-per-work = {} is out of range: allowed > 0", self.seconds_per_work);
+        }
+        for (name, p) in [("--binary", &self.binary), ("--cache", &self.cache), ("--output", &self.figures_out)] {
+            if !p.is_absolute() {
+                bail!("{name} {} must be an absolute path (tasks run on other nodes)", p.display());
+            }
+        }
+        if let Some(t) = &self.time {
+            if t.is_empty() || !t.chars().all(|c| c.is_ascii_digit() || c == ':' || c == '-') {
+                bail!("--time {t:?}: allowed SLURM time formats such as MM, HH:MM:SS or D-HH:MM:SS");
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Fixed per-task margin on top of the scaled estimate (start-up, cache reads, file system).
+pub const MARGIN_SECONDS: f64 = 120.0;
+
+/// A time in seconds as SLURM's `D-HH:MM:SS`, rounded up to whole minutes.
+pub fn slurm_time(seconds: f64) -> String {
+    let minutes = (seconds / 60.0).ceil().max(1.0) as u64;
+    let (d, h, m) = (minutes / 1440, (minutes / 60) % 24, minutes % 60);
+    if d > 0 {
+        format!("{d}-{h:02}:{m:02}:00")
+    } else {
+        format!("{h:02}:{m:02}:00")
+    }
+}
+
+/// One array of the submission: a slice of one level of the plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArrayChunk {
+    /// The level.
+    pub level: u32,
+    /// First plan line (the task offset).
+    pub offset: usize,
+    /// Number of tasks.
+    pub tasks: usize,
+    /// Wall time per task.
+    pub time: String,
+}
+
+/// Splits a plan into arrays: by level, at most `max_array` tasks each, with the time per task.
+pub fn chunks(plan: &Plan, o: &SlurmOptions) -> Vec<ArrayChunk> {
+    let mut out = Vec::new();
+    for (level, range) in plan.levels() {
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + o.max_array).min(range.end);
+            let time = o.time.clone().unwrap_or_else(|| {
+                let work = plan.lines[start..end].iter().map(|l| l.job.work()).fold(0.0, f64::max);
+                slurm_time(work * o.seconds_per_work * o.safety + MARGIN_SECONDS)
+            });
+            out.push(ArrayChunk { level, offset: start, tasks: end - start, time });
+            start = end;
+        }
+    }
+    out
+}
+
+/// Paths written by [`write_scripts`].
+#[derive(Clone, Debug)]
+pub struct SlurmFiles {
+    /// The plan.
+    pub plan: PathBuf,
+    /// The array script (one plan line per task).
+    pub sbatch: PathBuf,
+    /// The submission script (levels in order, then assembly).
+    pub submit: PathBuf,
+    /// The command that assembles the figures once every task has finished.
+    pub assemble: String,
+    /// The arrays.
+    pub chunks: Vec<ArrayChunk>,
+}
+
+fn quote(p: &Path) -> String {
+    let s = p.display().to_string();
+    if s.chars().all(|c| c.is_ascii_alphanumeric() || "/._-+=:,".contains(c)) {
+        s
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
+/// Writes `DIR/plan.txt`, `DIR/array.sbatch` and `DIR/submit.sh` (atomically, each) for the plan of
+/// `ids` at `preset`; `comments` are the plan's provenance lines.
+pub fn write_scripts(
+    dir: &Path,
+    plan: &Plan,
+    comments: &[String],
+    ids: &[String],
+    preset: &str,
+    o: &SlurmOptions,
+) -> Result<SlurmFiles> {
+    o.validate()?;
+    let dir = std::path::absolute(dir)?;
+    let (plan_path, sbatch, submit) = (dir.join("plan.txt"), dir.join("array.sbatch"), dir.join("submit.sh"));
+    let logs = dir.join("logs");
+    std::fs::create_dir_all(&logs)?;
+    crate::io_util::write_atomic(&plan_path, plan.to_text(comments).as_bytes())?;
+    let chunks = chunks(plan, o);
+    let assemble = format!(
+        "{} figure {} --preset {preset} --cache {} -o {} --cache-only",
+        quote(&o.binary),
+        ids.join(" "),
+        quote(&o.cache),
+        quote(&o.figures_out)
+    );
+
+    // The array script. Its own #SBATCH --array covers the whole plan, so `sbatch array.sbatch`
+    // alone is correct too (a task computes a missing dependency itself), only less efficient than
+    // submit.sh when the plan has several levels.
+    let mut s = String::from("#!/bin/bash\n");
+    for c in comments {
+        let _ = writeln!(s, "# {c}");
+    }
+    let _ =
+        writeln!(s, "# One plan line per array task. Submit with submit.sh (levels in order), or alone with sbatch.");
+    let _ = writeln!(s, "#SBATCH --job-name=monolayer");
+    if !plan.is_empty() {
+        let _ = writeln!(s, "#SBATCH --array=0-{}%{}", plan.len() - 1, o.max_parallel);
+    }
+    let whole = o.time.clone().unwrap_or_else(|| {
+        chunks
+            .iter()
+            .map(|c| c.time.clone())
+            .max_by_key(|t| time_minutes(t))
+            .unwrap_or_else(|| slurm_time(MARGIN_SECONDS))
+    });
+    let _ = writeln!(s, "#SBATCH --time={whole}");
+    let _ = writeln!(s, "#SBATCH --mem={}", o.mem);
+    let _ = writeln!(s, "#SBATCH --ntasks=1");
+    let _ = writeln!(s, "#SBATCH --cpus-per-task=1");
+    let _ = writeln!(s, "#SBATCH --output={}/%A_%a.out", logs.display());
+    let _ = writeln!(s, "#SBATCH --chdir={}", o.workdir.display());
+    if let Some(p) = &o.partition {
+        let _ = writeln!(s, "#SBATCH --partition={p}");
+    }
+    if let Some(a) = &o.account {
+        let _ = writeln!(s, "#SBATCH --account={a}");
+    }
+    for e in &o.extra {
+        let _ = writeln!(s, "#SBATCH {e}");
+    }
+    let _ = writeln!(s, "set -euo pipefail");
+    let _ = writeln!(s, "index=$(( ${{MONOLAYER_PLAN_OFFSET:-0}} + SLURM_ARRAY_TASK_ID ))");
+    let _ = writeln!(
+        s,
+        "exec {} run --plan {} --index \"$index\" --cache {}",
+        quote(&o.binary),
+        quote(&plan_path),
+        quote(&o.cache)
+    );
+    crate::io_util::write_atomic(&sbatch, s.as_bytes())?;
+
+    // The submission script.
+    let mut u = String::from("#!/bin/bash\n");
+    for c in comments {
+        let _ = writeln!(u, "# {c}");
+    }
+    let _ = writeln!(u, "# Submits the plan level by level (each level after the previous one succeeded), then the");
+    let _ = writeln!(u, "# assembly of the figures. Prints the job ids; the last one is the assembly.");
+    let _ = writeln!(u, "set -euo pipefail");
+    let _ = writeln!(u, "submit() {{ local id; id=$(sbatch --parsable \"$@\"); echo \"${{id%%;*}}\"; }}");
+    let _ = writeln!(u, "after=\"\"");
+    let mut level = None;
+    for c in &chunks {
+        if level != Some(c.level) {
+            if level.is_some() {
+                let _ = writeln!(u, "after=\"$this\"");
+            }
+            let _ = writeln!(u, "this=\"\"");
+            level = Some(c.level);
+        }
+        let _ =
+            writeln!(u, "# level {}: plan lines {}-{}, {} per task", c.level, c.offset, c.offset + c.tasks - 1, c.time);
+        let _ = writeln!(
+            u,
+            "id=$(submit --array=0-{}%{} --time={} --export=ALL,MONOLAYER_PLAN_OFFSET={} ${{after:+--dependency=afterok:$after --kill-on-invalid-dep=yes}} {})",
+            c.tasks - 1,
+            o.max_parallel,
+            c.time,
+            c.offset,
+            quote(&sbatch)
+        );
+        let _ = writeln!(u, "echo \"level {} lines {}-{}: job $id\"", c.level, c.offset, c.offset + c.tasks - 1);
+        let _ = writeln!(u, "this=\"${{this:+$this:}}$id\"");
+    }
+    if level.is_some() {
+        let _ = writeln!(u, "after=\"$this\"");
+    }
+    let mut opts = format!(
+        "--job-name=monolayer-assemble --time=00:30:00 --mem={} --output={}/assemble-%j.out --chdir={}",
+        o.mem,
+        logs.display(),
+        o.workdir.display()
+    );
+    if let Some(p) = &o.partition {
+        let _ = write!(opts, " --partition={p}");
+    }
+    if let Some(a) = &o.account {
+        let _ = write!(opts, " --account={a}");
+    }
+    let _ = writeln!(
+        u,
+        "id=$(submit {opts} ${{after:+--dependency=afterok:$after --kill-on-invalid-dep=yes}} --wrap {})",
+        shell_single(&assemble)
+    );
+    let _ = writeln!(u, "echo \"assembly: job $id\"");
+    crate::io_util::write_atomic(&submit, u.as_bytes())?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        for p in [&sbatch, &submit] {
+            std::fs::set_permissions(p, std::fs::Permissions::from_mode(0o755))?;
+        }
+    }
+    Ok(SlurmFiles { plan: plan_path, sbatch, submit, assemble, chunks })
+}
+
+fn shell_single(s: &str) -> String {
+    format!("'{}'", s.replace('\'', "'\\''"))
+}
+
+/// Minutes of a `D-HH:MM:SS` / `HH:MM:SS` time as written by [`slurm_time`] (for comparisons).
+fn time_minutes(t: &str) -> u64 {
+    let (days, rest) = match t.split_once('-') {
+        Some((d, r)) => (d.parse().unwrap_or(0), r),
+        None => (0u64, t),
+    };
+    let parts: Vec<u64> = rest.split(':').map(|x| x.parse().unwrap_or(0)).collect();
+    let (h, m) = match parts.as_slice() {
+        [h, m, _] => (*h, *m),
+        [m] => (0, *m),
+        [m, _] => (0, *m),
+        _ => (0, 0),
+    };
+    days * 1440 + h * 60 + m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn times_round_up_to_minutes() {
+        assert_eq!(slurm_time(1.0), "00:01:00");
+        assert_eq!(slurm_time(61.0), "00:02:00");
+        assert_eq!(slurm_time(3600.0), "01:00:00");
+        assert_eq!(slurm_time(90_000.0), "1-01:00:00");
+        assert_eq!(time_minutes("1-01:00:00"), 1500);
+        assert_eq!(time_minutes("00:02:00"), 2);
+    }
+}

@@ -1,0 +1,249 @@
+//! Sweeps beyond one process: plan, run one line, collect. The binary itself is driven the way a
+//! cluster drives it (`xargs -P 2`, eight concurrent processes on one cache, a killed task), and
+//! what it assembles is compared with a build in this process, bit for bit.
+//! The same path under a real SLURM is `.ci/slurm-test`.
+
+use monolayer::cache::RunCache;
+use monolayer::figures::{figure, make_figure, Preset, Runs};
+use monolayer::plan::{Job, Plan};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const FIG: &str = "figS10";
+const BIN: &str = env!("CARGO_BIN_EXE_monolayer");
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("monolayer-cluster-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn monolayer(dir: &Path, args: &[&str]) -> Output {
+    let out = Command::new(BIN).current_dir(dir).env_remove("RUST_BACKTRACE").args(args).output().unwrap();
+    out
+}
+
+fn ok(dir: &Path, args: &[&str]) -> String {
+    let out = monolayer(dir, args);
+    assert!(out.status.success(), "monolayer {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn plan_lines(path: &Path) -> usize {
+    std::fs::read_to_string(path).unwrap().lines().filter(|l| !l.starts_with('#')).count()
+}
+
+/// The figure's data without its provenance header.
+fn data(csv: &Path) -> String {
+    std::fs::read_to_string(csv).unwrap().lines().filter(|l| !l.starts_with('#')).collect::<Vec<_>>().join("\n")
+}
+
+/// Reference: the figure built in this process from its own cache; its results as JSON (every
+/// float in round-trip form, so equal text is equal bits).
+fn local_reference(dir: &Path) -> (String, String, Vec<String>) {
+    let cache = RunCache::new(dir.join("local-cache"));
+    let def = figure(FIG).unwrap();
+    let (svg, csv) =
+        make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("local"), &|| {})
+            .unwrap();
+    (std::fs::read_to_string(svg).unwrap(), data(&csv), results_json(&cache))
+}
+
+fn results_json(cache: &RunCache) -> Vec<String> {
+    let scenes = (figure(FIG).unwrap().scenes)(Preset::Smoke);
+    cache.get_all(&scenes).expect("every run cached").iter().map(|r| serde_json::to_string(r).unwrap()).collect()
+}
+
+fn assemble_and_compare(dir: &Path, cache: &str, reference: &(String, String, Vec<String>)) {
+    ok(dir, &["figure", FIG, "--preset", "smoke", "--cache", cache, "-o", "assembled", "--cache-only"]);
+    assert_eq!(data(&dir.join("assembled").join(format!("{FIG}.csv"))), reference.1, "figure data");
+    assert_eq!(std::fs::read_to_string(dir.join("assembled").join(format!("{FIG}.svg"))).unwrap(), reference.0);
+    assert_eq!(results_json(&RunCache::new(dir.join(cache))), reference.2, "cached results, bit for bit");
+    let leftovers: Vec<_> = std::fs::read_dir(dir.join(cache).join("runs"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+/// The local cluster workflow of the README: per level, plan the missing lines and run them with
+/// `xargs -P 2`; then assemble from the cache only.
+#[test]
+fn plan_run_collect_with_xargs_equals_a_local_build() {
+    let dir = tmpdir("xargs");
+    let reference = local_reference(&dir);
+    let full = ok(&dir, &["plan", FIG, "--preset", "smoke", "--cache", "cache"]);
+    let levels = Plan::parse(&full).unwrap().levels().len();
+    assert_eq!(levels, 3, "disorder tissue, preparations, protocols");
+    for level in 0..levels {
+        let l = level.to_string();
+        ok(&dir, &["plan", FIG, "--preset", "smoke", "--cache", "cache", "--level", &l, "-o", "plan.txt"]);
+        let n = plan_lines(&dir.join("plan.txt"));
+        assert!(n > 0);
+        let script =
+            format!("seq 0 {} | xargs -P 2 -I{{}} '{BIN}' run --plan plan.txt --index {{}} --cache cache", n - 1);
+        let out = Command::new("sh").arg("-c").arg(&script).current_dir(&dir).output().unwrap();
+        assert!(out.status.success(), "{script}: {}", String::from_utf8_lossy(&out.stderr));
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(stdout.matches(": computed in").count(), n, "each line computed once: {stdout}");
+    }
+    let after = ok(&dir, &["plan", FIG, "--preset", "smoke", "--cache", "cache"]);
+    assert!(Plan::parse(&after).unwrap().is_empty(), "{after}");
+    assemble_and_compare(&dir, "cache", &reference);
+}
+
+/// Eight processes at once on one cache, each level's lines given twice (duplicates of one run
+/// race on the same entry): the cache is whole and assembles to the local figure.
+#[test]
+fn eight_concurrent_processes_on_one_cache() {
+    let dir = tmpdir("eight");
+    let reference = local_reference(&dir);
+    ok(&dir, &["plan", FIG, "--preset", "smoke", "--cache", "cache", "-o", "plan.txt"]);
+    let plan = Plan::parse(&std::fs::read_to_string(dir.join("plan.txt")).unwrap()).unwrap();
+    for (_, range) in plan.levels() {
+        // Eight processes over the level's lines, every line at least twice.
+        let indices: Vec<usize> = (0..8.max(2 * range.len())).map(|k| range.start + k % range.len()).collect();
+        for batch in indices.chunks(8) {
+            let children: Vec<_> = batch
+                .iter()
+                .map(|i| {
+                    Command::new(BIN)
+                        .current_dir(&dir)
+                        .args(["run", "--plan", "plan.txt", "--index", &i.to_string(), "--cache", "cache"])
+                        .stdout(std::process::Stdio::null())
+                        .stderr(std::process::Stdio::piped())
+                        .spawn()
+                        .unwrap()
+                })
+                .collect();
+            for c in children {
+                let out = c.wait_with_output().unwrap();
+                assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            }
+        }
+    }
+    assemble_and_compare(&dir, "cache", &reference);
+}
+
+/// A task killed halfway leaves nothing that looks finished; the run then completes normally.
+#[test]
+fn a_killed_run_leaves_no_finished_entry() {
+    let dir = tmpdir("kill");
+    // About ten seconds of Euler on a 12 x 12 honeycomb.
+    let scene = "seed = 1\n[tissue]\nkind = \"honeycomb\"\nnx = 12\nny = 12\nh0 = 1.5\njitter = 0.05\nseed = 3\n\n\
+                 [model]\nqa0 = 3.6\n\n[[stages]]\nintegrator = { kind = \"euler\", dt = 0.001, time = 800.0 }\n";
+    std::fs::write(dir.join("long.toml"), scene).unwrap();
+    let mut child = Command::new(BIN)
+        .current_dir(&dir)
+        .args(["run", "--scene", "long.toml", "--cache", "cache", "--jobs", "1"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(child.try_wait().unwrap().is_none(), "the run finished before it could be killed");
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let parsed = monolayer::scene::Scene::from_toml(scene).unwrap();
+    let cache = RunCache::new(dir.join("cache"));
+    assert!(cache.get(&parsed).is_none());
+    let finished = std::fs::read_dir(dir.join("cache").join("runs"))
+        .map(|d| d.flatten().filter(|e| e.file_name().to_string_lossy().ends_with(".json")).count())
+        .unwrap_or(0);
+    assert_eq!(finished, 0, "a killed run left an entry");
+    // The plan still lists it.
+    assert_eq!(Plan::for_scenes(std::slice::from_ref(&parsed), &cache, false).len(), 1);
+}
+
+#[test]
+fn cache_only_counts_the_missing_runs_and_names_the_plan_command() {
+    let dir = tmpdir("cacheonly");
+    let out = monolayer(&dir, &["figure", FIG, "--preset", "smoke", "--cache", "empty", "--cache-only"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("4 of the 4 runs of figS10 at preset smoke are not in the cache"), "{err}");
+    assert!(err.contains("monolayer plan figS10 --preset smoke --cache empty"), "{err}");
+    assert!(!dir.join("figures").exists(), "a cache-only failure wrote output");
+}
+
+#[test]
+fn plans_are_stable_and_checked() {
+    let dir = tmpdir("plans");
+    let a = ok(&dir, &["plan", "fig3", "figS10", "--preset", "smoke", "--cache", "c"]);
+    let b = ok(&dir, &["plan", "fig3", "figS10", "--preset", "smoke", "--cache", "c"]);
+    assert_eq!(a, b, "same plan twice");
+    let plan = Plan::parse(&a).unwrap();
+    // Levels ascend and every dependency precedes its dependents.
+    assert!(plan.lines.windows(2).all(|w| w[0].level <= w[1].level));
+    let keys: Vec<String> = plan.lines.iter().map(|l| l.job.key()).collect();
+    let distinct: std::collections::BTreeSet<_> = keys.iter().collect();
+    assert_eq!(distinct.len(), keys.len(), "a job listed twice");
+    for (i, l) in plan.lines.iter().enumerate() {
+        if let Job::Run(s) = &l.job {
+            if let monolayer::scene::TissueSource::Relaxed { scene } = &s.tissue {
+                let dep = RunCache::key(scene);
+                assert!(keys[..i].contains(&dep), "line {i} before its preparation");
+            }
+        }
+    }
+    // Nothing is cached yet, so --all lists the same jobs.
+    assert_eq!(
+        ok(&dir, &["plan", "fig3", "figS10", "--preset", "smoke", "--cache", "c", "--all"])
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .count(),
+        plan.len()
+    );
+    // A line edited (or made by another version) is refused, naming the line.
+    let tampered = a.replacen("\"qa0\":3.6", "\"qa0\":3.7", 1);
+    let err = format!("{:#}", Plan::parse(&tampered).unwrap_err());
+    assert!(err.contains("is not this build's key"), "{err}");
+    // An index out of range names the range.
+    std::fs::write(dir.join("p.txt"), &a).unwrap();
+    let out = monolayer(&dir, &["run", "--plan", "p.txt", "--index", "999", "--cache", "c"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains(&format!("the plan has lines 0..={}", plan.len() - 1)), "{err}");
+}
+
+#[test]
+fn slurm_scripts_submit_levels_in_order() {
+    let dir = tmpdir("slurm");
+    let out = ok(&dir, &["slurm", FIG, "--preset", "smoke", "--cache", "c", "--dir", "job", "--max-parallel", "3"]);
+    assert!(out.contains("level 2: plan lines 3-6 (4 tasks)"), "{out}");
+    let sbatch = std::fs::read_to_string(dir.join("job/array.sbatch")).unwrap();
+    assert!(sbatch.contains("#SBATCH --array=0-6%3"), "{sbatch}");
+    assert!(sbatch.contains("run --plan") && sbatch.contains("SLURM_ARRAY_TASK_ID"), "{sbatch}");
+    assert!(sbatch.contains("git "), "provenance");
+    let submit = std::fs::read_to_string(dir.join("job/submit.sh")).unwrap();
+    assert_eq!(submit.matches("--dependency=afterok:$after").count(), 4, "three levels and the assembly: {submit}");
+    assert!(submit.contains("--array=0-3%3") && submit.contains("MONOLAYER_PLAN_OFFSET=3"), "{submit}");
+    assert!(submit.contains("--cache-only"), "{submit}");
+    // Overrides: time, a split into arrays of at most 2 tasks, extra options.
+    ok(
+        &dir,
+        &[
+            "slurm",
+            FIG,
+            "--preset",
+            "smoke",
+            "--cache",
+            "c",
+            "--dir",
+            "job2",
+            "--time",
+            "01:30:00",
+            "--max-array",
+            "2",
+            "--sbatch=--qos=short",
+        ],
+    );
+    let submit = std::fs::read_to_string(dir.join("job2/submit.sh")).unwrap();
+    assert_eq!(submit.matches("--array=0-1%").count(), 3, "levels 1 and 2 split: {submit}");
+    assert!(submit.contains("MONOLAYER_PLAN_OFFSET=5") && submit.contains("--time=01:30:00"), "{submit}");
+    assert!(std::fs::read_to_string(dir.join("job2/array.sbatch")).unwrap().contains("#SBATCH --qos=short"));
+    // Bad input names the option.
+    let out = monolayer(&dir, &["slurm", FIG, "--preset", "smoke", "--dir", "job3", "--max-parallel", "0"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--max-parallel = 0 is out of range"));
+}
