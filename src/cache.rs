@@ -132,6 +132,24 @@ impl RunCache {
         e.wall_seconds
     }
 
+    /// Wall time recorded with a disorder tissue's entry, if present.
+    pub fn tissue_wall_seconds(&self, source: &TissueSource) -> Option<f64> {
+        let text = std::fs::read_to_string(self.tissue_path(source)).ok()?;
+        let e: Entry<serde::de::IgnoredAny, serde::de::IgnoredAny> = serde_json::from_str(&text).ok()?;
+        e.wall_seconds
+    }
+
+    /// Wall time of a scene's run plus everything it started from (a disorder tissue, another
+    /// scene's run), or `None` if any part is missing or was cached without a recorded time.
+    pub fn cost_seconds(&self, scene: &Scene) -> Option<f64> {
+        let source = match &scene.tissue {
+            TissueSource::Disorder(_) => self.tissue_wall_seconds(&scene.tissue)?,
+            TissueSource::Relaxed { scene } => self.cost_seconds(scene)?,
+            TissueSource::Honeycomb { .. } => 0.0,
+        };
+        Some(self.wall_seconds(scene)? + source)
+    }
+
     /// The initial tissue of a source: disorder tissues are computed once and cached.
     pub fn tissue(&self, source: &TissueSource, force: bool) -> Result<Tissue> {
         if let TissueSource::Relaxed { scene } = source {

@@ -371,7 +371,14 @@ fn main() -> Result<()> {
                     monolayer::io_util::write_atomic(&path, text.as_bytes())?;
                     eprintln!("wrote {} ({} jobs, {} runs)", path.display(), plan.len(), plan.runs());
                 }
-                None => print!("{text}"),
+                None => {
+                    use std::io::Write;
+                    // A closed pipe (`plan … | head`) is not an error.
+                    match std::io::stdout().write_all(text.as_bytes()) {
+                        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+                        r => r?,
+                    }
+                }
             }
         }
         Command::Slurm {
@@ -456,10 +463,10 @@ fn main() -> Result<()> {
             }
         }
         Command::Figure { ids, output, .. } if ids.is_empty() => {
-            use monolayer::figures::{distinct_runs, last_build, Preset, FIGURES, GROUPS};
+            use monolayer::figures::{distinct_runs, last_build, Preset, EXTRA, FIGURES, GROUPS};
             let presets = [Preset::Smoke, Preset::Quick, Preset::Paper];
             println!("{:<8} {:<20} {:<18} content", "id", "runs smoke/quick/paper", "last build");
-            for f in FIGURES {
+            for f in FIGURES.iter().chain(EXTRA) {
                 let runs: Vec<String> = presets.iter().map(|&p| (f.scenes)(p).len().to_string()).collect();
                 let last = last_build(&output, f.id).map_or("-".into(), |(p, s)| format!("{p}, {s:.0} s"));
                 println!("{:<8} {:<20} {:<18} {}", f.id, runs.join(" / "), last, f.about);
@@ -467,12 +474,13 @@ fn main() -> Result<()> {
             let all: Vec<_> = FIGURES.iter().collect();
             let distinct: Vec<String> = presets.iter().map(|&p| distinct_runs(&all, p).to_string()).collect();
             println!(
-                "\nall figures share runs through the cache: {} distinct runs (smoke/quick/paper)",
+                "\nthe paper's figures share runs through the cache: {} distinct runs (smoke/quick/paper)",
                 distinct.join(" / ")
             );
             for (g, ids) in GROUPS {
                 println!("group {g}: {}", ids.join(", "));
             }
+            println!("group all: the paper's figures (not the cost study)");
             println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
         }
         Command::Figure { ids, preset, cache, output, jobs, force, cache_only, .. } => {

@@ -195,6 +195,11 @@ pub struct Stage {
     /// q_a0 = 3.81 on the disordered 144-cell tissue); the Δt used is in the stage's report.
     #[serde(default = "two")]
     pub halvings: u32,
+    /// A FIRE stage that stalls short of its tolerance ends with the state it reached instead of
+    /// failing the run; its report's `max_force` says how far it got. For studies that measure
+    /// what a tolerance buys (the cost study), where a stall is a result, not an accident.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub allow_unconverged: bool,
 }
 
 fn two() -> u32 {
@@ -434,7 +439,23 @@ impl Scene {
                 }
                 Integrator::Fire { .. } => {
                     // Fixed-topology minimisation that handles closing edges (see relax_fixed).
-                    let r = crate::protocols::mechanics::relax_fixed(&mut tissue, &mut model, &st.integrator, prism)?;
+                    let r = match crate::protocols::mechanics::relax_fixed(
+                        &mut tissue,
+                        &mut model,
+                        &st.integrator,
+                        prism,
+                    ) {
+                        Ok(r) => r,
+                        Err(_) if st.allow_unconverged => {
+                            let max_force = model.evaluation(&tissue).max_force();
+                            let steps = match st.integrator {
+                                Integrator::Fire { max_steps, .. } => max_steps,
+                                Integrator::Euler { .. } => 0,
+                            };
+                            crate::protocols::mechanics::FixedRelaxation { max_force, steps, ..Default::default() }
+                        }
+                        Err(e) => return Err(e),
+                    };
                     let eval = model.evaluation(&tissue);
                     let events = (r.collapsed + r.tied) as u64;
                     // The force that counts is the tied one (a held edge's mean force).

@@ -22,6 +22,7 @@ fn relax_scene(qa0: f64) -> Scene {
             t1: None,
             resolve_four_fold: false,
             halvings: 2,
+            allow_unconverged: false,
         }],
         protocol: None,
     }
@@ -40,6 +41,7 @@ fn scenes_round_trip_through_toml() {
             t1: Some(monolayer::dynamics::T1Settings::default()),
             resolve_four_fold: true,
             halvings: 2,
+            allow_unconverged: false,
         },
     );
     let text = s.to_toml();
@@ -127,6 +129,7 @@ fn disorder_tissues_are_made_once_and_shared() {
                 t1: None,
                 resolve_four_fold: false,
                 halvings: 2,
+                allow_unconverged: false,
             }],
             protocol: None,
             ..relax_scene(q)

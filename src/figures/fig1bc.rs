@@ -6,8 +6,8 @@
 
 use super::sweep::{at, ShapeSweep};
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::{Context, Result};
 
 /// The registry entry.
@@ -16,6 +16,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. 1 b, c: apical and basal tilings of the disordered tissue at q_a0 = 3 and 3.95",
     scenes,
     render,
+    timed: false,
 };
 
 const QA0: [f64; 2] = [3.0, 3.95];
@@ -24,7 +25,8 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &QA0)
 }
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let panels = QA0
         .iter()
         .zip(["b", "c"])

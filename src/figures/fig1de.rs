@@ -7,7 +7,7 @@
 
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
 use super::sweep::{chunks, grid, ShapeSweep};
-use super::{plot_error, FigureDef, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset};
 use crate::scene::{RunResult, Scene};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -19,6 +19,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. 1 d, e: mean ± sd of q_a, q_b vs q_a0, disordered (d) and ordered (e)",
     scenes,
     render,
+    timed: false,
 };
 
 const SWEEPS: [(&str, ShapeSweep); 2] = [("disordered", ShapeSweep::DISORDERED), ("ordered", ShapeSweep::ORDERED)];
@@ -47,7 +48,8 @@ pub(super) fn band_range<'a>(bands: impl Iterator<Item = &'a (f64, f64, f64)>) -
     ((lo - 0.05).min(3.6), (hi + 0.05).max(4.0))
 }
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,energy,t1s,self_overlapping,inverted\n");
     let mut panels = Vec::new();

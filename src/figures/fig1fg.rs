@@ -6,8 +6,8 @@
 
 use super::plot::{xy_panel, Axes, Curve, Style};
 use super::sweep::{chunks, grid, ShapeSweep};
-use super::{plot_error, FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{plot_error, FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -18,6 +18,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. 1 f, g: mean q_a (f) and q_b (g) vs q_a0 for h0 = 1, 1.5, 2",
     scenes,
     render,
+    timed: false,
 };
 
 /// The heights and their colours.
@@ -32,7 +33,8 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     HEIGHTS.iter().flat_map(|&(h0, _)| sweep(h0).scenes(preset, &grid(preset))).collect()
 }
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("h0,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,inverted\n");
     let (mut apical, mut basal) = (Vec::new(), Vec::new());

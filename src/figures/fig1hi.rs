@@ -17,8 +17,8 @@
 
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::{chunks, grid, ShapeSweep};
-use super::{plot_error, FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{plot_error, FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use crate::state::{honeycomb, HoneycombSpec};
 use crate::terms::{ApeParams, Model, MonolayerParams};
 use anyhow::Result;
@@ -31,6 +31,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. 1 h, i: energy of the 3D tissue vs the matched 2D APE model, disordered (h), ordered (i)",
     scenes,
     render,
+    timed: false,
 };
 
 /// The 2D APE sweep on the disordered tissue.
@@ -56,7 +57,8 @@ pub fn ordered_ape_energy_per_cell(model: &crate::scene::ModelSpec, nx: usize, n
 /// `(q_a0, w_3D, w_2D)` per cell.
 type EnergyPoints = Vec<(f64, f64, f64)>;
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,w3d_per_cell,w2d_per_cell,c_per_cell,w2d_source\n");
     let parts = chunks(scenes, results, g.len());

@@ -7,8 +7,8 @@
 
 use super::plot::lewis_panel;
 use super::sweep::{at, ShapeSweep};
-use super::{lewis, plot_error, FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{lewis, plot_error, FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 
@@ -18,6 +18,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. 2: Lewis law, mean apical and basal area vs n at q_a0 = 3 (a) and 3.95 (b), with fits",
     scenes,
     render,
+    timed: false,
 };
 
 const QA0: [f64; 2] = [3.0, 3.95];
@@ -26,7 +27,8 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &QA0)
 }
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let mut csv = String::from(lewis::HEADER);
     let mut panels = Vec::new();
     for &q in &QA0 {

@@ -9,9 +9,9 @@
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::chunks;
-use super::{plot_error, FigureDef, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset};
 use crate::protocols::mechanics::{l0, w0};
-use crate::scene::{RunResult, Scene};
+use crate::scene::Scene;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -22,6 +22,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. 3: pure-shear Δw at 3.95 (a), G vs q_a0 (b), T1 barriers vs l at 3.95 (c), mean barrier vs q_a0 (d); 3D and 2D",
     scenes,
     render,
+    timed: false,
 };
 
 /// The heights and their colours.
@@ -73,7 +74,8 @@ fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
 /// Title, x label, y label, x range (`(0, 0)`: from the data), curves, reference lines, legend.
 type Panel<'a> = (&'a str, &'a str, &'a str, (f64, f64), &'a [Curve], bool, SeriesLabelPosition);
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let sw = sweeps();
     let parts = chunks(scenes, results, g.len());

@@ -6,8 +6,8 @@
 
 use super::sweep::ShapeSweep;
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::Result;
 
 /// The registry entry.
@@ -16,6 +16,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. S1: tilings at q_a0 = 3.95 without (a) and with (b) the small-angle term; overlap counts",
     scenes,
     render,
+    timed: false,
 };
 
 fn scenes(preset: Preset) -> Vec<Scene> {
@@ -23,7 +24,8 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     vec![without.scene(preset, 3.95), ShapeSweep::DISORDERED.scene(preset, 3.95)]
 }
 
-fn render(preset: Preset, _: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, results) = (inputs.preset, inputs.results);
     let panels: Vec<TilingPanel> = results
         .iter()
         .zip([("a", "without"), ("b", "with")])

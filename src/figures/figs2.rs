@@ -6,8 +6,8 @@
 
 use super::sweep::ShapeSweep;
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::Result;
 
 /// The registry entry.
@@ -16,6 +16,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. S2: tilings, disordered at q_a0 = 3.81 (a), ordered at 3 (b) and 3.95 (c)",
     scenes,
     render,
+    timed: false,
 };
 
 const PANELS: [(&str, &str, bool, f64); 3] =
@@ -31,7 +32,8 @@ fn scenes(preset: Preset) -> Vec<Scene> {
         .collect()
 }
 
-fn render(preset: Preset, _: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, results) = (inputs.preset, inputs.results);
     let panels: Vec<TilingPanel> = PANELS
         .iter()
         .zip(results)

@@ -7,8 +7,8 @@
 use super::fig1de::{band_range, bands};
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
 use super::sweep::{chunks, coarse_grid, ShapeSweep};
-use super::{plot_error, FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{plot_error, FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -19,6 +19,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. S3: mean q_a, q_b vs q_a0 for k_p = 1, 0.1, 0.01, 0.001, disordered (a-d) and ordered (e-h)",
     scenes,
     render,
+    timed: false,
 };
 
 /// The perimeter moduli of the panels.
@@ -36,7 +37,8 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     sweeps().iter().flat_map(|(_, s)| s.scenes(preset, &coarse_grid(preset))).collect()
 }
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = coarse_grid(preset);
     let mut csv = String::from("tissue,kp,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
     let mut panels = Vec::new();

@@ -15,8 +15,8 @@
 use super::fig1de::{band_range, bands};
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
 use super::sweep::{chunks, coarse_grid, ShapeSweep};
-use super::{plot_error, FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{plot_error, FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -27,6 +27,7 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. S4: mean q_a, q_b vs q_a0 for initial disorder ρ ≈ 0.35, 0.46, 0.58",
     scenes,
     render,
+    timed: false,
 };
 
 /// `(target ρ, σ)` of the three panels at a preset.
@@ -47,7 +48,8 @@ fn scenes(preset: Preset) -> Vec<Scene> {
         .collect()
 }
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = coarse_grid(preset);
     let mut csv = String::from("sigma,initial_rho,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
     let mut panels = Vec::new();

@@ -7,8 +7,8 @@
 
 use super::plot::{lewis_panel, xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::{grid, ShapeSweep};
-use super::{lewis, plot_error, FigureDef, Preset};
-use crate::scene::{RunResult, Scene};
+use super::{lewis, plot_error, FigureDef, Inputs, Preset};
+use crate::scene::Scene;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 
@@ -18,13 +18,15 @@ pub const FIGURE: FigureDef = FigureDef {
     about: "Fig. S5: Lewis law at q_a0 = 3.81 (a); Lewis n0 of both sides vs q_a0 (b)",
     scenes,
     render,
+    timed: false,
 };
 
 fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &grid(preset))
 }
 
-fn render(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let mut csv = String::from(lewis::HEADER);
     let mut panel_a = None;
     let (mut apical, mut basal) = (Vec::new(), Vec::new());

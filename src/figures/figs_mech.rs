@@ -12,7 +12,7 @@ use super::fig3::{sweeps, HEIGHTS};
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::chunks;
-use super::{plot_error, FigureDef, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset};
 use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
 use anyhow::{Context, Result};
@@ -25,6 +25,7 @@ pub const FIGURE_S6: FigureDef = FigureDef {
     about: "Fig. S6: per-term Δw vs ξ at q_a0 = 3.6 and 3.95, per-term shear moduli vs q_a0",
     scenes: fig3_scenes,
     render: render_s6,
+    timed: false,
 };
 /// Fig. S7.
 pub const FIGURE_S7: FigureDef = FigureDef {
@@ -32,6 +33,7 @@ pub const FIGURE_S7: FigureDef = FigureDef {
     about: "Fig. S7: energy change (w' - w) and new junction length l' after the T1 vs l, at 3.95",
     scenes: fig3_scenes,
     render: render_s7,
+    timed: false,
 };
 /// Fig. S8.
 pub const FIGURE_S8: FigureDef = FigureDef {
@@ -39,6 +41,7 @@ pub const FIGURE_S8: FigureDef = FigureDef {
     about: "Fig. S8: per-term T1 barriers vs l at q_a0 = 3.6 and 3.95, per-term mean barriers vs q_a0",
     scenes: fig3_scenes,
     render: render_s8,
+    timed: false,
 };
 /// Fig. S9.
 pub const FIGURE_S9: FigureDef = FigureDef {
@@ -46,6 +49,7 @@ pub const FIGURE_S9: FigureDef = FigureDef {
     about: "Fig. S9: h0-scaled perimeter parts of G and of the mean barrier, value at q_a0 = 4 subtracted",
     scenes: fig3_scenes,
     render: render_s9,
+    timed: false,
 };
 /// Fig. S10.
 pub const FIGURE_S10: FigureDef = FigureDef {
@@ -53,6 +57,7 @@ pub const FIGURE_S10: FigureDef = FigureDef {
     about: "Fig. S10: ordered tissue, shear modulus and mean T1 barrier vs q_a0",
     scenes: s10_scenes,
     render: render_s10,
+    timed: false,
 };
 
 fn fig3_scenes(preset: Preset) -> Vec<Scene> {
@@ -144,7 +149,8 @@ fn draw(
 
 const LETTERS: [&str; 9] = ["a", "b", "c", "d", "e", "f", "g", "h", "i"];
 
-fn render_s6(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render_s6(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let u = w0(1.5);
@@ -188,7 +194,8 @@ fn render_s6(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<
     Ok((draw((1500, 1200), 3, 3, preset, panels)?, csv))
 }
 
-fn render_s7(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render_s7(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let i = m.at(3.95)?;
     let mut csv = String::from("model,h0,l_over_l0,dw_after_over_w0,new_l_over_l0,dw4_over_w0\n");
@@ -211,7 +218,8 @@ fn render_s7(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<
     Ok((draw((1200, 520), 1, 2, preset, panels)?, csv))
 }
 
-fn render_s8(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let (u, l) = (w0(1.5), l0(1.5));
@@ -261,7 +269,8 @@ fn render_s8(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<
     Ok((draw((1500, 1200), 3, 3, preset, panels)?, csv))
 }
 
-fn render_s9(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render_s9(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     // The reference is the grid's largest q_a0: 4 at `paper` and `quick` (3.95 at `smoke`).
     let four = m.grid.len() - 1;
@@ -298,7 +307,8 @@ fn s10_scenes(preset: Preset) -> Vec<Scene> {
     g.iter().map(|&q| o.shear(preset, q)).chain(g.iter().map(|&q| o.barrier(preset, q))).collect()
 }
 
-fn render_s10(preset: Preset, scenes: &[Scene], results: &[RunResult]) -> Result<(String, String)> {
+fn render_s10(inputs: &Inputs) -> Result<(String, String)> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, vec![MechanicsSweep::ORDERED])?;
     let u = w0(1.5);
     let mut csv = String::from("qa0,g_over_w0,g_se_over_w0,mean_dw_over_w0,sd_dw_over_w0\n");

@@ -68,8 +68,15 @@ impl MechanicsSweep {
                     t1: Some(T1Settings::default()),
                     resolve_four_fold: true,
                     halvings: 2,
+                    allow_unconverged: false,
                 },
-                Stage { integrator: relaxation(preset), t1: None, resolve_four_fold: false, halvings: 2 },
+                Stage {
+                    integrator: relaxation(preset),
+                    t1: None,
+                    resolve_four_fold: false,
+                    halvings: 2,
+                    allow_unconverged: false,
+                },
             ],
             protocol: None,
         }

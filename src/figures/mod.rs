@@ -21,6 +21,7 @@
 //!
 //! Groups ([`GROUPS`]): `fig1` is Fig. 1 b–i.
 
+pub mod cost;
 pub mod fig1bc;
 pub mod fig1de;
 pub mod fig1fg;
@@ -69,8 +70,21 @@ impl Preset {
     }
 }
 
-/// A figure's renderer: `(svg, csv body)` from its scenes and their results, in the same order.
-pub type Render = fn(Preset, &[Scene], &[RunResult]) -> Result<(String, String)>;
+/// What a renderer gets: the preset, the figure's scenes and their results (in the same order),
+/// and the cache they came from (for the wall times a timed figure plots).
+pub struct Inputs<'a> {
+    /// The preset.
+    pub preset: Preset,
+    /// The scenes, as [`FigureDef::scenes`] named them.
+    pub scenes: &'a [Scene],
+    /// Their results.
+    pub results: &'a [RunResult],
+    /// The cache.
+    pub cache: &'a RunCache,
+}
+
+/// A figure's renderer: `(svg, csv body)`.
+pub type Render = fn(&Inputs) -> Result<(String, String)>;
 
 /// One figure of the suite.
 pub struct FigureDef {
@@ -82,6 +96,9 @@ pub struct FigureDef {
     pub scenes: fn(Preset) -> Vec<Scene>,
     /// Renders the figure.
     pub render: Render,
+    /// The figure plots the wall time of its runs (the cost study): a run cached without a
+    /// recorded wall time is computed again, so that every time it shows was measured.
+    pub timed: bool,
 }
 
 /// Every figure, in the paper's order.
@@ -104,16 +121,19 @@ pub const FIGURES: &[FigureDef] = &[
     figs_mech::FIGURE_S10,
 ];
 
+/// Figures of the suite beyond the paper: the cost study (not in `all`: it is the expensive one).
+pub const EXTRA: &[FigureDef] = &[cost::FIGURE];
+
 /// Names for several figures at once: `fig1` is the paper's Fig. 1 b–i, `all` every figure.
 pub const GROUPS: &[(&str, &[&str])] = &[("fig1", &["fig1bc", "fig1de", "fig1fg", "fig1hi"])];
 
 /// Looks a figure up by id.
 pub fn figure(id: &str) -> Result<&'static FigureDef> {
-    match FIGURES.iter().find(|f| f.id == id) {
+    match FIGURES.iter().chain(EXTRA).find(|f| f.id == id) {
         Some(f) => Ok(f),
         None => bail!(
             "unknown figure {id:?}; the figures are: {}; the groups: {}, all",
-            FIGURES.iter().map(|f| f.id).collect::<Vec<_>>().join(", "),
+            FIGURES.iter().chain(EXTRA).map(|f| f.id).collect::<Vec<_>>().join(", "),
             GROUPS.iter().map(|g| g.0).collect::<Vec<_>>().join(", ")
         ),
     }
@@ -198,7 +218,19 @@ pub fn make_figure(
             Err(missing) => bail!(missing_runs_message(&[def.id], preset, cache, missing, scenes.len())),
         },
     };
-    let (svg, csv) = (def.render)(preset, &scenes, &results)?;
+    let results = match runs {
+        Runs::Compute { jobs, force: false } if def.timed => {
+            let untimed: Vec<Scene> = scenes.iter().filter(|s| cache.cost_seconds(s).is_none()).cloned().collect();
+            if untimed.is_empty() {
+                results
+            } else {
+                cache.run_all(&untimed, jobs, true, &|| {})?;
+                cache.get_all(&scenes).map_err(|n| anyhow::anyhow!("{n} runs vanished from the cache"))?
+            }
+        }
+        _ => results,
+    };
+    let (svg, csv) = (def.render)(&Inputs { preset, scenes: &scenes, results: &results, cache })?;
     let prov = Provenance::new(
         def.id,
         serde_json::json!({

@@ -249,7 +249,7 @@ pub fn xy_panel<DB: DrawingBackend>(
             chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 3, color.filled())))?;
         }
     }
-    if !curves.is_empty() {
+    if curves.iter().any(|c| !c.label.is_empty()) {
         chart
             .configure_series_labels()
             .position(axes.legend.clone())

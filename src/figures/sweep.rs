@@ -78,6 +78,7 @@ impl ShapeSweep {
                 t1: Some(T1Settings::default()),
                 resolve_four_fold: false,
                 halvings: 2,
+                allow_unconverged: false,
             }],
             protocol: None,
         }

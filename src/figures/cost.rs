@@ -1,0 +1,702 @@
+//! What accuracy costs in time (SPEC §9): the cost study, its figure `cost`, and the evidence for
+//! the presets' choices.
+//!
+//! The study runs the shape-relaxation scenes the figures rest on (disordered tissue at
+//! q_a0 = 3.0, 3.81, 3.95; ordered at 3.95) under many *protocols* — tissue size, disorder time,
+//! relaxation time, Euler Δt, and Euler followed by FIRE at a force tolerance — each over an
+//! ensemble of seeds, because T1s make single trajectories chaotic: an observable's error is the
+//! ensemble mean's distance from the reference's, with the standard error of both as the noise
+//! floor, and a point whose error is within twice its noise is *noise-limited*. Wall time is what
+//! the cache recorded for each run (single thread, measured in process; runs execute two at a
+//! time on the 2-core machine) plus the disorder generation it needs, per scene. The figure plots
+//! error vs wall time per observable with the Pareto front and the presets; the CSV lists every
+//! point. The Euler stability limit is measured on the reference end states (the largest Δt of a
+//! √2 ladder that stays stable for 2000 fixed-topology steps) and compared with `2/λ_max` of the
+//! Hessian, λ_max from power iteration on finite-difference Hessian-vector products.
+//!
+//! Scale per preset of the study (the runs are ordinary scenes, cached and plannable):
+//!
+//! | study preset | reference | knobs | seeds |
+//! | --- | --- | --- | --- |
+//! | `quick` | the paper protocol on 12 × 12 cells (t_d = 1000, t = 1000, Δt = 10⁻³) | see [`knobs`] | 3 |
+//! | `paper` | the paper protocol on 32 × 32 cells | the same knobs around it | 3 |
+//! | `smoke` | fixed topology (no T1s) on 12 × 12, so that the trends are deterministic | Δt, t, FIRE tolerance | 1 |
+//!
+//! The tissue-size knob compares sizes at the `quick` protocol against 32 × 32 at the same
+//! protocol (a 144-cell reference cannot measure finite-size error).
+
+use super::plot::{xy_panel, Axes, Curve, Style};
+use super::{plot_error, FigureDef, Inputs, Preset};
+use crate::dynamics::{euler, EulerSettings, NoHook, Silent, StabilityGuard};
+use crate::figures::sweep::ShapeSweep;
+use crate::scene::{Integrator, RunResult, Scene, Stage};
+use crate::state::Tissue;
+use crate::terms::Model;
+use anyhow::{Context, Result};
+use plotters::prelude::*;
+use rand::{Rng, SeedableRng};
+
+/// One protocol of the study: everything that sets a shape relaxation's cost and accuracy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Protocol {
+    /// Cells per side (the tissue has `cells²` cells).
+    pub cells: usize,
+    /// Disorder-generation time t_d of the initial tissue.
+    pub disorder_time: f64,
+    /// Euler relaxation time t.
+    pub relax_time: f64,
+    /// Euler Δt.
+    pub dt: f64,
+    /// T1 transitions during the Euler relaxation.
+    pub t1: bool,
+    /// FIRE at fixed topology to this force tolerance after the Euler stage, if set.
+    pub fire: Option<f64>,
+}
+
+impl Protocol {
+    /// The paper's protocol (SPEC §3) on `cells × cells`.
+    pub const fn paper(cells: usize) -> Self {
+        Self { cells, disorder_time: 1000.0, relax_time: 1000.0, dt: 1e-3, t1: true, fire: None }
+    }
+
+    /// A short label for legends and the CSV.
+    pub fn label(&self) -> String {
+        let mut s =
+            format!("N={} td={} t={} dt={:e}", self.cells * self.cells, self.disorder_time, self.relax_time, self.dt);
+        if !self.t1 {
+            s.push_str(" frozen");
+        }
+        if let Some(f) = self.fire {
+            s.push_str(&format!(" fire={f:e}"));
+        }
+        s
+    }
+
+    /// The scene of one study scene (sweep and q_a0) and seed under this protocol.
+    pub fn scene(&self, sweep: &ShapeSweep, qa0: f64, seed: u64) -> Scene {
+        let mut s = sweep.scene(Preset::Paper, qa0);
+        s.seed = seed;
+        if let crate::scene::TissueSource::Disorder(d) = &mut s.tissue {
+            d.nx = self.cells;
+            d.ny = self.cells;
+            d.time = self.disorder_time;
+            d.seed = seed;
+        }
+        let stage = &mut s.stages[0];
+        stage.integrator = Integrator::Euler { dt: self.dt, time: self.relax_time };
+        if self.dt > 1e-3 {
+            // Above the paper's Δt a run may need several restarts at Δt/2 (their cost counts).
+            stage.halvings = 4;
+        }
+        if !self.t1 {
+            stage.t1 = None;
+        }
+        if let Some(ftol) = self.fire {
+            stage.resolve_four_fold = self.t1;
+            s.stages.push(Stage {
+                integrator: Integrator::Fire { ftol, max_steps: 200_000 },
+                t1: None,
+                resolve_four_fold: false,
+                halvings: 0,
+                allow_unconverged: true,
+            });
+        }
+        s
+    }
+}
+
+/// The study's scenes: (name, sweep, q_a0).
+pub fn study_scenes(preset: Preset) -> Vec<(&'static str, ShapeSweep, f64)> {
+    let d = ShapeSweep::DISORDERED;
+    let o = ShapeSweep::ORDERED;
+    match preset {
+        Preset::Smoke => vec![("disordered 3.81", d, 3.81), ("ordered 3.95", o, 3.95)],
+        _ => vec![
+            ("disordered 3.0", d, 3.0),
+            ("disordered 3.81", d, 3.81),
+            ("disordered 3.95", d, 3.95),
+            ("ordered 3.95", o, 3.95),
+        ],
+    }
+}
+
+/// Seeds of the ensembles.
+pub fn seeds(preset: Preset) -> Vec<u64> {
+    match preset {
+        Preset::Smoke => vec![1],
+        _ => vec![1, 2, 3],
+    }
+}
+
+/// One knob of the study: its protocols and the protocol its errors are measured against.
+#[derive(Clone, Debug)]
+pub struct Knob {
+    /// Name (legend, CSV).
+    pub name: &'static str,
+    /// The protocols, from cheap to expensive.
+    pub points: Vec<Protocol>,
+    /// The reference.
+    pub reference: Protocol,
+}
+
+/// The knobs at a study preset (see the module table).
+pub fn knobs(preset: Preset) -> Vec<Knob> {
+    match preset {
+        Preset::Smoke => {
+            // Fixed topology from a short disorder: every trend is deterministic.
+            let base = Protocol { cells: 12, disorder_time: 10.0, relax_time: 20.0, dt: 1e-3, t1: false, fire: None };
+            let dt_ref = Protocol { dt: 1e-4, ..base };
+            vec![
+                Knob {
+                    name: "Euler Δt (t = 20)",
+                    points: [4e-3, 2e-3, 1e-3, 5e-4].iter().map(|&dt| Protocol { dt, ..base }).collect(),
+                    reference: dt_ref,
+                },
+                Knob {
+                    name: "relaxation time",
+                    points: [2.0, 5.0, 10.0, 20.0].iter().map(|&t| Protocol { relax_time: t, ..base }).collect(),
+                    reference: Protocol { relax_time: 80.0, ..base },
+                },
+                Knob {
+                    name: "FIRE tolerance",
+                    points: [1e-2, 1e-4, 1e-6, 1e-8]
+                        .iter()
+                        .map(|&f| Protocol { relax_time: 1.0, fire: Some(f), ..base })
+                        .collect(),
+                    reference: Protocol { relax_time: 1.0, fire: Some(1e-11), ..base },
+                },
+            ]
+        }
+        Preset::Quick | Preset::Paper => {
+            let n = if preset == Preset::Paper { 32 } else { 12 };
+            let reference = Protocol::paper(n);
+            let quick = Protocol { disorder_time: 100.0, relax_time: 100.0, ..Protocol::paper(n) };
+            vec![
+                Knob {
+                    name: "relaxation time",
+                    points: [10.0, 30.0, 100.0, 300.0]
+                        .iter()
+                        .map(|&t| Protocol { relax_time: t, ..reference })
+                        .collect(),
+                    reference,
+                },
+                Knob {
+                    name: "Euler Δt (t = 1000)",
+                    points: [2e-3, 4e-3].iter().map(|&dt| Protocol { dt, ..reference }).collect(),
+                    reference,
+                },
+                Knob {
+                    name: "Euler Δt (t = 100)",
+                    points: [1e-4, 3e-4, 1e-3, 3e-3, 1e-2]
+                        .iter()
+                        .map(|&dt| Protocol { dt, relax_time: 100.0, ..reference })
+                        .collect(),
+                    reference,
+                },
+                Knob {
+                    name: "disorder time",
+                    points: [10.0, 100.0].iter().map(|&td| Protocol { disorder_time: td, ..reference }).collect(),
+                    reference,
+                },
+                Knob {
+                    name: "Euler t = 10, then FIRE",
+                    points: [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]
+                        .iter()
+                        .map(|&f| Protocol { relax_time: 10.0, fire: Some(f), ..reference })
+                        .collect(),
+                    reference,
+                },
+                Knob {
+                    name: "tissue size (quick protocol)",
+                    points: [12, 16, 24].iter().map(|&c| Protocol { cells: c, ..quick }).collect(),
+                    reference: Protocol { cells: 32, ..quick },
+                },
+            ]
+        }
+    }
+}
+
+/// The presets' protocols placed on the study's plots (measured against the study's reference).
+pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, Protocol)> {
+    match preset {
+        Preset::Smoke => vec![],
+        Preset::Quick | Preset::Paper => {
+            let n = if preset == Preset::Paper { 32 } else { 12 };
+            vec![
+                ("smoke", Protocol { cells: n, disorder_time: 10.0, relax_time: 5.0, ..Protocol::paper(n) }),
+                ("quick", Protocol { disorder_time: 100.0, relax_time: 100.0, ..Protocol::paper(n) }),
+            ]
+        }
+    }
+}
+
+/// Every distinct protocol the study runs, in a stable order.
+pub fn protocols(preset: Preset) -> Vec<Protocol> {
+    let mut out: Vec<Protocol> = Vec::new();
+    let mut add = |p: Protocol| {
+        if !out.contains(&p) {
+            out.push(p);
+        }
+    };
+    for k in knobs(preset) {
+        add(k.reference);
+        k.points.into_iter().for_each(&mut add);
+    }
+    for (_, p) in preset_protocols(preset) {
+        add(p);
+    }
+    out
+}
+
+/// The scenes of one protocol: study scene × seed, scene-major.
+pub fn protocol_scenes(preset: Preset, p: &Protocol) -> Vec<Scene> {
+    let mut out = Vec::new();
+    for (_, sweep, q) in study_scenes(preset) {
+        for seed in seeds(preset) {
+            out.push(p.scene(&sweep, q, seed));
+        }
+    }
+    out
+}
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    protocols(preset).iter().flat_map(|p| protocol_scenes(preset, p)).collect()
+}
+
+/// The cost study.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "cost",
+    about: "What accuracy costs in time: error of q_a, q_b, ρ and w per cell vs wall time, Pareto front, presets",
+    scenes,
+    render,
+    timed: true,
+};
+
+/// The observables the study measures: name, label, value of a run.
+pub const OBSERVABLES: [(&str, &str); 4] =
+    [("qa", "mean qₐ"), ("qb", "mean q_b"), ("rho", "non-hexagonal fraction ρ"), ("w", "energy per cell w/N")];
+
+fn observe(r: &RunResult) -> [f64; 4] {
+    let n = r.state.cells.len().max(1) as f64;
+    [r.shape.qa.mean, r.shape.qb.mean, r.shape.rho, r.energy / n]
+}
+
+/// A protocol's measured ensemble: per study scene, mean and standard error of each observable,
+/// and its cost.
+#[derive(Clone, Debug)]
+pub struct Measured {
+    /// The protocol.
+    pub protocol: Protocol,
+    /// `[scene][observable] = (mean over seeds, standard error)`.
+    pub stats: Vec<[(f64, f64); 4]>,
+    /// Mean wall time per scene: runs plus the disorder tissues they need, divided by the runs.
+    pub wall_seconds: f64,
+    /// Runs that fell back to a smaller Δt (restarts after the stability guard tripped).
+    pub halved: usize,
+    /// Largest final force of the FIRE stages (`None` without FIRE).
+    pub fire_residual: Option<f64>,
+}
+
+/// One point of the study: a protocol's error per observable against a reference.
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// Knob name, or the preset's name.
+    pub knob: String,
+    /// Whether the error is against the study's reference (the paper protocol at the study's
+    /// size): only such points form the Pareto front (the size knob has its own reference).
+    pub against_study_reference: bool,
+    /// The protocol.
+    pub protocol: Protocol,
+    /// Wall seconds per scene.
+    pub wall_seconds: f64,
+    /// Per observable: RMS over scenes of the ensemble-mean difference from the reference.
+    pub error: [f64; 4],
+    /// Per observable: the noise of that difference (RMS over scenes of the combined standard
+    /// error). An error below twice its noise is not resolved.
+    pub noise: [f64; 4],
+    /// See [`Measured::halved`].
+    pub halved: usize,
+    /// See [`Measured::fire_residual`].
+    pub fire_residual: Option<f64>,
+}
+
+impl Point {
+    /// Whether the error of observable `k` is within twice its noise.
+    pub fn noise_limited(&self, k: usize) -> bool {
+        self.error[k] <= 2.0 * self.noise[k]
+    }
+}
+
+fn measure(inputs: &Inputs, p: &Protocol) -> Result<Measured> {
+    let preset = inputs.preset;
+    let scenes = protocol_scenes(preset, p);
+    let n_seeds = seeds(preset).len();
+    let mut results = Vec::new();
+    for s in &scenes {
+        let i = inputs.scenes.iter().position(|x| x == s).context("a study scene is missing")?;
+        results.push(&inputs.results[i]);
+    }
+    let mut stats = Vec::new();
+    for chunk in results.chunks(n_seeds) {
+        let mut st = [(0.0, 0.0); 4];
+        for (k, slot) in st.iter_mut().enumerate() {
+            let v: Vec<f64> = chunk.iter().map(|r| observe(r)[k]).collect();
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            let se = if v.len() > 1 {
+                (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64 / v.len() as f64).sqrt()
+            } else {
+                0.0
+            };
+            *slot = (m, se);
+        }
+        stats.push(st);
+    }
+    let mut wall = 0.0;
+    let mut tissues: Vec<&crate::scene::TissueSource> = Vec::new();
+    for s in &scenes {
+        wall += inputs.cache.wall_seconds(s).context("a study run without a recorded wall time")?;
+        if !tissues.contains(&&s.tissue) {
+            tissues.push(&s.tissue);
+            wall += inputs.cache.tissue_wall_seconds(&s.tissue).unwrap_or(0.0);
+        }
+    }
+    let halved =
+        results.iter().filter(|r| r.stages.first().and_then(|st| st.dt).is_some_and(|dt| dt < p.dt * 0.99)).count();
+    let fire_residual =
+        p.fire.map(|_| results.iter().filter_map(|r| r.stages.last()).map(|st| st.max_force).fold(0.0, f64::max));
+    Ok(Measured { protocol: *p, stats, wall_seconds: wall / scenes.len() as f64, halved, fire_residual })
+}
+
+fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Point {
+    let mut error = [0.0; 4];
+    let mut noise = [0.0; 4];
+    for k in 0..4 {
+        let (mut e2, mut n2) = (0.0, 0.0);
+        for (a, b) in m.stats.iter().zip(&reference.stats) {
+            e2 += (a[k].0 - b[k].0).powi(2);
+            n2 += a[k].1.powi(2) + b[k].1.powi(2);
+        }
+        let n = m.stats.len().max(1) as f64;
+        error[k] = (e2 / n).sqrt();
+        noise[k] = (n2 / n).sqrt();
+    }
+    Point {
+        knob: knob.into(),
+        against_study_reference: reference.protocol == *study,
+        protocol: m.protocol,
+        wall_seconds: m.wall_seconds,
+        error,
+        noise,
+        halved: m.halved,
+        fire_residual: m.fire_residual,
+    }
+}
+
+/// Every point of the study at a preset: knob points against their references, then the presets
+/// against the study's reference (the first knob's).
+pub fn points(inputs: &Inputs) -> Result<Vec<Point>> {
+    let preset = inputs.preset;
+    let mut measured: Vec<Measured> = Vec::new();
+    for p in protocols(preset) {
+        measured.push(measure(inputs, &p)?);
+    }
+    let get = |p: &Protocol| measured.iter().find(|m| m.protocol == *p).expect("every protocol measured");
+    let mut out = Vec::new();
+    let knobs = knobs(preset);
+    let Some(study) = knobs.first().map(|k| k.reference) else { return Ok(out) };
+    for k in &knobs {
+        let r = get(&k.reference);
+        for p in &k.points {
+            out.push(point(k.name, get(p), r, &study));
+        }
+    }
+    for (name, p) in preset_protocols(preset) {
+        out.push(point(name, get(&p), get(&study), &study));
+    }
+    Ok(out)
+}
+
+/// The Pareto front of points in (wall time, error): the points no other point beats in both.
+pub fn pareto_front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut sorted: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut front: Vec<(f64, f64)> = Vec::new();
+    for p in sorted {
+        if front.last().map_or(true, |f| p.1 < f.1) {
+            front.push(p);
+        }
+    }
+    front
+}
+
+/// The Euler stability limit at a relaxed state: measured on a √2 ladder of Δt (2000
+/// fixed-topology steps each, unstable when the guard trips) and predicted as `2/λ_max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StabilityLimit {
+    /// Largest stable Δt of the ladder.
+    pub measured: f64,
+    /// The first unstable Δt of the ladder.
+    pub unstable: f64,
+    /// Largest Hessian eigenvalue (power iteration, 200 finite-difference products).
+    pub lambda_max: f64,
+    /// The same without the small-angle term, if the model has it: that term is one-sided (it
+    /// vanishes beyond its threshold angle), so its stiffness makes Euler chatter rather than
+    /// diverge, and the limit Euler meets is the rest of the model's.
+    pub lambda_max_smooth: Option<f64>,
+}
+
+/// Largest eigenvalue of the energy's Hessian at `tissue`, by power iteration on central
+/// finite-difference Hessian-vector products (`ε = 1e-6` along a unit vector).
+pub fn lambda_max(tissue: &Tissue, model: &mut Model, iterations: usize, seed: u64) -> f64 {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let n = tissue.n_columns();
+    let mut v: Vec<[f64; 4]> = (0..n).map(|_| std::array::from_fn(|_| rng.random::<f64>() - 0.5)).collect();
+    let norm = |v: &[[f64; 4]]| v.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
+    let eps = 1e-6;
+    let mut lambda = 0.0;
+    let mut t = tissue.clone();
+    for _ in 0..iterations {
+        let nv = norm(&v);
+        v.iter_mut().flatten().for_each(|x| *x /= nv);
+        let mut grad_at = |sign: f64| {
+            for (c, (x, d)) in t.columns_mut().iter_mut().zip(tissue.columns().iter().zip(&v)) {
+                for k in 0..4 {
+                    c[k] = x[k] + sign * eps * d[k];
+                }
+            }
+            model.evaluation(&t).gradient
+        };
+        let (gp, gm) = (grad_at(1.0), grad_at(-1.0));
+        let hv: Vec<[f64; 4]> =
+            gp.iter().zip(&gm).map(|(a, b)| std::array::from_fn(|k| (a[k] - b[k]) / (2.0 * eps))).collect();
+        lambda = v.iter().flatten().zip(hv.iter().flatten()).map(|(a, b)| a * b).sum::<f64>();
+        v = hv;
+    }
+    lambda
+}
+
+/// Measures the stability limit (see [`StabilityLimit`]).
+pub fn stability_limit(tissue: &Tissue, model: &mut Model) -> Result<StabilityLimit> {
+    let lambda = lambda_max(tissue, model, 200, 1);
+    let mut measured = 0.0;
+    let mut dt = 1e-3;
+    loop {
+        let mut t = tissue.clone();
+        let s = EulerSettings { dt, time: 2000.0 * dt, guard: StabilityGuard::default() };
+        match euler(&mut t, model, &s, &mut NoHook, &mut Silent) {
+            Ok(_) => measured = dt,
+            Err(crate::error::DynamicsError::Unstable { .. }) => break,
+            Err(e) => return Err(e.into()),
+        }
+        dt *= std::f64::consts::SQRT_2;
+        if dt > 1.0 {
+            break;
+        }
+    }
+    Ok(StabilityLimit {
+        measured,
+        unstable: measured * std::f64::consts::SQRT_2,
+        lambda_max: lambda,
+        lambda_max_smooth: None,
+    })
+}
+
+/// The stability limit on each study scene's reference end state (seed 1).
+pub fn stability_limits(inputs: &Inputs) -> Result<Vec<(&'static str, StabilityLimit)>> {
+    let preset = inputs.preset;
+    let Some(first) = knobs(preset).into_iter().next() else { return Ok(vec![]) };
+    let mut out = Vec::new();
+    for (name, sweep, q) in study_scenes(preset) {
+        let scene = first.reference.scene(&sweep, q, 1);
+        let i = inputs.scenes.iter().position(|x| *x == scene).context("reference run missing")?;
+        let tissue = inputs.results[i].state.clone().into_tissue()?;
+        let mut model = scene.model.build(tissue.h0())?;
+        let mut limit = stability_limit(&tissue, &mut model)?;
+        if scene.model.small_angle.is_some() {
+            let smooth = crate::scene::ModelSpec { small_angle: None, ..scene.model.clone() };
+            limit.lambda_max_smooth = Some(lambda_max(&tissue, &mut smooth.build(tissue.h0())?, 200, 1));
+        }
+        out.push((name, limit));
+    }
+    Ok(out)
+}
+
+const KNOB_COLORS: [RGBColor; 7] = [
+    RGBColor(200, 60, 40),
+    RGBColor(40, 90, 200),
+    RGBColor(120, 170, 230),
+    RGBColor(60, 150, 70),
+    RGBColor(150, 80, 170),
+    RGBColor(230, 150, 30),
+    RGBColor(90, 90, 90),
+];
+
+fn render(inputs: &Inputs) -> Result<(String, String)> {
+    let preset = inputs.preset;
+    let points = points(inputs)?;
+    let limits = stability_limits(inputs)?;
+    let mut csv = String::from("knob,protocol,against_study_reference,wall_seconds,halved_runs,fire_residual");
+    for (name, _) in OBSERVABLES {
+        csv.push_str(&format!(",err_{name},noise_{name}"));
+    }
+    csv.push('\n');
+    for p in &points {
+        csv.push_str(&format!(
+            "{},{},{},{},{},{}",
+            p.knob,
+            p.protocol.label(),
+            p.against_study_reference,
+            p.wall_seconds,
+            p.halved,
+            p.fire_residual.map_or(String::new(), |f| f.to_string())
+        ));
+        for k in 0..4 {
+            csv.push_str(&format!(",{},{}", p.error[k], p.noise[k]));
+        }
+        csv.push('\n');
+    }
+    csv.push_str(
+        "\nscene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term\n",
+    );
+    for (name, l) in &limits {
+        csv.push_str(&format!(
+            "{name},{},{},{},{},{}\n",
+            l.measured,
+            l.unstable,
+            l.lambda_max,
+            2.0 / l.lambda_max,
+            l.lambda_max_smooth.map_or(String::new(), |x| x.to_string())
+        ));
+    }
+
+    let log = |x: f64| x.max(1e-300).log10();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1500, 1000)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let areas = root.split_evenly((2, 3));
+        let knob_names: Vec<&str> = knobs(preset).iter().map(|k| k.name).collect();
+        let xs: Vec<f64> = points.iter().map(|p| log(p.wall_seconds)).collect();
+        let mut x_range = (
+            xs.iter().copied().fold(f64::INFINITY, f64::min).floor() - 0.2,
+            xs.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 0.2,
+        );
+        if !(x_range.0.is_finite() && x_range.1.is_finite()) {
+            x_range = (-2.0, 2.0);
+        }
+        for (k, (name, label)) in OBSERVABLES.iter().enumerate() {
+            let ys: Vec<f64> = points.iter().map(|p| log(p.error[k])).filter(|y| *y > -299.0).collect();
+            // An observable no knob changes (ρ at fixed topology) has no finite log error.
+            let y_range = if ys.is_empty() {
+                (-1.0, 0.0)
+            } else {
+                (
+                    ys.iter().copied().fold(f64::INFINITY, f64::min).floor() - 0.3,
+                    ys.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 0.3,
+                )
+            };
+            let mut curves = Vec::new();
+            for (i, kn) in knob_names.iter().enumerate() {
+                let pts: Vec<(f64, f64)> =
+                    points.iter().filter(|p| p.knob == *kn).map(|p| (log(p.wall_seconds), log(p.error[k]))).collect();
+                curves.push(Curve {
+                    label: if k == 0 { kn.to_string() } else { String::new() },
+                    color: KNOB_COLORS[i % KNOB_COLORS.len()],
+                    points: pts,
+                    style: Style::Line,
+                });
+            }
+            let noise: Vec<(f64, f64)> = points
+                .iter()
+                .filter(|p| p.noise[k] > 0.0)
+                .map(|p| (log(p.wall_seconds), log(2.0 * p.noise[k])))
+                .collect();
+            curves.push(Curve {
+                label: if k == 0 { "2 × noise of the point".into() } else { String::new() },
+                color: RGBColor(180, 180, 180),
+                points: noise,
+                style: Style::Points,
+            });
+            let all: Vec<(f64, f64)> =
+                points.iter().filter(|p| p.against_study_reference).map(|p| (p.wall_seconds, p.error[k])).collect();
+            let front: Vec<(f64, f64)> = pareto_front(&all).into_iter().map(|(x, y)| (log(x), log(y))).collect();
+            curves.push(Curve {
+                label: if k == 0 { "Pareto front".into() } else { String::new() },
+                color: BLACK,
+                points: front,
+                style: Style::Dashed,
+            });
+            for (pname, _) in preset_protocols(preset) {
+                if let Some(p) = points.iter().find(|p| p.knob == pname) {
+                    curves.push(Curve {
+                        label: format!("{pname} preset"),
+                        color: if pname == "quick" { RGBColor(220, 0, 120) } else { RGBColor(0, 170, 170) },
+                        points: vec![(log(p.wall_seconds), log(p.error[k]))],
+                        style: Style::Points,
+                    });
+                }
+            }
+            let title = format!("{}   error of {label} ({} study)", (b'a' + k as u8) as char, preset.name());
+            let axes = Axes {
+                title: &title,
+                x_desc: "log₁₀ wall time per scene [s]",
+                y_desc: &format!("log₁₀ |Δ {name}|"),
+                x_range,
+                y_range,
+                reference_lines: false,
+                legend: SeriesLabelPosition::LowerLeft,
+            };
+            xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
+        }
+        // Stability: the measured limit against 2/λ_max.
+        let pts_of = |smooth: bool| -> Vec<(f64, f64)> {
+            limits
+                .iter()
+                .filter_map(|(_, l)| {
+                    let lambda = if smooth { l.lambda_max_smooth? } else { l.lambda_max };
+                    (lambda > 0.0 && l.measured > 0.0).then(|| (log(2.0 / lambda), log(l.measured)))
+                })
+                .collect()
+        };
+        let (pts, smooth) = (pts_of(false), pts_of(true));
+        let (mut lo, mut hi) = (
+            pts.iter().chain(&smooth).flat_map(|p| [p.0, p.1]).fold(f64::INFINITY, f64::min).floor() - 0.2,
+            pts.iter().chain(&smooth).flat_map(|p| [p.0, p.1]).fold(f64::NEG_INFINITY, f64::max).ceil() + 0.2,
+        );
+        if !(lo.is_finite() && hi.is_finite()) {
+            (lo, hi) = (-4.0, 0.0);
+        }
+        let curves = vec![
+            Curve {
+                label: "measured = 2/λ_max".into(),
+                color: BLACK,
+                points: vec![(lo, lo), (hi, hi)],
+                style: Style::Dashed,
+            },
+            Curve {
+                label: "study scenes, full model".into(),
+                color: KNOB_COLORS[0],
+                points: pts,
+                style: Style::Points,
+            },
+            Curve {
+                label: "λ_max without the one-sided angle term".into(),
+                color: KNOB_COLORS[1],
+                points: smooth,
+                style: Style::Points,
+            },
+        ];
+        let axes = Axes {
+            title: "e   Euler stability limit",
+            x_desc: "log₁₀ 2/λ_max (power iteration)",
+            y_desc: "log₁₀ largest stable Δt (√2 ladder)",
+            x_range: (lo, hi),
+            y_range: (lo, hi),
+            reference_lines: false,
+            legend: SeriesLabelPosition::UpperLeft,
+        };
+        xy_panel(&areas[4], &axes, &curves).map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok((svg, csv))
+}

@@ -1,0 +1,75 @@
+//! The cost study at `smoke` (CI's small version of `figures/cost.svg`): the trends the study
+//! rests on are monotone, the Euler stability limit agrees with 2/λ_max where the model is smooth,
+//! and the Pareto front is the set of undominated points.
+
+use monolayer::cache::RunCache;
+use monolayer::figures::cost::{knobs, pareto_front, points, stability_limits, Point};
+use monolayer::figures::{figure, Inputs, Preset};
+
+fn by_knob<'a>(points: &'a [Point], name: &str) -> Vec<&'a Point> {
+    points.iter().filter(|p| p.knob == name).collect()
+}
+
+/// Errors strictly fall along the knob's points (ordered from cheap to accurate).
+fn assert_falls(points: &[&Point], observables: &[usize], what: &str) {
+    for &k in observables {
+        let e: Vec<f64> = points.iter().map(|p| p.error[k]).collect();
+        assert!(e.iter().all(|x| x.is_finite() && *x > 0.0), "{what}: observable {k}: {e:?}");
+        assert!(e.windows(2).all(|w| w[1] < w[0]), "{what}: error of observable {k} does not fall: {e:?}");
+    }
+}
+
+#[test]
+fn smoke_study_trends_are_monotone_and_the_stability_limit_matches_the_hessian() {
+    let dir = std::env::temp_dir().join(format!("monolayer-cost-{}", std::process::id()));
+    let cache = RunCache::new(&dir);
+    let def = figure("cost").unwrap();
+    let scenes = (def.scenes)(Preset::Smoke);
+    let results = cache.run_all(&scenes, 2, false, &|| {}).unwrap();
+    let inputs = Inputs { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
+    let pts = points(&inputs).unwrap();
+    let names: Vec<&str> = knobs(Preset::Smoke).iter().map(|k| k.name).collect();
+    assert_eq!(names, ["Euler Δt (t = 20)", "relaxation time", "FIRE tolerance"]);
+    // q_a, q_b and the energy per cell (ρ cannot change at fixed topology: its error is 0).
+    let qa_qb_w = [0, 1, 3];
+    // Δt = 4e-3 … 5e-4 against 1e-4: first-order convergence of Euler at a fixed time.
+    let dt = by_knob(&pts, names[0]);
+    assert_falls(&dt, &qa_qb_w, "Euler Δt");
+    let ratio = dt[2].error[3] / dt[3].error[3];
+    assert!((1.5..3.0).contains(&ratio), "halving Δt should about halve the error of w: ratio {ratio}");
+    // t = 2 … 20 against t = 80.
+    assert_falls(&by_knob(&pts, names[1]), &qa_qb_w, "relaxation time");
+    // FIRE tolerance 1e-2 … 1e-8 against 1e-11, each run converged to its tolerance.
+    let fire = by_knob(&pts, names[2]);
+    assert_falls(&fire, &qa_qb_w, "FIRE tolerance");
+    for p in &fire {
+        assert!(p.fire_residual.unwrap() <= p.protocol.fire.unwrap(), "{p:?}");
+    }
+    for p in &pts {
+        assert_eq!(p.error[2], 0.0, "ρ changed at fixed topology: {p:?}");
+        assert!(p.wall_seconds > 0.0, "every point timed");
+    }
+    // The ordered tissue (no angle term, no short edges): Euler's limit is 2/λ_max within the
+    // ladder's factor √2.
+    let limits = stability_limits(&inputs).unwrap();
+    let (_, ordered) = limits.iter().find(|(n, _)| n.starts_with("ordered")).unwrap();
+    let predicted = 2.0 / ordered.lambda_max;
+    assert!(
+        ordered.measured <= 1.05 * predicted && ordered.unstable >= 0.95 * predicted,
+        "stable {} / unstable {} vs 2/λ_max {predicted}",
+        ordered.measured,
+        ordered.unstable
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_pareto_front_keeps_exactly_the_undominated_points() {
+    let pts = [(1.0, 5.0), (2.0, 3.0), (2.5, 4.0), (3.0, 1.0), (4.0, 1.0), (0.5, 9.0), (5.0, 0.5)];
+    let front = pareto_front(&pts);
+    assert_eq!(front, vec![(0.5, 9.0), (1.0, 5.0), (2.0, 3.0), (3.0, 1.0), (5.0, 0.5)]);
+    for p in &pts {
+        let dominated = pts.iter().any(|q| q.0 <= p.0 && q.1 <= p.1 && q != p);
+        assert_eq!(!dominated, front.contains(p), "{p:?}");
+    }
+}
