@@ -365,11 +365,20 @@ fn main() -> Result<()> {
             if let Some(l) = level {
                 plan = plan.level(l);
             }
-            let text = plan.to_text(&plan_comments(&ids, preset, &cache, all, level));
+            let rate = monolayer::plan::calibrate(&cache).unwrap_or(monolayer::plan::DEFAULT_SECONDS_PER_WORK);
+            let hours = plan.lines.iter().map(|l| l.job.work()).sum::<f64>() * rate / 3600.0 + 0.0;
+            let mut comments = plan_comments(&ids, preset, &cache, all, level);
+            comments.push(format!("estimated {hours:.3} core-hours at {rate:.3e} s per cell-evaluation"));
+            let text = plan.to_text(&comments);
             match output {
                 Some(path) => {
                     monolayer::io_util::write_atomic(&path, text.as_bytes())?;
-                    eprintln!("wrote {} ({} jobs, {} runs)", path.display(), plan.len(), plan.runs());
+                    eprintln!(
+                        "wrote {} ({} jobs, {} runs, about {hours:.2} core-hours)",
+                        path.display(),
+                        plan.len(),
+                        plan.runs()
+                    );
                 }
                 None => {
                     use std::io::Write;

@@ -199,7 +199,7 @@ pub fn knobs(preset: Preset) -> Vec<Knob> {
                     reference,
                 },
                 Knob {
-                    name: "Euler t = 10, then FIRE",
+                    name: "Euler t = 10 then FIRE",
                     points: [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]
                         .iter()
                         .map(|&f| Protocol { relax_time: 10.0, fire: Some(f), ..reference })
@@ -287,8 +287,8 @@ fn observe(r: &RunResult) -> [f64; 4] {
 pub struct Measured {
     /// The protocol.
     pub protocol: Protocol,
-    /// `[scene][observable] = (mean over seeds, standard error)`.
-    pub stats: Vec<[(f64, f64); 4]>,
+    /// `[scene][observable][seed]`: the observable of each run.
+    pub values: Vec<[Vec<f64>; 4]>,
     /// Mean wall time per scene: runs plus the disorder tissues they need, divided by the runs.
     pub wall_seconds: f64,
     /// Runs that fell back to a smaller Δt (restarts after the stability guard tripped).
@@ -311,8 +311,8 @@ pub struct Point {
     pub wall_seconds: f64,
     /// Per observable: RMS over scenes of the ensemble-mean difference from the reference.
     pub error: [f64; 4],
-    /// Per observable: the noise of that difference (RMS over scenes of the combined standard
-    /// error). An error below twice its noise is not resolved.
+    /// Per observable: the noise of that difference (RMS over scenes of the standard error of the
+    /// seed-paired differences). An error below twice its noise is not resolved.
     pub noise: [f64; 4],
     /// See [`Measured::halved`].
     pub halved: usize,
@@ -336,21 +336,10 @@ fn measure(inputs: &Inputs, p: &Protocol) -> Result<Measured> {
         let i = inputs.scenes.iter().position(|x| x == s).context("a study scene is missing")?;
         results.push(&inputs.results[i]);
     }
-    let mut stats = Vec::new();
-    for chunk in results.chunks(n_seeds) {
-        let mut st = [(0.0, 0.0); 4];
-        for (k, slot) in st.iter_mut().enumerate() {
-            let v: Vec<f64> = chunk.iter().map(|r| observe(r)[k]).collect();
-            let m = v.iter().sum::<f64>() / v.len() as f64;
-            let se = if v.len() > 1 {
-                (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64 / v.len() as f64).sqrt()
-            } else {
-                0.0
-            };
-            *slot = (m, se);
-        }
-        stats.push(st);
-    }
+    let values: Vec<[Vec<f64>; 4]> = results
+        .chunks(n_seeds)
+        .map(|chunk| std::array::from_fn(|k| chunk.iter().map(|r| observe(r)[k]).collect()))
+        .collect();
     let mut wall = 0.0;
     let mut tissues: Vec<&crate::scene::TissueSource> = Vec::new();
     for s in &scenes {
@@ -364,19 +353,30 @@ fn measure(inputs: &Inputs, p: &Protocol) -> Result<Measured> {
         results.iter().filter(|r| r.stages.first().and_then(|st| st.dt).is_some_and(|dt| dt < p.dt * 0.99)).count();
     let fire_residual =
         p.fire.map(|_| results.iter().filter_map(|r| r.stages.last()).map(|st| st.max_force).fold(0.0, f64::max));
-    Ok(Measured { protocol: *p, stats, wall_seconds: wall / scenes.len() as f64, halved, fire_residual })
+    Ok(Measured { protocol: *p, values, wall_seconds: wall / scenes.len() as f64, halved, fire_residual })
 }
 
 fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Point {
+    // Differences are paired by seed (the same seed gives the same initial tissue wherever the
+    // protocols share its generation), so the noise is the standard error of the paired
+    // differences: what is left of the chaos of T1 sequences once the start is common.
     let mut error = [0.0; 4];
     let mut noise = [0.0; 4];
     for k in 0..4 {
         let (mut e2, mut n2) = (0.0, 0.0);
-        for (a, b) in m.stats.iter().zip(&reference.stats) {
-            e2 += (a[k].0 - b[k].0).powi(2);
-            n2 += a[k].1.powi(2) + b[k].1.powi(2);
+        for (a, b) in m.values.iter().zip(&reference.values) {
+            let d: Vec<f64> = a[k].iter().zip(&b[k]).map(|(x, y)| x - y).collect();
+            let n = d.len() as f64;
+            let mean = d.iter().sum::<f64>() / n;
+            let se = if d.len() > 1 {
+                (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
+            } else {
+                0.0
+            };
+            e2 += mean * mean;
+            n2 += se * se;
         }
-        let n = m.stats.len().max(1) as f64;
+        let n = m.values.len().max(1) as f64;
         error[k] = (e2 / n).sqrt();
         noise[k] = (n2 / n).sqrt();
     }
@@ -439,6 +439,10 @@ pub struct StabilityLimit {
     pub unstable: f64,
     /// Largest Hessian eigenvalue (power iteration, 200 finite-difference products).
     pub lambda_max: f64,
+    /// Shortest apical or basal junction edge of the state: the curvature of an edge's length
+    /// grows as 1/ℓ, so short edges make λ_max large without a linear instability (the cusp at
+    /// ℓ = 0 bounds what Euler does there).
+    pub shortest_edge: f64,
     /// The same without the small-angle term, if the model has it: that term is one-sided (it
     /// vanishes beyond its threshold angle), so its stiffness makes Euler chatter rather than
     /// diverge, and the limit Euler meets is the rest of the model's.
@@ -497,6 +501,11 @@ pub fn stability_limit(tissue: &Tissue, model: &mut Model) -> Result<StabilityLi
         measured,
         unstable: measured * std::f64::consts::SQRT_2,
         lambda_max: lambda,
+        shortest_edge: crate::dynamics::junction_edge_lengths(tissue)
+            .iter()
+            .flatten()
+            .copied()
+            .fold(f64::INFINITY, f64::min),
         lambda_max_smooth: None,
     })
 }
@@ -555,17 +564,22 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         csv.push('\n');
     }
+    for k in knobs(preset) {
+        let cost = measure(inputs, &k.reference)?.wall_seconds;
+        csv.push_str(&format!("reference of {},{},,{cost},,,,,,,,,,\n", k.name, k.reference.label()));
+    }
     csv.push_str(
-        "\nscene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term\n",
+        "\nscene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge\n",
     );
     for (name, l) in &limits {
         csv.push_str(&format!(
-            "{name},{},{},{},{},{}\n",
+            "{name},{},{},{},{},{},{}\n",
             l.measured,
             l.unstable,
             l.lambda_max,
             2.0 / l.lambda_max,
-            l.lambda_max_smooth.map_or(String::new(), |x| x.to_string())
+            l.lambda_max_smooth.map_or(String::new(), |x| x.to_string()),
+            l.shortest_edge
         ));
     }
 
@@ -648,44 +662,34 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             };
             xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
         }
-        // Stability: the measured limit against 2/λ_max.
-        let pts_of = |smooth: bool| -> Vec<(f64, f64)> {
-            limits
-                .iter()
-                .filter_map(|(_, l)| {
-                    let lambda = if smooth { l.lambda_max_smooth? } else { l.lambda_max };
-                    (lambda > 0.0 && l.measured > 0.0).then(|| (log(2.0 / lambda), log(l.measured)))
-                })
-                .collect()
-        };
-        let (pts, smooth) = (pts_of(false), pts_of(true));
+        // Stability: the measured limit against 2/λ_max, one point per study scene. (Without the
+        // angle term λ_max is the same to 1e-9: the CSV has both.)
+        let pts: Vec<(&str, (f64, f64))> = limits
+            .iter()
+            .filter(|(_, l)| l.lambda_max > 0.0 && l.measured > 0.0)
+            .map(|(name, l)| (*name, (log(2.0 / l.lambda_max), log(l.measured))))
+            .collect();
         let (mut lo, mut hi) = (
-            pts.iter().chain(&smooth).flat_map(|p| [p.0, p.1]).fold(f64::INFINITY, f64::min).floor() - 0.2,
-            pts.iter().chain(&smooth).flat_map(|p| [p.0, p.1]).fold(f64::NEG_INFINITY, f64::max).ceil() + 0.2,
+            pts.iter().flat_map(|(_, p)| [p.0, p.1]).fold(f64::INFINITY, f64::min).floor() - 0.2,
+            pts.iter().flat_map(|(_, p)| [p.0, p.1]).fold(f64::NEG_INFINITY, f64::max).ceil() + 0.2,
         );
         if !(lo.is_finite() && hi.is_finite()) {
             (lo, hi) = (-4.0, 0.0);
         }
-        let curves = vec![
-            Curve {
-                label: "measured = 2/λ_max".into(),
-                color: BLACK,
-                points: vec![(lo, lo), (hi, hi)],
-                style: Style::Dashed,
-            },
-            Curve {
-                label: "study scenes, full model".into(),
-                color: KNOB_COLORS[0],
-                points: pts,
+        let mut curves = vec![Curve {
+            label: "measured = 2/λ_max".into(),
+            color: BLACK,
+            points: vec![(lo, lo), (hi, hi)],
+            style: Style::Dashed,
+        }];
+        for (i, (name, p)) in pts.iter().enumerate() {
+            curves.push(Curve {
+                label: name.to_string(),
+                color: KNOB_COLORS[i % KNOB_COLORS.len()],
+                points: vec![*p],
                 style: Style::Points,
-            },
-            Curve {
-                label: "λ_max without the one-sided angle term".into(),
-                color: KNOB_COLORS[1],
-                points: smooth,
-                style: Style::Points,
-            },
-        ];
+            });
+        }
         let axes = Axes {
             title: "e   Euler stability limit",
             x_desc: "log₁₀ 2/λ_max (power iteration)",

@@ -11,7 +11,26 @@
 //!
 //! Every relaxation is Euler at Δt = 10⁻³ with T1s on (restarted at Δt/2 if the stability guard
 //! trips, see [`crate::scene::Stage::halvings`]); k_p = 10, k_V = 100, h0 = 1.5 unless a sweep
-//! says otherwise. What `quick` trades is measured by the cost study (not yet).
+//! says otherwise.
+//!
+//! What `quick` trades, as measured by the cost study ([`super::cost`], `figures/cost.csv`: four
+//! study scenes × 3 seeds, errors of ensemble means, ± the standard error of the seed-paired
+//! differences):
+//!
+//! - relaxation t = 100 (paper 1000): |Δq_a| = 8·10⁻⁵, |Δq_b| = 2·10⁻⁵, Δρ = 0, |Δw/N| = 3·10⁻⁵
+//!   against t = 1000, at 38 % of the wall time (disorder generation included); on the front of
+//!   the relaxation-time knob (t = 30 already costs |Δq_b| = 2·10⁻³);
+//! - Δt = 10⁻³: a smaller Δt only changes the T1 sequence (|Δq_a| = 3·10⁻⁴ at 10⁻⁴, within its
+//!   noise) at 2.3 times the cost; Δt = 3·10⁻³ needs restarts in 9 of 12 runs and saves 10 %;
+//! - disorder t_d = 100 (paper 1000): the dominant error, |Δq_a| = 5·10⁻³ ± 7·10⁻³,
+//!   |Δq_b| = 9·10⁻³ ± 2·10⁻², Δρ = 0.013 ± 0.014, |Δw/N| = 0.027 ± 0.064 — every one within its
+//!   seed noise — for a 14 times cheaper start (the quick preset's point: 5.2 s per scene against
+//!   75 s for the paper protocol on the same 144 cells);
+//! - 12 × 12 cells (paper 32 × 32): against 1024 cells at the quick protocol, |Δq_a| = 7·10⁻³ ±
+//!   6·10⁻³, |Δq_b| = 0.014 ± 0.011, |Δw/N| = 0.05 ± 0.04 at 1/13 of the time.
+//!
+//! The quick point is on the study's Pareto front for ρ and w/N; for q_a and q_b it lies within
+//! the seed noise of the smoke point, so 3 seeds do not order the two.
 
 use super::Preset;
 use crate::dynamics::T1Settings;
