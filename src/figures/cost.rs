@@ -174,7 +174,7 @@ pub fn knobs(preset: Preset) -> Vec<Knob> {
             vec![
                 Knob {
                     name: "relaxation time",
-                    points: [10.0, 30.0, 100.0, 300.0]
+                    points: [10.0, 30.0, 100.0, 300.0, 2000.0]
                         .iter()
                         .map(|&t| Protocol { relax_time: t, ..reference })
                         .collect(),
