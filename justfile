@@ -33,7 +33,7 @@ disorder NX="32" NY="32" SIGMA="0.35" SEED="1":
 hard-case NAME="":
     cargo run --release -- hard-case {{NAME}}
 
-# The cost study (figures/cost.svg, .csv): error vs wall time, Pareto front, presets. quick: ~45 min on 2 cores.
+# The cost study (figures/cost.svg, .csv): error vs wall time, Pareto front, presets. quick: about 40 min on 2 cores.
 cost PRESET="quick":
     cargo run --release -- figure cost --preset {{PRESET}}
 
