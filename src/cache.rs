@@ -127,16 +127,18 @@ impl RunCache {
 
     /// Wall time recorded with a scene's entry, if the entry exists and recorded one.
     pub fn wall_seconds(&self, scene: &Scene) -> Option<f64> {
-        let text = std::fs::read_to_string(self.run_path(scene)).ok()?;
+        Self::recorded_wall(&self.run_path(scene))
+    }
+
+    fn recorded_wall(path: &Path) -> Option<f64> {
+        let text = std::fs::read_to_string(path).ok()?;
         let e: Entry<serde::de::IgnoredAny, serde::de::IgnoredAny> = serde_json::from_str(&text).ok()?;
         e.wall_seconds
     }
 
     /// Wall time recorded with a disorder tissue's entry, if present.
     pub fn tissue_wall_seconds(&self, source: &TissueSource) -> Option<f64> {
-        let text = std::fs::read_to_string(self.tissue_path(source)).ok()?;
-        let e: Entry<serde::de::IgnoredAny, serde::de::IgnoredAny> = serde_json::from_str(&text).ok()?;
-        e.wall_seconds
+        Self::recorded_wall(&self.tissue_path(source))
     }
 
     /// Wall time of a scene's run plus everything it started from (a disorder tissue, another

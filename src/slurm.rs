@@ -102,6 +102,16 @@ pub struct ArrayChunk {
     pub time: String,
 }
 
+/// Wall time per task for jobs of the given largest work: the override, or the estimate.
+fn task_time(max_work: f64, o: &SlurmOptions) -> String {
+    o.time.clone().unwrap_or_else(|| slurm_time(max_work * o.seconds_per_work * o.safety + MARGIN_SECONDS))
+}
+
+/// Largest work among plan lines.
+fn max_work(lines: &[crate::plan::PlanLine]) -> f64 {
+    lines.iter().map(|l| l.job.work()).fold(0.0, f64::max)
+}
+
 /// Splits a plan into arrays: by level, at most `max_array` tasks each, with the time per task.
 pub fn chunks(plan: &Plan, o: &SlurmOptions) -> Vec<ArrayChunk> {
     let mut out = Vec::new();
@@ -109,10 +119,7 @@ pub fn chunks(plan: &Plan, o: &SlurmOptions) -> Vec<ArrayChunk> {
         let mut start = range.start;
         while start < range.end {
             let end = (start + o.max_array).min(range.end);
-            let time = o.time.clone().unwrap_or_else(|| {
-                let work = plan.lines[start..end].iter().map(|l| l.job.work()).fold(0.0, f64::max);
-                slurm_time(work * o.seconds_per_work * o.safety + MARGIN_SECONDS)
-            });
+            let time = task_time(max_work(&plan.lines[start..end]), o);
             out.push(ArrayChunk { level, offset: start, tasks: end - start, time });
             start = end;
         }
@@ -182,14 +189,7 @@ pub fn write_scripts(
     if !plan.is_empty() {
         let _ = writeln!(s, "#SBATCH --array=0-{}%{}", plan.len() - 1, o.max_parallel);
     }
-    let whole = o.time.clone().unwrap_or_else(|| {
-        chunks
-            .iter()
-            .map(|c| c.time.clone())
-            .max_by_key(|t| time_minutes(t))
-            .unwrap_or_else(|| slurm_time(MARGIN_SECONDS))
-    });
-    let _ = writeln!(s, "#SBATCH --time={whole}");
+    let _ = writeln!(s, "#SBATCH --time={}", task_time(max_work(&plan.lines), o));
     let _ = writeln!(s, "#SBATCH --mem={}", o.mem);
     let _ = writeln!(s, "#SBATCH --ntasks=1");
     let _ = writeln!(s, "#SBATCH --cpus-per-task=1");
@@ -284,22 +284,6 @@ fn shell_single(s: &str) -> String {
     format!("'{}'", s.replace('\'', "'\\''"))
 }
 
-/// Minutes of a `D-HH:MM:SS` / `HH:MM:SS` time as written by [`slurm_time`] (for comparisons).
-fn time_minutes(t: &str) -> u64 {
-    let (days, rest) = match t.split_once('-') {
-        Some((d, r)) => (d.parse().unwrap_or(0), r),
-        None => (0u64, t),
-    };
-    let parts: Vec<u64> = rest.split(':').map(|x| x.parse().unwrap_or(0)).collect();
-    let (h, m) = match parts.as_slice() {
-        [h, m, _] => (*h, *m),
-        [m] => (0, *m),
-        [m, _] => (0, *m),
-        _ => (0, 0),
-    };
-    days * 1440 + h * 60 + m
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,7 +294,5 @@ mod tests {
         assert_eq!(slurm_time(61.0), "00:02:00");
         assert_eq!(slurm_time(3600.0), "01:00:00");
         assert_eq!(slurm_time(90_000.0), "1-01:00:00");
-        assert_eq!(time_minutes("1-01:00:00"), 1500);
-        assert_eq!(time_minutes("00:02:00"), 2);
     }
 }
