@@ -209,20 +209,23 @@ impl RunCache {
         on_done: &(dyn Fn() + Sync),
     ) -> Result<Vec<RunResult>> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().context("thread pool")?;
-        // Shared initial tissues first, once each, innermost first: disorder tissues, then the
-        // scenes whose end states other scenes start from.
-        let mut levels: Vec<Vec<&TissueSource>> = vec![Vec::new(), Vec::new()];
-        fn collect<'a>(src: &'a TissueSource, levels: &mut Vec<Vec<&'a TissueSource>>) {
-            match src {
-                TissueSource::Disorder(_) if !levels[0].contains(&src) => levels[0].push(src),
-                TissueSource::Relaxed { scene } => {
-                    collect(&scene.tissue, levels);
-                    if !levels[1].contains(&src) {
-                        levels[1].push(src);
-                    }
-                }
-                _ => {}
+        // Shared initial tissues first, once each, innermost first: disorder tissues (depth 0),
+        // then the scenes whose end states other scenes start from, by nesting depth, so that no
+        // two threads make the same inner state.
+        let mut levels: Vec<Vec<&TissueSource>> = Vec::new();
+        fn collect<'a>(src: &'a TissueSource, levels: &mut Vec<Vec<&'a TissueSource>>) -> Option<usize> {
+            let depth = match src {
+                TissueSource::Disorder(_) => 0,
+                TissueSource::Relaxed { scene } => collect(&scene.tissue, levels).map_or(1, |d| d + 1),
+                TissueSource::Honeycomb { .. } => return None,
+            };
+            if levels.len() <= depth {
+                levels.resize_with(depth + 1, Vec::new);
             }
+            if !levels[depth].contains(&src) {
+                levels[depth].push(src);
+            }
+            Some(depth)
         }
         for s in scenes {
             collect(&s.tissue, &mut levels);

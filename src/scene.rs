@@ -170,6 +170,12 @@ pub enum Integrator {
         /// Iteration budget.
         #[serde(default = "max_steps")]
         max_steps: u64,
+        /// In a mechanics protocol's fixed-topology relaxations: a FIRE run that stalls short of
+        /// `ftol` (no closing edge left to hold) or spends its budget ends with the state it
+        /// reached instead of failing; its `max_force` says how far it got. For the cost study,
+        /// where a stall is a result. (Scene stages have [`Stage::allow_unconverged`].)
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        allow_unconverged: bool,
     },
 }
 
@@ -356,7 +362,7 @@ impl Scene {
                 Integrator::Euler { dt, time } => {
                     EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
                 }
-                Integrator::Fire { ftol, max_steps } => {
+                Integrator::Fire { ftol, max_steps, .. } => {
                     FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?
                 }
             }
@@ -366,7 +372,7 @@ impl Scene {
                 Integrator::Euler { dt, time } => {
                     EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
                 }
-                Integrator::Fire { ftol, max_steps } => {
+                Integrator::Fire { ftol, max_steps, .. } => {
                     FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?;
                     if st.t1.is_some() {
                         return Err(StateError::OutOfRange {

@@ -30,18 +30,22 @@ fn smoke_study_trends_are_monotone_and_the_stability_limit_matches_the_hessian()
     let pts = points(&inputs).unwrap();
     let names: Vec<&str> = knobs(Preset::Smoke).iter().map(|k| k.name).collect();
     assert_eq!(names, ["Euler Δt (t = 20)", "relaxation time", "FIRE tolerance"]);
-    // q_a, q_b and the energy per cell (ρ cannot change at fixed topology: its error is 0).
+    // q_a, q_b and the energy per cell (ρ cannot change at fixed topology: its error is 0), and
+    // the two Lewis slopes where Δt is not the knob: they are defined on the disordered scene
+    // alone (the ordered one has hexagons only), whose Δt = 4e-3 run restarts at 2e-3 and then
+    // equals the 2e-3 run.
     let qa_qb_w = [0, 1, 3];
+    let with_lewis = [0, 1, 3, 4, 5];
     // Δt = 4e-3 … 5e-4 against 1e-4: first-order convergence of Euler at a fixed time.
     let dt = by_knob(&pts, names[0]);
     assert_falls(&dt, &qa_qb_w, "Euler Δt");
     let ratio = dt[2].error[3] / dt[3].error[3];
     assert!((1.5..3.0).contains(&ratio), "halving Δt should about halve the error of w: ratio {ratio}");
     // t = 2 … 20 against t = 80.
-    assert_falls(&by_knob(&pts, names[1]), &qa_qb_w, "relaxation time");
+    assert_falls(&by_knob(&pts, names[1]), &with_lewis, "relaxation time");
     // FIRE tolerance 1e-2 … 1e-8 against 1e-11, each run converged to its tolerance.
     let fire = by_knob(&pts, names[2]);
-    assert_falls(&fire, &qa_qb_w, "FIRE tolerance");
+    assert_falls(&fire, &with_lewis, "FIRE tolerance");
     for p in &fire {
         assert!(p.fire_residual.unwrap() <= p.protocol.fire.unwrap(), "{p:?}");
     }
@@ -72,4 +76,30 @@ fn the_pareto_front_keeps_exactly_the_undominated_points() {
         let dominated = pts.iter().any(|q| q.0 <= p.0 && q.1 <= p.1 && q != p);
         assert_eq!(!dominated, front.contains(p), "{p:?}");
     }
+}
+
+/// The mechanics half at `smoke`: on one prepared tissue, the error of G falls with the
+/// relaxation time of the shear relaxations; every point is timed and finite.
+#[test]
+fn smoke_mechanics_study_error_of_g_falls_with_relaxation_time() {
+    use monolayer::figures::cost_mechanics as cm;
+    let dir = std::env::temp_dir().join(format!("monolayer-cost-mech-{}", std::process::id()));
+    let cache = RunCache::new(&dir);
+    let def = figure("cost_mechanics").unwrap();
+    let scenes = (def.scenes)(Preset::Smoke);
+    let results = cache.run_all(&scenes, 2, false, &|| {}).unwrap();
+    let inputs = Inputs { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
+    let (pts, reference) = cm::points(&inputs).unwrap();
+    let g = reference.values[0][0][0];
+    assert!(g > 100.0, "G/w0 at 3.95 is of order 300 (Fig. 3b): {g}");
+    let relax: Vec<&cm::Point> = pts.iter().filter(|p| p.knob == "relaxation time").collect();
+    assert_eq!(relax.len(), 4);
+    let e: Vec<f64> = relax.iter().map(|p| p.error[0]).collect();
+    assert!(e.windows(2).all(|w| w[1] < w[0]) && e[3] > 0.0, "error of G vs t = 1, 2, 5, 10: {e:?}");
+    for p in &pts {
+        assert!(p.wall_seconds > 0.0 && p.residual.is_finite(), "{p:?}");
+        assert!(p.error.iter().all(|x| x.is_finite()), "{p:?}");
+        assert!(p.noise.iter().all(|x| *x == 0.0), "one seed, one tissue: no noise: {p:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

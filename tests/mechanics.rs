@@ -26,7 +26,7 @@ fn regular_hexagonal_ape_lattice_has_the_analytic_shear_modulus() {
         let t = honeycomb(&HoneycombSpec { nx: 12, ny: 12, h0, jitter: 0.0, seed: 0 }).unwrap();
         let n = t.n_cells() as f64;
         let mut model = Model::ape_2d(&ape);
-        let how = Integrator::Fire { ftol: 1e-11, max_steps: 1_000_000 };
+        let how = Integrator::Fire { ftol: 1e-11, max_steps: 1_000_000, allow_unconverged: false };
         let r = pure_shear(&t, &mut model, &strains(), &how, true).unwrap();
         let l = l0(h0);
         let exact = |xi: f64| {
@@ -67,7 +67,7 @@ fn t1_barriers_of_equivalent_junctions_in_a_regular_honeycomb_agree() {
     let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 };
     let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0, jitter: 0.0, seed: 0 }).unwrap();
     let mut model = Model::monolayer(&p, h0);
-    let how = Integrator::Fire { ftol: 1e-10, max_steps: 1_000_000 };
+    let how = Integrator::Fire { ftol: 1e-10, max_steps: 1_000_000, allow_unconverged: false };
     let r = t1_barriers(&t, &mut model, 36, 1, &how, false).unwrap();
     // Group junctions by orientation (angle of the apical edge modulo π).
     let cols = t.columns();

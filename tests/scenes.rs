@@ -18,7 +18,7 @@ fn relax_scene(qa0: f64) -> Scene {
         rescale_h0: None,
         model: ModelSpec { kp: 10.0, kv: 100.0, qa0, small_angle: None, ape_2d: false },
         stages: vec![Stage {
-            integrator: Integrator::Fire { ftol: 1e-9, max_steps: 100_000 },
+            integrator: Integrator::Fire { ftol: 1e-9, max_steps: 100_000, allow_unconverged: false },
             t1: None,
             resolve_four_fold: false,
             halvings: 2,
@@ -156,7 +156,7 @@ fn mechanics_scenes_start_from_a_cached_end_state() {
         stages: Vec::new(),
         protocol: Some(Protocol::PureShear {
             strains: vec![0.99, 1.0, 1.01],
-            relax: Integrator::Fire { ftol: 1e-9, max_steps: 100_000 },
+            relax: Integrator::Fire { ftol: 1e-9, max_steps: 100_000, allow_unconverged: false },
         }),
     };
     assert_eq!(Scene::from_toml(&shear.to_toml()).unwrap(), shear, "{}", shear.to_toml());
@@ -170,11 +170,16 @@ fn mechanics_scenes_start_from_a_cached_end_state() {
     assert!(s.fit.g > 0.0 && s.points.iter().all(|q| q.relaxation.max_force <= 1e-9), "{s:?}");
     // Bad inputs.
     let mut bad = shear.clone();
-    bad.protocol =
-        Some(Protocol::PureShear { strains: vec![1.0], relax: Integrator::Fire { ftol: 1e-9, max_steps: 10 } });
+    bad.protocol = Some(Protocol::PureShear {
+        strains: vec![1.0],
+        relax: Integrator::Fire { ftol: 1e-9, max_steps: 10, allow_unconverged: false },
+    });
     assert!(bad.validate().unwrap_err().to_string().contains("protocol.strains"));
-    bad.protocol =
-        Some(Protocol::T1Barrier { junctions: 0, seed: 1, relax: Integrator::Fire { ftol: 1e-9, max_steps: 10 } });
+    bad.protocol = Some(Protocol::T1Barrier {
+        junctions: 0,
+        seed: 1,
+        relax: Integrator::Fire { ftol: 1e-9, max_steps: 10, allow_unconverged: false },
+    });
     assert!(bad.validate().unwrap_err().to_string().contains("protocol.junctions"));
     bad.protocol = None;
     assert!(bad.validate().unwrap_err().to_string().contains("stages"));

@@ -94,7 +94,7 @@ impl Protocol {
         if let Some(ftol) = self.fire {
             stage.resolve_four_fold = self.t1;
             s.stages.push(Stage {
-                integrator: Integrator::Fire { ftol, max_steps: 200_000 },
+                integrator: Integrator::Fire { ftol, max_steps: 200_000, allow_unconverged: false },
                 t1: None,
                 resolve_four_fold: false,
                 halvings: 0,
@@ -272,13 +272,27 @@ pub const FIGURE: FigureDef = FigureDef {
     timed: true,
 };
 
-/// The observables the study measures: name, label, value of a run.
-pub const OBSERVABLES: [(&str, &str); 4] =
-    [("qa", "mean qₐ"), ("qb", "mean q_b"), ("rho", "non-hexagonal fraction ρ"), ("w", "energy per cell w/N")];
+/// Number of observables of the study.
+pub const N_OBSERVABLES: usize = 6;
 
-fn observe(r: &RunResult) -> [f64; 4] {
+/// The observables the study measures: name, label. The Lewis laws enter through their fitted
+/// slope `s = 1/(6 − n0)` ([`crate::observables::LewisLaw`]), not n0 itself: near q_a0 = 3.81 the
+/// law is almost flat, `s → 0`, and n0 = 6 − 1/s diverges, so an error in n0 would measure
+/// nothing but its distance from the flat law.
+pub const OBSERVABLES: [(&str, &str); N_OBSERVABLES] = [
+    ("qa", "mean qₐ"),
+    ("qb", "mean q_b"),
+    ("rho", "non-hexagonal fraction ρ"),
+    ("w", "energy per cell w/N"),
+    ("lewis_a", "apical Lewis slope 1/(6 − n₀)"),
+    ("lewis_b", "basal Lewis slope 1/(6 − n₀)"),
+];
+
+/// The observables of a run; a Lewis slope is NaN on a tissue of hexagons only (no law).
+fn observe(r: &RunResult) -> Result<[f64; N_OBSERVABLES]> {
     let n = r.state.cells.len().max(1) as f64;
-    [r.shape.qa.mean, r.shape.qb.mean, r.shape.rho, r.energy / n]
+    let (apical, basal) = crate::observables::lewis_laws(&r.state.clone().into_tissue()?);
+    Ok([r.shape.qa.mean, r.shape.qb.mean, r.shape.rho, r.energy / n, apical.slope, basal.slope])
 }
 
 /// A protocol's measured ensemble: per study scene, mean and standard error of each observable,
@@ -288,7 +302,7 @@ pub struct Measured {
     /// The protocol.
     pub protocol: Protocol,
     /// `[scene][observable][seed]`: the observable of each run.
-    pub values: Vec<[Vec<f64>; 4]>,
+    pub values: Vec<[Vec<f64>; N_OBSERVABLES]>,
     /// Mean wall time per scene: runs plus the disorder tissues they need, divided by the runs.
     pub wall_seconds: f64,
     /// Runs that fell back to a smaller Δt (restarts after the stability guard tripped).
@@ -309,11 +323,13 @@ pub struct Point {
     pub protocol: Protocol,
     /// Wall seconds per scene.
     pub wall_seconds: f64,
-    /// Per observable: RMS over scenes of the ensemble-mean difference from the reference.
-    pub error: [f64; 4],
+    /// Per observable: RMS over scenes of the ensemble-mean difference from the reference. Scenes
+    /// where the observable is undefined (a Lewis slope without non-hexagonal cells) are left out;
+    /// NaN if it is undefined everywhere.
+    pub error: [f64; N_OBSERVABLES],
     /// Per observable: the noise of that difference (RMS over scenes of the standard error of the
     /// seed-paired differences). An error below twice its noise is not resolved.
-    pub noise: [f64; 4],
+    pub noise: [f64; N_OBSERVABLES],
     /// See [`Measured::halved`].
     pub halved: usize,
     /// See [`Measured::fire_residual`].
@@ -336,10 +352,11 @@ fn measure(inputs: &Inputs, p: &Protocol) -> Result<Measured> {
         let i = inputs.scenes.iter().position(|x| x == s).context("a study scene is missing")?;
         results.push(&inputs.results[i]);
     }
-    let values: Vec<[Vec<f64>; 4]> = results
-        .chunks(n_seeds)
-        .map(|chunk| std::array::from_fn(|k| chunk.iter().map(|r| observe(r)[k]).collect()))
-        .collect();
+    let mut values: Vec<[Vec<f64>; N_OBSERVABLES]> = Vec::new();
+    for chunk in results.chunks(n_seeds) {
+        let obs = chunk.iter().map(|r| observe(r)).collect::<Result<Vec<_>>>()?;
+        values.push(std::array::from_fn(|k| obs.iter().map(|o| o[k]).collect()));
+    }
     let mut wall = 0.0;
     let mut tissues: Vec<&crate::scene::TissueSource> = Vec::new();
     for s in &scenes {
@@ -360,11 +377,15 @@ fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Po
     // Differences are paired by seed (the same seed gives the same initial tissue wherever the
     // protocols share its generation), so the noise is the standard error of the paired
     // differences: what is left of the chaos of T1 sequences once the start is common.
-    let mut error = [0.0; 4];
-    let mut noise = [0.0; 4];
-    for k in 0..4 {
-        let (mut e2, mut n2) = (0.0, 0.0);
+    let mut error = [0.0; N_OBSERVABLES];
+    let mut noise = [0.0; N_OBSERVABLES];
+    for k in 0..N_OBSERVABLES {
+        let (mut e2, mut n2, mut defined) = (0.0, 0.0, 0usize);
         for (a, b) in m.values.iter().zip(&reference.values) {
+            if !a[k].iter().chain(&b[k]).all(|x| x.is_finite()) {
+                continue;
+            }
+            defined += 1;
             let d: Vec<f64> = a[k].iter().zip(&b[k]).map(|(x, y)| x - y).collect();
             let n = d.len() as f64;
             let mean = d.iter().sum::<f64>() / n;
@@ -376,9 +397,9 @@ fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Po
             e2 += mean * mean;
             n2 += se * se;
         }
-        let n = m.values.len().max(1) as f64;
-        error[k] = (e2 / n).sqrt();
-        noise[k] = (n2 / n).sqrt();
+        let n = defined as f64;
+        error[k] = if defined > 0 { (e2 / n).sqrt() } else { f64::NAN };
+        noise[k] = if defined > 0 { (n2 / n).sqrt() } else { f64::NAN };
     }
     Point {
         knob: knob.into(),
@@ -559,14 +580,19 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             p.halved,
             p.fire_residual.map_or(String::new(), |f| f.to_string())
         ));
-        for k in 0..4 {
+        for k in 0..N_OBSERVABLES {
             csv.push_str(&format!(",{},{}", p.error[k], p.noise[k]));
         }
         csv.push('\n');
     }
     for k in knobs(preset) {
         let cost = measure(inputs, &k.reference)?.wall_seconds;
-        csv.push_str(&format!("reference of {},{},,{cost},,,,,,,,,,\n", k.name, k.reference.label()));
+        csv.push_str(&format!(
+            "reference of {},{},,{cost},,{}\n",
+            k.name,
+            k.reference.label(),
+            ",".repeat(2 * N_OBSERVABLES)
+        ));
     }
     csv.push_str(
         "\nscene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge\n",
@@ -586,9 +612,9 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
     let log = |x: f64| x.max(1e-300).log10();
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1500, 1000)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (2000, 1000)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((2, 3));
+        let areas = root.split_evenly((2, 4));
         let knob_names: Vec<&str> = knobs(preset).iter().map(|k| k.name).collect();
         let xs: Vec<f64> = points.iter().map(|p| log(p.wall_seconds)).collect();
         let mut x_range = (
@@ -611,8 +637,11 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             };
             let mut curves = Vec::new();
             for (i, kn) in knob_names.iter().enumerate() {
-                let pts: Vec<(f64, f64)> =
-                    points.iter().filter(|p| p.knob == *kn).map(|p| (log(p.wall_seconds), log(p.error[k]))).collect();
+                let pts: Vec<(f64, f64)> = points
+                    .iter()
+                    .filter(|p| p.knob == *kn && p.error[k] > 0.0)
+                    .map(|p| (log(p.wall_seconds), log(p.error[k])))
+                    .collect();
                 curves.push(Curve {
                     label: if k == 0 { kn.to_string() } else { String::new() },
                     color: KNOB_COLORS[i % KNOB_COLORS.len()],
@@ -641,7 +670,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
                 style: Style::Dashed,
             });
             for (pname, _) in preset_protocols(preset) {
-                if let Some(p) = points.iter().find(|p| p.knob == pname) {
+                if let Some(p) = points.iter().find(|p| p.knob == pname && p.error[k] > 0.0) {
                     curves.push(Curve {
                         label: format!("{pname} preset"),
                         color: if pname == "quick" { RGBColor(220, 0, 120) } else { RGBColor(0, 170, 170) },
@@ -691,7 +720,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             });
         }
         let axes = Axes {
-            title: "e   Euler stability limit",
+            title: "g   Euler stability limit",
             x_desc: "log₁₀ 2/λ_max (power iteration)",
             y_desc: "log₁₀ largest stable Δt (√2 ladder)",
             x_range: (lo, hi),
@@ -699,7 +728,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             reference_lines: false,
             legend: SeriesLabelPosition::UpperLeft,
         };
-        xy_panel(&areas[4], &axes, &curves).map_err(plot_error)?;
+        xy_panel(&areas[N_OBSERVABLES], &axes, &curves).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
     Ok((svg, csv))

@@ -40,38 +40,43 @@ impl MechanicsSweep {
     /// The matched 2D APE model on the disordered tissue (the contrast of SPEC §8 claim 11).
     pub const APE_2D: Self = Self { ape_2d: true, ..Self::DISORDERED };
 
-    fn disorder(&self, preset: Preset) -> DisorderSpec {
-        let time = match preset {
-            Preset::Paper => 1000.0,
-            Preset::Quick => 100.0,
-            Preset::Smoke => 10.0,
-        };
+    fn disorder(&self, p: &MechanicsProtocol) -> DisorderSpec {
         let sigma = if self.ordered { super::sweep::SIGMA_ORDERED } else { SIGMA_MECHANICS };
-        DisorderSpec { time, sigma, ..DisorderSpec::paper(12, 12, 1) }
+        DisorderSpec { time: p.disorder_time, sigma, ..DisorderSpec::paper(12, 12, p.seed) }
     }
 
     /// The preparation scene at one q_a0.
     pub fn preparation(&self, preset: Preset, qa0: f64) -> Scene {
-        let (dt, time) = match preset {
-            Preset::Paper => (1e-4, 1000.0),
-            Preset::Quick => (1e-3, 100.0),
-            Preset::Smoke => (1e-3, 5.0),
-        };
+        self.preparation_with(&MechanicsProtocol::of(preset), qa0)
+    }
+
+    /// The pure-shear scene at one q_a0.
+    pub fn shear(&self, preset: Preset, qa0: f64) -> Scene {
+        self.shear_with(&MechanicsProtocol::of(preset), qa0)
+    }
+
+    /// The T1-barrier scene at one q_a0.
+    pub fn barrier(&self, preset: Preset, qa0: f64) -> Scene {
+        self.barrier_with(&MechanicsProtocol::of(preset), qa0)
+    }
+
+    /// The preparation scene at one q_a0 under any protocol.
+    pub fn preparation_with(&self, p: &MechanicsProtocol, qa0: f64) -> Scene {
         Scene {
-            seed: 1,
-            tissue: TissueSource::Disorder(self.disorder(preset)),
+            seed: p.seed,
+            tissue: TissueSource::Disorder(self.disorder(p)),
             rescale_h0: (self.h0 != 1.5).then_some(self.h0),
             model: ModelSpec { kp: 10.0, kv: 100.0, qa0, small_angle: None, ape_2d: self.ape_2d },
             stages: vec![
                 Stage {
-                    integrator: Integrator::Euler { dt, time },
+                    integrator: p.t1_stage,
                     t1: Some(T1Settings::default()),
                     resolve_four_fold: true,
                     halvings: 2,
                     allow_unconverged: false,
                 },
                 Stage {
-                    integrator: relaxation(preset),
+                    integrator: p.preparation_relax,
                     t1: None,
                     resolve_four_fold: false,
                     halvings: 2,
@@ -82,10 +87,10 @@ impl MechanicsSweep {
         }
     }
 
-    fn measuring(&self, preset: Preset, qa0: f64, protocol: Protocol) -> Scene {
-        let prep = self.preparation(preset, qa0);
+    fn measuring(&self, p: &MechanicsProtocol, qa0: f64, protocol: Protocol) -> Scene {
+        let prep = self.preparation_with(p, qa0);
         Scene {
-            seed: 1,
+            seed: p.seed,
             tissue: TissueSource::Relaxed { scene: Box::new(prep.clone()) },
             rescale_h0: None,
             model: prep.model,
@@ -94,19 +99,55 @@ impl MechanicsSweep {
         }
     }
 
-    /// The pure-shear scene at one q_a0.
-    pub fn shear(&self, preset: Preset, qa0: f64) -> Scene {
-        self.measuring(preset, qa0, Protocol::PureShear { strains: strains(preset), relax: relaxation(preset) })
+    /// The pure-shear scene at one q_a0 under any protocol.
+    pub fn shear_with(&self, p: &MechanicsProtocol, qa0: f64) -> Scene {
+        self.measuring(p, qa0, Protocol::PureShear { strains: p.strains.clone(), relax: p.relax })
     }
 
-    /// The T1-barrier scene at one q_a0.
-    pub fn barrier(&self, preset: Preset, qa0: f64) -> Scene {
-        let junctions = match preset {
-            Preset::Paper => 44,
-            Preset::Quick => 8,
-            Preset::Smoke => 4,
+    /// The T1-barrier scene at one q_a0 under any protocol.
+    pub fn barrier_with(&self, p: &MechanicsProtocol, qa0: f64) -> Scene {
+        self.measuring(p, qa0, Protocol::T1Barrier { junctions: p.junctions, seed: p.seed, relax: p.relax })
+    }
+}
+
+/// Everything but the sweep and q_a0 that sets a mechanics run's cost and accuracy: the presets'
+/// choices ([`MechanicsProtocol::of`]) and the cost study's knobs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MechanicsProtocol {
+    /// Seed of the disorder tissue, the scenes and the junction sample.
+    pub seed: u64,
+    /// Disorder-generation time of the initial tissue.
+    pub disorder_time: f64,
+    /// The preparation's stage with T1s (then every 4-fold column is resolved).
+    pub t1_stage: Integrator,
+    /// The preparation's fixed-topology stage. Shear and barrier runs relax their reference again
+    /// with [`Self::relax`], so this stage only sets where that relaxation starts.
+    pub preparation_relax: Integrator,
+    /// Every fixed-topology relaxation of the shear and barrier protocols.
+    pub relax: Integrator,
+    /// Strains ξ of the pure shear.
+    pub strains: Vec<f64>,
+    /// Junctions sampled for T1 barriers.
+    pub junctions: usize,
+}
+
+impl MechanicsProtocol {
+    /// A preset's protocol (see the module table), seed 1.
+    pub fn of(preset: Preset) -> Self {
+        let (disorder_time, dt, time, junctions) = match preset {
+            Preset::Paper => (1000.0, 1e-4, 1000.0, 44),
+            Preset::Quick => (100.0, 1e-3, 100.0, 8),
+            Preset::Smoke => (10.0, 1e-3, 5.0, 4),
         };
-        self.measuring(preset, qa0, Protocol::T1Barrier { junctions, seed: 1, relax: relaxation(preset) })
+        Self {
+            seed: 1,
+            disorder_time,
+            t1_stage: Integrator::Euler { dt, time },
+            preparation_relax: relaxation(preset),
+            relax: relaxation(preset),
+            strains: strains(preset),
+            junctions,
+        }
     }
 }
 

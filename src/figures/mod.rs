@@ -22,6 +22,7 @@
 //! Groups ([`GROUPS`]): `fig1` is Fig. 1 b–i.
 
 pub mod cost;
+pub mod cost_mechanics;
 pub mod fig1bc;
 pub mod fig1de;
 pub mod fig1fg;
@@ -122,7 +123,7 @@ pub const FIGURES: &[FigureDef] = &[
 ];
 
 /// Figures of the suite beyond the paper: the cost study (not in `all`: it is the expensive one).
-pub const EXTRA: &[FigureDef] = &[cost::FIGURE];
+pub const EXTRA: &[FigureDef] = &[cost::FIGURE, cost_mechanics::FIGURE];
 
 /// Names for several figures at once: `fig1` is the paper's Fig. 1 b–i, `all` every figure.
 pub const GROUPS: &[(&str, &[&str])] = &[("fig1", &["fig1bc", "fig1de", "fig1fg", "fig1hi"])];

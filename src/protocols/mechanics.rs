@@ -65,7 +65,8 @@ pub struct FixedRelaxation {
 /// energy differs from the boundary minimum by at most `|F| · HELD`. At convergence every tie is
 /// checked: if the force pulls its points apart (by more than `ftol`), the tie is released and
 /// FIRE resumes, so a short edge that wants to stay open is not kept closed. Up to 16 rounds; a
-/// stall without short edges is an error.
+/// stall without short edges is an error, unless the integrator allows ending unconverged
+/// (`allow_unconverged`), when the state reached is returned with its `max_force`.
 pub fn relax_fixed(
     tissue: &mut Tissue,
     model: &mut Model,
@@ -73,7 +74,7 @@ pub fn relax_fixed(
     prismatic: bool,
 ) -> anyhow::Result<FixedRelaxation> {
     let mut out = FixedRelaxation::default();
-    let (ftol, max_steps) = match *how {
+    let (ftol, max_steps, allow_unconverged) = match *how {
         Integrator::Euler { dt, time } => {
             // At fixed topology a closing edge makes the energy non-monotone at its cusp (Euler
             // chatters there with rises of order F²Δt: measured after a 2D T1 resolution whose
@@ -111,7 +112,7 @@ pub fn relax_fixed(
             }
             unreachable!("the last attempt returns")
         }
-        Integrator::Fire { ftol, max_steps } => (ftol, max_steps),
+        Integrator::Fire { ftol, max_steps, allow_unconverged } => (ftol, max_steps, allow_unconverged),
     };
     let settings = FireSettings { ftol, max_steps, ..FireSettings::default() };
     let mut ties: Vec<Tie> = Vec::new();
@@ -126,23 +127,33 @@ pub fn relax_fixed(
                 out.max_force = report.max_force;
                 let opening = opening_ties(tissue, model, &ties, ftol);
                 if opening.is_empty() {
-                    out.tied = ties.len();
-                    out.collapsed =
-                        ties.iter().filter(|t| t.layer == 0 && ties.contains(&Tie { layer: 1, ..**t })).count();
-                    return Ok(out);
+                    return Ok(held(out, &ties));
                 }
                 ties.retain(|t| !opening.contains(t));
             }
-            Err(DynamicsError::NotConverged { steps, .. }) => {
+            Err(DynamicsError::NotConverged { steps, max_force, .. }) => {
                 out.steps += steps;
                 if close_short_edges(tissue, &mut ties, prismatic) == 0 {
+                    if allow_unconverged {
+                        return Ok(FixedRelaxation { max_force, ..held(out, &ties) });
+                    }
                     return Err(run.unwrap_err().into());
                 }
             }
             Err(e) => return Err(e.into()),
         }
     }
+    if allow_unconverged {
+        let max_force = model.evaluation(tissue).max_force();
+        return Ok(FixedRelaxation { max_force, ..held(out, &ties) });
+    }
     anyhow::bail!("fixed-topology relaxation: edges kept closing and opening after 16 rounds")
+}
+
+/// `out` with the counts of held edges and junctions of `ties`.
+fn held(out: FixedRelaxation, ties: &[Tie]) -> FixedRelaxation {
+    let collapsed = ties.iter().filter(|t| t.layer == 0 && ties.contains(&Tie { layer: 1, ..**t })).count();
+    FixedRelaxation { tied: ties.len(), collapsed, ..out }
 }
 
 /// The image offset of column `b` seen from column `a` across a junction between them.
