@@ -22,6 +22,11 @@ use std::path::{Path, PathBuf};
 /// every cached run is recomputed. (The crate version is part of the key as well.)
 pub const PHYSICS_VERSION: u32 = 3;
 
+/// Version of FIRE's fixed-topology handling ([`crate::protocols::mechanics::relax_fixed`]),
+/// part of the key of every scene that minimises with FIRE (and only of those, so that a change
+/// here does not invalidate the Euler runs): 2 since mid-height edges are held as well.
+pub const FIRE_VERSION: u32 = 2;
+
 /// FNV-1a, 64 bit: a stable hash (unlike `std`'s, it is specified and never changes).
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -69,7 +74,11 @@ impl RunCache {
 
     /// The key of a scene.
     pub fn key(scene: &Scene) -> String {
-        Self::key_of(&scene.to_toml())
+        let mut text = scene.to_toml();
+        if scene.uses_fire() {
+            text.push_str(&format!("\nfire {FIRE_VERSION}\n"));
+        }
+        Self::key_of(&text)
     }
 
     /// Path of a scene's entry.

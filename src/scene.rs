@@ -300,6 +300,20 @@ impl Scene {
         Ok(s)
     }
 
+    /// Whether any stage, the protocol, or a scene this one starts from minimises with FIRE.
+    pub fn uses_fire(&self) -> bool {
+        let fire = |i: &Integrator| matches!(i, Integrator::Fire { .. });
+        let protocol = match &self.protocol {
+            Some(Protocol::PureShear { relax, .. }) | Some(Protocol::T1Barrier { relax, .. }) => fire(relax),
+            None => false,
+        };
+        let source = match &self.tissue {
+            TissueSource::Relaxed { scene } => scene.uses_fire(),
+            _ => false,
+        };
+        protocol || source || self.stages.iter().any(|s| fire(&s.integrator))
+    }
+
     /// The scene as TOML (the canonical text its cache key hashes).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scene is plain data")

@@ -5,6 +5,7 @@
 use monolayer::cache::RunCache;
 use monolayer::figures::cost::{knobs, pareto_front, points, stability_limits, Point};
 use monolayer::figures::{figure, Inputs, Preset};
+use monolayer::scene::Integrator;
 
 fn by_knob<'a>(points: &'a [Point], name: &str) -> Vec<&'a Point> {
     points.iter().filter(|p| p.knob == name).collect()
@@ -78,10 +79,11 @@ fn the_pareto_front_keeps_exactly_the_undominated_points() {
     }
 }
 
-/// The mechanics half at `smoke`: on one prepared tissue, the error of G falls with the
-/// relaxation time of the shear relaxations; every point is timed and finite.
+/// The mechanics half at `smoke`: on one prepared tissue, the errors of G and of the mean barrier
+/// fall with the Euler relaxation time and with the FIRE tolerance, FIRE converges to each
+/// tolerance (closing edges held), and every point is timed and finite.
 #[test]
-fn smoke_mechanics_study_error_of_g_falls_with_relaxation_time() {
+fn smoke_mechanics_study_errors_fall_with_relaxation_time_and_fire_tolerance() {
     use monolayer::figures::cost_mechanics as cm;
     let dir = std::env::temp_dir().join(format!("monolayer-cost-mech-{}", std::process::id()));
     let cache = RunCache::new(&dir);
@@ -92,10 +94,22 @@ fn smoke_mechanics_study_error_of_g_falls_with_relaxation_time() {
     let (pts, reference) = cm::points(&inputs).unwrap();
     let g = reference.values[0][0][0];
     assert!(g > 100.0, "G/w0 at 3.95 is of order 300 (Fig. 3b): {g}");
-    let relax: Vec<&cm::Point> = pts.iter().filter(|p| p.knob == "relaxation time").collect();
-    assert_eq!(relax.len(), 4);
-    let e: Vec<f64> = relax.iter().map(|p| p.error[0]).collect();
-    assert!(e.windows(2).all(|w| w[1] < w[0]) && e[3] > 0.0, "error of G vs t = 1, 2, 5, 10: {e:?}");
+    assert!(reference.residual <= 1e-10, "the reference is converged: {}", reference.residual);
+    // G (observable 0) along both knobs; the mean barrier (3) along the FIRE tolerance only:
+    // Euler's 4-fold states end near other held-edge configurations than FIRE's (its error in
+    // δw is ~10⁻² w0 and not monotone in t at smoke), which the quick study shows too.
+    for (knob, n, observables) in [("Euler relaxation time", 5, &[0][..]), ("FIRE tolerance", 4, &[0, 3][..])] {
+        let pts: Vec<&cm::Point> = pts.iter().filter(|p| p.knob == knob).collect();
+        assert_eq!(pts.len(), n);
+        for &k in observables {
+            let e: Vec<f64> = pts.iter().map(|p| p.error[k]).collect();
+            assert!(e.windows(2).all(|w| w[1] < w[0]) && e[n - 1] > 0.0, "{knob}: error of observable {k}: {e:?}");
+        }
+    }
+    for p in pts.iter().filter(|p| p.knob == "FIRE tolerance") {
+        let Integrator::Fire { ftol, .. } = p.relax else { panic!("{p:?}") };
+        assert!(p.residual <= ftol, "FIRE converged to its tolerance: {p:?}");
+    }
     for p in &pts {
         assert!(p.wall_seconds > 0.0 && p.residual.is_finite(), "{p:?}");
         assert!(p.error.iter().all(|x| x.is_finite()), "{p:?}");

@@ -85,71 +85,87 @@ pub fn fire(
     fire_tied(tissue, model, s, observer, &[])
 }
 
-/// Points of one layer that move as one body: a closed apical or basal edge (see
+/// A held junction edge: a linear constraint that keeps the offset between two columns' points
+/// fixed while the rest of the tissue relaxes (see
 /// [`crate::protocols::mechanics::relax_fixed`]).
+///
+/// - `layer` 0: the apical points move as one (a closed apical edge);
+/// - `layer` 1: the basal points move as one (a closed basal edge);
+/// - `layer` 2: the *mid-height* points `(apical + basal)/2` move as one. The two columns then
+///   cross at mid-height: the lateral face is twisted so that its two lateral edges meet at the
+///   face centre, where two of its four triangles have zero area and the lateral energy has a
+///   cusp (the third kind of closing edge, besides the apical and the basal one).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Tie {
     /// The two columns.
     pub cols: [u32; 2],
-    /// 0: apical points, 1: basal points.
+    /// 0: apical points, 1: basal points, 2: mid-height points.
     pub layer: usize,
 }
 
-/// The clusters of tied points: `(layer, columns)`, columns ascending, from the ties by
-/// union-find. Built once per minimisation (the ties do not change within one).
-fn tie_clusters(ties: &[Tie]) -> Vec<(usize, Vec<u32>)> {
+/// The ties as an orthonormal basis of constraint normals, the same for both in-plane axes:
+/// sparse rows over the variables `2·column + side` (side 0 apical, 1 basal). Dependent ties (a
+/// cycle, or apical, basal and mid-height of one junction) add nothing. Built once per
+/// minimisation (the ties do not change within one).
+fn tie_basis(ties: &[Tie]) -> Vec<Vec<(usize, f64)>> {
     use std::collections::BTreeMap;
-    fn root(p: &BTreeMap<u32, u32>, x: u32) -> u32 {
-        let mut r = x;
-        while let Some(&q) = p.get(&r) {
-            if q == r {
-                break;
-            }
-            r = q;
+    let mut basis: Vec<BTreeMap<usize, f64>> = Vec::new();
+    for t in ties {
+        let (p, q) = (2 * t.cols[0] as usize, 2 * t.cols[1] as usize);
+        let mut row: BTreeMap<usize, f64> = BTreeMap::new();
+        let sides: &[usize] = match t.layer {
+            0 => &[0],
+            1 => &[1],
+            _ => &[0, 1],
+        };
+        for &side in sides {
+            *row.entry(q + side).or_default() += 1.0;
+            *row.entry(p + side).or_default() -= 1.0;
         }
-        r
+        let norm0 = row.values().map(|x| x * x).sum::<f64>().sqrt();
+        // Gram–Schmidt, twice for orthogonality to rounding.
+        for _ in 0..2 {
+            for b in &basis {
+                let d: f64 = b.iter().map(|(k, x)| x * row.get(k).copied().unwrap_or(0.0)).sum();
+                for (k, x) in b {
+                    *row.entry(*k).or_default() -= d * x;
+                }
+            }
+        }
+        let norm = row.values().map(|x| x * x).sum::<f64>().sqrt();
+        if norm > 1e-9 * norm0 {
+            row.values_mut().for_each(|x| *x /= norm);
+            row.retain(|_, x| *x != 0.0);
+            basis.push(row);
+        }
     }
-    let mut out = Vec::new();
-    for layer in 0..2 {
-        let mut parent: BTreeMap<u32, u32> = BTreeMap::new();
-        for t in ties.iter().filter(|t| t.layer == layer) {
-            for c in t.cols {
-                parent.entry(c).or_insert(c);
-            }
-            let (a, b) = (root(&parent, t.cols[0]), root(&parent, t.cols[1]));
-            if a != b {
-                parent.insert(a.max(b), a.min(b));
-            }
-        }
-        let mut clusters: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
-        for &c in parent.keys() {
-            clusters.entry(root(&parent, c)).or_default().push(c);
-        }
-        out.extend(clusters.into_values().map(|m| (layer, m)));
-    }
-    out
+    basis.into_iter().map(|b| b.into_iter().collect()).collect()
 }
 
-/// Replaces the gradient of every cluster of tied points by the cluster mean, so that tied
-/// points (starting at rest) get identical velocities and keep their offsets.
-fn apply_ties(grad: &mut [[f64; 4]], clusters: &[(usize, Vec<u32>)]) {
-    for (layer, members) in clusters {
-        let o = 2 * layer;
-        let mut sum = [0.0; 2];
-        for &c in members {
-            sum[0] += grad[c as usize][o];
-            sum[1] += grad[c as usize][o + 1];
-        }
-        let k = members.len() as f64;
-        for &c in members {
-            grad[c as usize][o] = sum[0] / k;
-            grad[c as usize][o + 1] = sum[1] / k;
+/// Projects the gradient onto the motions that keep every tie: removes its component along each
+/// constraint normal, per in-plane axis. For rigid ties alone this replaces a cluster's gradients
+/// by their mean, so tied points (starting at rest) keep their offsets.
+fn apply_ties(grad: &mut [[f64; 4]], basis: &[Vec<(usize, f64)>]) {
+    for row in basis {
+        for axis in 0..2 {
+            let at = |v: usize| (v / 2, 2 * (v % 2) + axis);
+            let d: f64 = row
+                .iter()
+                .map(|&(v, x)| {
+                    let (c, k) = at(v);
+                    x * grad[c][k]
+                })
+                .sum();
+            for &(v, x) in row {
+                let (c, k) = at(v);
+                grad[c][k] -= d * x;
+            }
         }
     }
 }
 
-/// [`fire`] with some points tied into rigid clusters (their gradients averaged): the
-/// minimisation is then over the positions that keep every tie's offset.
+/// [`fire`] with some junction edges held ([`Tie`]: their gradients projected onto the motions
+/// that keep every tie): the minimisation is then over the positions that keep every tie's offset.
 pub fn fire_tied(
     tissue: &mut Tissue,
     model: &mut Model,
@@ -159,7 +175,7 @@ pub fn fire_tied(
 ) -> Result<RelaxReport, DynamicsError> {
     let n = tissue.n_columns();
     let mut v = vec![[0.0f64; 4]; n];
-    let clusters = tie_clusters(ties);
+    let clusters = tie_basis(ties);
     let mut eval = Evaluation::default();
     model.evaluate(tissue, &mut eval);
     apply_ties(&mut eval.gradient, &clusters);

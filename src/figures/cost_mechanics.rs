@@ -6,20 +6,23 @@
 //! perimeter and volume parts G_p and G_v (the parts the paper calls "the limit of the numerical
 //! accuracy" at large q_a0, Fig. S6 h, i), and the mean barrier δw, all over w0.
 //!
-//! The *reference* is the paper's protocol with the shape study's Δt (disorder t_d = 1000, the T1
-//! stage Euler Δt = 10⁻³ for t = 1000, every fixed-topology relaxation Euler Δt = 10⁻³ for
-//! t = 1000), over three seeds. At fixed topology Euler's end point does not depend on Δt, only
-//! how far it gets in time t (the "Euler Δt" knob measures this), so the paper's Δt = 10⁻⁴ would
-//! buy nothing here at ten times the cost.
+//! The *reference* is the exact fixed-topology minimum, found by FIRE to max |F| ≤ 10⁻¹⁰ with
+//! closing edges held ([`crate::protocols::mechanics::relax_fixed`]), on the paper's preparation
+//! with the shape study's Δt (disorder t_d = 1000, the T1 stage Euler Δt = 10⁻³ for t = 1000,
+//! then Euler at fixed topology for t = 1000), over three seeds. The paper's own relaxation,
+//! Euler for t = 1000 per stage, is a point of the relaxation-time knob: Euler converges slowly
+//! along the soft modes and chatters at every cusp (a closing apical, basal or mid-height edge),
+//! so it is not the reference. At fixed topology Euler's end point does not depend on Δt, only
+//! on how far it gets in time t (the "Euler Δt" knob measures this), so the paper's Δt = 10⁻⁴
+//! would buy nothing here at ten times the cost.
 //!
 //! The *knobs* change only the fixed-topology relaxations of the shear and barrier protocols, on
-//! the reference preparation of seed 1: relaxation time per stage, Euler Δt at t = 20, and FIRE
-//! to a force tolerance (allowed to end where it stalls; the residual force is in the CSV).
-//! Every knob point starts from the same prepared tissue and contracts the same junctions, so its
-//! error is deterministic: no seed noise. The *presets* (`smoke`, `quick`) change the preparation
-//! too (shorter disorder generation and T1 stage), so their tissues differ from the reference's:
-//! they are compared over the three seeds, with the standard error of the seed-paired differences
-//! as the noise.
+//! the reference preparation of seed 1: Euler relaxation time per stage, Euler Δt at t = 20, and
+//! FIRE to a force tolerance. Every knob point starts from the same prepared tissue and contracts
+//! the same junctions, so its error is deterministic: no seed noise. The *presets* (`smoke`,
+//! `quick`) change the preparation too (shorter disorder generation and T1 stage), so their
+//! tissues differ from the reference's: they are compared over the three seeds, with the standard
+//! error of the seed-paired differences as the noise.
 //!
 //! Wall time per scene is what the cache recorded for everything a G and a mean δw at one q_a0
 //! cost: the disorder tissue, the preparation, the shear and the barrier runs (single thread,
@@ -27,8 +30,8 @@
 //!
 //! | study preset | reference | knobs | seeds (reference, presets) |
 //! | --- | --- | --- | --- |
-//! | `quick` | above | t = 10 … 500; Δt = 10⁻⁴ … 4·10⁻³ at t = 20; FIRE 10⁻² … 10⁻⁸ | 3 |
-//! | `smoke` | t_d = 10, T1 stage t = 5, relaxations t = 20, 5 strains, 2 junctions, q_a0 = 3.95 | t = 1, 2, 5, 10; FIRE 10⁻¹ … 10⁻⁴ | 1 |
+//! | `quick` | above | Euler t = 10 … 1000; Δt = 10⁻⁴ … 4·10⁻³ at t = 20; FIRE 10⁻² … 10⁻⁸ | 3 |
+//! | `smoke` | t_d = 10, T1 stage t = 5, FIRE 10⁻¹⁰, 5 strains, 2 junctions, q_a0 = 3.95 | Euler t = 1 … 20; FIRE 10⁻² … 10⁻⁸ | 1 |
 //! | `paper` | as `quick` | as `quick` | 3 |
 
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
@@ -60,7 +63,12 @@ fn euler(dt: f64, time: f64) -> Integrator {
 }
 
 fn fire(ftol: f64) -> Integrator {
-    Integrator::Fire { ftol, max_steps: 100_000, allow_unconverged: true }
+    Integrator::Fire { ftol, max_steps: 1_000_000, allow_unconverged: true }
+}
+
+/// The reference's relaxation: FIRE to 10⁻¹⁰ (a stall would show as its residual in the CSV).
+fn exact() -> Integrator {
+    fire(1e-10)
 }
 
 /// The reference protocol of a study preset with seed 1 (see the module table).
@@ -71,7 +79,7 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
             disorder_time: 10.0,
             t1_stage: euler(1e-3, 5.0),
             preparation_relax: euler(1e-3, 20.0),
-            relax: euler(1e-3, 20.0),
+            relax: exact(),
             strains: super::mech::strains(Preset::Smoke),
             junctions: 2,
         },
@@ -80,7 +88,7 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
             disorder_time: 1000.0,
             t1_stage: euler(1e-3, 1000.0),
             preparation_relax: euler(1e-3, 1000.0),
-            relax: euler(1e-3, 1000.0),
+            relax: exact(),
             strains: super::mech::strains(Preset::Quick),
             junctions: 8,
         },
@@ -100,13 +108,16 @@ pub struct Knob {
 pub fn knobs(preset: Preset) -> Vec<Knob> {
     match preset {
         Preset::Smoke => vec![
-            Knob { name: "relaxation time", relaxations: [1.0, 2.0, 5.0, 10.0].map(|t| euler(1e-3, t)).to_vec() },
-            Knob { name: "FIRE tolerance", relaxations: [1e-1, 1e-2, 1e-3, 1e-4].map(fire).to_vec() },
+            Knob {
+                name: "Euler relaxation time",
+                relaxations: [1.0, 2.0, 5.0, 10.0, 20.0].map(|t| euler(1e-3, t)).to_vec(),
+            },
+            Knob { name: "FIRE tolerance", relaxations: [1e-2, 1e-4, 1e-6, 1e-8].map(fire).to_vec() },
         ],
         Preset::Quick | Preset::Paper => vec![
             Knob {
-                name: "relaxation time",
-                relaxations: [10.0, 20.0, 50.0, 100.0, 200.0, 500.0].map(|t| euler(1e-3, t)).to_vec(),
+                name: "Euler relaxation time",
+                relaxations: [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0].map(|t| euler(1e-3, t)).to_vec(),
             },
             Knob {
                 name: "Euler Δt (t = 20)",

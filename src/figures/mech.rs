@@ -153,11 +153,13 @@ impl MechanicsProtocol {
 
 /// The fixed-topology relaxation of a preset (stated in every output through the scene).
 ///
-/// FIRE is not used for the 3D mechanics presets: on prepared disordered tissues it stalls
-/// (thousands of consecutive uphill steps at its smallest Δt) where no edge is closing, with
-/// |F| ≈ 0.2 on junctions of length 0.1 next to self-overlapping cells, where lateral faces are
-/// nearly folded (measured at h0 = 1, q_a0 = 3.95); Euler, the paper's integrator, goes on
-/// lowering the energy there. `quick` therefore runs Euler at Δt = 10⁻³ for t = 50.
+/// The presets relax by Euler, the paper's integrator; `quick` runs Δt = 10⁻³ for t = 50. FIRE
+/// used to stall on prepared disordered tissues (|F| ≈ 0.2 beside twisted lateral faces at
+/// q_a0 = 3.95); the stall was the mid-height cusp of two columns crossing, which
+/// [`crate::protocols::mechanics::relax_fixed`] now holds, and FIRE to 10⁻¹⁰ is the reference
+/// of the mechanics cost study ([`super::cost_mechanics`]), which measures what Euler t = 50
+/// costs in G and δw against it. Moving `quick` to FIRE is the next step (it changes every
+/// `quick` mechanics run).
 pub fn relaxation(preset: Preset) -> Integrator {
     match preset {
         Preset::Paper => Integrator::Euler { dt: 1e-4, time: 1000.0 },

@@ -48,6 +48,12 @@ pub struct FixedRelaxation {
     pub tied: usize,
     /// The Euler Δt used (`None` for FIRE).
     pub dt: Option<f64>,
+    /// FIRE: the largest force pulling a held edge open, over the edges kept held because, once
+    /// released, they closed again (their minimum lies at a separation below [`CLOSING`], on the
+    /// flank of the cusp, whose curvature FIRE's steps do not resolve). The energy is then above
+    /// the minimum by less than `opening × CLOSING`. Zero when no such edge is left.
+    #[serde(default)]
+    pub opening: f64,
 }
 
 /// A fixed-topology relaxation. `prismatic` keeps the basal layer a copy of the apical one
@@ -58,13 +64,17 @@ pub struct FixedRelaxation {
 /// cusp: no state has zero force, and FIRE stalls with the two points chattering around each
 /// other. (Euler, run for a fixed time as in the paper, chatters too, with an energy error of
 /// order `F²Δt`.) In the 3D model this happens on one side alone as well: an apical edge closing
-/// while its basal partner stays open. So when FIRE stalls, every edge shorter than [`CLOSING`]
-/// (apical and basal apart) is closed to [`HELD`] about its midpoint and its two points are tied
-/// ([`crate::dynamics::fire_tied`]: they move as one), and FIRE goes on. A junction held on both
+/// while its basal partner stays open; and at mid-height: two columns crossing there, so that
+/// the lateral face is twisted and two of its four triangles have zero area (measured: the stall
+/// of FIRE at |F| ≈ 0.1–0.4 on prepared disordered tissues at q_a0 = 3.95, `cargo run --release
+/// --example fire_stall`). So when FIRE stalls, every edge shorter than [`CLOSING`] (apical,
+/// basal and mid-height apart) is closed to [`HELD`] about its midpoint and held
+/// ([`crate::dynamics::fire_tied`]: a linear constraint keeps its offset), and FIRE goes on. A junction held on both
 /// sides is a 4-fold column in all but name. The tied problem is smooth, so FIRE converges; the
 /// energy differs from the boundary minimum by at most `|F| · HELD`. At convergence every tie is
 /// checked: if the force pulls its points apart (by more than `ftol`), the tie is released and
-/// FIRE resumes, so a short edge that wants to stay open is not kept closed. Up to 16 rounds; a
+/// FIRE resumes, so a short edge that wants to stay open is not kept closed; a tie released once
+/// that closes again stays held, its pull reported as [`FixedRelaxation::opening`]. Up to 16 rounds; a
 /// stall without short edges is an error, unless the integrator allows ending unconverged
 /// (`allow_unconverged`), when the state reached is returned with its `max_force`.
 pub fn relax_fixed(
@@ -116,6 +126,7 @@ pub fn relax_fixed(
     };
     let settings = FireSettings { ftol, max_steps, ..FireSettings::default() };
     let mut ties: Vec<Tie> = Vec::new();
+    let mut released: Vec<Tie> = Vec::new();
     for _round in 0..16 {
         let run = fire_tied(tissue, model, &settings, &mut Silent, &ties);
         if prismatic {
@@ -125,11 +136,15 @@ pub fn relax_fixed(
             Ok(report) => {
                 out.steps += report.steps;
                 out.max_force = report.max_force;
-                let opening = opening_ties(tissue, model, &ties, ftol);
+                let pulled = opening_ties(tissue, model, &ties, ftol);
+                // A tie released once that closed again stays held (see `opening`).
+                let opening: Vec<Tie> = pulled.iter().map(|p| p.0).filter(|t| !released.contains(t)).collect();
                 if opening.is_empty() {
-                    return Ok(held(out, &ties));
+                    let opening = pulled.iter().map(|p| p.1).fold(0.0, f64::max);
+                    return Ok(FixedRelaxation { opening, ..held(out, &ties) });
                 }
                 ties.retain(|t| !opening.contains(t));
+                released.extend(opening);
             }
             Err(DynamicsError::NotConverged { steps, max_force, .. }) => {
                 out.steps += steps;
@@ -169,61 +184,96 @@ fn junction_shift(tissue: &Tissue, cols: [u32; 2]) -> Option<[f64; 2]> {
     })
 }
 
-/// Ties whose points the forces pull apart: relative force along the edge above `ftol`.
-fn opening_ties(tissue: &Tissue, model: &mut Model, ties: &[Tie], ftol: f64) -> Vec<Tie> {
+/// The offset that a tie holds, from its first column to its second (unwrapped): apical,
+/// basal or mid-height points.
+fn tie_offset(cols: &[[f64; 4]], pair: [u32; 2], s: [f64; 2], layer: usize) -> [f64; 2] {
+    let (p, q) = (cols[pair[0] as usize], cols[pair[1] as usize]);
+    let (wa, wb) = match layer {
+        0 => (1.0, 0.0),
+        1 => (0.0, 1.0),
+        _ => (0.5, 0.5),
+    };
+    [wa * (q[0] - p[0]) + wb * (q[2] - p[2]) + s[0], wa * (q[1] - p[1]) + wb * (q[3] - p[3]) + s[1]]
+}
+
+/// Ties whose points the forces pull apart: the energy falls, faster than `ftol` per unit
+/// length, when the held offset grows along itself.
+fn opening_ties(tissue: &Tissue, model: &mut Model, ties: &[Tie], ftol: f64) -> Vec<(Tie, f64)> {
     if ties.is_empty() {
         return Vec::new();
     }
     let g = model.evaluation(tissue).gradient;
     let cols = tissue.columns();
     ties.iter()
-        .filter(|t| {
-            let Some(s) = junction_shift(tissue, t.cols) else { return true };
-            let (a, b, o) = (t.cols[0] as usize, t.cols[1] as usize, 2 * t.layer);
-            let u = [cols[b][o] + s[0] - cols[a][o], cols[b][o + 1] + s[1] - cols[a][o + 1]];
+        .filter_map(|t| {
+            let Some(s) = junction_shift(tissue, t.cols) else { return Some((*t, f64::INFINITY)) };
+            let (a, b) = (t.cols[0] as usize, t.cols[1] as usize);
+            let u = tie_offset(cols, t.cols, s, t.layer);
             let l = (u[0] * u[0] + u[1] * u[1]).sqrt().max(f64::MIN_POSITIVE);
-            // Force on b minus force on a, along a → b (forces are −∇w).
-            let rel = -((g[b][o] - g[a][o]) * u[0] + (g[b][o + 1] - g[a][o + 1]) * u[1]) / l;
-            rel > ftol
+            // Gradient of b's held points minus a's: the mid-height point moves by half of each.
+            let rel_grad = |k: usize| match t.layer {
+                0 => g[b][k] - g[a][k],
+                1 => g[b][k + 2] - g[a][k + 2],
+                _ => 0.5 * (g[b][k] + g[b][k + 2] - g[a][k] - g[a][k + 2]),
+            };
+            // Forces are −∇w: opening lowers the energy when the relative force points along u.
+            let rel = -(rel_grad(0) * u[0] + rel_grad(1) * u[1]) / l;
+            (rel > ftol).then_some((*t, rel))
         })
-        .copied()
         .collect()
 }
 
 /// Closes every edge shorter than [`CLOSING`] that is not tied yet to [`HELD`] about its
-/// midpoint and ties it; returns how many.
+/// midpoint and ties it; returns how many. Apical and basal edges move one layer's two points;
+/// a mid-height edge (the columns crossing at mid-height, see [`Tie`]) moves both points of each
+/// column by the same amount, which keeps the apical and basal lengths' difference; it is only
+/// closed where neither of its junction's edges is held (if one is, the other layer closing is
+/// the same event and has its own check).
 fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool) -> usize {
     let lengths = crate::dynamics::junction_edge_lengths(tissue);
-    let short: Vec<([u32; 2], [f64; 2], f64, f64)> = tissue
-        .topology()
-        .junctions
-        .iter()
-        .zip(lengths)
-        .filter(|(_, [la, lb])| *la < CLOSING || *lb < CLOSING)
-        .map(|(j, [la, lb])| (j.cols, j.shift, la, lb))
-        .collect();
+    let junctions: Vec<([u32; 2], [f64; 2], [f64; 2])> =
+        tissue.topology().junctions.iter().zip(lengths).map(|(j, l)| (j.cols, j.shift, l)).collect();
     let mut fresh = 0;
-    for (pair, s, la, lb) in short {
-        for (layer, l) in [(0, la), (1, lb)] {
-            if prismatic && layer == 1 {
+    for (pair, s, [la, lb]) in junctions {
+        let mid = {
+            let m = tie_offset(tissue.columns(), pair, s, 2);
+            m[0].hypot(m[1])
+        };
+        for (layer, l) in [(0, la), (1, lb), (2, mid)] {
+            if prismatic && layer > 0 {
                 continue; // the basal layer of the 2D model is a copy
             }
             let tie = Tie { cols: pair, layer };
-            if l < CLOSING && !ties.contains(&tie) {
-                let (a, b, o) = (pair[0] as usize, pair[1] as usize, 2 * layer);
-                let cols = tissue.columns_mut();
-                let (pa, pb) = ([cols[a][o], cols[a][o + 1]], [cols[b][o] + s[0], cols[b][o + 1] + s[1]]);
-                let m = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
-                let d = [pb[0] - pa[0], pb[1] - pa[1]];
-                let len = d[0].hypot(d[1]);
-                let u = if len > 0.0 { [d[0] / len, d[1] / len] } else { [1.0, 0.0] };
-                cols[a][o] = m[0] - 0.5 * HELD * u[0];
-                cols[a][o + 1] = m[1] - 0.5 * HELD * u[1];
-                cols[b][o] = m[0] + 0.5 * HELD * u[0] - s[0];
-                cols[b][o + 1] = m[1] + 0.5 * HELD * u[1] - s[1];
-                ties.push(tie);
-                fresh += 1;
+            if l >= CLOSING || ties.contains(&tie) {
+                continue;
             }
+            if layer == 2
+                && (ties.contains(&Tie { cols: pair, layer: 0 }) || ties.contains(&Tie { cols: pair, layer: 1 }))
+            {
+                continue;
+            }
+            let d = tie_offset(tissue.columns(), pair, s, layer);
+            let len = d[0].hypot(d[1]);
+            let u = if len > 0.0 { [d[0] / len, d[1] / len] } else { [1.0, 0.0] };
+            // Move the first column's held points by +δ and the second's by −δ so that the
+            // offset becomes HELD·u: δ = (d − HELD·u)/2.
+            let delta = [0.5 * (d[0] - HELD * u[0]), 0.5 * (d[1] - HELD * u[1])];
+            let sides: &[usize] = match layer {
+                0 => &[0],
+                1 => &[1],
+                _ => &[0, 1],
+            };
+            let (a, b) = (pair[0] as usize, pair[1] as usize);
+            let cols = tissue.columns_mut();
+            for &side in sides {
+                let o = 2 * side;
+                cols[a][o] += delta[0];
+                cols[a][o + 1] += delta[1];
+                cols[b][o] -= delta[0];
+                cols[b][o + 1] -= delta[1];
+            }
+            ties.push(tie);
+            fresh += 1;
         }
     }
     if prismatic {
