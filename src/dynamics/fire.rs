@@ -247,3 +247,42 @@ pub fn fire_tied(
 fn dot(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3]).sum()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The projection removes every tie's component exactly (apical, basal and mid-height ties,
+    /// with a dependent one), is idempotent, and reduces to the cluster mean for rigid ties.
+    #[test]
+    fn tie_projection_keeps_every_held_offset() {
+        let ties = [
+            Tie { cols: [0, 1], layer: 0 },
+            Tie { cols: [1, 2], layer: 0 },
+            Tie { cols: [2, 3], layer: 2 },
+            Tie { cols: [2, 3], layer: 1 },
+            // Dependent: apical and basal of (2, 3) follow from mid-height and basal.
+            Tie { cols: [2, 3], layer: 0 },
+        ];
+        let basis = tie_basis(&ties);
+        assert_eq!(basis.len(), 4, "the dependent tie adds nothing");
+        let mut g: Vec<[f64; 4]> = (0..5).map(|c| std::array::from_fn(|k| ((c * 4 + k) as f64 * 0.7).sin())).collect();
+        apply_ties(&mut g, &basis);
+        for axis in 0..2 {
+            // Rate of change of each held offset under the motion −g.
+            assert!((g[1][axis] - g[0][axis]).abs() < 1e-15);
+            assert!((g[2][axis] - g[1][axis]).abs() < 1e-15);
+            assert!((g[3][2 + axis] - g[2][2 + axis]).abs() < 1e-15);
+            let mid = |c: usize| 0.5 * (g[c][axis] + g[c][2 + axis]);
+            assert!((mid(3) - mid(2)).abs() < 1e-15);
+        }
+        let once = g.clone();
+        apply_ties(&mut g, &basis);
+        assert!(g.iter().flatten().zip(once.iter().flatten()).all(|(a, b)| (a - b).abs() < 1e-15));
+        // Rigid ties alone: the apical gradients of a cluster become their mean.
+        let mut h: Vec<[f64; 4]> = vec![[1.0, 2.0, 5.0, 6.0], [3.0, -2.0, 7.0, 8.0], [0.0; 4]];
+        apply_ties(&mut h, &tie_basis(&ties[..1]));
+        assert!((h[0][0] - 2.0).abs() < 1e-15 && (h[1][0] - 2.0).abs() < 1e-15 && h[0][1].abs() < 1e-15);
+        assert_eq!((h[0][2], h[1][2]), (5.0, 7.0), "basal points untouched");
+    }
+}
