@@ -367,15 +367,17 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
     }
 
-    // Δw_p(ξ) and Δw_v(ξ) at the largest q_a0, seed 1: reference, quick's relaxation on the
-    // reference tissue, and the cheapest and the tightest FIRE point.
+    // Δw_p(ξ) and Δw_v(ξ) at the largest q_a0, seed 1: the reference, and on its tissue quick's
+    // relaxation, the paper's relaxation time and a loose FIRE tolerance (those of them the
+    // study preset has).
     let (qname, q) = *study_scenes(preset).last().context("no study scene")?;
     let r = reference(preset);
     let mut shown: Vec<(String, Integrator, RGBColor)> = vec![("reference".into(), r.relax, BLACK)];
-    for (k, knob) in knobs(preset).iter().enumerate() {
-        let c = KNOB_COLORS[k % KNOB_COLORS.len()];
-        if let Some(first) = knob.relaxations.first() {
-            shown.push((relax_label(first), *first, c));
+    let wanted = [euler(1e-3, 50.0), euler(1e-3, 1000.0), fire(1e-4)];
+    let all: Vec<Integrator> = knobs(preset).into_iter().flat_map(|k| k.relaxations).collect();
+    for (i, w) in wanted.iter().enumerate() {
+        if all.contains(w) {
+            shown.push((relax_label(w), *w, KNOB_COLORS[i % KNOB_COLORS.len()]));
         }
     }
     csv.push_str("\nscene,relaxation,term,xi,dw_over_w0\n");
