@@ -37,6 +37,10 @@ hard-case NAME="":
 cost PRESET="quick":
     cargo run --release -- figure cost --preset {{PRESET}}
 
+# The mechanics half of the cost study (figures/cost_mechanics.svg, .csv): G, G_p, G_v, mean δw. quick: about 45 min on 2 cores.
+cost-mechanics PRESET="quick":
+    cargo run --release -- figure cost_mechanics --preset {{PRESET}}
+
 # The runs FIGURES need at PRESET that the cache lacks, one line each, to plan.txt.
 plan FIGURES PRESET="quick":
     cargo run --release -- plan {{FIGURES}} --preset {{PRESET}} -o plan.txt
