@@ -133,7 +133,8 @@ pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, MechanicsProtocol)
     match preset {
         Preset::Smoke => vec![],
         Preset::Quick | Preset::Paper => {
-            vec![("smoke", MechanicsProtocol::of(Preset::Smoke)), ("quick", MechanicsProtocol::of(Preset::Quick))]
+            let d = MechanicsSweep::DISORDERED;
+            vec![("smoke", d.protocol(Preset::Smoke)), ("quick", d.protocol(Preset::Quick))]
         }
     }
 }

@@ -47,17 +47,28 @@ impl MechanicsSweep {
 
     /// The preparation scene at one q_a0.
     pub fn preparation(&self, preset: Preset, qa0: f64) -> Scene {
-        self.preparation_with(&MechanicsProtocol::of(preset), qa0)
+        self.preparation_with(&self.protocol(preset), qa0)
     }
 
     /// The pure-shear scene at one q_a0.
     pub fn shear(&self, preset: Preset, qa0: f64) -> Scene {
-        self.shear_with(&MechanicsProtocol::of(preset), qa0)
+        self.shear_with(&self.protocol(preset), qa0)
     }
 
     /// The T1-barrier scene at one q_a0.
     pub fn barrier(&self, preset: Preset, qa0: f64) -> Scene {
-        self.barrier_with(&MechanicsProtocol::of(preset), qa0)
+        self.barrier_with(&self.protocol(preset), qa0)
+    }
+
+    /// The protocol of this sweep at a preset: [`MechanicsProtocol::of`], except that `quick`
+    /// relaxes the disordered 3D tissue by FIRE ([`fire_relaxation`]).
+    pub fn protocol(&self, preset: Preset) -> MechanicsProtocol {
+        let p = MechanicsProtocol::of(preset);
+        if preset == Preset::Quick && !self.ordered && !self.ape_2d {
+            let fire = fire_relaxation();
+            return MechanicsProtocol { preparation_relax: fire, relax: fire, ..p };
+        }
+        p
     }
 
     /// The preparation scene at one q_a0 under any protocol.
@@ -151,15 +162,22 @@ impl MechanicsProtocol {
     }
 }
 
-/// The fixed-topology relaxation of a preset (stated in every output through the scene).
+/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: `quick`'s relaxation of the disordered 3D
+/// tissue. Measured by the mechanics cost study ([`super::cost_mechanics`], on the reference
+/// tissue at q_a0 = 3.6 and 3.95): errors ΔG = 1·10⁻⁷ w0, ΔG_p = 3·10⁻⁴ w0, ΔG_v = 8·10⁻⁶ w0,
+/// Δ mean δw = 7·10⁻¹¹ w0 against FIRE 10⁻¹⁰, for the cost of Euler t = 100, whose errors are
+/// 1.5, 3.2, 0.30 and 9·10⁻⁴ w0 (Euler t = 50 was `quick`'s relaxation before: it leaves G_p and
+/// G_v at 3.95 unresolved).
+pub fn fire_relaxation() -> Integrator {
+    Integrator::Fire { ftol: 1e-6, max_steps: 1_000_000, allow_unconverged: false }
+}
+
+/// The Euler relaxation of a preset (stated in every output through the scene): every sweep at
+/// `paper` and `smoke`, and at `quick` the ordered tissue and the 2D model.
 ///
-/// The presets relax by Euler, the paper's integrator; `quick` runs Δt = 10⁻³ for t = 50. FIRE
-/// used to stall on prepared disordered tissues (|F| ≈ 0.2 beside twisted lateral faces at
-/// q_a0 = 3.95); the stall was the mid-height cusp of two columns crossing, which
-/// [`crate::protocols::mechanics::relax_fixed`] now holds, and FIRE to 10⁻¹⁰ is the reference
-/// of the mechanics cost study ([`super::cost_mechanics`]), which measures what Euler t = 50
-/// costs in G and δw against it. Moving `quick` to FIRE is the next step (it changes every
-/// `quick` mechanics run).
+/// At `quick` these stay on Euler Δt = 10⁻³ for t = 50: FIRE to 10⁻⁸ takes 226 s per q_a0 on the
+/// ordered tissue (Euler 25 s) and does not reach 10⁻⁸ in 10⁶ steps on the 2D model at 3.95,
+/// floppy above its transition (3.5·10⁻⁵).
 pub fn relaxation(preset: Preset) -> Integrator {
     match preset {
         Preset::Paper => Integrator::Euler { dt: 1e-4, time: 1000.0 },
