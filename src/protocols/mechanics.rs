@@ -38,13 +38,14 @@ pub const HELD: f64 = 1e-9;
 /// What a fixed-topology relaxation did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FixedRelaxation {
-    /// Largest force left (on tied points: their cluster's mean force).
+    /// Largest force left (on held points: the force projected onto the motions that keep every
+    /// held edge).
     pub max_force: f64,
     /// Steps taken (all rounds).
     pub steps: u64,
     /// Junctions held closed on both sides (4-fold columns in all but name).
     pub collapsed: usize,
-    /// Edges held closed (apical and basal counted apart), at length [`HELD`].
+    /// Edges held closed (apical, basal and mid-height counted apart), at length [`HELD`].
     pub tied: usize,
     /// The Euler Δt used (`None` for FIRE).
     pub dt: Option<f64>,
