@@ -380,26 +380,8 @@ fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Po
     let mut error = [0.0; N_OBSERVABLES];
     let mut noise = [0.0; N_OBSERVABLES];
     for k in 0..N_OBSERVABLES {
-        let (mut e2, mut n2, mut defined) = (0.0, 0.0, 0usize);
-        for (a, b) in m.values.iter().zip(&reference.values) {
-            if !a[k].iter().chain(&b[k]).all(|x| x.is_finite()) {
-                continue;
-            }
-            defined += 1;
-            let d: Vec<f64> = a[k].iter().zip(&b[k]).map(|(x, y)| x - y).collect();
-            let n = d.len() as f64;
-            let mean = d.iter().sum::<f64>() / n;
-            let se = if d.len() > 1 {
-                (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
-            } else {
-                0.0
-            };
-            e2 += mean * mean;
-            n2 += se * se;
-        }
-        let n = defined as f64;
-        error[k] = if defined > 0 { (e2 / n).sqrt() } else { f64::NAN };
-        noise[k] = if defined > 0 { (n2 / n).sqrt() } else { f64::NAN };
+        (error[k], noise[k]) =
+            paired_error(m.values.iter().zip(&reference.values).map(|(a, b)| (a[k].as_slice(), b[k].as_slice())));
     }
     Point {
         knob: knob.into(),
@@ -410,6 +392,65 @@ fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Po
         noise,
         halved: m.halved,
         fire_residual: m.fire_residual,
+    }
+}
+
+/// Error and noise of one observable against a reference, from `(point, reference)` values per
+/// scene, paired by seed: per scene the mean of the paired differences and its standard error;
+/// then the RMS of each over the scenes where every value is defined (NaN if there is none).
+pub(super) fn paired_error<'a>(scenes: impl Iterator<Item = (&'a [f64], &'a [f64])>) -> (f64, f64) {
+    let (mut e2, mut n2, mut defined) = (0.0, 0.0, 0usize);
+    for (a, b) in scenes {
+        if !a.iter().chain(b).all(|x| x.is_finite()) {
+            continue;
+        }
+        defined += 1;
+        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        let n = d.len() as f64;
+        let mean = d.iter().sum::<f64>() / n;
+        let se =
+            if d.len() > 1 { (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt() } else { 0.0 };
+        e2 += mean * mean;
+        n2 += se * se;
+    }
+    if defined == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let n = defined as f64;
+    ((e2 / n).sqrt(), (n2 / n).sqrt())
+}
+
+/// A plot range over `values` (log₁₀ numbers), out to whole decades plus `pad`; `fallback` when
+/// there is no finite value.
+pub(super) fn log_span(values: impl Iterator<Item = f64> + Clone, pad: f64, fallback: (f64, f64)) -> (f64, f64) {
+    let lo = values.clone().fold(f64::INFINITY, f64::min).floor() - pad;
+    let hi = values.fold(f64::NEG_INFINITY, f64::max).ceil() + pad;
+    if lo.is_finite() && hi.is_finite() {
+        (lo, hi)
+    } else {
+        fallback
+    }
+}
+
+/// The Pareto front of `(wall seconds, error)` points as a dashed curve in log₁₀ coordinates.
+pub(super) fn front_curve(points: &[(f64, f64)], labelled: bool) -> Curve {
+    let log = |x: f64| x.max(1e-300).log10();
+    Curve {
+        label: if labelled { "Pareto front".into() } else { String::new() },
+        color: BLACK,
+        points: pareto_front(points).into_iter().map(|(x, y)| (log(x), log(y))).collect(),
+        style: Style::Dashed,
+    }
+}
+
+/// A preset's point (`smoke` or `quick`) in log₁₀ coordinates, in the presets' colours.
+pub(super) fn preset_curve(name: &str, wall_seconds: f64, error: f64, labelled: bool) -> Curve {
+    let log = |x: f64| x.max(1e-300).log10();
+    Curve {
+        label: if labelled { format!("{name} preset") } else { String::new() },
+        color: if name == "quick" { RGBColor(220, 0, 120) } else { RGBColor(0, 170, 170) },
+        points: vec![(log(wall_seconds), log(error))],
+        style: Style::Points,
     }
 }
 
@@ -616,25 +657,10 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         root.fill(&WHITE).map_err(plot_error)?;
         let areas = root.split_evenly((2, 4));
         let knob_names: Vec<&str> = knobs(preset).iter().map(|k| k.name).collect();
-        let xs: Vec<f64> = points.iter().map(|p| log(p.wall_seconds)).collect();
-        let mut x_range = (
-            xs.iter().copied().fold(f64::INFINITY, f64::min).floor() - 0.2,
-            xs.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 0.2,
-        );
-        if !(x_range.0.is_finite() && x_range.1.is_finite()) {
-            x_range = (-2.0, 2.0);
-        }
+        let x_range = log_span(points.iter().map(|p| log(p.wall_seconds)), 0.2, (-2.0, 2.0));
         for (k, (name, label)) in OBSERVABLES.iter().enumerate() {
-            let ys: Vec<f64> = points.iter().map(|p| log(p.error[k])).filter(|y| *y > -299.0).collect();
             // An observable no knob changes (ρ at fixed topology) has no finite log error.
-            let y_range = if ys.is_empty() {
-                (-1.0, 0.0)
-            } else {
-                (
-                    ys.iter().copied().fold(f64::INFINITY, f64::min).floor() - 0.3,
-                    ys.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 0.3,
-                )
-            };
+            let y_range = log_span(points.iter().map(|p| log(p.error[k])).filter(|y| *y > -299.0), 0.3, (-1.0, 0.0));
             let mut curves = Vec::new();
             for (i, kn) in knob_names.iter().enumerate() {
                 let pts: Vec<(f64, f64)> = points
@@ -662,21 +688,10 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             });
             let all: Vec<(f64, f64)> =
                 points.iter().filter(|p| p.against_study_reference).map(|p| (p.wall_seconds, p.error[k])).collect();
-            let front: Vec<(f64, f64)> = pareto_front(&all).into_iter().map(|(x, y)| (log(x), log(y))).collect();
-            curves.push(Curve {
-                label: if k == 0 { "Pareto front".into() } else { String::new() },
-                color: BLACK,
-                points: front,
-                style: Style::Dashed,
-            });
+            curves.push(front_curve(&all, k == 0));
             for (pname, _) in preset_protocols(preset) {
                 if let Some(p) = points.iter().find(|p| p.knob == pname && p.error[k] > 0.0) {
-                    curves.push(Curve {
-                        label: format!("{pname} preset"),
-                        color: if pname == "quick" { RGBColor(220, 0, 120) } else { RGBColor(0, 170, 170) },
-                        points: vec![(log(p.wall_seconds), log(p.error[k]))],
-                        style: Style::Points,
-                    });
+                    curves.push(preset_curve(pname, p.wall_seconds, p.error[k], true));
                 }
             }
             let title = format!("{}   error of {label} ({} study)", (b'a' + k as u8) as char, preset.name());
@@ -698,13 +713,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             .filter(|(_, l)| l.lambda_max > 0.0 && l.measured > 0.0)
             .map(|(name, l)| (*name, (log(2.0 / l.lambda_max), log(l.measured))))
             .collect();
-        let (mut lo, mut hi) = (
-            pts.iter().flat_map(|(_, p)| [p.0, p.1]).fold(f64::INFINITY, f64::min).floor() - 0.2,
-            pts.iter().flat_map(|(_, p)| [p.0, p.1]).fold(f64::NEG_INFINITY, f64::max).ceil() + 0.2,
-        );
-        if !(lo.is_finite() && hi.is_finite()) {
-            (lo, hi) = (-4.0, 0.0);
-        }
+        let (lo, hi) = log_span(pts.iter().flat_map(|(_, p)| [p.0, p.1]), 0.2, (-4.0, 0.0));
         let mut curves = vec![Curve {
             label: "measured = 2/λ_max".into(),
             color: BLACK,

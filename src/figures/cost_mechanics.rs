@@ -34,6 +34,7 @@
 //! | `smoke` | t_d = 10, T1 stage t = 5, FIRE 10⁻¹⁰, 5 strains, 2 junctions, q_a0 = 3.95 | Euler t = 1 … 20; FIRE 10⁻² … 10⁻⁸ | 1 |
 //! | `paper` | as `quick` | as `quick` | 3 |
 
+use super::cost::{front_curve, log_span, preset_curve};
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
 use super::plot::{xy_panel, Axes, Curve, Style};
 use super::{plot_error, FigureDef, Inputs, Preset};
@@ -284,19 +285,9 @@ fn point(knob: &str, relax: Integrator, m: &Measured, reference: &Measured) -> P
     let mut error = [0.0; 4];
     let mut noise = [0.0; 4];
     for k in 0..4 {
-        let (mut e2, mut n2) = (0.0, 0.0);
-        for (a, b) in m.values.iter().zip(&reference.values) {
-            let d: Vec<f64> = a[k].iter().zip(&b[k]).map(|(x, y)| x - y).collect();
-            let n = d.len() as f64;
-            let mean = d.iter().sum::<f64>() / n;
-            if d.len() > 1 {
-                n2 += d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n;
-            }
-            e2 += mean * mean;
-        }
-        let n = m.values.len().max(1) as f64;
-        error[k] = (e2 / n).sqrt();
-        noise[k] = (n2 / n).sqrt();
+        (error[k], noise[k]) = super::cost::paired_error(
+            m.values.iter().zip(&reference.values).map(|(a, b)| (a[k].as_slice(), b[k].as_slice())),
+        );
     }
     Point { knob: knob.into(), relax, wall_seconds: m.wall_seconds, error, noise, residual: m.residual }
 }
@@ -403,14 +394,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         let root = SVGBackend::with_string(&mut svg, (1500, 1000)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let areas = root.split_evenly((2, 3));
-        let xs: Vec<f64> = points.iter().map(|p| log(p.wall_seconds)).collect();
-        let mut x_range = (
-            xs.iter().copied().fold(f64::INFINITY, f64::min).floor() - 0.2,
-            xs.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 0.2,
-        );
-        if !(x_range.0.is_finite() && x_range.1.is_finite()) {
-            x_range = (-2.0, 2.0);
-        }
+        let x_range = log_span(points.iter().map(|p| log(p.wall_seconds)), 0.2, (-2.0, 2.0));
         for (k, (name, label)) in OBSERVABLES.iter().enumerate() {
             // The reference's own size of the observable (RMS over scenes, seed mean): where an
             // error is above it, the observable is not resolved.
@@ -418,16 +402,11 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
                 (refm.values.iter().map(|v| (v[k].iter().sum::<f64>() / v[k].len() as f64).powi(2)).sum::<f64>()
                     / refm.values.len().max(1) as f64)
                     .sqrt();
-            let ys: Vec<f64> =
-                points.iter().map(|p| log(p.error[k])).chain([log(size)]).filter(|y| *y > -299.0).collect();
-            let y_range = if ys.is_empty() {
-                (-1.0, 0.0)
-            } else {
-                (
-                    ys.iter().copied().fold(f64::INFINITY, f64::min).floor() - 0.3,
-                    ys.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 0.3,
-                )
-            };
+            let y_range = log_span(
+                points.iter().map(|p| log(p.error[k])).chain([log(size)]).filter(|y| *y > -299.0),
+                0.3,
+                (-1.0, 0.0),
+            );
             let mut curves = Vec::new();
             for (i, kn) in knobs(preset).iter().enumerate() {
                 let pts: Vec<(f64, f64)> = points
@@ -463,22 +442,10 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
                 style: Style::Points,
             });
             let all: Vec<(f64, f64)> = points.iter().map(|p| (p.wall_seconds, p.error[k])).collect();
-            let front: Vec<(f64, f64)> =
-                super::cost::pareto_front(&all).into_iter().map(|(x, y)| (log(x), log(y))).collect();
-            curves.push(Curve {
-                label: if k == 0 { "Pareto front".into() } else { String::new() },
-                color: BLACK,
-                points: front,
-                style: Style::Dashed,
-            });
+            curves.push(front_curve(&all, k == 0));
             for (pname, _) in preset_protocols(preset) {
                 if let Some(p) = points.iter().find(|p| p.knob == pname) {
-                    curves.push(Curve {
-                        label: if k == 0 { format!("{pname} preset") } else { String::new() },
-                        color: if pname == "quick" { RGBColor(220, 0, 120) } else { RGBColor(0, 170, 170) },
-                        points: vec![(log(p.wall_seconds), log(p.error[k]))],
-                        style: Style::Points,
-                    });
+                    curves.push(preset_curve(pname, p.wall_seconds, p.error[k], k == 0));
                 }
             }
             let title = format!("{}   error of {label} ({} study)", (b'a' + k as u8) as char, preset.name());
