@@ -24,8 +24,9 @@ pub const PHYSICS_VERSION: u32 = 3;
 
 /// Version of FIRE's fixed-topology handling ([`crate::protocols::mechanics::relax_fixed`]),
 /// part of the key of every scene that minimises with FIRE (and only of those, so that a change
-/// here does not invalidate the Euler runs): 2 since mid-height edges are held as well.
-pub const FIRE_VERSION: u32 = 2;
+/// here does not invalidate the Euler runs): 2 since mid-height edges are held as well; 3 since
+/// closing edges are held while FIRE runs instead of after a stalled run.
+pub const FIRE_VERSION: u32 = 3;
 
 /// FNV-1a, 64 bit: a stable hash (unlike `std`'s, it is specified and never changes).
 pub fn fnv1a64(bytes: &[u8]) -> u64 {

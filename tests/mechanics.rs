@@ -90,25 +90,74 @@ fn t1_barriers_of_equivalent_junctions_in_a_regular_honeycomb_agree() {
     println!("mean δw per orientation: {means:?}");
 }
 
-/// SPEC §8 claims 6, 7 and 11 at the `quick` preset (h0 = 1.5; about 2 min on 2 cores): the 3D
-/// tissue's shear modulus is finite at every q_a0 of the grid, its T1 barriers are positive on
-/// every sampled junction at 3.95, and the matched 2D APE model loses both above the transition.
+/// The `quick` runs of the disordered tissue that claims 6–9 and 11 need, computed once per test
+/// binary (about 4 min on 2 cores): shear on the whole grid and barriers at 3.6, 3.95 (h0 = 1.5, 3D
+/// and 2D); shear and barriers at 3.0, 3.6, 4.0 and barriers at 3.95 for h0 = 1, 1.5, 2; the
+/// lateral-tension model's barriers at 3.95 on each height's tissue.
+struct QuickMechanics {
+    scenes: Vec<monolayer::scene::Scene>,
+    results: Vec<monolayer::scene::RunResult>,
+}
+
+/// The heights of Fig. 3 and the q_a0 values of the claim-9 collapse (the last is the reference).
+const HEIGHTS: [f64; 3] = [1.0, 1.5, 2.0];
+const COLLAPSE_GRID: [f64; 3] = [3.0, 3.6, 4.0];
+
+/// Claim 8's margins, junction by junction: |Δ(w' − w)| in w0 and |Δl'| in l0 between the full
+/// and the lateral-tension model.
+const CLAIM8_ENERGY: f64 = 0.02;
+const CLAIM8_LENGTH: f64 = 0.05;
+/// Claim 9's margins: the relative spread over the heights of h0 ΔG_p and of h0 Δ⟨δw_p⟩.
+const CLAIM9_MODULUS: f64 = 0.05;
+const CLAIM9_BARRIER: f64 = 0.15;
+
+impl QuickMechanics {
+    fn get() -> &'static Self {
+        static RUNS: std::sync::OnceLock<QuickMechanics> = std::sync::OnceLock::new();
+        RUNS.get_or_init(|| {
+            use monolayer::cache::RunCache;
+            use monolayer::figures::mech::{grid, MechanicsSweep};
+            let p = monolayer::figures::Preset::Quick;
+            let (d3, d2) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D);
+            let mut scenes: Vec<_> = grid(p).iter().flat_map(|&q| [d3.shear(p, q), d2.shear(p, q)]).collect();
+            scenes.extend([d3.barrier(p, 3.6), d3.barrier(p, 3.95), d2.barrier(p, 3.6), d2.barrier(p, 3.95)]);
+            for h0 in HEIGHTS {
+                let s = MechanicsSweep { h0, ..d3 };
+                for q in COLLAPSE_GRID {
+                    scenes.extend([s.shear(p, q), s.barrier(p, q)]);
+                }
+                scenes.extend([s.barrier(p, 3.95), s.lateral_barrier(p, 3.95)]);
+            }
+            let mut unique = Vec::new();
+            for s in scenes {
+                if !unique.contains(&s) {
+                    unique.push(s);
+                }
+            }
+            let dir = std::env::temp_dir().join(format!("monolayer-mech-quick-{}", std::process::id()));
+            let results = RunCache::new(dir).run_all(&unique, 2, false, &|| {}).unwrap();
+            Self { scenes: unique, results }
+        })
+    }
+
+    fn of(&self, scene: &monolayer::scene::Scene) -> &monolayer::scene::RunResult {
+        &self.results[self.scenes.iter().position(|s| s == scene).expect("a scene of the quick set")]
+    }
+}
+
+/// SPEC §8 claims 6, 7 and 11 at the `quick` preset (h0 = 1.5): the 3D tissue's shear modulus
+/// is finite at every q_a0 of the grid, its T1 barriers are positive on every sampled junction at
+/// 3.95, and the matched 2D APE model loses both above the transition.
 #[test]
 fn paper_claims_six_seven_eleven_at_quick() {
-    use monolayer::cache::RunCache;
     use monolayer::figures::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
     use monolayer::figures::Preset;
-    let p = Preset::Quick;
-    let g = grid(p);
+    let (p, runs) = (Preset::Quick, QuickMechanics::get());
     let (d3, d2) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D);
-    let mut scenes: Vec<_> = g.iter().flat_map(|&q| [d3.shear(p, q), d2.shear(p, q)]).collect();
-    scenes.extend([d3.barrier(p, 3.6), d3.barrier(p, 3.95), d2.barrier(p, 3.6), d2.barrier(p, 3.95)]);
-    let dir = std::env::temp_dir().join(format!("monolayer-mech-quick-{}", std::process::id()));
-    let results = RunCache::new(dir).run_all(&scenes, 2, false, &|| {}).unwrap();
     let w0 = monolayer::protocols::mechanics::w0(1.5);
-    let modulus = |k: usize| shear_of(&results[k]).unwrap().fit;
-    for (i, &q) in g.iter().enumerate() {
-        let (f3, f2) = (modulus(2 * i), modulus(2 * i + 1));
+    for q in grid(p) {
+        let (f3, f2) =
+            (shear_of(runs.of(&d3.shear(p, q))).unwrap().fit, shear_of(runs.of(&d2.shear(p, q))).unwrap().fit);
         // Claim 6: G finite and resolved (G > 5 standard errors) at every q_a0.
         assert!(f3.g > 5.0 * f3.se_g && f3.g / w0 > 50.0, "claim 6 at {q}: 3D G/w0 {} ± {}", f3.g / w0, f3.se_g / w0);
         // Claim 11: the 2D modulus collapses above the transition (below 5 % of the 3D one
@@ -120,19 +169,80 @@ fn paper_claims_six_seven_eleven_at_quick() {
             assert!(f2.g > 0.5 * f3.g, "claim 11 at {q}: 2D G {} vs 3D {}", f2.g, f3.g);
         }
     }
-    let n = 2 * g.len();
-    let b3 = barrier_of(&results[n + 1]).unwrap();
+    let b3 = barrier_of(runs.of(&d3.barrier(p, 3.95))).unwrap();
     // Claim 7: δw > 0 on every sampled junction at 3.95; the mean stays finite.
     for j in b3.junctions.iter().filter(|j| j.refused.is_none()) {
         assert!(j.dw4 > 0.0, "claim 7: junction {} has δw = {}", j.junction, j.dw4);
     }
     let (m3, _) = barrier_stats(b3, None);
-    let (m2, _) = barrier_stats(barrier_of(&results[n + 3]).unwrap(), None);
-    let (m2_low, _) = barrier_stats(barrier_of(&results[n + 2]).unwrap(), None);
+    let (m2, _) = barrier_stats(barrier_of(runs.of(&d2.barrier(p, 3.95))).unwrap(), None);
+    let (m2_low, _) = barrier_stats(barrier_of(runs.of(&d2.barrier(p, 3.6))).unwrap(), None);
     assert!(m3 / w0 > 0.1, "claim 7: mean 3D barrier {} w0", m3 / w0);
     // Claim 11: the 2D barrier nearly vanishes at 3.95 (below 30 % of the 3D one, and below a
     // third of its own value at 3.6).
     assert!(m2 < 0.3 * m3 && m2 < m2_low / 3.0, "claim 11: 2D barrier {m2} vs 3D {m3}, 2D at 3.6 {m2_low}");
+}
+
+/// SPEC §8 claim 8 at `quick`: after the T1 completes, w' − w and the new junction's length l'
+/// at 3.95 are those of the lateral-tension model (k_p = 0, the surface-tension model of Krajnc et
+/// al. 2018), junction by junction on the same tissue, at every height; and the T1 is not trivial
+/// (some new junctions grow, some collapse back: l' spans more than 0.3 l0).
+#[test]
+fn paper_claim_eight_at_quick() {
+    use monolayer::figures::figs_mech::lateral_pairs;
+    use monolayer::figures::mech::{barrier_of, MechanicsSweep};
+    let (p, runs) = (monolayer::figures::Preset::Quick, QuickMechanics::get());
+    for h0 in HEIGHTS {
+        let s = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
+        let full = barrier_of(runs.of(&s.barrier(p, 3.95))).unwrap();
+        let lateral = barrier_of(runs.of(&s.lateral_barrier(p, 3.95))).unwrap();
+        let pairs = lateral_pairs(h0, full, lateral).unwrap();
+        assert!(pairs.len() >= 6, "claim 8, h0 = {h0}: {} junctions", pairs.len());
+        let (lo, hi) = pairs.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), q| (lo.min(q.2[0]), hi.max(q.2[0])));
+        assert!(hi - lo > 0.3, "claim 8, h0 = {h0}: l'/l0 spans {lo}..{hi}");
+        for (l, dw, nl) in &pairs {
+            println!(
+                "h0 {h0}  l/l0 {l:.4}  (w'-w)/w0 {:.5} vs {:.5}   l'/l0 {:.5} vs {:.5}",
+                dw[0], dw[1], nl[0], nl[1]
+            );
+            assert!((dw[0] - dw[1]).abs() < CLAIM8_ENERGY, "claim 8, h0 = {h0}, l/l0 = {l}: (w' − w)/w0 {dw:?}");
+            assert!((nl[0] - nl[1]).abs() < CLAIM8_LENGTH, "claim 8, h0 = {h0}, l/l0 = {l}: l'/l0 {nl:?}");
+        }
+    }
+}
+
+/// SPEC §8 claim 9 at `quick`: h0 times the perimeter parts of G and of the mean barrier, with
+/// their values at q_a0 = 4 subtracted (Fig. S9, in the model's energy unit), agree between
+/// h0 = 1, 1.5, 2 at 3.0 and 3.6, while the parts themselves differ by the factor of 2 of h0.
+#[test]
+fn paper_claim_nine_at_quick() {
+    use monolayer::figures::figs_mech::PerimeterCollapse;
+    use monolayer::figures::mech::{barrier_of, shear_of, MechanicsSweep};
+    let (p, runs) = (monolayer::figures::Preset::Quick, QuickMechanics::get());
+    let collapse: Vec<PerimeterCollapse> = HEIGHTS
+        .iter()
+        .map(|&h0| {
+            let s = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
+            let sh: Vec<_> = COLLAPSE_GRID.iter().map(|&q| shear_of(runs.of(&s.shear(p, q))).unwrap()).collect();
+            let b: Vec<_> = COLLAPSE_GRID.iter().map(|&q| barrier_of(runs.of(&s.barrier(p, q))).unwrap()).collect();
+            PerimeterCollapse::of(h0, &COLLAPSE_GRID, &sh, &b).unwrap()
+        })
+        .collect();
+    // Relative spread (max − min)/mean over the heights.
+    let spread = |v: &[f64]| {
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
+        (hi - lo) / (v.iter().sum::<f64>() / v.len() as f64)
+    };
+    for (k, q) in COLLAPSE_GRID[..2].iter().enumerate() {
+        let g: Vec<f64> = collapse.iter().map(|c| c.modulus[k]).collect();
+        let b: Vec<f64> = collapse.iter().map(|c| c.barrier[k]).collect();
+        let raw: Vec<f64> = g.iter().zip(HEIGHTS).map(|(x, h0)| x / h0).collect();
+        println!("q_a0 {q}: h0 ΔG_p {g:?} (spread {:.4}), h0 Δ<δw_p> {b:?} (spread {:.4})", spread(&g), spread(&b));
+        assert!(g.iter().all(|&x| x > 0.0) && b.iter().all(|&x| x > 0.0), "claim 9 at {q}: {g:?} {b:?}");
+        assert!(spread(&raw) > 0.5, "claim 9 at {q}: ΔG_p alone already agrees: {raw:?}");
+        assert!(spread(&g) < CLAIM9_MODULUS, "claim 9 at {q}: h0 ΔG_p {g:?}");
+        assert!(spread(&b) < CLAIM9_BARRIER, "claim 9 at {q}: h0 Δ<δw_p> {b:?}");
+    }
 }
 
 /// SPEC §8 claim 10 at `quick`: the ordered tissue is solid too: a finite, resolved shear modulus

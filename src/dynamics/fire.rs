@@ -173,6 +173,20 @@ pub fn fire_tied(
     observer: &mut dyn Observer,
     ties: &[Tie],
 ) -> Result<RelaxReport, DynamicsError> {
+    fire_watched(tissue, model, s, observer, ties, &mut |_, _| false)
+}
+
+/// [`fire_tied`] that also asks `stop(step, tissue)` after every step and ends, as
+/// [`DynamicsError::NotConverged`], when it says so (with the step count and force reached):
+/// the caller changes the problem (e.g. holds an edge that is closing) and starts again.
+pub fn fire_watched(
+    tissue: &mut Tissue,
+    model: &mut Model,
+    s: &FireSettings,
+    observer: &mut dyn Observer,
+    ties: &[Tie],
+    stop: &mut dyn FnMut(u64, &Tissue) -> bool,
+) -> Result<RelaxReport, DynamicsError> {
     let n = tissue.n_columns();
     let mut v = vec![[0.0f64; 4]; n];
     let clusters = tie_basis(ties);
@@ -240,6 +254,9 @@ pub fn fire_tied(
         evaluations += 1;
         check_finite("fire", &eval, steps, time, dt)?;
         observer.observe(steps, time, &eval);
+        if eval.max_force() > s.ftol && stop(steps, tissue) {
+            return Err(DynamicsError::NotConverged { steps, max_force: eval.max_force(), ftol: s.ftol });
+        }
     }
     Ok(report("fire", model, &eval, steps, evaluations, time, 0))
 }

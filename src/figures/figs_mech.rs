@@ -1,11 +1,15 @@
 //! The Supplement's mechanics figures, drawn from the Fig. 3 runs (S6–S9) and from the ordered
-//! tissue's sweeps (S10). Energies over w0, lengths over l0 (per height).
+//! tissue's sweeps (S10). Energies over w0 (but in S9), lengths over l0 (per height).
 //!
 //! - S6: per-term Δw vs ξ at q_a0 = 3.6 (a–c) and 3.95 (d–f), per-term moduli vs q_a0 (g–i).
-//! - S7: after the T1 completes, (w' − w)/w0 (a) and l'/l0 (b) vs l/l0 at 3.95, three heights.
+//! - S7: after the T1 completes, (w' − w)/w0 (a) and l'/l0 (b) vs l/l0 at 3.95, three heights,
+//!   each beside the lateral-tension model (k_p = 0) on the same tissue and junctions
+//!   ([`MechanicsSweep::lateral_barrier`], SPEC §8 claim 8).
 //! - S8: per-term δw vs l/l0 at 3.6 (a–c) and 3.95 (d–f), per-term mean δw vs q_a0 (g–i).
-//! - S9: the perimeter parts of G (a) and of the mean δw (b) times h0, with their value at
-//!   q_a0 = 4 subtracted, for three heights (SPEC §8 claim 9).
+//! - S9: for three heights, h0 times the perimeter parts, in the model's energy unit (not over
+//!   w0, see [`PerimeterCollapse`]): Δw_p(ξ) at 3.6 (a), G_p with its value at q_a0 = 4
+//!   subtracted (b), δw_p per junction at 3.6 (c), the mean δw_p with its value at 4 subtracted
+//!   (d) (SPEC §8 claim 9).
 //! - S10: the ordered tissue's G (a) and mean δw (b) vs q_a0 (claim 10).
 
 use super::fig3::{sweeps, HEIGHTS};
@@ -31,7 +35,7 @@ pub const FIGURE_S6: FigureDef = FigureDef {
 pub const FIGURE_S7: FigureDef = FigureDef {
     id: "figS7",
     about: "Fig. S7: energy change (w' - w) and new junction length l' after the T1 vs l, at 3.95",
-    scenes: fig3_scenes,
+    scenes: s7_scenes,
     render: render_s7,
     timed: false,
 };
@@ -113,34 +117,47 @@ fn range(values: impl Iterator<Item = f64>, with_zero: bool) -> (f64, f64) {
     (lo - d, hi + d)
 }
 
-/// Draws `panels` (title, x label, y label, curves, reference lines) on a grid of `rows × cols`.
-#[allow(clippy::type_complexity)]
-fn draw(
-    size: (u32, u32),
-    rows: usize,
-    cols: usize,
-    preset: Preset,
-    panels: Vec<(String, &str, &str, Vec<Curve>, bool)>,
-) -> Result<String> {
+/// One panel of a figure: title, axis labels, curves, the 3.72/3.81 reference lines, legend.
+struct Panel {
+    title: String,
+    x: &'static str,
+    y: &'static str,
+    curves: Vec<Curve>,
+    refs: bool,
+    legend: SeriesLabelPosition,
+}
+
+impl Panel {
+    fn new(title: String, x: &'static str, y: &'static str, curves: Vec<Curve>, refs: bool) -> Self {
+        Self { title, x, y, curves, refs, legend: SeriesLabelPosition::UpperRight }
+    }
+
+    fn legend(self, legend: SeriesLabelPosition) -> Self {
+        Self { legend, ..self }
+    }
+}
+
+/// Draws `panels` on a grid of `rows × cols`.
+fn draw(size: (u32, u32), rows: usize, cols: usize, preset: Preset, panels: Vec<Panel>) -> Result<String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        for (area, (title, xd, yd, curves, refs)) in root.split_evenly((rows, cols)).iter().zip(panels) {
-            let pts = || curves.iter().flat_map(|c| c.points.iter().copied());
+        for (area, p) in root.split_evenly((rows, cols)).iter().zip(panels) {
+            let pts = || p.curves.iter().flat_map(|c| c.points.iter().copied());
             let (xr, yr) = (range(pts().map(|p| p.0), false), range(pts().map(|p| p.1), true));
-            let xr = if refs { (xr.0.min(3.7), xr.1.max(3.85)) } else { xr };
-            let title = format!("{title} ({preset:?})");
+            let xr = if p.refs { (xr.0.min(3.7), xr.1.max(3.85)) } else { xr };
+            let title = format!("{} ({preset:?})", p.title);
             let axes = Axes {
                 title: &title,
-                x_desc: xd,
-                y_desc: yd,
+                x_desc: p.x,
+                y_desc: p.y,
                 x_range: xr,
                 y_range: yr,
-                reference_lines: refs,
-                legend: SeriesLabelPosition::UpperRight,
+                reference_lines: p.refs,
+                legend: p.legend,
             };
-            xy_panel(area, &axes, &curves).map_err(plot_error)?;
+            xy_panel(area, &axes, &p.curves).map_err(plot_error)?;
         }
         root.present().map_err(plot_error)?;
     }
@@ -175,7 +192,7 @@ fn render_s6(inputs: &Inputs) -> Result<(String, String)> {
                 Curve { label: "harmonic fit".into(), color: APICAL, points: fit, style: Style::Dashed },
             ];
             let title = format!("{}   {term}, qₐ⁰ = {q}", letter.next().expect("9 panels"));
-            panels.push((title, "elongation ξ", "Δw/w₀", curves, false));
+            panels.push(Panel::new(title, "elongation ξ", "Δw/w₀", curves, false));
         }
     }
     for (t, term) in terms.iter().enumerate() {
@@ -189,33 +206,93 @@ fn render_s6(inputs: &Inputs) -> Result<(String, String)> {
             curves.push(Curve { label: name_of(s), color: color_of(s), points: pts, style: Style::Line });
         }
         let title = format!("{}   G of the {term} term", letter.next().expect("9 panels"));
-        panels.push((title, "target shape index qₐ⁰", "G/w₀", curves, true));
+        panels.push(Panel::new(title, "target shape index qₐ⁰", "G/w₀", curves, true));
     }
     Ok((draw((1500, 1200), 3, 3, preset, panels)?, csv))
 }
 
+/// The Fig. 3 runs, then the lateral-tension model's barriers at 3.95 on each height's tissue.
+fn s7_scenes(preset: Preset) -> Vec<Scene> {
+    let mut v = fig3_scenes(preset);
+    v.extend(lateral_sweeps().map(|s| s.lateral_barrier(preset, 3.95)));
+    v
+}
+
+/// The 3D sweeps (three heights) whose tissues the lateral-tension model is run on.
+fn lateral_sweeps() -> impl Iterator<Item = MechanicsSweep> {
+    sweeps().into_iter().filter(|s| !s.ape_2d)
+}
+
+/// Per junction at q_a0 = 3.95 and one height: `(l, w' − w, l')` in the full model and in the
+/// lateral-tension model (k_p = 0) on the same tissue and junctions, lengths over l0 and
+/// energies over w0; junctions refused in either model are left out.
+pub type LateralPair = (f64, [f64; 2], [f64; 2]);
+
+/// The pairs of [`LateralPair`] of one height (SPEC §8 claim 8).
+pub fn lateral_pairs(h0: f64, full: &BarrierResult, lateral: &BarrierResult) -> Result<Vec<LateralPair>> {
+    anyhow::ensure!(full.junctions.len() == lateral.junctions.len(), "different junction samples");
+    let (u, l) = (w0(h0), l0(h0));
+    let mut out = Vec::new();
+    for (f, k) in full.junctions.iter().zip(&lateral.junctions) {
+        anyhow::ensure!(f.junction == k.junction, "junction {} vs {}", f.junction, k.junction);
+        if f.refused.is_none() && k.refused.is_none() {
+            out.push((f.length / l, [f.dw_after / u, k.dw_after / u], [f.new_length / l, k.new_length / l]));
+        }
+    }
+    Ok(out)
+}
+
 fn render_s7(inputs: &Inputs) -> Result<(String, String)> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let m = Mech::of(preset, scenes, results, sweeps())?;
+    let n_lateral = lateral_sweeps().count();
+    let split = scenes.len() - n_lateral;
+    let m = Mech::of(preset, &scenes[..split], &results[..split], sweeps())?;
     let i = m.at(3.95)?;
     let mut csv = String::from("model,h0,l_over_l0,dw_after_over_w0,new_l_over_l0,dw4_over_w0\n");
     let (mut energy, mut length) = (Vec::new(), Vec::new());
-    for (s, b) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d) {
+    for (k, (s, b)) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d).enumerate() {
+        let lateral = barrier_of(&results[split + k])?;
         let (u, l) = (w0(s.h0), l0(s.h0));
-        let js: Vec<_> = b[i].junctions.iter().filter(|j| j.refused.is_none()).collect();
-        for j in &js {
-            writeln!(csv, "3d,{},{},{},{},{}", s.h0, j.length / l, j.dw_after / u, j.new_length / l, j.dw4 / u)?;
+        for (model, r) in [("3d", b[i]), ("lateral", lateral)] {
+            for j in r.junctions.iter().filter(|j| j.refused.is_none()) {
+                let (x, dw, nl, d4) = (j.length / l, j.dw_after / u, j.new_length / l, j.dw4 / u);
+                writeln!(csv, "{model},{},{x},{dw},{nl},{d4}", s.h0)?;
+            }
         }
-        let e = js.iter().map(|j| (j.length / l, j.dw_after / u)).collect();
-        let n = js.iter().map(|j| (j.length / l, j.new_length / l)).collect();
-        energy.push(Curve { label: name_of(s), color: color_of(s), points: e, style: Style::Points });
-        length.push(Curve { label: name_of(s), color: color_of(s), points: n, style: Style::Points });
+        let pairs = lateral_pairs(s.h0, b[i], lateral)?;
+        let (label, color) = (name_of(s), color_of(s));
+        let lat = format!("lateral tension only, h₀ = {}", s.h0);
+        energy.push(Curve {
+            label: label.clone(),
+            color,
+            points: pairs.iter().map(|p| (p.0, p.1[0])).collect(),
+            style: Style::Points,
+        });
+        energy.push(Curve {
+            label: lat.clone(),
+            color,
+            points: pairs.iter().map(|p| (p.0, p.1[1])).collect(),
+            style: Style::Hollow,
+        });
+        length.push(Curve {
+            label,
+            color,
+            points: pairs.iter().map(|p| (p.0, p.2[0])).collect(),
+            style: Style::Points,
+        });
+        length.push(Curve {
+            label: lat,
+            color,
+            points: pairs.iter().map(|p| (p.0, p.2[1])).collect(),
+            style: Style::Hollow,
+        });
     }
     let panels = vec![
-        ("a   after the T1, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "(w′ − w)/w₀", energy, false),
-        ("b   new junction, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "l′/l₀", length, false),
+        Panel::new("a   after the T1, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "(w′ − w)/w₀", energy, false)
+            .legend(SeriesLabelPosition::UpperLeft),
+        Panel::new("b   new junction, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "l′/l₀", length, false),
     ];
-    Ok((draw((1200, 520), 1, 2, preset, panels)?, csv))
+    Ok((draw((1300, 560), 1, 2, preset, panels)?, csv))
 }
 
 fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
@@ -241,7 +318,7 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
             }
             let curves = vec![Curve { label: "junctions".into(), color: BASAL, points: pts, style: Style::Points }];
             let title = format!("{}   δw of the {term} term, qₐ⁰ = {q}", letter.next().expect("9 panels"));
-            panels.push((title, "junction length l/l₀", "δw/w₀", curves, false));
+            panels.push(Panel::new(title, "junction length l/l₀", "δw/w₀", curves, false));
         }
     }
     for (t, term) in terms.iter().enumerate() {
@@ -264,41 +341,81 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
             curves.push(Curve { label: name_of(s), color: color_of(s), points, style: Style::Line });
         }
         let title = format!("{}   mean δw of the {term} term", letter.next().expect("9 panels"));
-        panels.push((title, "target shape index qₐ⁰", "δw/w₀", curves, true));
+        panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true));
     }
     Ok((draw((1500, 1200), 3, 3, preset, panels)?, csv))
+}
+
+/// The perimeter parts of one height's mechanics in the model's energy unit, multiplied by h0
+/// (Fig. S9, SPEC §8 claim 9): the perimeter term `k_p (p_a − p0)²` is `(k_p/h0)(q̃_a − q_a0)²`
+/// with `q̃_a = p_a √h0` (cells of volume 1 have `h0 a_a ≈ 1`), so `h0 ×` its energies is the same
+/// function of the shape indices at every height. Energies are *not* divided by w0 here: w0 ∝ √h0
+/// would leave a factor √h0 between the heights.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PerimeterCollapse {
+    /// The q_a0 grid.
+    pub qa0: Vec<f64>,
+    /// `h0 (G_p(q_a0) − G_p(q_ref))`, q_ref the grid's largest q_a0 (4; 3.95 at `smoke`).
+    pub modulus: Vec<f64>,
+    /// `h0 (⟨δw_p⟩(q_a0) − ⟨δw_p⟩(q_ref))`, the mean over the sampled junctions.
+    pub barrier: Vec<f64>,
+}
+
+impl PerimeterCollapse {
+    /// From one height's shear and barrier results on the grid `qa0`.
+    pub fn of(h0: f64, qa0: &[f64], shear: &[&ShearResult], barrier: &[&BarrierResult]) -> Result<Self> {
+        anyhow::ensure!(!qa0.is_empty() && shear.len() == qa0.len() && barrier.len() == qa0.len(), "one run per q_a0");
+        let p = shear[0].terms.iter().position(|t| t == "perimeter").context("perimeter term")?;
+        let g: Vec<f64> = shear.iter().map(|r| r.term_fits[p].g).collect();
+        let b: Vec<f64> = barrier.iter().map(|r| barrier_stats(r, Some(p)).0).collect();
+        let (g4, b4) = (g[g.len() - 1], b[b.len() - 1]);
+        Ok(Self {
+            qa0: qa0.to_vec(),
+            modulus: g.iter().map(|x| h0 * (x - g4)).collect(),
+            barrier: b.iter().map(|x| h0 * (x - b4)).collect(),
+        })
+    }
 }
 
 fn render_s9(inputs: &Inputs) -> Result<(String, String)> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
-    // The reference is the grid's largest q_a0: 4 at `paper` and `quick` (3.95 at `smoke`).
-    let four = m.grid.len() - 1;
-    let mut csv = String::from("quantity,h0,qa0,h0_times_part_minus_value_at_4\n");
-    let (mut g_curves, mut b_curves) = (Vec::new(), Vec::new());
+    let i = m.at(3.6)?;
+    let mut csv = String::from("panel,h0,x,h0_times_value\n");
+    let (mut dw, mut g_curves, mut dj, mut b_curves) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for ((s, sh), b) in m.sweeps.iter().zip(&m.shear).zip(&m.barrier).filter(|((s, _), _)| !s.ape_2d) {
-        let u = w0(s.h0);
-        let p = sh[0].terms.iter().position(|t| t == "perimeter").context("perimeter term")?;
-        let g4 = sh[four].term_fits[p].g / u;
-        let b4 = barrier_stats(b[four], Some(p)).0 / u;
-        let gs: Vec<(f64, f64)> =
-            m.grid.iter().zip(sh).map(|(&q, r)| (q, s.h0 * (r.term_fits[p].g / u - g4))).collect();
-        let bs: Vec<(f64, f64)> =
-            m.grid.iter().zip(b).map(|(&q, r)| (q, s.h0 * (barrier_stats(r, Some(p)).0 / u - b4))).collect();
-        for (q, v) in &gs {
-            writeln!(csv, "G_p,{},{q},{v}", s.h0)?;
+        let (label, color, h0) = (name_of(s), color_of(s), s.h0);
+        let p = sh[i].terms.iter().position(|t| t == "perimeter").context("perimeter term")?;
+        let a: Vec<(f64, f64)> = sh[i].points.iter().map(|pt| (pt.xi, h0 * pt.dw_terms[p])).collect();
+        let l = l0(h0);
+        let c: Vec<(f64, f64)> = b[i]
+            .junctions
+            .iter()
+            .filter(|j| j.refused.is_none())
+            .map(|j| (j.length / l, h0 * j.dw4_terms[p]))
+            .collect();
+        let col = PerimeterCollapse::of(h0, &m.grid, sh, b)?;
+        let gs: Vec<(f64, f64)> = m.grid.iter().copied().zip(col.modulus.iter().copied()).collect();
+        let bs: Vec<(f64, f64)> = m.grid.iter().copied().zip(col.barrier.iter().copied()).collect();
+        for (panel, pts) in [("dw_p_3.6", &a), ("G_p", &gs), ("dw4_p_3.6", &c), ("mean_dw4_p", &bs)] {
+            for (x, y) in pts {
+                writeln!(csv, "{panel},{h0},{x},{y}")?;
+            }
         }
-        for (q, v) in &bs {
-            writeln!(csv, "dw_p,{},{q},{v}", s.h0)?;
-        }
-        g_curves.push(Curve { label: name_of(s), color: color_of(s), points: gs, style: Style::Line });
-        b_curves.push(Curve { label: name_of(s), color: color_of(s), points: bs, style: Style::Line });
+        dw.push(Curve { label: label.clone(), color, points: a, style: Style::Line });
+        g_curves.push(Curve { label: label.clone(), color, points: gs, style: Style::Line });
+        dj.push(Curve { label: label.clone(), color, points: c, style: Style::Points });
+        b_curves.push(Curve { label, color, points: bs, style: Style::Line });
     }
     let panels = vec![
-        ("a   h₀ (G_p − G_p(4))".to_string(), "target shape index qₐ⁰", "h₀ ΔG_p/w₀", g_curves, true),
-        ("b   h₀ (δw_p − δw_p(4))".to_string(), "target shape index qₐ⁰", "h₀ Δδw_p/w₀", b_curves, true),
+        Panel::new("a   h₀ Δw_p, qₐ⁰ = 3.6".to_string(), "elongation ξ", "h₀ Δw_p", dw, false)
+            .legend(SeriesLabelPosition::UpperMiddle),
+        Panel::new("b   h₀ (G_p − G_p(4))".to_string(), "target shape index qₐ⁰", "h₀ ΔG_p", g_curves, true),
+        Panel::new("c   h₀ δw_p, qₐ⁰ = 3.6".to_string(), "junction length l/l₀", "h₀ δw_p", dj, false)
+            .legend(SeriesLabelPosition::UpperLeft),
+        Panel::new("d   h₀ (⟨δw_p⟩ − ⟨δw_p⟩(4))".to_string(), "target shape index qₐ⁰", "h₀ Δ⟨δw_p⟩", b_curves, true),
     ];
-    Ok((draw((1200, 520), 1, 2, preset, panels)?, csv))
+    Ok((draw((1200, 1040), 2, 2, preset, panels)?, csv))
 }
 
 fn s10_scenes(preset: Preset) -> Vec<Scene> {
@@ -320,14 +437,14 @@ fn render_s10(inputs: &Inputs) -> Result<(String, String)> {
         b.push((q, mean / u));
     }
     let panels = vec![
-        (
+        Panel::new(
             "a   shear modulus, ordered".to_string(),
             "target shape index qₐ⁰",
             "G/w₀",
             vec![Curve { label: "3D, h₀ = 1.5".into(), color: APICAL, points: g, style: Style::Line }],
             true,
         ),
-        (
+        Panel::new(
             "b   mean T1 barrier, ordered".to_string(),
             "target shape index qₐ⁰",
             "δw/w₀",

@@ -5,7 +5,7 @@
 //! | preset | tissue | T1 stage | fixed-topology relaxations | q_a0 grid | strains | junctions |
 //! | --- | --- | --- | --- | --- | --- | --- |
 //! | `paper` | 12 × 12, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | 3.0–4.0 step 0.1, 3.95 | 13 in [0.97, 1.03] | 44 |
-//! | `quick` | 12 × 12, t = 100 | Euler Δt = 10⁻³, t = 100 | Euler Δt = 10⁻³, t = 50 | 3.0, 3.4, 3.6, 3.8, 3.95, 4.0 | 13 in [0.97, 1.03] | 8 |
+//! | `quick` | 12 × 12, t = 100 | Euler Δt = 10⁻³, t = 100 | FIRE to max\|F\| ≤ 10⁻⁶ ([`fire_relaxation`]; 2D: [`fire_relaxation_2d`]) | 3.0, 3.4, 3.6, 3.8, 3.95, 4.0 | 13 in [0.97, 1.03] | 8 |
 //! | `smoke` | 12 × 12, t = 10 | Euler Δt = 10⁻³, t = 5 | Euler Δt = 10⁻³, t = 2 | 3.6, 3.95 | 5 in [0.97, 1.03] | 4 |
 //!
 //! The mechanics tissue is the disorder protocol with σ = 0.3 (ρ ≈ 0.49 in the Supplement; the
@@ -61,11 +61,12 @@ impl MechanicsSweep {
     }
 
     /// The protocol of this sweep at a preset: [`MechanicsProtocol::of`], except that `quick`
-    /// relaxes the disordered 3D tissue by FIRE ([`fire_relaxation`]).
+    /// relaxes at fixed topology by FIRE: [`fire_relaxation`] for the 3D tissues,
+    /// [`fire_relaxation_2d`] for the 2D model.
     pub fn protocol(&self, preset: Preset) -> MechanicsProtocol {
         let p = MechanicsProtocol::of(preset);
-        if preset == Preset::Quick && !self.ordered && !self.ape_2d {
-            let fire = fire_relaxation();
+        if preset == Preset::Quick {
+            let fire = if self.ape_2d { fire_relaxation_2d() } else { fire_relaxation() };
             return MechanicsProtocol { preparation_relax: fire, relax: fire, ..p };
         }
         p
@@ -118,6 +119,18 @@ impl MechanicsSweep {
     /// The T1-barrier scene at one q_a0 under any protocol.
     pub fn barrier_with(&self, p: &MechanicsProtocol, qa0: f64) -> Scene {
         self.measuring(p, qa0, Protocol::T1Barrier { junctions: p.junctions, seed: p.seed, relax: p.relax })
+    }
+
+    /// The T1-barrier scene of the **lateral-tension model** on this sweep's tissue prepared at
+    /// q_a0: the same protocol, start state and junction sample, with the apical perimeter term
+    /// left out (k_p = 0: lateral tension and volume elasticity only, the 3D surface-tension model
+    /// of Krajnc et al. 2018 that the paper compares Fig. S7 with). Its reference state is the
+    /// full model's prepared tissue re-relaxed without the perimeter term (the topology and so the
+    /// junction sample are unchanged).
+    pub fn lateral_barrier(&self, preset: Preset, qa0: f64) -> Scene {
+        let mut scene = self.barrier(preset, qa0);
+        scene.model.kp = 0.0;
+        scene
     }
 }
 
@@ -172,12 +185,16 @@ pub fn fire_relaxation() -> Integrator {
     Integrator::Fire { ftol: 1e-6, max_steps: 1_000_000, allow_unconverged: false }
 }
 
+/// FIRE to max|F| ≤ 10⁻⁶ for at most 2·10⁵ steps per round, ending unconverged if it must: the
+/// `quick` relaxation of the matched 2D APE model. Above its transition the 2D tissue is floppy
+/// (zero energy with zero modes, where FIRE converges slowly): its T1-barrier states at 3.95
+/// reach 2.4·10⁻⁵ after 10⁶ steps. The force reached is in every relaxation's report.
+pub fn fire_relaxation_2d() -> Integrator {
+    Integrator::Fire { ftol: 1e-6, max_steps: 200_000, allow_unconverged: true }
+}
+
 /// The Euler relaxation of a preset (stated in every output through the scene): every sweep at
-/// `paper` and `smoke`, and at `quick` the ordered tissue and the 2D model.
-///
-/// At `quick` these stay on Euler Δt = 10⁻³ for t = 50: FIRE to 10⁻⁸ takes 226 s per q_a0 on the
-/// ordered tissue (Euler 25 s) and does not reach 10⁻⁸ in 10⁶ steps on the 2D model at 3.95,
-/// floppy above its transition (3.5·10⁻⁵).
+/// `paper` and `smoke`.
 pub fn relaxation(preset: Preset) -> Integrator {
     match preset {
         Preset::Paper => Integrator::Euler { dt: 1e-4, time: 1000.0 },

@@ -180,6 +180,8 @@ pub enum Style {
     Dashed,
     /// Markers only (scatter).
     Points,
+    /// Open markers only (a second scatter over [`Style::Points`]).
+    Hollow,
 }
 
 /// Axes of an [`xy_panel`].
@@ -235,6 +237,12 @@ pub fn xy_panel<DB: DrawingBackend>(
                 chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 4, color.filled())))?;
             if !c.label.is_empty() {
                 s.label(c.label.as_str()).legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+            }
+        } else if c.style == Style::Hollow {
+            let open = color.stroke_width(2);
+            let s = chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 7, open)))?;
+            if !c.label.is_empty() {
+                s.label(c.label.as_str()).legend(move |(x, y)| Circle::new((x + 10, y), 7, open));
             }
         } else if c.style == Style::Dashed {
             let s = chart.draw_series(DashedLineSeries::new(c.points.clone(), 6, 4, color.stroke_width(2)))?;

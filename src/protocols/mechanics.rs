@@ -7,7 +7,9 @@
 //! stated force tolerance). The reference is re-relaxed with that integrator first, so that Δw
 //! compares states relaxed alike.
 
-use crate::dynamics::{euler, fire_tied, EulerSettings, FireSettings, NoHook, Prismatic, Silent, StabilityGuard, Tie};
+use crate::dynamics::{
+    euler, fire_watched, EulerSettings, FireSettings, NoHook, Prismatic, Silent, StabilityGuard, Tie,
+};
 use crate::error::DynamicsError;
 use crate::scene::Integrator;
 use crate::state::Tissue;
@@ -68,9 +70,10 @@ pub struct FixedRelaxation {
 /// while its basal partner stays open; and at mid-height: two columns crossing there, so that
 /// the lateral face is twisted and two of its four triangles have zero area (measured: the stall
 /// of FIRE at |F| ≈ 0.1–0.4 on prepared disordered tissues at q_a0 = 3.95, `cargo run --release
-/// --example fire_stall`). So when FIRE stalls, every edge shorter than [`CLOSING`] (apical,
-/// basal and mid-height apart) is closed to [`HELD`] about its midpoint and held
-/// ([`crate::dynamics::fire_tied`]: a linear constraint keeps its offset), and FIRE goes on. A junction held on both
+/// --example fire_stall`). So an edge shorter than [`CLOSING`] (apical, basal and mid-height
+/// apart) that keeps shrinking while FIRE runs (looked at every 500 steps), and every such edge
+/// when FIRE stalls, is closed to [`HELD`] about its midpoint and held
+/// ([`crate::dynamics::fire_watched`]: a linear constraint keeps its offset), and FIRE goes on. A junction held on both
 /// sides is a 4-fold column in all but name. The tied problem is smooth, so FIRE converges; the
 /// energy differs from the boundary minimum by at most `|F| · HELD`. At convergence every tie is
 /// checked: if the force pulls its points apart (by more than `ftol`), the tie is released and
@@ -128,13 +131,22 @@ pub fn relax_fixed(
     let settings = FireSettings { ftol, max_steps, ..FireSettings::default() };
     let mut ties: Vec<Tie> = Vec::new();
     let mut released: Vec<Tie> = Vec::new();
-    for _round in 0..16 {
-        let run = fire_tied(tissue, model, &settings, &mut Silent, &ties);
+    let mut rounds = 0;
+    while rounds < 16 {
+        // Watch for edges closing during the run, so that they are held when they get short
+        // rather than after a whole stalled run (see `closing_watch`).
+        let mut watch = ClosingWatch::default();
+        let run = {
+            let (ties, released) = (&ties, &released);
+            let mut stop = |step: u64, t: &Tissue| watch.check(step, t, ties, released, prismatic);
+            fire_watched(tissue, model, &settings, &mut Silent, ties, &mut stop)
+        };
         if prismatic {
             tissue.make_prismatic();
         }
         match run {
             Ok(report) => {
+                rounds += 1;
                 out.steps += report.steps;
                 out.max_force = report.max_force;
                 let pulled = opening_ties(tissue, model, &ties, ftol);
@@ -147,9 +159,16 @@ pub fn relax_fixed(
                 ties.retain(|t| !opening.contains(t));
                 released.extend(opening);
             }
-            Err(DynamicsError::NotConverged { steps, max_force, .. }) => {
+            Err(DynamicsError::NotConverged { steps, .. }) if !watch.closing.is_empty() => {
+                // Not a round: every such stop holds at least one more edge, and released
+                // edges are not watched, so this happens a bounded number of times.
                 out.steps += steps;
-                if close_short_edges(tissue, &mut ties, prismatic) == 0 {
+                close_short_edges(tissue, &mut ties, prismatic, Some(&watch.closing));
+            }
+            Err(DynamicsError::NotConverged { steps, max_force, .. }) => {
+                rounds += 1;
+                out.steps += steps;
+                if close_short_edges(tissue, &mut ties, prismatic, None) == 0 {
                     if allow_unconverged {
                         return Ok(FixedRelaxation { max_force, ..held(out, &ties) });
                     }
@@ -164,6 +183,48 @@ pub fn relax_fixed(
         return Ok(FixedRelaxation { max_force, ..held(out, &ties) });
     }
     anyhow::bail!("fixed-topology relaxation: edges kept closing and opening after 16 rounds")
+}
+
+/// Steps between two looks of [`ClosingWatch`].
+const WATCH_EVERY: u64 = 500;
+
+/// Spots edges that are closing while FIRE runs: an edge (apical, basal or mid-height, not held
+/// and never released) shorter than [`CLOSING`] that was shorter at each of the last two looks,
+/// [`WATCH_EVERY`] steps apart. Without it a closing edge is only held once FIRE has stalled
+/// for its whole step budget (measured: 10⁶ steps on every T1 barrier of the ordered tissue,
+/// whose new junction shrinks back slowly). A short edge that grows (a junction just split at
+/// 10⁻³) is not flagged; one flagged wrongly is released at convergence like any other tie.
+#[derive(Debug, Default)]
+struct ClosingWatch {
+    /// Lengths of the short edges at the last two looks (newest last).
+    seen: [Vec<(Tie, f64)>; 2],
+    /// The edges flagged at the last look.
+    closing: Vec<Tie>,
+}
+
+impl ClosingWatch {
+    fn check(&mut self, step: u64, t: &Tissue, ties: &[Tie], released: &[Tie], prismatic: bool) -> bool {
+        if step % WATCH_EVERY != 0 {
+            return false;
+        }
+        let now: Vec<(Tie, f64)> = short_edges(t, ties, prismatic)
+            .into_iter()
+            .filter(|e| !released.contains(&e.0))
+            .map(|e| (e.0, e.2))
+            .collect();
+        let before = |k: usize, tie: &Tie| self.seen[k].iter().find(|e| e.0 == *tie).map(|e| e.1);
+        self.closing = now
+            .iter()
+            .filter(|(tie, l)| match (before(1, tie), before(0, tie)) {
+                (Some(l1), Some(l0)) => *l < l1 && l1 < l0,
+                _ => false,
+            })
+            .map(|e| e.0)
+            .collect();
+        self.seen.swap(0, 1);
+        self.seen[1] = now;
+        !self.closing.is_empty()
+    }
 }
 
 /// `out` with the counts of held edges and junctions of `ties`.
@@ -230,12 +291,54 @@ fn opening_ties(tissue: &Tissue, model: &mut Model, ties: &[Tie], ftol: f64) -> 
 /// column by the same amount, which keeps the apical and basal lengths' difference; it is only
 /// closed where neither of its junction's edges is held (if one is, the other layer closing is
 /// the same event and has its own check).
-fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool) -> usize {
-    let lengths = crate::dynamics::junction_edge_lengths(tissue);
-    let junctions: Vec<([u32; 2], [f64; 2], [f64; 2])> =
-        tissue.topology().junctions.iter().zip(lengths).map(|(j, l)| (j.cols, j.shift, l)).collect();
+fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool, only: Option<&[Tie]>) -> usize {
     let mut fresh = 0;
-    for (pair, s, [la, lb]) in junctions {
+    for (tie, s, _) in short_edges(tissue, ties, prismatic) {
+        if only.is_some_and(|o| !o.contains(&tie)) {
+            continue;
+        }
+        // Closing the apical or basal edge of a junction settles its mid-height one.
+        if tie.layer == 2 && (ties.contains(&Tie { layer: 0, ..tie }) || ties.contains(&Tie { layer: 1, ..tie })) {
+            continue;
+        }
+        let (pair, layer) = (tie.cols, tie.layer);
+        let d = tie_offset(tissue.columns(), pair, s, layer);
+        let len = d[0].hypot(d[1]);
+        let u = if len > 0.0 { [d[0] / len, d[1] / len] } else { [1.0, 0.0] };
+        // Move the first column's held points by +δ and the second's by −δ so that the
+        // offset becomes HELD·u: δ = (d − HELD·u)/2.
+        let delta = [0.5 * (d[0] - HELD * u[0]), 0.5 * (d[1] - HELD * u[1])];
+        let sides: &[usize] = match layer {
+            0 => &[0],
+            1 => &[1],
+            _ => &[0, 1],
+        };
+        let (a, b) = (pair[0] as usize, pair[1] as usize);
+        let cols = tissue.columns_mut();
+        for &side in sides {
+            let o = 2 * side;
+            cols[a][o] += delta[0];
+            cols[a][o + 1] += delta[1];
+            cols[b][o] -= delta[0];
+            cols[b][o + 1] -= delta[1];
+        }
+        ties.push(tie);
+        fresh += 1;
+    }
+    if prismatic {
+        tissue.make_prismatic();
+    }
+    fresh
+}
+
+/// The edges shorter than [`CLOSING`] that no tie holds, with their junction's periodic shift
+/// and length: apical and basal (the apical only when `prismatic`) and mid-height, the latter
+/// only where neither layer of its junction is held.
+fn short_edges(tissue: &Tissue, ties: &[Tie], prismatic: bool) -> Vec<(Tie, [f64; 2], f64)> {
+    let lengths = crate::dynamics::junction_edge_lengths(tissue);
+    let mut out = Vec::new();
+    for (j, [la, lb]) in tissue.topology().junctions.iter().zip(lengths) {
+        let (pair, s) = (j.cols, j.shift);
         let mid = {
             let m = tie_offset(tissue.columns(), pair, s, 2);
             m[0].hypot(m[1])
@@ -253,34 +356,10 @@ fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool) 
             {
                 continue;
             }
-            let d = tie_offset(tissue.columns(), pair, s, layer);
-            let len = d[0].hypot(d[1]);
-            let u = if len > 0.0 { [d[0] / len, d[1] / len] } else { [1.0, 0.0] };
-            // Move the first column's held points by +δ and the second's by −δ so that the
-            // offset becomes HELD·u: δ = (d − HELD·u)/2.
-            let delta = [0.5 * (d[0] - HELD * u[0]), 0.5 * (d[1] - HELD * u[1])];
-            let sides: &[usize] = match layer {
-                0 => &[0],
-                1 => &[1],
-                _ => &[0, 1],
-            };
-            let (a, b) = (pair[0] as usize, pair[1] as usize);
-            let cols = tissue.columns_mut();
-            for &side in sides {
-                let o = 2 * side;
-                cols[a][o] += delta[0];
-                cols[a][o + 1] += delta[1];
-                cols[b][o] -= delta[0];
-                cols[b][o + 1] -= delta[1];
-            }
-            ties.push(tie);
-            fresh += 1;
+            out.push((tie, s, l));
         }
     }
-    if prismatic {
-        tissue.make_prismatic();
-    }
-    fresh
+    out
 }
 
 /// Reported energy of every term, in the model's order (auxiliary terms excluded).
