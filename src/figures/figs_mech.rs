@@ -3,8 +3,9 @@
 //!
 //! - S6: per-term Δw vs ξ at q_a0 = 3.6 (a–c) and 3.95 (d–f), per-term moduli vs q_a0 (g–i).
 //! - S7: after the T1 completes, (w' − w)/w0 (a) and l'/l0 (b) vs l/l0 at 3.95, three heights,
-//!   each beside the lateral-tension model (k_p = 0) on the same tissue and junctions
-//!   ([`MechanicsSweep::lateral_barrier`], SPEC §8 claim 8).
+//!   each beside the lateral-tension model (k_p = 0) started from the same tissue and junctions
+//!   ([`MechanicsSweep::lateral_barrier`]); (c) the lateral-tension relation
+//!   `w' − w = Ā (l² − l'²)` ([`T1Relation`], SPEC §8 claim 8).
 //! - S8: per-term δw vs l/l0 at 3.6 (a–c) and 3.95 (d–f), per-term mean δw vs q_a0 (g–i).
 //! - S9: for three heights, h0 times the perimeter parts, in the model's energy unit (not over
 //!   w0, see [`PerimeterCollapse`]): Δw_p(ξ) at 3.6 (a), G_p with its value at q_a0 = 4
@@ -13,7 +14,7 @@
 //! - S10: the ordered tissue's G (a) and mean δw (b) vs q_a0 (claim 10).
 
 use super::fig3::{sweeps, HEIGHTS};
-use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
+use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, T1Relation};
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::chunks;
 use super::{plot_error, FigureDef, Inputs, Preset};
@@ -223,76 +224,53 @@ fn lateral_sweeps() -> impl Iterator<Item = MechanicsSweep> {
     sweeps().into_iter().filter(|s| !s.ape_2d)
 }
 
-/// Per junction at q_a0 = 3.95 and one height: `(l, w' − w, l')` in the full model and in the
-/// lateral-tension model (k_p = 0) on the same tissue and junctions, lengths over l0 and
-/// energies over w0; junctions refused in either model are left out.
-pub type LateralPair = (f64, [f64; 2], [f64; 2]);
-
-/// The pairs of [`LateralPair`] of one height (SPEC §8 claim 8).
-pub fn lateral_pairs(h0: f64, full: &BarrierResult, lateral: &BarrierResult) -> Result<Vec<LateralPair>> {
-    anyhow::ensure!(full.junctions.len() == lateral.junctions.len(), "different junction samples");
-    let (u, l) = (w0(h0), l0(h0));
-    let mut out = Vec::new();
-    for (f, k) in full.junctions.iter().zip(&lateral.junctions) {
-        anyhow::ensure!(f.junction == k.junction, "junction {} vs {}", f.junction, k.junction);
-        if f.refused.is_none() && k.refused.is_none() {
-            out.push((f.length / l, [f.dw_after / u, k.dw_after / u], [f.new_length / l, k.new_length / l]));
-        }
-    }
-    Ok(out)
-}
-
 fn render_s7(inputs: &Inputs) -> Result<(String, String)> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let n_lateral = lateral_sweeps().count();
-    let split = scenes.len() - n_lateral;
+    let split = scenes.len() - lateral_sweeps().count();
     let m = Mech::of(preset, &scenes[..split], &results[..split], sweeps())?;
     let i = m.at(3.95)?;
-    let mut csv = String::from("model,h0,l_over_l0,dw_after_over_w0,new_l_over_l0,dw4_over_w0\n");
-    let (mut energy, mut length) = (Vec::new(), Vec::new());
+    let mut csv = String::from("model,h0,l_over_l0,dw_after_over_w0,new_l_over_l0,dw4_over_w0,relation_over_w0\n");
+    let (mut energy, mut length, mut relation) = (Vec::new(), Vec::new(), Vec::new());
+    let mut span: (f64, f64) = (0.0, 0.0);
     for (k, (s, b)) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d).enumerate() {
         let lateral = barrier_of(&results[split + k])?;
-        let (u, l) = (w0(s.h0), l0(s.h0));
-        for (model, r) in [("3d", b[i]), ("lateral", lateral)] {
-            for j in r.junctions.iter().filter(|j| j.refused.is_none()) {
-                let (x, dw, nl, d4) = (j.length / l, j.dw_after / u, j.new_length / l, j.dw4 / u);
-                writeln!(csv, "{model},{},{x},{dw},{nl},{d4}", s.h0)?;
+        let color = color_of(s);
+        for (model, r, style) in [("3d", b[i], Style::Points), ("lateral", lateral, Style::Hollow)] {
+            let rel = T1Relation::of(r, s.h0)?;
+            for (p, j) in rel.points.iter().zip(r.junctions.iter().filter(|j| j.refused.is_none())) {
+                writeln!(csv, "{model},{},{},{},{},{},{}", s.h0, p[0], p[2], p[1], j.dw4 / w0(s.h0), p[3])?;
+                span = (span.0.min(p[2]).min(p[3]), span.1.max(p[2]).max(p[3]));
             }
+            let label = match model {
+                "3d" => name_of(s),
+                _ => format!("k_p = 0 (lateral tension), h₀ = {}", s.h0),
+            };
+            let pts = |f: fn(&[f64; 4]) -> (f64, f64)| rel.points.iter().map(f).collect();
+            energy.push(Curve { label: label.clone(), color, points: pts(|p| (p[0], p[2])), style });
+            length.push(Curve { label: label.clone(), color, points: pts(|p| (p[0], p[1])), style });
+            relation.push(Curve { label, color, points: pts(|p| (p[3], p[2])), style });
         }
-        let pairs = lateral_pairs(s.h0, b[i], lateral)?;
-        let (label, color) = (name_of(s), color_of(s));
-        let lat = format!("lateral tension only, h₀ = {}", s.h0);
-        energy.push(Curve {
-            label: label.clone(),
-            color,
-            points: pairs.iter().map(|p| (p.0, p.1[0])).collect(),
-            style: Style::Points,
-        });
-        energy.push(Curve {
-            label: lat.clone(),
-            color,
-            points: pairs.iter().map(|p| (p.0, p.1[1])).collect(),
-            style: Style::Hollow,
-        });
-        length.push(Curve {
-            label,
-            color,
-            points: pairs.iter().map(|p| (p.0, p.2[0])).collect(),
-            style: Style::Points,
-        });
-        length.push(Curve {
-            label: lat,
-            color,
-            points: pairs.iter().map(|p| (p.0, p.2[1])).collect(),
-            style: Style::Hollow,
-        });
     }
+    relation.push(Curve {
+        label: "w′ − w = Ā(l² − l′²)".into(),
+        color: BLACK,
+        points: vec![(span.0, span.0), (span.1, span.1)],
+        style: Style::Dashed,
+    });
     let panels = vec![
         Panel::new("a   after the T1, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "(w′ − w)/w₀", energy, false)
             .legend(SeriesLabelPosition::UpperLeft),
         Panel::new("b   new junction, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "l′/l₀", length, false),
+        Panel::new(
+            "c   the relation, Ā = ⟨δw/l²⟩ per run".to_string(),
+            "Ā(l² − l′²)/w₀",
+            "(w′ − w)/w₀",
+            relation,
+            false,
+        )
+        .legend(SeriesLabelPosition::UpperLeft),
     ];
-    Ok((draw((1300, 560), 1, 2, preset, panels)?, csv))
+    Ok((draw((1800, 600), 1, 3, preset, panels)?, csv))
 }
 
 fn render_s8(inputs: &Inputs) -> Result<(String, String)> {

@@ -246,3 +246,89 @@ pub fn barrier_stats(b: &crate::protocols::mechanics::BarrierResult, term: Optio
     let m = crate::observables::MeanSd::of(xs.iter().copied());
     (m.mean, m.sd)
 }
+
+/// The relations of the lateral-tension model after a completed T1 (Fig. S7, SPEC §8 claim 8)
+/// in one T1-barrier run, lengths over l0 and energies over w0.
+///
+/// With the quadratic barrier law `δw ≈ Ā l²` of Fig. 3c on both sides of the 4-fold column
+/// (the old junction of length l, the new one of length l'), the energy change of the completed
+/// T1 is `w' − w = δw − δw' ≈ Ā (l² − l'²)`; l' falls as l grows (`l + l'` roughly constant), and
+/// junctions longer than about 1.3 l0 do not complete the T1 (l' = 0, `w' − w = δw`). The
+/// lateral-tension model (k_p = 0, [`MechanicsSweep::lateral_barrier`]) obeys this to a few
+/// percent of the span of `w' − w` at `quick`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct T1Relation {
+    /// `Ā`: the mean of `δw/l²` over the junctions.
+    pub a: f64,
+    /// Per junction: `[l, l', w' − w, Ā (l² − l'²)]`.
+    pub points: Vec<[f64; 4]>,
+    /// The largest `|w' − w − Ā (l² − l'²)|`.
+    pub residual: f64,
+    /// `max − min` of `w' − w`.
+    pub span: f64,
+    /// Spearman rank correlation of l' with l.
+    pub rank_new_length: f64,
+    /// Spearman rank correlation of `w' − w` with l.
+    pub rank_energy: f64,
+    /// Mean of `l + l'` over the completed T1s (`l' > 0.05 l0`; NaN if none completed).
+    pub length_sum: f64,
+}
+
+impl T1Relation {
+    /// The relation of the junctions of `b` (refused ones left out) at height `h0`.
+    pub fn of(b: &crate::protocols::mechanics::BarrierResult, h0: f64) -> anyhow::Result<Self> {
+        use crate::protocols::mechanics::{l0, w0};
+        let (u, l) = (w0(h0), l0(h0));
+        let js: Vec<[f64; 4]> = b
+            .junctions
+            .iter()
+            .filter(|j| j.refused.is_none())
+            .map(|j| [j.length / l, j.new_length / l, j.dw_after / u, j.dw4 / u])
+            .collect();
+        anyhow::ensure!(!js.is_empty(), "no junction: no T1 relation");
+        let a = js.iter().map(|j| j[3] / (j[0] * j[0])).sum::<f64>() / js.len() as f64;
+        let points: Vec<[f64; 4]> = js.iter().map(|j| [j[0], j[1], j[2], a * (j[0] * j[0] - j[1] * j[1])]).collect();
+        let residual = points.iter().map(|p| (p[2] - p[3]).abs()).fold(0.0, f64::max);
+        let (lo, hi) =
+            points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[2]), hi.max(p[2])));
+        let col = |k: usize| points.iter().map(|p| p[k]).collect::<Vec<f64>>();
+        let done: Vec<f64> = points.iter().filter(|p| p[1] > 0.05).map(|p| p[0] + p[1]).collect();
+        Ok(Self {
+            a,
+            residual,
+            span: hi - lo,
+            rank_new_length: spearman(&col(0), &col(1)),
+            rank_energy: spearman(&col(0), &col(2)),
+            length_sum: if done.is_empty() { f64::NAN } else { done.iter().sum::<f64>() / done.len() as f64 },
+            points,
+        })
+    }
+}
+
+/// Spearman's rank correlation (ties get their mean rank).
+pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
+    fn ranks(v: &[f64]) -> Vec<f64> {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|&i, &j| v[i].total_cmp(&v[j]));
+        let mut r = vec![0.0; v.len()];
+        let mut k = 0;
+        while k < idx.len() {
+            let mut m = k;
+            while m + 1 < idx.len() && v[idx[m + 1]] == v[idx[k]] {
+                m += 1;
+            }
+            for &i in &idx[k..=m] {
+                r[i] = 0.5 * (k + m) as f64;
+            }
+            k = m + 1;
+        }
+        r
+    }
+    let (rx, ry) = (ranks(x), ranks(y));
+    let n = rx.len() as f64;
+    let (mx, my) = (rx.iter().sum::<f64>() / n, ry.iter().sum::<f64>() / n);
+    let cov: f64 = rx.iter().zip(&ry).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let vx: f64 = rx.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let vy: f64 = ry.iter().map(|b| (b - my) * (b - my)).sum();
+    cov / (vx * vy).sqrt()
+}
