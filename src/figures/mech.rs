@@ -61,12 +61,11 @@ impl MechanicsSweep {
     }
 
     /// The protocol of this sweep at a preset: [`MechanicsProtocol::of`], except that `quick`
-    /// relaxes at fixed topology by FIRE: [`fire_relaxation`] for the 3D tissues,
-    /// [`fire_relaxation_2d`] for the 2D model.
+    /// relaxes the 2D model by [`fire_relaxation_2d`].
     pub fn protocol(&self, preset: Preset) -> MechanicsProtocol {
         let p = MechanicsProtocol::of(preset);
-        if preset == Preset::Quick {
-            let fire = if self.ape_2d { fire_relaxation_2d() } else { fire_relaxation() };
+        if preset == Preset::Quick && self.ape_2d {
+            let fire = fire_relaxation_2d();
             return MechanicsProtocol { preparation_relax: fire, relax: fire, ..p };
         }
         p
@@ -175,12 +174,11 @@ impl MechanicsProtocol {
     }
 }
 
-/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: `quick`'s relaxation of the disordered 3D
-/// tissue. Measured by the mechanics cost study ([`super::cost_mechanics`], on the reference
-/// tissue at q_a0 = 3.6 and 3.95): errors ΔG = 1·10⁻⁷ w0, ΔG_p = 3·10⁻⁴ w0, ΔG_v = 8·10⁻⁶ w0,
-/// Δ mean δw = 7·10⁻¹¹ w0 against FIRE 10⁻¹⁰, for the cost of Euler t = 100, whose errors are
-/// 1.5, 3.2, 0.30 and 9·10⁻⁴ w0 (Euler t = 50 was `quick`'s relaxation before: it leaves G_p and
-/// G_v at 3.95 unresolved).
+/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: `quick`'s relaxation of the 3D tissues. Measured by the mechanics cost study ([`super::cost_mechanics`], on the reference
+/// tissue at q_a0 = 3.6 and 3.95): errors ΔG = 2·10⁻⁷ w0, ΔG_p = 1.4·10⁻⁴ w0, ΔG_v = 7·10⁻⁶ w0,
+/// Δ mean δw = 7·10⁻¹¹ w0 against FIRE 10⁻¹⁰, for less than the cost of Euler t = 10, whose
+/// errors are 2.0, 3.2, 0.29 and 4·10⁻³ w0 (Euler t = 50 was `quick`'s relaxation before: it
+/// leaves G_p and G_v at 3.95 unresolved).
 pub fn fire_relaxation() -> Integrator {
     Integrator::Fire { ftol: 1e-6, max_steps: 1_000_000, allow_unconverged: false }
 }
@@ -193,12 +191,13 @@ pub fn fire_relaxation_2d() -> Integrator {
     Integrator::Fire { ftol: 1e-6, max_steps: 200_000, allow_unconverged: true }
 }
 
-/// The Euler relaxation of a preset (stated in every output through the scene): every sweep at
-/// `paper` and `smoke`.
+/// The fixed-topology relaxation of a preset (stated in every output through the scene): Euler
+/// at `paper` (the paper's) and `smoke` (seconds), [`fire_relaxation`] at `quick` (the 2D model
+/// there: [`MechanicsSweep::protocol`]).
 pub fn relaxation(preset: Preset) -> Integrator {
     match preset {
         Preset::Paper => Integrator::Euler { dt: 1e-4, time: 1000.0 },
-        Preset::Quick => Integrator::Euler { dt: 1e-3, time: 50.0 },
+        Preset::Quick => fire_relaxation(),
         Preset::Smoke => Integrator::Euler { dt: 1e-3, time: 2.0 },
     }
 }
