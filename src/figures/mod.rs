@@ -200,6 +200,52 @@ pub enum Runs {
     CacheOnly,
 }
 
+/// The distinct integrators a figure's scenes relax with (every stage and protocol relaxation,
+/// the scenes they start from included), in first-seen order: the tolerance or time of every
+/// relaxation is in every output.
+fn integrators(scenes: &[Scene]) -> Vec<crate::scene::Integrator> {
+    fn collect(s: &Scene, out: &mut Vec<crate::scene::Integrator>) {
+        if let crate::scene::TissueSource::Relaxed { scene } = &s.tissue {
+            collect(scene, out);
+        }
+        let protocol = s.protocol.as_ref().map(|p| match p {
+            crate::scene::Protocol::PureShear { relax, .. } | crate::scene::Protocol::T1Barrier { relax, .. } => *relax,
+        });
+        for i in s.stages.iter().map(|st| st.integrator).chain(protocol) {
+            if !out.contains(&i) {
+                out.push(i);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for s in scenes {
+        collect(s, &mut out);
+    }
+    out
+}
+
+/// The largest final max |F| over a figure's runs: each run's last stage and every relaxation
+/// of its shear or barrier protocol (the force the relaxations ended at, against the tolerance
+/// stated in `integrators`).
+fn largest_final_force(results: &[RunResult]) -> f64 {
+    use crate::scene::Measurement;
+    let mut worst: f64 = 0.0;
+    for r in results {
+        worst = r.stages.last().map_or(worst, |st| worst.max(st.max_force));
+        match &r.measurement {
+            Some(Measurement::PureShear(sh)) => {
+                worst = worst.max(sh.reference_relaxation.max_force);
+                worst = sh.points.iter().fold(worst, |w, p| w.max(p.relaxation.max_force));
+            }
+            Some(Measurement::T1Barrier(b)) => {
+                worst = b.junctions.iter().fold(worst, |w, j| w.max(j.four_fold.max_force).max(j.after.max_force));
+            }
+            None => {}
+        }
+    }
+    worst
+}
+
 /// Computes (or loads) a figure's runs and writes `OUT/<id>.svg` and `OUT/<id>.csv`, the CSV
 /// headed by `#` lines of provenance. Returns the two paths.
 pub fn make_figure(
@@ -239,6 +285,8 @@ pub fn make_figure(
             "runs": scenes.len(),
             "scene_keys": scenes.iter().map(RunCache::key).collect::<Vec<_>>(),
             "seeds": scenes.iter().map(|s| s.seed).collect::<Vec<_>>(),
+            "integrators": integrators(&scenes),
+            "largest_final_force": largest_final_force(&results),
             "wall_seconds": start.elapsed().as_secs_f64(),
         }),
     );
