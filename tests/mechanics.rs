@@ -90,6 +90,37 @@ fn t1_barriers_of_equivalent_junctions_in_a_regular_honeycomb_agree() {
     println!("mean δw per orientation: {means:?}");
 }
 
+/// FIRE holds an edge as it closes, not after a stalled run: after the T1 is completed the other
+/// way in a regular honeycomb (q_a0 = 3), an edge closes during each relaxation, and each ends in
+/// a few thousand steps with it held, well inside its budget of 10⁶ (measured: 2.4–3.8·10³
+/// steps; the code before the watch ran 10⁶ steps on two of these four).
+#[test]
+fn fire_holds_closing_edges_while_it_runs() {
+    let h0 = 1.5;
+    let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 };
+    let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0, jitter: 0.0, seed: 0 }).unwrap();
+    let mut model = Model::monolayer(&p, h0);
+    let how = Integrator::Fire { ftol: 1e-6, max_steps: 1_000_000, allow_unconverged: false };
+    let r = t1_barriers(&t, &mut model, 4, 1, &how, false).unwrap();
+    for j in &r.junctions {
+        assert!(j.after.tied >= 1, "junction {}: a closing edge is held: {:?}", j.junction, j.after);
+        assert!(
+            j.after.steps < 20_000 && j.four_fold.steps < 20_000,
+            "junction {}: {:?} {:?}",
+            j.junction,
+            j.four_fold,
+            j.after
+        );
+        assert!(
+            j.after.max_force <= 1e-6 && j.new_length > 0.05,
+            "junction {}: {:?}, l' {}",
+            j.junction,
+            j.after,
+            j.new_length
+        );
+    }
+}
+
 /// The `quick` runs of the disordered tissue that claims 6–9 and 11 need, computed once per test
 /// binary (about 4 min on 2 cores): shear on the whole grid and barriers at 3.6, 3.95 (h0 = 1.5, 3D
 /// and 2D); shear and barriers at 3.0, 3.4, 4.0 and barriers at 3.95 for h0 = 1, 1.5, 2; the
