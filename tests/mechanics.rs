@@ -57,18 +57,25 @@ fn regular_hexagonal_ape_lattice_has_the_analytic_shear_modulus() {
     }
 }
 
+/// The regular 6 × 6 honeycomb (h0 = 1.5, q_a0 = 3) and the T1 barriers of `count` of its
+/// junctions (seed 1), relaxed by FIRE to `ftol` within 10⁶ steps.
+fn honeycomb_barriers(count: usize, ftol: f64) -> (monolayer::Tissue, monolayer::protocols::mechanics::BarrierResult) {
+    let h0 = 1.5;
+    let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 };
+    let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0, jitter: 0.0, seed: 0 }).unwrap();
+    let mut model = Model::monolayer(&p, h0);
+    let how = Integrator::Fire { ftol, max_steps: 1_000_000, allow_unconverged: false };
+    let r = t1_barriers(&t, &mut model, count, 1, &how, false).unwrap();
+    (t, r)
+}
+
 /// In a regular honeycomb (3D model, prisms), junctions related by a lattice translation have the
 /// same T1 barrier: the protocol is exact to round-off under the tissue's symmetries (36 of the
 /// 108 junctions of a 6 × 6 tissue; the three orientations differ slightly, as the rectangular
 /// periodic box is not symmetric under 120° rotations).
 #[test]
 fn t1_barriers_of_equivalent_junctions_in_a_regular_honeycomb_agree() {
-    let h0 = 1.5;
-    let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 };
-    let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0, jitter: 0.0, seed: 0 }).unwrap();
-    let mut model = Model::monolayer(&p, h0);
-    let how = Integrator::Fire { ftol: 1e-10, max_steps: 1_000_000, allow_unconverged: false };
-    let r = t1_barriers(&t, &mut model, 36, 1, &how, false).unwrap();
+    let (t, r) = honeycomb_barriers(36, 1e-10);
     // Group junctions by orientation (angle of the apical edge modulo π).
     let cols = t.columns();
     let mut groups: std::collections::BTreeMap<i64, Vec<f64>> = Default::default();
@@ -96,12 +103,7 @@ fn t1_barriers_of_equivalent_junctions_in_a_regular_honeycomb_agree() {
 /// steps; the code before the watch ran 10⁶ steps on two of these four).
 #[test]
 fn fire_holds_closing_edges_while_it_runs() {
-    let h0 = 1.5;
-    let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 };
-    let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0, jitter: 0.0, seed: 0 }).unwrap();
-    let mut model = Model::monolayer(&p, h0);
-    let how = Integrator::Fire { ftol: 1e-6, max_steps: 1_000_000, allow_unconverged: false };
-    let r = t1_barriers(&t, &mut model, 4, 1, &how, false).unwrap();
+    let (_, r) = honeycomb_barriers(4, 1e-6);
     for j in &r.junctions {
         assert!(j.after.tied >= 1, "junction {}: a closing edge is held: {:?}", j.junction, j.after);
         assert!(
