@@ -319,7 +319,9 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
             curves.push(Curve { label: name_of(s), color: color_of(s), points, style: Style::Line });
         }
         let title = format!("{}   mean δw of the {term} term", letter.next().expect("9 panels"));
-        panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true));
+        // The lateral and volume means peak at the transition, under an upper-right legend.
+        let legend = if term == "perimeter" { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::LowerLeft };
+        panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true).legend(legend));
     }
     Ok((draw((1500, 1200), 3, 3, preset, panels)?, csv))
 }
