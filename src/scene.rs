@@ -300,18 +300,23 @@ impl Scene {
         Ok(s)
     }
 
+    /// Every integrator the scene relaxes with: those of the scene it starts from (recursively),
+    /// then its stages', then its protocol's.
+    pub fn integrators(&self) -> Vec<Integrator> {
+        let mut out = match &self.tissue {
+            TissueSource::Relaxed { scene } => scene.integrators(),
+            _ => Vec::new(),
+        };
+        out.extend(self.stages.iter().map(|s| s.integrator));
+        if let Some(Protocol::PureShear { relax, .. } | Protocol::T1Barrier { relax, .. }) = &self.protocol {
+            out.push(*relax);
+        }
+        out
+    }
+
     /// Whether any stage, the protocol, or a scene this one starts from minimises with FIRE.
     pub fn uses_fire(&self) -> bool {
-        let fire = |i: &Integrator| matches!(i, Integrator::Fire { .. });
-        let protocol = match &self.protocol {
-            Some(Protocol::PureShear { relax, .. }) | Some(Protocol::T1Barrier { relax, .. }) => fire(relax),
-            None => false,
-        };
-        let source = match &self.tissue {
-            TissueSource::Relaxed { scene } => scene.uses_fire(),
-            _ => false,
-        };
-        protocol || source || self.stages.iter().any(|s| fire(&s.integrator))
+        self.integrators().iter().any(|i| matches!(i, Integrator::Fire { .. }))
     }
 
     /// The scene as TOML (the canonical text its cache key hashes).

@@ -103,6 +103,17 @@ pub struct Tie {
     pub layer: usize,
 }
 
+impl Tie {
+    /// The sides (0 apical, 1 basal) whose points the tie involves.
+    pub fn sides(&self) -> &'static [usize] {
+        match self.layer {
+            0 => &[0],
+            1 => &[1],
+            _ => &[0, 1],
+        }
+    }
+}
+
 /// The ties as an orthonormal basis of constraint normals, the same for both in-plane axes:
 /// sparse rows over the variables `2·column + side` (side 0 apical, 1 basal). Dependent ties (a
 /// cycle, or apical, basal and mid-height of one junction) add nothing. Built once per
@@ -113,12 +124,7 @@ fn tie_basis(ties: &[Tie]) -> Vec<Vec<(usize, f64)>> {
     for t in ties {
         let (p, q) = (2 * t.cols[0] as usize, 2 * t.cols[1] as usize);
         let mut row: BTreeMap<usize, f64> = BTreeMap::new();
-        let sides: &[usize] = match t.layer {
-            0 => &[0],
-            1 => &[1],
-            _ => &[0, 1],
-        };
-        for &side in sides {
+        for &side in t.sides() {
             *row.entry(q + side).or_default() += 1.0;
             *row.entry(p + side).or_default() -= 1.0;
         }

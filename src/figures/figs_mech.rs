@@ -333,9 +333,7 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
 /// would leave a factor √h0 between the heights.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PerimeterCollapse {
-    /// The q_a0 grid.
-    pub qa0: Vec<f64>,
-    /// `h0 (G_p(q_a0) − G_p(q_ref))`, q_ref the grid's largest q_a0 (4; 3.95 at `smoke`).
+    /// `h0 (G_p(q_a0) − G_p(q_ref))` on the grid, q_ref its largest q_a0 (4; 3.95 at `smoke`).
     pub modulus: Vec<f64>,
     /// `h0 (⟨δw_p⟩(q_a0) − ⟨δw_p⟩(q_ref))`, the mean over the sampled junctions.
     pub barrier: Vec<f64>,
@@ -350,7 +348,6 @@ impl PerimeterCollapse {
         let b: Vec<f64> = barrier.iter().map(|r| barrier_stats(r, Some(p)).0).collect();
         let (g4, b4) = (g[g.len() - 1], b[b.len() - 1]);
         Ok(Self {
-            qa0: qa0.to_vec(),
             modulus: g.iter().map(|x| h0 * (x - g4)).collect(),
             barrier: b.iter().map(|x| h0 * (x - b4)).collect(),
         })

@@ -174,8 +174,9 @@ impl MechanicsProtocol {
     }
 }
 
-/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: `quick`'s relaxation of the 3D tissues. Measured by the mechanics cost study ([`super::cost_mechanics`], on the reference
-/// tissue at q_a0 = 3.6 and 3.95): errors ΔG = 2·10⁻⁷ w0, ΔG_p = 1.4·10⁻⁴ w0, ΔG_v = 7·10⁻⁶ w0,
+/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: `quick`'s relaxation of the 3D tissues.
+/// Measured by the mechanics cost study ([`super::cost_mechanics`], on the reference tissue at
+/// q_a0 = 3.6 and 3.95): errors ΔG = 2·10⁻⁷ w0, ΔG_p = 1.4·10⁻⁴ w0, ΔG_v = 7·10⁻⁶ w0,
 /// Δ mean δw = 7·10⁻¹¹ w0 against FIRE 10⁻¹⁰, for less than the cost of Euler t = 10, whose
 /// errors are 2.0, 3.2, 0.29 and 4·10⁻³ w0 (Euler t = 50 was `quick`'s relaxation before: it
 /// leaves G_p and G_v at 3.95 unresolved).
@@ -252,7 +253,7 @@ pub fn barrier_stats(b: &crate::protocols::mechanics::BarrierResult, term: Optio
 /// With the quadratic barrier law `δw ≈ Ā l²` of Fig. 3c on both sides of the 4-fold column
 /// (the old junction of length l, the new one of length l'), the energy change of the completed
 /// T1 is `w' − w = δw − δw' ≈ Ā (l² − l'²)`; l' falls as l grows (`l + l'` roughly constant), and
-/// junctions longer than about 1.3 l0 do not complete the T1 (l' = 0, `w' − w = δw`). The
+/// junctions longer than about 1.4 l0 do not complete the T1 (l' = 0, `w' − w = δw`). The
 /// lateral-tension model (k_p = 0, [`MechanicsSweep::lateral_barrier`]) obeys this to a few
 /// percent of the span of `w' − w` at `quick`.
 #[derive(Clone, Debug, PartialEq)]

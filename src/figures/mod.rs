@@ -204,22 +204,11 @@ pub enum Runs {
 /// the scenes they start from included), in first-seen order: the tolerance or time of every
 /// relaxation is in every output.
 fn integrators(scenes: &[Scene]) -> Vec<crate::scene::Integrator> {
-    fn collect(s: &Scene, out: &mut Vec<crate::scene::Integrator>) {
-        if let crate::scene::TissueSource::Relaxed { scene } = &s.tissue {
-            collect(scene, out);
-        }
-        let protocol = s.protocol.as_ref().map(|p| match p {
-            crate::scene::Protocol::PureShear { relax, .. } | crate::scene::Protocol::T1Barrier { relax, .. } => *relax,
-        });
-        for i in s.stages.iter().map(|st| st.integrator).chain(protocol) {
-            if !out.contains(&i) {
-                out.push(i);
-            }
-        }
-    }
     let mut out = Vec::new();
-    for s in scenes {
-        collect(s, &mut out);
+    for i in scenes.iter().flat_map(Scene::integrators) {
+        if !out.contains(&i) {
+            out.push(i);
+        }
     }
     out
 }

@@ -73,13 +73,13 @@ pub struct FixedRelaxation {
 /// --example fire_stall`). So an edge shorter than [`CLOSING`] (apical, basal and mid-height
 /// apart) that keeps shrinking while FIRE runs (looked at every 500 steps), and every such edge
 /// when FIRE stalls, is closed to [`HELD`] about its midpoint and held
-/// ([`crate::dynamics::fire_watched`]: a linear constraint keeps its offset), and FIRE goes on. A junction held on both
-/// sides is a 4-fold column in all but name. The tied problem is smooth, so FIRE converges; the
+/// ([`crate::dynamics::fire_watched`]: a linear constraint keeps its offset), and FIRE goes on.
+/// A junction held on both sides is a 4-fold column in all but name. The tied problem is smooth, so FIRE converges; the
 /// energy differs from the boundary minimum by at most `|F| · HELD`. At convergence every tie is
 /// checked: if the force pulls its points apart (by more than `ftol`), the tie is released and
 /// FIRE resumes, so a short edge that wants to stay open is not kept closed; a tie released once
-/// that closes again stays held, its pull reported as [`FixedRelaxation::opening`]. Up to 16 rounds; a
-/// stall without short edges is an error, unless the integrator allows ending unconverged
+/// that closes again stays held, its pull reported as [`FixedRelaxation::opening`]. Up to 16
+/// rounds; a stall without short edges is an error, unless the integrator allows ending unconverged
 /// (`allow_unconverged`), when the state reached is returned with its `max_force`.
 pub fn relax_fixed(
     tissue: &mut Tissue,
@@ -134,7 +134,7 @@ pub fn relax_fixed(
     let mut rounds = 0;
     while rounds < 16 {
         // Watch for edges closing during the run, so that they are held when they get short
-        // rather than after a whole stalled run (see `closing_watch`).
+        // rather than after a whole stalled run (see `ClosingWatch`).
         let mut watch = ClosingWatch::default();
         let run = {
             let (ties, released) = (&ties, &released);
@@ -297,8 +297,9 @@ fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool, 
         if only.is_some_and(|o| !o.contains(&tie)) {
             continue;
         }
-        // Closing the apical or basal edge of a junction settles its mid-height one.
-        if tie.layer == 2 && (ties.contains(&Tie { layer: 0, ..tie }) || ties.contains(&Tie { layer: 1, ..tie })) {
+        // Closing the apical or basal edge of a junction earlier in this loop settles its
+        // mid-height one.
+        if tie.layer == 2 && layer_held(ties, tie.cols) {
             continue;
         }
         let (pair, layer) = (tie.cols, tie.layer);
@@ -308,14 +309,9 @@ fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool, 
         // Move the first column's held points by +δ and the second's by −δ so that the
         // offset becomes HELD·u: δ = (d − HELD·u)/2.
         let delta = [0.5 * (d[0] - HELD * u[0]), 0.5 * (d[1] - HELD * u[1])];
-        let sides: &[usize] = match layer {
-            0 => &[0],
-            1 => &[1],
-            _ => &[0, 1],
-        };
         let (a, b) = (pair[0] as usize, pair[1] as usize);
         let cols = tissue.columns_mut();
-        for &side in sides {
+        for &side in tie.sides() {
             let o = 2 * side;
             cols[a][o] += delta[0];
             cols[a][o + 1] += delta[1];
@@ -351,15 +347,18 @@ fn short_edges(tissue: &Tissue, ties: &[Tie], prismatic: bool) -> Vec<(Tie, [f64
             if l >= CLOSING || ties.contains(&tie) {
                 continue;
             }
-            if layer == 2
-                && (ties.contains(&Tie { cols: pair, layer: 0 }) || ties.contains(&Tie { cols: pair, layer: 1 }))
-            {
+            if layer == 2 && layer_held(ties, pair) {
                 continue;
             }
             out.push((tie, s, l));
         }
     }
     out
+}
+
+/// Whether the apical or the basal edge of junction `pair` is held.
+fn layer_held(ties: &[Tie], pair: [u32; 2]) -> bool {
+    ties.contains(&Tie { cols: pair, layer: 0 }) || ties.contains(&Tie { cols: pair, layer: 1 })
 }
 
 /// Reported energy of every term, in the model's order (auxiliary terms excluded).
