@@ -672,7 +672,7 @@ impl Bar {
 
 impl Observer for Bar {
     fn observe(&mut self, step: u64, _t: f64, eval: &Evaluation) {
-        if step % 1000 == 0 {
+        if step.is_multiple_of(1000) {
             self.0.set_position(step);
             self.0.set_message(format!("w = {:.8}  max|F| = {:.2e}", eval.reported, eval.max_force()));
         }

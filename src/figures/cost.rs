@@ -484,7 +484,7 @@ pub fn pareto_front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut front: Vec<(f64, f64)> = Vec::new();
     for p in sorted {
-        if front.last().map_or(true, |f| p.1 < f.1) {
+        if front.last().is_none_or(|f| p.1 < f.1) {
             front.push(p);
         }
     }

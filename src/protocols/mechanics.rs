@@ -204,7 +204,7 @@ struct ClosingWatch {
 
 impl ClosingWatch {
     fn check(&mut self, step: u64, t: &Tissue, ties: &[Tie], released: &[Tie], prismatic: bool) -> bool {
-        if step % WATCH_EVERY != 0 {
+        if !step.is_multiple_of(WATCH_EVERY) {
             return false;
         }
         let now: Vec<(Tie, f64)> = short_edges(t, ties, prismatic)
@@ -459,7 +459,7 @@ fn inverse3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     let cofactor = |i: usize, j: usize| {
         let ((r0, r1), (c0, c1)) = (others(i), others(j));
         let minor = m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
-        if (i + j) % 2 == 0 {
+        if (i + j).is_multiple_of(2) {
             minor
         } else {
             -minor

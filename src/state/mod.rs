@@ -12,7 +12,7 @@ pub use io::{load_state, save_state, StateFile};
 pub use periodic_box::PeriodicBox;
 pub use t1::{FourFold, JunctionMap, T1Refusal};
 pub use tissue::Tissue;
-pub use topology::{CellBlock, Junction, Topology, LANES};
+pub use topology::{CellBlock, Junction, JunctionLanes, Topology, LANES};
 
 /// Index of the apical x coordinate in a column `[x_a, y_a, x_b, y_b]`.
 pub const XA: usize = 0;

@@ -55,6 +55,32 @@ pub struct Topology {
     /// Number of cells at every column (3 in a regular tissue, 4 at a 4-fold column, 0 for a
     /// spare column).
     pub column_degree: Vec<u32>,
+    /// The junctions in blocks of [`LANES`], in lane layout (see [`JunctionLanes`]).
+    pub junction_lanes: Vec<JunctionLanes>,
+    /// For every (row, lane) slot of the cell blocks: the junction leaving that ring entry
+    /// (0 for padding).
+    pub slot_junction: Vec<[u32; LANES]>,
+    /// For every slot: where the junction's volume contribution to the slot's cell sits in a
+    /// per-junction array holding all side-0 contributions, then all side-1 contributions, each
+    /// padded to whole blocks: `j + side · LANES · junction_lanes.len()` (0 for padding).
+    pub slot_side_junction: Vec<[u32; LANES]>,
+}
+
+/// [`LANES`] consecutive junctions in structure-of-arrays layout, so that a kernel loads their
+/// indices, shifts and frames as vectors instead of walking [`Junction`]s. Padding lanes of the
+/// last block are zero and outside [`JunctionLanes::mask`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JunctionLanes {
+    /// `4 · cols[s]` per lane: where each column's first coordinate sits in the flat column array.
+    pub col_offset: [[u32; LANES]; 2],
+    /// `2 · cells[s]` per lane: where each cell's first value sits in a flat per-cell array of pairs.
+    pub cell_offset: [[u32; LANES]; 2],
+    /// [`Junction::shift`], x then y.
+    pub shift: [[f64; LANES]; 2],
+    /// [`Junction::frames`]: side 0 x, y, then side 1 x, y.
+    pub frames: [[f64; LANES]; 4],
+    /// Bit `l` is set for a real lane `l`.
+    pub mask: u8,
 }
 
 /// Number of lanes of the kernel's structure-of-arrays blocks.
@@ -93,6 +119,9 @@ impl Topology {
             slot_col: Vec::new(),
             slot_shift: Vec::new(),
             column_degree: Vec::new(),
+            junction_lanes: Vec::new(),
+            slot_junction: Vec::new(),
+            slot_side_junction: Vec::new(),
         };
         // Validate, and count the cells at every column (its out-degree in the directed edge set).
         let mut degree = vec![0u32; n_cols];
@@ -214,8 +243,50 @@ impl Topology {
             }
         }
         topo.build_cell_blocks(n_cols);
+        topo.build_junction_lanes();
         topo.column_degree = degree;
         Ok(topo)
+    }
+
+    /// Fills [`Topology::junction_lanes`], [`Topology::slot_junction`] and
+    /// [`Topology::slot_side_junction`] from the junctions and the cell blocks.
+    fn build_junction_lanes(&mut self) {
+        self.junction_lanes = self
+            .junctions
+            .chunks(LANES)
+            .map(|js| {
+                let mut b = JunctionLanes::default();
+                for (l, j) in js.iter().enumerate() {
+                    for s in 0..2 {
+                        b.col_offset[s][l] = 4 * j.cols[s];
+                        b.cell_offset[s][l] = 2 * j.cells[s];
+                        b.shift[s][l] = j.shift[s];
+                        b.frames[2 * s][l] = j.frames[s][0];
+                        b.frames[2 * s + 1][l] = j.frames[s][1];
+                    }
+                    b.mask |= 1 << l;
+                }
+                b
+            })
+            .collect();
+        let side_stride = (LANES * self.junction_lanes.len()) as u32;
+        let (mut by_junction, mut by_side) = (Vec::new(), Vec::new());
+        for block in &self.cell_blocks {
+            for k in 0..block.sides {
+                let (mut j_row, mut s_row) = ([0; LANES], [0; LANES]);
+                for (l, &c) in block.cells.iter().enumerate() {
+                    if c != u32::MAX {
+                        let e = (self.ring_start[c as usize] + k) as usize;
+                        j_row[l] = self.ring_junction[e];
+                        s_row[l] = self.ring_junction[e] + side_stride * self.ring_side[e] as u32;
+                    }
+                }
+                by_junction.push(j_row);
+                by_side.push(s_row);
+            }
+        }
+        self.slot_junction = by_junction;
+        self.slot_side_junction = by_side;
     }
 
     /// Groups cells by side count (stable in cell index) into blocks of [`LANES`] cells.

@@ -21,6 +21,10 @@ use crate::state::{Junction, Tissue, LANES};
 /// 3. per junction block (vectorised): the lateral face, then `∂p_a/∂a = ∓ e` and
 ///    `∂t/∂a_X = m_Y^⊥`, `∂t/∂b_X = n_Y^⊥`, `∂t/∂a_Y = −m_X^⊥`, `∂t/∂b_Y = −n_X^⊥` weighted by the
 ///    two cells' tensions, scattered once.
+///
+/// On x86 CPUs with AVX2 or AVX-512 the same arithmetic runs in vector passes that load and
+/// scatter whole blocks in registers (`apicobasal_x86.rs`, about 1.6 × faster on AVX-512), and
+/// moves the faces' square roots and division into pass 1; the results are bit-identical.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ApicobasalKernel {
     /// The lateral term.
@@ -35,15 +39,19 @@ pub struct ApicobasalKernel {
 #[derive(Debug, Default)]
 pub(crate) struct FusedBuffers {
     /// Face corners (8 slots) and the two cell frames (x, y of side 0, then side 1).
-    pos: Vec<[Lane; 12]>,
+    pub(super) pos: Vec<[Lane; 12]>,
     /// Apical length per junction.
-    len: Vec<Lane>,
+    pub(super) len: Vec<Lane>,
     /// Volume contributions: blocks of side 0, then blocks of side 1.
-    t: Vec<Lane>,
+    pub(super) t: Vec<Lane>,
     /// Per cell: perimeter tension and volume tension.
-    cell: Vec<[f64; 2]>,
+    pub(super) cell: Vec<[f64; 2]>,
     /// Per junction block: the tensions of both cells, per lane.
-    coef: Vec<[Lane; 3]>,
+    pub(super) coef: Vec<[Lane; 3]>,
+    /// Per cell: `p_a − p_0` and `v − v_0` (x86 passes, for the energies in cell order).
+    pub(super) dev: Vec<[f64; 2]>,
+    /// Per junction block: the lateral faces' triangle weights (x86 passes).
+    pub(super) weights: Vec<[Lane; 4]>,
 }
 
 impl EnergyTerm for ApicobasalKernel {
@@ -64,15 +72,49 @@ impl EnergyTerm for ApicobasalKernel {
         buf.len.resize(nb, [0.0; LANES]);
         buf.t.resize(2 * nb, [0.0; LANES]);
         buf.coef.resize(nb, [[0.0; LANES]; 3]);
+        let (kp, p0) = (self.perimeter.kp, self.perimeter.p0);
+        let (kv, v0, h6) = (self.volume.kv, self.volume.v0, t.h0() / 6.0);
+        let h0 = t.h0();
+        let (alpha, tension) = (0.25 * h0 * h0, self.lateral.tension);
+        buf.cell.resize(topo.n_cells(), [0.0; 2]);
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::level() >= crate::simd::SimdLevel::Avx2 {
+            use crate::simd::SimdLevel;
+            buf.dev.resize(topo.n_cells(), [0.0; 2]);
+            buf.weights.resize(nb, [[0.0; LANES]; 4]);
+            let passes = super::apicobasal_x86::Passes {
+                cols,
+                topo,
+                buf,
+                faces: (alpha, tension),
+                perimeter: (kp, p0),
+                volume: (kv, v0, h6),
+            };
+            // SAFETY: the level is only reported when the CPU has its instruction set, and every
+            // buffer was sized from `topo`, the topology of `cols` and of `grad`.
+            let lateral = unsafe {
+                match crate::simd::level() {
+                    SimdLevel::Avx512 => passes.avx512(grad),
+                    _ => passes.avx2(grad),
+                }
+            };
+            // The energies in cell order, as the portable cell pass sums them.
+            let (mut ep, mut ev) = (0.0, 0.0);
+            for &[dp, dv] in &ws.fused.dev {
+                ep += kp * dp * dp;
+                ev += kv * dv * dv;
+            }
+            energies[0] = super::workspace::lane_total(&lateral);
+            energies[1] = ep;
+            energies[2] = ev;
+            return;
+        }
         // Pass 1: lengths and volume contributions.
         let (t0, t1) = buf.t.split_at_mut(nb);
         pass_one(cols, &topo.junctions, &mut buf.pos, &mut buf.len, t0, t1);
         // Cell pass: perimeters, volumes, energies, tensions.
         let (len, tv) = (buf.len.as_flattened(), buf.t.as_flattened());
         let side_offset = nb * LANES;
-        let (kp, p0) = (self.perimeter.kp, self.perimeter.p0);
-        let (kv, v0, h6) = (self.volume.kv, self.volume.v0, t.h0() / 6.0);
-        buf.cell.resize(topo.n_cells(), [0.0; 2]);
         let (mut ep, mut ev) = (0.0, 0.0);
         for (c, tension) in buf.cell.iter_mut().enumerate() {
             let (mut p, mut s) = (0.0, 0.0);
@@ -87,8 +129,6 @@ impl EnergyTerm for ApicobasalKernel {
             *tension = [2.0 * kp * dp, 2.0 * kv * dv * h6];
         }
         // Pass 2: faces and all gradients.
-        let h0 = t.h0();
-        let (alpha, tension) = (0.25 * h0 * h0, self.lateral.tension);
         let lateral = pass_two(&topo.junctions, &buf.pos, &buf.len, &buf.cell, &mut buf.coef, grad, alpha, tension);
         energies[0] = super::workspace::lane_total(&lateral);
         energies[1] = ep;
@@ -193,8 +233,16 @@ fn pass_two(
 }
 
 simd_kernel! {
-/// Apical lengths and the two volume contributions of one junction block.
+/// Apical lengths and the two volume contributions of one junction block, dispatched.
 fn lengths_and_volumes(p: &[Lane; 12], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
+    lengths_and_volumes_lanes(p, len, t0, t1)
+}
+}
+
+/// Apical lengths and the two volume contributions of one junction block; inlined into every
+/// kernel that needs them.
+#[inline(always)]
+pub(super) fn lengths_and_volumes_lanes(p: &[Lane; 12], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
     for l in 0..LANES {
         let (dx, dy) = (p[QAX][l] - p[PAX][l], p[QAY][l] - p[PAY][l]);
         len[l] = (dx * dx + dy * dy).sqrt();
@@ -207,7 +255,6 @@ fn lengths_and_volumes(p: &[Lane; 12], len: &mut Lane, t0: &mut Lane, t1: &mut L
         let (mpx, mpy, npx, npy) = (apx + 0.5 * bpx, apy + 0.5 * bpy, bpx + 0.5 * apx, bpy + 0.5 * apy);
         t1[l] = (aqx * mpy - aqy * mpx) + (bqx * npy - bqy * npx);
     }
-}
 }
 
 /// Smallest length the perimeter gradient divides by.
@@ -224,9 +271,22 @@ fn faces_and_gradients(
     alpha: f64,
     tension: f64,
 ) -> Lane {
-    let mut corners = [[0.0; LANES]; 8];
-    corners.copy_from_slice(&p[..8]);
-    let energy = face_lanes(&corners, g, alpha, tension);
+    let energy = face_lanes(corners(p), g, alpha, tension);
+    perimeter_and_volume_gradients(p, len, coef, g);
+    energy
+}
+}
+
+/// The face corners of a block's slots.
+#[inline(always)]
+pub(super) fn corners(p: &[Lane; 12]) -> &[Lane; 8] {
+    p[..8].try_into().expect("12 slots hold the 8 corners")
+}
+
+/// Adds the perimeter and volume gradients of a block to `g`, which holds its face gradient
+/// (the second half of [`faces_and_gradients`]; inlined into every kernel that needs them).
+#[inline(always)]
+pub(super) fn perimeter_and_volume_gradients(p: &[Lane; 12], len: &Lane, coef: &[Lane; 3], g: &mut [Lane; 8]) {
     for l in 0..LANES {
         // Perimeter: ∂l_a/∂a_Q = e = −∂l_a/∂a_P, shared by both cells.
         let f = coef[0][l] / len[l].max(LEN_FLOOR);
@@ -266,6 +326,4 @@ fn faces_and_gradients(
         g[QBX][l] += gbq[0];
         g[QBY][l] += gbq[1];
     }
-    energy
-}
 }

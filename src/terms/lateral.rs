@@ -66,31 +66,52 @@ simd_kernel! {
 /// Face areas (times `Γ`) and their gradients for one block of junctions, branch-free over lanes;
 /// adds the gradient to `g` and returns the energy per lane. Padding lanes are all-zero faces:
 /// `R = 0` there, and so is every product below. Inlined into every kernel that needs faces.
+///
+/// It is [`face_weights`] followed by [`face_gradient`], which a kernel may also run in separate
+/// passes with identical results (the x86 kernels compute the weights, which carry the
+/// latency of the square roots and the division, in their first pass).
 #[inline(always)]
 pub(crate) fn face_lanes(p: &[Lane; 8], g: &mut [Lane; 8], alpha: f64, tension: f64) -> Lane {
+    let (weights, energy) = face_weights(p, alpha, tension);
+    face_gradient(p, &weights, g, alpha);
+    energy
+}
+
+/// The in-plane offsets `u_m` of a face's corners from its centre, in quad order P_a, Q_a, Q_b, P_b.
+#[inline(always)]
+fn face_offsets(p: &[Lane; 8], l: usize) -> [[f64; 2]; 4] {
+    let cx = 0.25 * ((p[PAX][l] + p[QAX][l]) + (p[QBX][l] + p[PBX][l]));
+    let cy = 0.25 * ((p[PAY][l] + p[QAY][l]) + (p[QBY][l] + p[PBY][l]));
+    [
+        [p[PAX][l] - cx, p[PAY][l] - cy],
+        [p[QAX][l] - cx, p[QAY][l] - cy],
+        [p[QBX][l] - cx, p[QBY][l] - cy],
+        [p[PBX][l] - cx, p[PBY][l] - cy],
+    ]
+}
+
+/// Triangle `m` of a face spans `(u_m, u_{m+1})`: its `s` (a difference on the top and bottom, a
+/// sum on the sides) and its `z = u_m × u_{m+1}`.
+#[inline(always)]
+fn face_triangles(u: &[[f64; 2]; 4]) -> ([[f64; 2]; 4], [f64; 4]) {
+    let [[u1x, u1y], [u2x, u2y], [u3x, u3y], [u4x, u4y]] = *u;
+    let s = [[u1x - u2x, u1y - u2y], [u2x + u3x, u2y + u3y], [u3x - u4x, u3y - u4y], [u4x + u1x, u4y + u1y]];
+    let z = [u1x * u2y - u1y * u2x, u2x * u3y - u2y * u3x, u3x * u4y - u3y * u4x, u4x * u1y - u4y * u1x];
+    (s, z)
+}
+
+/// Every lane's face energy `Γ/2 Σ R_m` and the weights `w_m = (Γ/2)/R_m` (floored) of its four
+/// triangles: the square roots and the one division of [`face_lanes`].
+#[inline(always)]
+pub(crate) fn face_weights(p: &[Lane; 8], alpha: f64, tension: f64) -> ([Lane; 4], Lane) {
     let half_tension = 0.5 * tension;
-    let mut energy = [0.0; LANES];
+    let (mut w, mut energy) = ([[0.0; LANES]; 4], [0.0; LANES]);
     for l in 0..LANES {
-        let cx = 0.25 * ((p[PAX][l] + p[QAX][l]) + (p[QBX][l] + p[PBX][l]));
-        let cy = 0.25 * ((p[PAY][l] + p[QAY][l]) + (p[QBY][l] + p[PBY][l]));
-        // In-plane offsets from the face centre, in quad order P_a, Q_a, Q_b, P_b.
-        let (u1x, u1y) = (p[PAX][l] - cx, p[PAY][l] - cy);
-        let (u2x, u2y) = (p[QAX][l] - cx, p[QAY][l] - cy);
-        let (u3x, u3y) = (p[QBX][l] - cx, p[QBY][l] - cy);
-        let (u4x, u4y) = (p[PBX][l] - cx, p[PBY][l] - cy);
-        // Triangle m spans (u_m, u_{m+1}); s is a difference on the top and bottom, a sum on the sides.
-        let (s1x, s1y) = (u1x - u2x, u1y - u2y);
-        let (s2x, s2y) = (u2x + u3x, u2y + u3y);
-        let (s3x, s3y) = (u3x - u4x, u3y - u4y);
-        let (s4x, s4y) = (u4x + u1x, u4y + u1y);
-        let z1 = u1x * u2y - u1y * u2x;
-        let z2 = u2x * u3y - u2y * u3x;
-        let z3 = u3x * u4y - u3y * u4x;
-        let z4 = u4x * u1y - u4y * u1x;
-        let r1 = (alpha * (s1x * s1x + s1y * s1y) + z1 * z1).sqrt();
-        let r2 = (alpha * (s2x * s2x + s2y * s2y) + z2 * z2).sqrt();
-        let r3 = (alpha * (s3x * s3x + s3y * s3y) + z3 * z3).sqrt();
-        let r4 = (alpha * (s4x * s4x + s4y * s4y) + z4 * z4).sqrt();
+        let (s, z) = face_triangles(&face_offsets(p, l));
+        let r1 = (alpha * (s[0][0] * s[0][0] + s[0][1] * s[0][1]) + z[0] * z[0]).sqrt();
+        let r2 = (alpha * (s[1][0] * s[1][0] + s[1][1] * s[1][1]) + z[1] * z[1]).sqrt();
+        let r3 = (alpha * (s[2][0] * s[2][0] + s[2][1] * s[2][1]) + z[2] * z[2]).sqrt();
+        let r4 = (alpha * (s[3][0] * s[3][0] + s[3][1] * s[3][1]) + z[3] * z[3]).sqrt();
         energy[l] = half_tension * ((r1 + r2) + (r3 + r4));
         // dA/dR = 1/2 per triangle. One division serves all four reciprocals (division is the
         // kernel's bottleneck); the floor keeps the product finite, and a degenerate triangle
@@ -98,10 +119,24 @@ pub(crate) fn face_lanes(p: &[Lane; 8], g: &mut [Lane; 8], alpha: f64, tension: 
         let (f1, f2, f3, f4) = (r1.max(R_FLOOR), r2.max(R_FLOOR), r3.max(R_FLOOR), r4.max(R_FLOOR));
         let (p12, p34) = (f1 * f2, f3 * f4);
         let inv = half_tension / (p12 * p34);
-        let w1 = inv * (f2 * p34);
-        let w2 = inv * (f1 * p34);
-        let w3 = inv * (f4 * p12);
-        let w4 = inv * (f3 * p12);
+        w[0][l] = inv * (f2 * p34);
+        w[1][l] = inv * (f1 * p34);
+        w[2][l] = inv * (f4 * p12);
+        w[3][l] = inv * (f3 * p12);
+    }
+    (w, energy)
+}
+
+/// Adds every lane's face gradient to `g`, from the [`face_weights`] of the same block.
+#[inline(always)]
+pub(crate) fn face_gradient(p: &[Lane; 8], w: &[Lane; 4], g: &mut [Lane; 8], alpha: f64) {
+    for l in 0..LANES {
+        let u = face_offsets(p, l);
+        let (s, z) = face_triangles(&u);
+        let [[u1x, u1y], [u2x, u2y], [u3x, u3y], [u4x, u4y]] = u;
+        let [[s1x, s1y], [s2x, s2y], [s3x, s3y], [s4x, s4y]] = s;
+        let [z1, z2, z3, z4] = z;
+        let (w1, w2, w3, w4) = (w[0][l], w[1][l], w[2][l], w[3][l]);
         let (a1, a2, a3, a4) = (alpha * w1, alpha * w2, alpha * w3, alpha * w4);
         let (c1, c2, c3, c4) = (z1 * w1, z2 * w2, z3 * w3, z4 * w4);
         // ∂/∂u_i with u_i independent; ∂z(u,v)/∂u = (v_y, −v_x), ∂z(u,v)/∂v = (−u_y, u_x).
@@ -125,5 +160,4 @@ pub(crate) fn face_lanes(p: &[Lane; 8], g: &mut [Lane; 8], alpha: f64, tension: 
         g[PBX][l] += g4x - mx;
         g[PBY][l] += g4y - my;
     }
-    energy
 }

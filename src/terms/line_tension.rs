@@ -7,7 +7,7 @@ use crate::state::LANES;
 
 /// Line tension on apical and basal edges with one tension `γ_k` per junction (SPEC §2), the
 /// driving term of disorder generation. The tensions are tissue state
-/// ([`Tissue::junction_tensions`]) so that they follow junctions through T1 transitions and are
+/// ([`Tissue::junction_tensions`](crate::Tissue::junction_tensions)) so that they follow junctions through T1 transitions and are
 /// saved with the state; their Ornstein–Uhlenbeck dynamics lives in [`crate::dynamics`]. A tissue
 /// without tensions contributes nothing.
 ///

@@ -11,6 +11,8 @@
 mod apical_area;
 mod apical_perimeter;
 mod apicobasal;
+#[cfg(target_arch = "x86_64")]
+mod apicobasal_x86;
 mod lateral;
 mod line_tension;
 mod small_angle;
