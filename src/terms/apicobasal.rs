@@ -71,7 +71,6 @@ impl EnergyTerm for ApicobasalKernel {
         buf.pos.resize(nb, [[0.0; LANES]; 12]);
         buf.len.resize(nb, [0.0; LANES]);
         buf.t.resize(2 * nb, [0.0; LANES]);
-        buf.coef.resize(nb, [[0.0; LANES]; 3]);
         let (kp, p0) = (self.perimeter.kp, self.perimeter.p0);
         let (kv, v0, h6) = (self.volume.kv, self.volume.v0, t.h0() / 6.0);
         let h0 = t.h0();
@@ -110,6 +109,7 @@ impl EnergyTerm for ApicobasalKernel {
             return;
         }
         // Pass 1: lengths and volume contributions.
+        buf.coef.resize(nb, [[0.0; LANES]; 3]);
         let (t0, t1) = buf.t.split_at_mut(nb);
         pass_one(cols, &topo.junctions, &mut buf.pos, &mut buf.len, t0, t1);
         // Cell pass: perimeters, volumes, energies, tensions.

@@ -190,7 +190,9 @@ pub(super) struct Passes<'a> {
 
 /// Defines a [`Passes`] method that runs the three passes with `Movers` type `$m`, each pass
 /// compiled for `$features` and kept out of line: inlined into one function, the passes share a
-/// register allocation and measured 10 % slower (as the portable `pass_one` did, 40 %).
+/// register allocation and measured 10 % slower (as the portable `pass_one` did, 40 %). The
+/// wrappers repeat the passes' argument lists because target features cannot vary with a generic
+/// parameter; passing [`Passes`] itself to the passes instead measured 10 % slower in pass 1.
 macro_rules! isa_passes {
     ($(#[$doc:meta])* $run:ident, $m:ty, $features:literal) => {
         $(#[$doc])*
