@@ -20,7 +20,10 @@ use std::path::{Path, PathBuf};
 
 /// Version of the physics: bump it whenever a change alters the numbers a run produces, so that
 /// every cached run is recomputed. (The crate version is part of the key as well.)
-pub const PHYSICS_VERSION: u32 = 3;
+///
+/// - 4: the fused kernel and the lateral faces use fused multiply-adds, and the fused kernel's
+///   volume gradient combines the two cells' frames into one linear form (last bits only).
+pub const PHYSICS_VERSION: u32 = 4;
 
 /// Version of FIRE's fixed-topology handling ([`crate::protocols::mechanics::relax_fixed`]),
 /// part of the key of every scene that minimises with FIRE (and only of those, so that a change

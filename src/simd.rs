@@ -3,9 +3,12 @@
 //! The kernels are written once, as loops over the [`LANES`](crate::state::LANES) lanes of a
 //! block; [`simd_kernel!`](crate::simd_kernel) compiles each one three times (baseline x86-64,
 //! AVX2, AVX-512) and picks the widest the CPU supports at run time. The choice never changes a
-//! result: Rust does not contract `a·b + c` into fused multiply-adds, and IEEE addition,
-//! multiplication, division and square root round identically in every lane width, so all
-//! levels give the same bits (tested in `tests/simd_levels.rs`). `MONOLAYER_SIMD=baseline|avx2|avx512`
+//! result: Rust does not contract `a·b + c` into fused multiply-adds on its own, IEEE addition,
+//! multiplication, division and square root round identically in every lane width, and the
+//! fused multiply-adds the kernels ask for (`f64::mul_add`) round once at every level (an FMA
+//! instruction on the AVX2 and AVX-512 levels, which therefore also require FMA, and the C
+//! library's correctly rounded `fma` on the baseline). So all levels give the same bits (tested
+//! in `tests/simd_levels.rs`). `MONOLAYER_SIMD=baseline|avx2|avx512`
 //! caps the level.
 
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -15,9 +18,9 @@ use std::sync::atomic::{AtomicU8, Ordering};
 pub enum SimdLevel {
     /// The target's baseline (SSE2 on x86-64; anything on other architectures).
     Baseline = 1,
-    /// AVX2 (x86-64 only).
+    /// AVX2 with FMA (x86-64 only).
     Avx2 = 2,
-    /// AVX-512 F/DQ/VL (x86-64 only).
+    /// AVX-512 F/DQ/VL with FMA (x86-64 only).
     Avx512 = 3,
 }
 
@@ -29,10 +32,11 @@ fn supported() -> SimdLevel {
         if is_x86_feature_detected!("avx512f")
             && is_x86_feature_detected!("avx512dq")
             && is_x86_feature_detected!("avx512vl")
+            && is_x86_feature_detected!("fma")
         {
             return SimdLevel::Avx512;
         }
-        if is_x86_feature_detected!("avx2") {
+        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
             return SimdLevel::Avx2;
         }
     }
@@ -76,9 +80,9 @@ macro_rules! simd_kernel {
             fn imp($($a: $t),*) $(-> $r)? $body
             #[cfg(target_arch = "x86_64")]
             {
-                #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+                #[target_feature(enable = "avx512f,avx512dq,avx512vl,fma")]
                 unsafe fn avx512($($a: $t),*) $(-> $r)? { imp($($a),*) }
-                #[target_feature(enable = "avx2")]
+                #[target_feature(enable = "avx2,fma")]
                 unsafe fn avx2($($a: $t),*) $(-> $r)? { imp($($a),*) }
                 match $crate::simd::level() {
                     // SAFETY: `level()` never reports a feature the running CPU lacks.

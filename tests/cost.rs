@@ -11,11 +11,16 @@ fn by_knob<'a>(points: &'a [Point], name: &str) -> Vec<&'a Point> {
     points.iter().filter(|p| p.knob == name).collect()
 }
 
-/// Errors strictly fall along the knob's points (ordered from cheap to accurate).
+/// Errors strictly fall along the knob's points (ordered from cheap to accurate). Every error is
+/// positive except perhaps the most accurate point's: an observable quadratic in the residual (the
+/// energy at a FIRE tolerance of 1e-8 differs from the reference's by ~1e-16 per cell) may agree
+/// with the reference to the last bit there.
 fn assert_falls(points: &[&Point], observables: &[usize], what: &str) {
     for &k in observables {
         let e: Vec<f64> = points.iter().map(|p| p.error[k]).collect();
-        assert!(e.iter().all(|x| x.is_finite() && *x > 0.0), "{what}: observable {k}: {e:?}");
+        let (last, rest) = e.split_last().expect("a knob has points");
+        assert!(rest.iter().all(|x| x.is_finite() && *x > 0.0), "{what}: observable {k}: {e:?}");
+        assert!(last.is_finite() && *last >= 0.0, "{what}: observable {k}: {e:?}");
         assert!(e.windows(2).all(|w| w[1] < w[0]), "{what}: error of observable {k} does not fall: {e:?}");
     }
 }

@@ -5,7 +5,9 @@
 //! The paper does not state its σ values. They are calibrated here per preset, because ρ
 //! depends on σ, on the disorder time and (through sample noise) on the tissue: at `quick` and
 //! `smoke` on the 144-cell, t = 100 protocol with seed 1 (measured ρ = 0.361, 0.465, 0.569 for
-//! σ = 0.19, 0.25, 0.4; σ = 0.16, 0.17, 0.18, 0.2 gave 0.028, 0.069, 0.153, 0.424: ρ rises
+//! σ = 0.19, 0.25, 0.4 up to `PHYSICS_VERSION` 3; the last-bit changes of version 4 left the
+//! first two tissues unchanged and gave 0.625 for σ = 0.4, a different T1 history of the same
+//! noise; σ = 0.16, 0.17, 0.18, 0.2 gave 0.028, 0.069, 0.153, 0.424: ρ rises
 //! steeply once rearrangements set in); at `paper` from 256-cell, t = 1000 runs with seeds 1 and 2, which gave
 //! ρ = 0 (σ = 0.15), 0.36 (0.2), 0.455 (0.25), 0.578 (0.4), beside the paper's σ = 0.35 →
 //! ρ = 0.548 on 1024 cells; hence σ = 0.2, 0.25, 0.4 there too. The figure reports the ρ it got.

@@ -9,10 +9,16 @@
 //! | `quick` | 12 × 12 | 100 | 100 | 1.5–4.0 step 0.25, 3.72, 3.81, 3.95 (14) | 1.5–4.0 step 0.5, 3.72, 3.81, 3.95 (9) |
 //! | `smoke` | 12 × 12 | 10 | 5 | 3.0, 3.5, 3.72, 3.81, 3.95 | 3.0, 3.81, 3.95 |
 //!
-//! Every relaxation is Euler at Δt = 10⁻³ with T1s on (restarted at Δt/2 if the stability guard
-//! trips, see [`crate::scene::Stage::halvings`]); k_p = 10, k_V = 100, h0 = 1.5 unless a sweep
-//! says otherwise.
-//!
+//! Every relaxation is Euler at Δt = 10⁻³ with T1s on (restarted at Δt/2, up to 6 times, if the
+//! stability guard trips, see [`crate::scene::Stage::halvings`]; a run the guard never stops is
+//! the same whatever the allowance); k_p = 10, k_V = 100, h0 = 1.5 unless a sweep says otherwise.
+//! Two halvings sufficed until `PHYSICS_VERSION` 4. Its last-bit changes sent the σ = 0.4,
+//! q_a0 = 3.5 run of Fig. S4 at `quick` into an apical edge that closes while its junction is
+//! too long to merge: the edge then chatters through zero length, where the perimeter force
+//! flips, and each flip raises the energy by about Δt·|F|² (|F| ≈ 7–37 there). That is bounded,
+//! not an instability (the energy keeps falling between flips), but at Δt ≥ 6.25·10⁻⁵ it exceeds
+//! the guard's allowance of 10⁻⁴ of the energy; the run completes at Δt = 3.125·10⁻⁵.
+
 //! What `quick` trades, as measured by the cost study ([`super::cost`], `figures/cost.csv`: four
 //! study scenes × 3 seeds, errors of ensemble means, ± the standard error of the seed-paired
 //! differences):
@@ -96,7 +102,7 @@ impl ShapeSweep {
                 integrator: Integrator::Euler { dt: 1e-3, time: relaxation_time(preset) },
                 t1: Some(T1Settings::default()),
                 resolve_four_fold: false,
-                halvings: 2,
+                halvings: 6,
                 allow_unconverged: false,
             }],
             protocol: None,

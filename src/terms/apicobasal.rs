@@ -1,7 +1,7 @@
 //! The three terms of the 3D model fused into one junction-centric kernel.
 
 use super::jslot::*;
-use super::lateral::face_lanes;
+use super::lateral::{face_lanes, fma, fms};
 use super::{ApicalPerimeterElasticity, Element, EnergyTerm, Lane, LateralTension, VolumeElasticity, Workspace};
 use crate::simd_kernel;
 use crate::state::{Junction, Tissue, LANES};
@@ -24,7 +24,7 @@ use crate::state::{Junction, Tissue, LANES};
 ///
 /// On x86 CPUs with AVX2 or AVX-512 the same arithmetic runs in vector passes that load and
 /// scatter whole blocks in registers (`apicobasal_x86.rs`, about 1.6 × faster on AVX-512), and
-/// moves the faces' square roots and division into pass 1; the results are bit-identical.
+/// moves the faces' square roots into pass 1; the results are bit-identical.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ApicobasalKernel {
     /// The lateral term.
@@ -38,8 +38,11 @@ pub struct ApicobasalKernel {
 /// Per-junction data of the fused kernel, kept between evaluations to avoid reallocation.
 #[derive(Debug, Default)]
 pub(crate) struct FusedBuffers {
-    /// Face corners (8 slots) and the two cell frames (x, y of side 0, then side 1).
+    /// Face corners (8 slots) and the two cell frames (x, y of side 0, then side 1; portable
+    /// passes).
     pub(super) pos: Vec<[Lane; 12]>,
+    /// Face corners alone (x86 passes, which read the frames from the topology).
+    pub(super) corners: Vec<[Lane; 8]>,
     /// Apical length per junction.
     pub(super) len: Vec<Lane>,
     /// Volume contributions: blocks of side 0, then blocks of side 1.
@@ -68,7 +71,6 @@ impl EnergyTerm for ApicobasalKernel {
         let cols = t.columns();
         let nb = topo.junctions.len().div_ceil(LANES);
         let buf = &mut ws.fused;
-        buf.pos.resize(nb, [[0.0; LANES]; 12]);
         buf.len.resize(nb, [0.0; LANES]);
         buf.t.resize(2 * nb, [0.0; LANES]);
         let (kp, p0) = (self.perimeter.kp, self.perimeter.p0);
@@ -81,6 +83,7 @@ impl EnergyTerm for ApicobasalKernel {
             use crate::simd::SimdLevel;
             buf.dev.resize(topo.n_cells(), [0.0; 2]);
             buf.weights.resize(nb, [[0.0; LANES]; 4]);
+            buf.corners.resize(nb, [[0.0; LANES]; 8]);
             let passes = super::apicobasal_x86::Passes {
                 cols,
                 topo,
@@ -109,6 +112,7 @@ impl EnergyTerm for ApicobasalKernel {
             return;
         }
         // Pass 1: lengths and volume contributions.
+        buf.pos.resize(nb, [[0.0; LANES]; 12]);
         buf.coef.resize(nb, [[0.0; LANES]; 3]);
         let (t0, t1) = buf.t.split_at_mut(nb);
         pass_one(cols, &topo.junctions, &mut buf.pos, &mut buf.len, t0, t1);
@@ -158,7 +162,7 @@ fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 12]) {
 
 /// The eight corner coordinates of a block shifted into a cell frame `(fx, fy)`.
 #[inline(always)]
-fn in_frame(p: &[Lane; 12], l: usize, fx: f64, fy: f64) -> [f64; 8] {
+fn in_frame(p: &[Lane; 8], l: usize, fx: f64, fy: f64) -> [f64; 8] {
     [
         p[PAX][l] + fx,
         p[PAY][l] + fy,
@@ -222,7 +226,9 @@ fn pass_two(
     }
     let mut lateral = [0.0; LANES];
     for (b, js) in junctions.chunks(LANES).enumerate() {
-        let mut g = [[0.0; LANES]; 8];
+        // −0 is the identity of addition (+0 is not, for −0), so the compiler drops the face
+        // gradient's first additions onto it.
+        let mut g = [[-0.0; LANES]; 8];
         let e = faces_and_gradients(&pos[b], &len[b], &coef[b], &mut g, alpha, tension);
         for l in 0..LANES {
             lateral[l] += e[l];
@@ -235,25 +241,25 @@ fn pass_two(
 simd_kernel! {
 /// Apical lengths and the two volume contributions of one junction block, dispatched.
 fn lengths_and_volumes(p: &[Lane; 12], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
-    lengths_and_volumes_lanes(p, len, t0, t1)
+    lengths_and_volumes_lanes(corners(p), frames(p), len, t0, t1)
 }
 }
 
 /// Apical lengths and the two volume contributions of one junction block; inlined into every
 /// kernel that needs them.
 #[inline(always)]
-pub(super) fn lengths_and_volumes_lanes(p: &[Lane; 12], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
+pub(super) fn lengths_and_volumes_lanes(p: &[Lane; 8], f: &[Lane; 4], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
     for l in 0..LANES {
         let (dx, dy) = (p[QAX][l] - p[PAX][l], p[QAY][l] - p[PAY][l]);
-        len[l] = (dx * dx + dy * dy).sqrt();
+        len[l] = fma(dx, dx, dy * dy).sqrt();
         // Side 0 runs P → Q: t = a_P × m_Q + b_P × n_Q.
-        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[8][l], p[9][l]);
-        let (mqx, mqy, nqx, nqy) = (aqx + 0.5 * bqx, aqy + 0.5 * bqy, bqx + 0.5 * aqx, bqy + 0.5 * aqy);
-        t0[l] = (apx * mqy - apy * mqx) + (bpx * nqy - bpy * nqx);
+        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, f[0][l], f[1][l]);
+        let (mqx, mqy, nqx, nqy) = (fma(0.5, bqx, aqx), fma(0.5, bqy, aqy), fma(0.5, aqx, bqx), fma(0.5, aqy, bqy));
+        t0[l] = fms(apx, mqy, apy * mqx) + fms(bpx, nqy, bpy * nqx);
         // Side 1 runs Q → P: t = a_Q × m_P + b_Q × n_P.
-        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[10][l], p[11][l]);
-        let (mpx, mpy, npx, npy) = (apx + 0.5 * bpx, apy + 0.5 * bpy, bpx + 0.5 * apx, bpy + 0.5 * apy);
-        t1[l] = (aqx * mpy - aqy * mpx) + (bqx * npy - bqy * npx);
+        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, f[2][l], f[3][l]);
+        let (mpx, mpy, npx, npy) = (fma(0.5, bpx, apx), fma(0.5, bpy, apy), fma(0.5, apx, bpx), fma(0.5, apy, bpy));
+        t1[l] = fms(aqx, mpy, aqy * mpx) + fms(bqx, npy, bqy * npx);
     }
 }
 
@@ -272,7 +278,7 @@ fn faces_and_gradients(
     tension: f64,
 ) -> Lane {
     let energy = face_lanes(corners(p), g, alpha, tension);
-    perimeter_and_volume_gradients(p, len, coef, g);
+    perimeter_and_volume_gradients(corners(p), frames(p), len, coef, g);
     energy
 }
 }
@@ -283,10 +289,22 @@ pub(super) fn corners(p: &[Lane; 12]) -> &[Lane; 8] {
     p[..8].try_into().expect("12 slots hold the 8 corners")
 }
 
+/// The two cell frames of a block's slots: x, y of side 0, then of side 1.
+#[inline(always)]
+pub(super) fn frames(p: &[Lane; 12]) -> &[Lane; 4] {
+    p[8..].try_into().expect("12 slots end with the 4 frame rows")
+}
+
 /// Adds the perimeter and volume gradients of a block to `g`, which holds its face gradient
 /// (the second half of [`faces_and_gradients`]; inlined into every kernel that needs them).
 #[inline(always)]
-pub(super) fn perimeter_and_volume_gradients(p: &[Lane; 12], len: &Lane, coef: &[Lane; 3], g: &mut [Lane; 8]) {
+pub(super) fn perimeter_and_volume_gradients(
+    p: &[Lane; 8],
+    frames: &[Lane; 4],
+    len: &Lane,
+    coef: &[Lane; 3],
+    g: &mut [Lane; 8],
+) {
     for l in 0..LANES {
         // Perimeter: ∂l_a/∂a_Q = e = −∂l_a/∂a_P, shared by both cells.
         let f = coef[0][l] / len[l].max(LEN_FLOOR);
@@ -295,28 +313,24 @@ pub(super) fn perimeter_and_volume_gradients(p: &[Lane; 12], len: &Lane, coef: &
         g[QAY][l] += ey;
         g[PAX][l] -= ex;
         g[PAY][l] -= ey;
-        // Volume, side 0 (X = P, Y = Q), in cell 0's frame.
-        let v0 = coef[1][l];
-        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[8][l], p[9][l]);
-        let (mq, nq) = ([aqx + 0.5 * bqx, aqy + 0.5 * bqy], [bqx + 0.5 * aqx, bqy + 0.5 * aqy]);
-        let (mp, np) = ([apx + 0.5 * bpx, apy + 0.5 * bpy], [bpx + 0.5 * apx, bpy + 0.5 * apy]);
-        let mut gap = [v0 * mq[1], -v0 * mq[0]];
-        let mut gbp = [v0 * nq[1], -v0 * nq[0]];
-        let mut gaq = [-v0 * mp[1], v0 * mp[0]];
-        let mut gbq = [-v0 * np[1], v0 * np[0]];
-        // Side 1 (X = Q, Y = P), in cell 1's frame.
-        let v1 = coef[2][l];
-        let [apx, apy, aqx, aqy, bqx, bqy, bpx, bpy] = in_frame(p, l, p[10][l], p[11][l]);
-        let (mq, nq) = ([aqx + 0.5 * bqx, aqy + 0.5 * bqy], [bqx + 0.5 * aqx, bqy + 0.5 * aqy]);
-        let (mp, np) = ([apx + 0.5 * bpx, apy + 0.5 * bpy], [bpx + 0.5 * apx, bpy + 0.5 * apy]);
-        gaq[0] += v1 * mp[1];
-        gaq[1] -= v1 * mp[0];
-        gbq[0] += v1 * np[1];
-        gbq[1] -= v1 * np[0];
-        gap[0] -= v1 * mq[1];
-        gap[1] += v1 * mq[0];
-        gbp[0] -= v1 * nq[1];
-        gbp[1] += v1 * nq[0];
+        // Volume. In cell k's frame every corner moves by f_k, so m = a + ½b and n = b + ½a move
+        // by 1.5 f_k, and the two cells' gradients (side 0: X = P, Y = Q; side 1 the reverse)
+        // combine into one linear form: ∂/∂a_P = (V m_Q + F)^⊥, ∂/∂b_P = (V n_Q + F)^⊥,
+        // ∂/∂a_Q = −(V m_P + F)^⊥, ∂/∂b_Q = −(V n_P + F)^⊥ with V = V_0 − V_1,
+        // F = 1.5 (V_0 f_0 − V_1 f_1) and (x, y)^⊥ = (y, −x). Being linear in the coordinates,
+        // it loses nothing to the frames' cancellation that the volumes themselves would.
+        let (v0, v1) = (coef[1][l], coef[2][l]);
+        let dv = v0 - v1;
+        let fx = 1.5 * fms(v0, frames[0][l], v1 * frames[2][l]);
+        let fy = 1.5 * fms(v0, frames[1][l], v1 * frames[3][l]);
+        let (apx, apy, aqx, aqy) = (p[PAX][l], p[PAY][l], p[QAX][l], p[QAY][l]);
+        let (bpx, bpy, bqx, bqy) = (p[PBX][l], p[PBY][l], p[QBX][l], p[QBY][l]);
+        let (mqx, mqy, nqx, nqy) = (fma(0.5, bqx, aqx), fma(0.5, bqy, aqy), fma(0.5, aqx, bqx), fma(0.5, aqy, bqy));
+        let (mpx, mpy, npx, npy) = (fma(0.5, bpx, apx), fma(0.5, bpy, apy), fma(0.5, apx, bpx), fma(0.5, apy, bpy));
+        let gap = [fma(dv, mqy, fy), -fma(dv, mqx, fx)];
+        let gbp = [fma(dv, nqy, fy), -fma(dv, nqx, fx)];
+        let gaq = [-fma(dv, mpy, fy), fma(dv, mpx, fx)];
+        let gbq = [-fma(dv, npy, fy), fma(dv, npx, fx)];
         g[PAX][l] += gap[0];
         g[PAY][l] += gap[1];
         g[PBX][l] += gbp[0];

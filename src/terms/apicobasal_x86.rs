@@ -9,17 +9,19 @@
 //!
 //! - the columns of a junction block (one 32-byte row each) and the two cells' tensions are
 //!   loaded as rows and transposed in registers, from the lane-layout indices of
-//!   [`JunctionLanes`]; shifts and frames are loaded as vectors. The portable gather writes every
+//!   [`JunctionLanes`]; shifts are loaded as vectors, and the cell frames are read from the
+//!   topology where they are used instead of being copied per block. The portable gather writes every
 //!   lane with a scalar store, and a vector load of lanes still in the store buffer stalls;
 //! - the per-cell sums of the cell pass run over cell blocks, eight cells at a time, each lane
 //!   adding its ring's entries in ring order as the scalar loop does;
-//! - the faces' square roots and division ([`face_weights`]) move from pass 2 to pass 1, where
-//!   they overlap the loads of the following blocks instead of lengthening pass 2's chain;
+//! - the faces' square roots ([`face_roots`]) move from pass 2 to pass 1, where they overlap the
+//!   loads of the following blocks instead of lengthening pass 2's chain (the one division that
+//!   turns them into weights, [`weights_from_roots`], stays in pass 2, where the divider is idle);
 //! - a junction block's gradient is transposed in registers so that each junction adds its two
 //!   columns' four components with one 256-bit add each, in junction order as before.
 
-use super::apicobasal::{corners, lengths_and_volumes_lanes, perimeter_and_volume_gradients};
-use super::lateral::{face_gradient, face_weights};
+use super::apicobasal::{lengths_and_volumes_lanes, perimeter_and_volume_gradients};
+use super::lateral::{face_gradient, face_roots, weights_from_roots};
 use super::Lane;
 use crate::state::{JunctionLanes, Topology, LANES};
 use std::arch::x86_64::*;
@@ -44,13 +46,14 @@ trait Movers {
     unsafe fn scatter(gbase: *mut f64, jl: &JunctionLanes, g: &[Lane; 8]);
 }
 
-/// Pass 1: gathers every junction block's face corners and frames into `pos`, and computes the
-/// apical lengths, both volume contributions, and the lateral faces' energies and
-/// [`face_weights`] (into `weights`). Returns the lateral energy per lane.
+/// Pass 1: gathers every junction block's face corners into `pos`, and computes the
+/// apical lengths, both volume contributions, and the lateral faces' energies and doubled
+/// triangle areas [`face_roots`] (into `weights`, which pass 2 turns into the weights). Returns
+/// the lateral energy per lane.
 ///
-/// The face weights belong to pass 2 but need nothing from the cell pass. Here, their square
-/// roots and division overlap the loads of the following blocks; in pass 2, which is bound by
-/// its arithmetic, they sat on the critical path.
+/// The face roots belong to pass 2 but need nothing from the cell pass. Here, their square
+/// roots overlap the loads of the following blocks; in pass 2 they sat on the critical path
+/// (moving two or all four of them back to pass 2 measured 1.2–1.3 × slower overall).
 ///
 /// # Safety
 /// As [`Movers`]; `topo` must be the topology of `cols`.
@@ -59,7 +62,7 @@ trait Movers {
 unsafe fn pass_one<M: Movers>(
     cols: &[[f64; 4]],
     topo: &Topology,
-    pos: &mut [[Lane; 12]],
+    pos: &mut [[Lane; 8]],
     len: &mut [Lane],
     t0: &mut [Lane],
     t1: &mut [Lane],
@@ -82,10 +85,9 @@ unsafe fn pass_one<M: Movers>(
             p[QBX][l] = bx[l] + sx[l];
             p[QBY][l] = by[l] + sy[l];
         }
-        p[8..12].copy_from_slice(&jl.frames);
-        lengths_and_volumes_lanes(p, &mut len[b], &mut t0[b], &mut t1[b]);
+        lengths_and_volumes_lanes(p, &jl.frames, &mut len[b], &mut t0[b], &mut t1[b]);
         let e;
-        (weights[b], e) = face_weights(corners(p), alpha, tension);
+        (weights[b], e) = face_roots(p, alpha, tension);
         for l in 0..LANES {
             lateral[l] += e[l];
         }
@@ -137,7 +139,7 @@ unsafe fn cell_pass<M: Movers>(
     }
 }
 
-/// Pass 2: per junction block, both cells' tensions, the face gradient from the pass-1 weights,
+/// Pass 2: per junction block, both cells' tensions, the face gradient from the pass-1 roots,
 /// the perimeter and volume gradients, and the scatter onto the columns in junction order.
 ///
 /// # Safety
@@ -146,12 +148,12 @@ unsafe fn cell_pass<M: Movers>(
 #[inline(always)]
 unsafe fn pass_two<M: Movers>(
     topo: &Topology,
-    pos: &[[Lane; 12]],
+    pos: &[[Lane; 8]],
     weights: &[[Lane; 4]],
     len: &[Lane],
     cell: &[[f64; 2]],
     grad: &mut [[f64; 4]],
-    alpha: f64,
+    (alpha, tension): (f64, f64),
 ) {
     assert_eq!(grad.len(), topo.column_degree.len());
     assert_eq!(cell.len(), topo.n_cells());
@@ -165,9 +167,11 @@ unsafe fn pass_two<M: Movers>(
         for l in 0..LANES {
             coef[0][l] = k0[l] + k1[l];
         }
-        let mut g = [[0.0; LANES]; 8];
-        face_gradient(corners(&pos[b]), &weights[b], &mut g, alpha);
-        perimeter_and_volume_gradients(&pos[b], &len[b], &coef, &mut g);
+        // −0 is the identity of addition (+0 is not, for −0), so the compiler drops the face
+        // gradient's first additions onto it.
+        let mut g = [[-0.0; LANES]; 8];
+        face_gradient(&pos[b], &weights_from_roots(&weights[b], tension), &mut g, alpha);
+        perimeter_and_volume_gradients(&pos[b], &jl.frames, &len[b], &coef, &mut g);
         M::scatter(gbase, jl, &g);
     }
 }
@@ -203,7 +207,7 @@ macro_rules! isa_passes {
             unsafe fn one(
                 cols: &[[f64; 4]],
                 topo: &Topology,
-                pos: &mut [[Lane; 12]],
+                pos: &mut [[Lane; 8]],
                 len: &mut [Lane],
                 t0: &mut [Lane],
                 t1: &mut [Lane],
@@ -229,22 +233,22 @@ macro_rules! isa_passes {
             #[inline(never)]
             unsafe fn two(
                 topo: &Topology,
-                pos: &[[Lane; 12]],
+                pos: &[[Lane; 8]],
                 weights: &[[Lane; 4]],
                 len: &[Lane],
                 cell: &[[f64; 2]],
                 grad: &mut [[f64; 4]],
-                alpha: f64,
+                faces: (f64, f64),
             ) {
-                pass_two::<$m>(topo, pos, weights, len, cell, grad, alpha)
+                pass_two::<$m>(topo, pos, weights, len, cell, grad, faces)
             }
             let b = self.buf;
             let nb = self.topo.junction_lanes.len();
             let (t0, t1) = b.t.split_at_mut(nb);
-            let lateral = one(self.cols, self.topo, &mut b.pos, &mut b.len, t0, t1, &mut b.weights, self.faces);
+            let lateral = one(self.cols, self.topo, &mut b.corners, &mut b.len, t0, t1, &mut b.weights, self.faces);
             let (len, tv) = (b.len.as_flattened(), b.t.as_flattened());
             cells(self.topo, len, tv, &mut b.cell, &mut b.dev, self.perimeter, self.volume);
-            two(self.topo, &b.pos, &b.weights, &b.len, &b.cell, grad, self.faces.0);
+            two(self.topo, &b.corners, &b.weights, &b.len, &b.cell, grad, self.faces);
             lateral
         }
     };
@@ -260,7 +264,7 @@ impl Passes<'_> {
         /// topology of `cols` and of `grad`.
         avx512,
         Avx512,
-        "avx512f,avx512dq,avx512vl"
+        "avx512f,avx512dq,avx512vl,fma"
     );
     isa_passes!(
         /// As [`Passes::avx512`], with AVX2.
@@ -269,7 +273,7 @@ impl Passes<'_> {
         /// The CPU must have AVX2; buffers as for [`Passes::avx512`].
         avx2,
         Avx2,
-        "avx2"
+        "avx2,fma"
     );
 }
 

@@ -53,6 +53,20 @@ impl EnergyTerm for LateralTension {
     }
 }
 
+/// `a·b + c` with one rounding. The face and the fused kernel's sums of products use it: fewer
+/// operations (the kernels are bound by their count) and one rounding instead of two, the same at
+/// every SIMD level (see [`crate::simd`]).
+#[inline(always)]
+pub(crate) fn fma(a: f64, b: f64, c: f64) -> f64 {
+    a.mul_add(b, c)
+}
+
+/// `a·b − c` with one rounding.
+#[inline(always)]
+pub(crate) fn fms(a: f64, b: f64, c: f64) -> f64 {
+    a.mul_add(b, -c)
+}
+
 /// Smallest doubled triangle area the gradient divides by: `R_FLOOR⁴` stays a normal number.
 const R_FLOOR: f64 = 1e-60;
 
@@ -67,9 +81,10 @@ simd_kernel! {
 /// adds the gradient to `g` and returns the energy per lane. Padding lanes are all-zero faces:
 /// `R = 0` there, and so is every product below. Inlined into every kernel that needs faces.
 ///
-/// It is [`face_weights`] followed by [`face_gradient`], which a kernel may also run in separate
-/// passes with identical results (the x86 kernels compute the weights, which carry the
-/// latency of the square roots and the division, in their first pass).
+/// It is [`face_weights`] ([`face_roots`] then [`weights_from_roots`]) followed by
+/// [`face_gradient`], which a kernel may also run in separate passes with identical results (the
+/// x86 kernels compute the roots, which carry the latency of the square roots, in their first
+/// pass).
 #[inline(always)]
 pub(crate) fn face_lanes(p: &[Lane; 8], g: &mut [Lane; 8], alpha: f64, tension: f64) -> Lane {
     let (weights, energy) = face_weights(p, alpha, tension);
@@ -96,7 +111,7 @@ fn face_offsets(p: &[Lane; 8], l: usize) -> [[f64; 2]; 4] {
 fn face_triangles(u: &[[f64; 2]; 4]) -> ([[f64; 2]; 4], [f64; 4]) {
     let [[u1x, u1y], [u2x, u2y], [u3x, u3y], [u4x, u4y]] = *u;
     let s = [[u1x - u2x, u1y - u2y], [u2x + u3x, u2y + u3y], [u3x - u4x, u3y - u4y], [u4x + u1x, u4y + u1y]];
-    let z = [u1x * u2y - u1y * u2x, u2x * u3y - u2y * u3x, u3x * u4y - u3y * u4x, u4x * u1y - u4y * u1x];
+    let z = [fms(u1x, u2y, u1y * u2x), fms(u2x, u3y, u2y * u3x), fms(u3x, u4y, u3y * u4x), fms(u4x, u1y, u4y * u1x)];
     (s, z)
 }
 
@@ -104,19 +119,35 @@ fn face_triangles(u: &[[f64; 2]; 4]) -> ([[f64; 2]; 4], [f64; 4]) {
 /// triangles: the square roots and the one division of [`face_lanes`].
 #[inline(always)]
 pub(crate) fn face_weights(p: &[Lane; 8], alpha: f64, tension: f64) -> ([Lane; 4], Lane) {
+    let (r, energy) = face_roots(p, alpha, tension);
+    (weights_from_roots(&r, tension), energy)
+}
+
+/// Every lane's face energy `Γ/2 Σ R_m` and its four doubled triangle areas `R_m`.
+#[inline(always)]
+pub(crate) fn face_roots(p: &[Lane; 8], alpha: f64, tension: f64) -> ([Lane; 4], Lane) {
     let half_tension = 0.5 * tension;
-    let (mut w, mut energy) = ([[0.0; LANES]; 4], [0.0; LANES]);
+    let (mut r, mut energy) = ([[0.0; LANES]; 4], [0.0; LANES]);
     for l in 0..LANES {
         let (s, z) = face_triangles(&face_offsets(p, l));
-        let r1 = (alpha * (s[0][0] * s[0][0] + s[0][1] * s[0][1]) + z[0] * z[0]).sqrt();
-        let r2 = (alpha * (s[1][0] * s[1][0] + s[1][1] * s[1][1]) + z[1] * z[1]).sqrt();
-        let r3 = (alpha * (s[2][0] * s[2][0] + s[2][1] * s[2][1]) + z[2] * z[2]).sqrt();
-        let r4 = (alpha * (s[3][0] * s[3][0] + s[3][1] * s[3][1]) + z[3] * z[3]).sqrt();
-        energy[l] = half_tension * ((r1 + r2) + (r3 + r4));
+        for m in 0..4 {
+            r[m][l] = fma(alpha, fma(s[m][0], s[m][0], s[m][1] * s[m][1]), z[m] * z[m]).sqrt();
+        }
+        energy[l] = half_tension * ((r[0][l] + r[1][l]) + (r[2][l] + r[3][l]));
+    }
+    (r, energy)
+}
+
+/// The weights `w_m = (Γ/2)/R_m` of a block's triangles from their [`face_roots`].
+#[inline(always)]
+pub(crate) fn weights_from_roots(r: &[Lane; 4], tension: f64) -> [Lane; 4] {
+    let half_tension = 0.5 * tension;
+    let mut w = [[0.0; LANES]; 4];
+    for l in 0..LANES {
         // dA/dR = 1/2 per triangle. One division serves all four reciprocals (division is the
         // kernel's bottleneck); the floor keeps the product finite, and a degenerate triangle
         // (R = 0) has s = z = 0, so its floored weight multiplies zeros.
-        let (f1, f2, f3, f4) = (r1.max(R_FLOOR), r2.max(R_FLOOR), r3.max(R_FLOOR), r4.max(R_FLOOR));
+        let (f1, f2, f3, f4) = (r[0][l].max(R_FLOOR), r[1][l].max(R_FLOOR), r[2][l].max(R_FLOOR), r[3][l].max(R_FLOOR));
         let (p12, p34) = (f1 * f2, f3 * f4);
         let inv = half_tension / (p12 * p34);
         w[0][l] = inv * (f2 * p34);
@@ -124,7 +155,7 @@ pub(crate) fn face_weights(p: &[Lane; 8], alpha: f64, tension: f64) -> ([Lane; 4
         w[2][l] = inv * (f4 * p12);
         w[3][l] = inv * (f3 * p12);
     }
-    (w, energy)
+    w
 }
 
 /// Adds every lane's face gradient to `g`, from the [`face_weights`] of the same block.
@@ -140,14 +171,14 @@ pub(crate) fn face_gradient(p: &[Lane; 8], w: &[Lane; 4], g: &mut [Lane; 8], alp
         let (a1, a2, a3, a4) = (alpha * w1, alpha * w2, alpha * w3, alpha * w4);
         let (c1, c2, c3, c4) = (z1 * w1, z2 * w2, z3 * w3, z4 * w4);
         // ∂/∂u_i with u_i independent; ∂z(u,v)/∂u = (v_y, −v_x), ∂z(u,v)/∂v = (−u_y, u_x).
-        let g1x = a1 * s1x + a4 * s4x + c1 * u2y - c4 * u4y;
-        let g1y = a1 * s1y + a4 * s4y - c1 * u2x + c4 * u4x;
-        let g2x = -a1 * s1x + a2 * s2x - c1 * u1y + c2 * u3y;
-        let g2y = -a1 * s1y + a2 * s2y + c1 * u1x - c2 * u3x;
-        let g3x = a2 * s2x + a3 * s3x - c2 * u2y + c3 * u4y;
-        let g3y = a2 * s2y + a3 * s3y + c2 * u2x - c3 * u4x;
-        let g4x = -a3 * s3x + a4 * s4x - c3 * u3y + c4 * u1y;
-        let g4y = -a3 * s3y + a4 * s4y + c3 * u3x - c4 * u1x;
+        let g1x = fma(a1, s1x, fma(a4, s4x, fms(c1, u2y, c4 * u4y)));
+        let g1y = fma(a1, s1y, fma(a4, s4y, fms(c4, u4x, c1 * u2x)));
+        let g2x = fms(a2, s2x, fma(a1, s1x, fms(c1, u1y, c2 * u3y)));
+        let g2y = fms(a2, s2y, fma(a1, s1y, fms(c2, u3x, c1 * u1x)));
+        let g3x = fma(a2, s2x, fma(a3, s3x, fms(c3, u4y, c2 * u2y)));
+        let g3y = fma(a2, s2y, fma(a3, s3y, fms(c2, u2x, c3 * u4x)));
+        let g4x = fms(a4, s4x, fma(a3, s3x, fms(c3, u3y, c4 * u1y)));
+        let g4y = fms(a4, s4y, fma(a3, s3y, fms(c4, u1x, c3 * u3x)));
         // The centre is the mean of the four points: subtract the mean of the partials.
         let mx = 0.25 * ((g1x + g2x) + (g3x + g4x));
         let my = 0.25 * ((g1y + g2y) + (g3y + g4y));
