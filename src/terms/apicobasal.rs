@@ -4,7 +4,7 @@ use super::jslot::*;
 use super::lateral::{face_lanes, fma, fms};
 use super::{ApicalPerimeterElasticity, Element, EnergyTerm, Lane, LateralTension, VolumeElasticity, Workspace};
 use crate::simd_kernel;
-use crate::state::{Junction, Tissue, LANES};
+use crate::state::{Junction, Tissue, Topology, LANES};
 
 /// Lateral tension, apical perimeter elasticity and volume elasticity (SPEC §2) in one kernel,
 /// the model of every figure; energies are reported per component as by the separate terms
@@ -38,10 +38,7 @@ pub struct ApicobasalKernel {
 /// Per-junction data of the fused kernel, kept between evaluations to avoid reallocation.
 #[derive(Debug, Default)]
 pub(crate) struct FusedBuffers {
-    /// Face corners (8 slots) and the two cell frames (x, y of side 0, then side 1; portable
-    /// passes).
-    pub(super) pos: Vec<[Lane; 12]>,
-    /// Face corners alone (x86 passes, which read the frames from the topology).
+    /// Face corners (8 slots) per junction block; the cell frames are read from the topology.
     pub(super) corners: Vec<[Lane; 8]>,
     /// Apical length per junction.
     pub(super) len: Vec<Lane>,
@@ -53,8 +50,8 @@ pub(crate) struct FusedBuffers {
     pub(super) coef: Vec<[Lane; 3]>,
     /// Per cell: `p_a − p_0` and `v − v_0` (x86 passes, for the energies in cell order).
     pub(super) dev: Vec<[f64; 2]>,
-    /// Per junction block: the lateral faces' triangle weights (x86 passes).
-    pub(super) weights: Vec<[Lane; 4]>,
+    /// Per junction block: the lateral faces' doubled triangle areas `R_m` (x86 passes).
+    pub(super) roots: Vec<[Lane; 4]>,
 }
 
 impl EnergyTerm for ApicobasalKernel {
@@ -71,6 +68,7 @@ impl EnergyTerm for ApicobasalKernel {
         let cols = t.columns();
         let nb = topo.junctions.len().div_ceil(LANES);
         let buf = &mut ws.fused;
+        buf.corners.resize(nb, [[0.0; LANES]; 8]);
         buf.len.resize(nb, [0.0; LANES]);
         buf.t.resize(2 * nb, [0.0; LANES]);
         let (kp, p0) = (self.perimeter.kp, self.perimeter.p0);
@@ -82,8 +80,7 @@ impl EnergyTerm for ApicobasalKernel {
         if crate::simd::level() >= crate::simd::SimdLevel::Avx2 {
             use crate::simd::SimdLevel;
             buf.dev.resize(topo.n_cells(), [0.0; 2]);
-            buf.weights.resize(nb, [[0.0; LANES]; 4]);
-            buf.corners.resize(nb, [[0.0; LANES]; 8]);
+            buf.roots.resize(nb, [[0.0; LANES]; 4]);
             let passes = super::apicobasal_x86::Passes {
                 cols,
                 topo,
@@ -112,10 +109,9 @@ impl EnergyTerm for ApicobasalKernel {
             return;
         }
         // Pass 1: lengths and volume contributions.
-        buf.pos.resize(nb, [[0.0; LANES]; 12]);
         buf.coef.resize(nb, [[0.0; LANES]; 3]);
         let (t0, t1) = buf.t.split_at_mut(nb);
-        pass_one(cols, &topo.junctions, &mut buf.pos, &mut buf.len, t0, t1);
+        pass_one(cols, topo, &mut buf.corners, &mut buf.len, t0, t1);
         // Cell pass: perimeters, volumes, energies, tensions.
         let (len, tv) = (buf.len.as_flattened(), buf.t.as_flattened());
         let side_offset = nb * LANES;
@@ -133,16 +129,16 @@ impl EnergyTerm for ApicobasalKernel {
             *tension = [2.0 * kp * dp, 2.0 * kv * dv * h6];
         }
         // Pass 2: faces and all gradients.
-        let lateral = pass_two(&topo.junctions, &buf.pos, &buf.len, &buf.cell, &mut buf.coef, grad, alpha, tension);
+        let lateral = pass_two(topo, &buf.corners, &buf.len, &buf.cell, &mut buf.coef, grad, alpha, tension);
         energies[0] = super::workspace::lane_total(&lateral);
         energies[1] = ep;
         energies[2] = ev;
     }
 }
 
-/// Face corners and cell frames of a block of junctions.
+/// Face corners of a block of junctions.
 #[inline]
-fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 12]) {
+fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 8]) {
     // Padding lanes of a last, partial block are zeroed: the buffers persist between
     // evaluations, and a lane left from a tissue with more junctions (e.g. before a T1 merge)
     // would otherwise add a stale face to the lateral energy.
@@ -153,10 +149,6 @@ fn gather(cols: &[[f64; 4]], js: &[Junction], pos: &mut [Lane; 12]) {
     }
     for (l, j) in js.iter().enumerate() {
         super::workspace::write_corners(cols, j, l, pos);
-        pos[8][l] = j.frames[0][0];
-        pos[9][l] = j.frames[0][1];
-        pos[10][l] = j.frames[1][0];
-        pos[11][l] = j.frames[1][1];
     }
 }
 
@@ -183,17 +175,17 @@ fn in_frame(p: &[Lane; 8], l: usize, fx: f64, fy: f64) -> [f64; 8] {
 #[inline(never)]
 fn pass_one(
     cols: &[[f64; 4]],
-    junctions: &[Junction],
-    pos: &mut [[Lane; 12]],
+    topo: &Topology,
+    pos: &mut [[Lane; 8]],
     len: &mut [Lane],
     t0: &mut [Lane],
     t1: &mut [Lane],
 ) {
-    for (b, js) in junctions.chunks(LANES).enumerate() {
+    for (b, js) in topo.junctions.chunks(LANES).enumerate() {
         gather(cols, js, &mut pos[b]);
     }
-    for (b, p) in pos.iter().enumerate() {
-        lengths_and_volumes(p, &mut len[b], &mut t0[b], &mut t1[b]);
+    for (b, (p, jl)) in pos.iter().zip(&topo.junction_lanes).enumerate() {
+        lengths_and_volumes(p, &jl.frames, &mut len[b], &mut t0[b], &mut t1[b]);
     }
 }
 
@@ -202,8 +194,8 @@ fn pass_one(
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 fn pass_two(
-    junctions: &[Junction],
-    pos: &[[Lane; 12]],
+    topo: &Topology,
+    pos: &[[Lane; 8]],
     len: &[Lane],
     cell: &[[f64; 2]],
     coef: &mut [[Lane; 3]],
@@ -211,6 +203,7 @@ fn pass_two(
     alpha: f64,
     tension: f64,
 ) -> Lane {
+    let junctions = &topo.junctions;
     for (c, js) in coef.iter_mut().zip(junctions.chunks(LANES)) {
         if js.len() < LANES {
             for row in c.iter_mut() {
@@ -229,7 +222,8 @@ fn pass_two(
         // −0 is the identity of addition (+0 is not, for −0), so the compiler drops the face
         // gradient's first additions onto it.
         let mut g = [[-0.0; LANES]; 8];
-        let e = faces_and_gradients(&pos[b], &len[b], &coef[b], &mut g, alpha, tension);
+        let frames = &topo.junction_lanes[b].frames;
+        let e = faces_and_gradients(&pos[b], frames, &len[b], &coef[b], &mut g, alpha, tension);
         for l in 0..LANES {
             lateral[l] += e[l];
         }
@@ -240,8 +234,8 @@ fn pass_two(
 
 simd_kernel! {
 /// Apical lengths and the two volume contributions of one junction block, dispatched.
-fn lengths_and_volumes(p: &[Lane; 12], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
-    lengths_and_volumes_lanes(corners(p), frames(p), len, t0, t1)
+fn lengths_and_volumes(p: &[Lane; 8], f: &[Lane; 4], len: &mut Lane, t0: &mut Lane, t1: &mut Lane) {
+    lengths_and_volumes_lanes(p, f, len, t0, t1)
 }
 }
 
@@ -270,29 +264,18 @@ simd_kernel! {
 /// Lateral faces, and the perimeter and volume gradients of one junction block, with
 /// `coef = [k_0 + k_1 (perimeter tensions), V_0, V_1 (volume tensions)]` per lane.
 fn faces_and_gradients(
-    p: &[Lane; 12],
+    p: &[Lane; 8],
+    frames: &[Lane; 4],
     len: &Lane,
     coef: &[Lane; 3],
     g: &mut [Lane; 8],
     alpha: f64,
     tension: f64,
 ) -> Lane {
-    let energy = face_lanes(corners(p), g, alpha, tension);
-    perimeter_and_volume_gradients(corners(p), frames(p), len, coef, g);
+    let energy = face_lanes(p, g, alpha, tension);
+    perimeter_and_volume_gradients(p, frames, len, coef, g);
     energy
 }
-}
-
-/// The face corners of a block's slots.
-#[inline(always)]
-pub(super) fn corners(p: &[Lane; 12]) -> &[Lane; 8] {
-    p[..8].try_into().expect("12 slots hold the 8 corners")
-}
-
-/// The two cell frames of a block's slots: x, y of side 0, then of side 1.
-#[inline(always)]
-pub(super) fn frames(p: &[Lane; 12]) -> &[Lane; 4] {
-    p[8..].try_into().expect("12 slots end with the 4 frame rows")
 }
 
 /// Adds the perimeter and volume gradients of a block to `g`, which holds its face gradient

@@ -48,7 +48,7 @@ trait Movers {
 
 /// Pass 1: gathers every junction block's face corners into `pos`, and computes the
 /// apical lengths, both volume contributions, and the lateral faces' energies and doubled
-/// triangle areas [`face_roots`] (into `weights`, which pass 2 turns into the weights). Returns
+/// triangle areas [`face_roots`] (into `roots`, which pass 2 turns into the weights). Returns
 /// the lateral energy per lane.
 ///
 /// The face roots belong to pass 2 but need nothing from the cell pass. Here, their square
@@ -66,7 +66,7 @@ unsafe fn pass_one<M: Movers>(
     len: &mut [Lane],
     t0: &mut [Lane],
     t1: &mut [Lane],
-    weights: &mut [[Lane; 4]],
+    roots: &mut [[Lane; 4]],
     (alpha, tension): (f64, f64),
 ) -> Lane {
     use super::jslot::*;
@@ -87,7 +87,7 @@ unsafe fn pass_one<M: Movers>(
         }
         lengths_and_volumes_lanes(p, &jl.frames, &mut len[b], &mut t0[b], &mut t1[b]);
         let e;
-        (weights[b], e) = face_roots(p, alpha, tension);
+        (roots[b], e) = face_roots(p, alpha, tension);
         for l in 0..LANES {
             lateral[l] += e[l];
         }
@@ -143,13 +143,13 @@ unsafe fn cell_pass<M: Movers>(
 /// the perimeter and volume gradients, and the scatter onto the columns in junction order.
 ///
 /// # Safety
-/// As [`Movers`]; `topo` must be the topology of the columns `grad` belongs to, `pos`, `weights`
+/// As [`Movers`]; `topo` must be the topology of the columns `grad` belongs to, `pos`, `roots`
 /// and `len` its pass-1 buffers and `cell` one pair per cell.
 #[inline(always)]
 unsafe fn pass_two<M: Movers>(
     topo: &Topology,
     pos: &[[Lane; 8]],
-    weights: &[[Lane; 4]],
+    roots: &[[Lane; 4]],
     len: &[Lane],
     cell: &[[f64; 2]],
     grad: &mut [[f64; 4]],
@@ -170,7 +170,7 @@ unsafe fn pass_two<M: Movers>(
         // −0 is the identity of addition (+0 is not, for −0), so the compiler drops the face
         // gradient's first additions onto it.
         let mut g = [[-0.0; LANES]; 8];
-        face_gradient(&pos[b], &weights_from_roots(&weights[b], tension), &mut g, alpha);
+        face_gradient(&pos[b], &weights_from_roots(&roots[b], tension), &mut g, alpha);
         perimeter_and_volume_gradients(&pos[b], &jl.frames, &len[b], &coef, &mut g);
         M::scatter(gbase, jl, &g);
     }
@@ -211,10 +211,10 @@ macro_rules! isa_passes {
                 len: &mut [Lane],
                 t0: &mut [Lane],
                 t1: &mut [Lane],
-                weights: &mut [[Lane; 4]],
+                roots: &mut [[Lane; 4]],
                 faces: (f64, f64),
             ) -> Lane {
-                pass_one::<$m>(cols, topo, pos, len, t0, t1, weights, faces)
+                pass_one::<$m>(cols, topo, pos, len, t0, t1, roots, faces)
             }
             #[target_feature(enable = $features)]
             #[inline(never)]
@@ -234,21 +234,21 @@ macro_rules! isa_passes {
             unsafe fn two(
                 topo: &Topology,
                 pos: &[[Lane; 8]],
-                weights: &[[Lane; 4]],
+                roots: &[[Lane; 4]],
                 len: &[Lane],
                 cell: &[[f64; 2]],
                 grad: &mut [[f64; 4]],
                 faces: (f64, f64),
             ) {
-                pass_two::<$m>(topo, pos, weights, len, cell, grad, faces)
+                pass_two::<$m>(topo, pos, roots, len, cell, grad, faces)
             }
             let b = self.buf;
             let nb = self.topo.junction_lanes.len();
             let (t0, t1) = b.t.split_at_mut(nb);
-            let lateral = one(self.cols, self.topo, &mut b.corners, &mut b.len, t0, t1, &mut b.weights, self.faces);
+            let lateral = one(self.cols, self.topo, &mut b.corners, &mut b.len, t0, t1, &mut b.roots, self.faces);
             let (len, tv) = (b.len.as_flattened(), b.t.as_flattened());
             cells(self.topo, len, tv, &mut b.cell, &mut b.dev, self.perimeter, self.volume);
-            two(self.topo, &b.corners, &b.weights, &b.len, &b.cell, grad, self.faces);
+            two(self.topo, &b.corners, &b.roots, &b.len, &b.cell, grad, self.faces);
             lateral
         }
     };
