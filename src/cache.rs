@@ -23,7 +23,11 @@ use std::path::{Path, PathBuf};
 ///
 /// - 4: the fused kernel and the lateral faces use fused multiply-adds, and the fused kernel's
 ///   volume gradient combines the two cells' frames into one linear form (last bits only).
-pub const PHYSICS_VERSION: u32 = 4;
+/// - 5: T1 transitions edit the topology locally instead of recompiling it: junction order,
+///   cell blocks and cell frames after a T1 differ from a full compile's, so every run with T1s
+///   takes a different (equally valid) trajectory; the T1-barrier protocol samples only junctions
+///   longer than the T1 threshold in its reference state.
+pub const PHYSICS_VERSION: u32 = 5;
 
 /// Version of FIRE's fixed-topology handling ([`crate::protocols::mechanics::relax_fixed`]),
 /// part of the key of every scene that minimises with FIRE (and only of those, so that a change

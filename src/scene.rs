@@ -451,6 +451,8 @@ impl Scene {
                                         four_fold = d.four_fold().len();
                                     }
                                 }
+                                // The next stage starts from what a state file would reload.
+                                tissue.canonicalize();
                                 break r;
                             }
                             Err(crate::error::DynamicsError::Unstable { .. }) if attempt < st.halvings => {

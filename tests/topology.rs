@@ -20,8 +20,11 @@ fn assert_invariants(t: &Tissue, volume_tol: f64) {
     assert_eq!(v - e + f, 0, "V − E + F = {} − {} + {}", v, e, f);
     // Every junction appears in exactly two rings, once each way (one topology for both layers).
     let mut uses = vec![0u8; t.n_junctions()];
-    for &j in &t.topology().ring_junction {
-        uses[j as usize] += 1;
+    let topo = t.topology();
+    for c in 0..n_cells {
+        for e in topo.ring(c) {
+            uses[topo.ring_junction[e] as usize] += 1;
+        }
     }
     assert!(uses.iter().all(|&u| u == 2));
     let cells = measure_all(t);
@@ -100,6 +103,110 @@ fn many_t1s_keep_every_invariant() {
     let back = file.into_tissue().unwrap();
     assert_eq!(back.cells(), t.cells());
     assert_eq!(back.junction_tensions(), t.junction_tensions());
+}
+
+/// A step hook that checks the locally edited topology against a full compile after every step
+/// with a topology event, and that the energy and forces agree with the compiled tissue's.
+struct Verified {
+    inner: TissueDynamics,
+    events: u64,
+    model: Model,
+}
+
+impl StepHook for Verified {
+    fn start(&mut self, tissue: &mut Tissue) {
+        self.inner.start(tissue)
+    }
+
+    fn after_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64) -> Result<u64, monolayer::error::DynamicsError> {
+        let n = self.inner.after_step(tissue, t, dt)?;
+        if n > 0 {
+            self.events += n;
+            let topo = tissue.topology();
+            if let Err(e) = topo.verify(&tissue.periodic_box(), tissue.columns(), tissue.cells()) {
+                panic!("after event {} at t = {t}: {e}", self.events);
+            }
+            assert_invariants(tissue, f64::INFINITY);
+            let mut compiled = tissue.clone();
+            compiled.canonicalize();
+            assert!(compiled.is_canonical() && !tissue.is_canonical());
+            let (a, b) = (self.model.evaluation(tissue), self.model.evaluation(&compiled));
+            let scale = a.total.abs().max(1.0);
+            assert!((a.total - b.total).abs() < 1e-12 * scale, "energy {} vs compiled {}", a.total, b.total);
+            let dg = a.gradient.iter().flatten().zip(b.gradient.iter().flatten()).map(|(x, y)| (x - y).abs());
+            assert!(dg.fold(0.0, f64::max) < 1e-10, "forces differ from the compiled tissue's");
+            // Line tensions follow their junctions into the compiled order.
+            let (ga, gb) = (tissue.junction_tensions().unwrap(), compiled.junction_tensions().unwrap());
+            for (j, g) in tissue.topology().junctions.iter().zip(ga) {
+                let k = compiled.topology().junctions.iter().position(|x| x.cols == j.cols).unwrap();
+                assert_eq!(gb[k], *g);
+            }
+        }
+        Ok(n)
+    }
+
+    fn injects_energy(&self) -> bool {
+        self.inner.injects_energy()
+    }
+}
+
+#[test]
+fn local_topology_edits_agree_with_a_full_compile_after_every_event() {
+    // The disorder protocol's dynamics on 144 cells with thousands of T1s, every event checked
+    // (merges and resolutions, cells changing blocks, rings moving to the end of the arrays).
+    let mut t = honeycomb(&HoneycombSpec::regular(12, 12, 1.5)).unwrap();
+    let noise = LineTensionNoise { sigma: 0.35, tau: 1.0 };
+    let mut inner = TissueDynamics::new(Some(T1Settings::default()), Some(noise), 7);
+    inner.init(&mut t);
+    let model = Model::monolayer(&MonolayerParams { kp: 1.0, kv: 100.0, qa0: 3.8 }, 1.5);
+    let mut hook = Verified { inner, events: 0, model };
+    let mut dyn_model = Model::new()
+        .with(monolayer::terms::LateralTension::default())
+        .with(monolayer::terms::VolumeElasticity { kv: 100.0, v0: 1.0 })
+        .with(monolayer::terms::LineTension);
+    let s = EulerSettings { dt: 1e-3, time: 8.0, guard: StabilityGuard::default() };
+    euler(&mut t, &mut dyn_model, &s, &mut hook, &mut Silent).unwrap();
+    assert!(hook.events > 600, "only {} events", hook.events);
+    eprintln!("{} topology events verified", hook.events);
+    // Resolving what is pending, then compiling, gives a tissue equal to its own state file.
+    hook.inner.resolve_all(&mut t).unwrap();
+    t.topology().verify(&t.periodic_box(), t.columns(), t.cells()).unwrap();
+    t.canonicalize();
+    let back = monolayer::state::StateFile::from_tissue(&t, None).into_tissue().unwrap();
+    assert_eq!(back.junction_tensions(), t.junction_tensions());
+    assert_eq!(back.topology().junctions, t.topology().junctions);
+}
+
+#[test]
+fn refused_merges_change_nothing_and_merges_verify() {
+    // The barrier protocol's merge on every junction of a disordered tissue, each on a fresh
+    // copy: a refusal leaves the tissue as it was, a merge verifies against a compile.
+    let spec = DisorderSpec { time: 5.0, ..DisorderSpec::paper(8, 8, 2) };
+    let (mut base, _) = generate_disorder(&spec, &mut Silent).unwrap();
+    // One 4-fold column, so that the junctions touching it are refused.
+    base.merge_junction(0, 0.0).unwrap();
+    let (mut merged, mut refused) = (0, 0);
+    for j in 0..base.n_junctions() {
+        let mut t = base.clone();
+        match t.merge_junction(j, 0.0) {
+            Ok((ff, edit)) => {
+                merged += 1;
+                assert_eq!(edit.removed, vec![j as u32]);
+                t.topology().verify(&t.periodic_box(), t.columns(), t.cells()).unwrap();
+                let edit = t.resolve_four_fold(&ff, 0.001, &mut || 0.5).unwrap();
+                assert_eq!(edit.created, 1);
+                assert_eq!(*t.junction_tensions().unwrap().last().unwrap(), 0.5);
+                t.topology().verify(&t.periodic_box(), t.columns(), t.cells()).unwrap();
+            }
+            Err(_) => {
+                refused += 1;
+                assert_eq!(t.cells(), base.cells());
+                assert_eq!(t.columns(), base.columns());
+                assert_eq!(t.topology().junctions, base.topology().junctions);
+            }
+        }
+    }
+    assert!(merged > 100 && refused >= 4, "{merged} merged, {refused} refused");
 }
 
 #[test]

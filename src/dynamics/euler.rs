@@ -56,29 +56,49 @@ impl EulerSettings {
     }
 }
 
-/// Integrates `dr/dt = −∇w` with explicit Euler for `settings.time`.
-///
-/// After every step the hook runs (noise, T1s), then energy and forces are evaluated once; that
-/// evaluation serves both the stability checks and the next step, so a step costs exactly one
-/// kernel call.
-pub fn euler(
-    tissue: &mut Tissue,
-    model: &mut Model,
-    settings: &EulerSettings,
-    hook: &mut dyn StepHook,
-    observer: &mut dyn Observer,
-) -> Result<RelaxReport, DynamicsError> {
-    let dt = settings.dt;
-    let n_steps = settings.steps();
-    let guard = settings.guard;
-    let check_rise = guard.max_rise > 0.0 && !hook.injects_energy();
-    hook.start(tissue);
-    let mut eval = Evaluation::default();
-    model.evaluate(tissue, &mut eval);
-    check_finite("euler", &eval, 0, 0.0, dt)?;
-    let mut events = 0;
-    let mut lowest = eval.total;
-    for step in 1..=n_steps {
+/// The state of an Euler run between steps: the evaluation at the current positions (which the
+/// next step moves along), the step count and the stability guard's memory. [`euler`] owns the
+/// loop; a caller that wants single steps (a benchmark, an interactive viewer) drives
+/// [`EulerStepper::step`] itself.
+#[derive(Debug)]
+pub struct EulerStepper {
+    settings: EulerSettings,
+    check_rise: bool,
+    eval: Evaluation,
+    step: u64,
+    lowest: f64,
+    events: u64,
+}
+
+impl EulerStepper {
+    /// Starts a run: the hook's `start`, then the first evaluation.
+    pub fn new(
+        tissue: &mut Tissue,
+        model: &mut Model,
+        settings: &EulerSettings,
+        hook: &mut dyn StepHook,
+    ) -> Result<Self, DynamicsError> {
+        let check_rise = settings.guard.max_rise > 0.0 && !hook.injects_energy();
+        hook.start(tissue);
+        let mut eval = Evaluation::default();
+        model.evaluate(tissue, &mut eval);
+        check_finite("euler", &eval, 0, 0.0, settings.dt)?;
+        let lowest = eval.total;
+        Ok(Self { settings: *settings, check_rise, eval, step: 0, lowest, events: 0 })
+    }
+
+    /// One step: move every point by `−Δt ∇w`, run the hook (noise, T1s), evaluate once (that
+    /// evaluation serves both the stability checks and the next step). Returns the hook's
+    /// topology events.
+    pub fn step(
+        &mut self,
+        tissue: &mut Tissue,
+        model: &mut Model,
+        hook: &mut dyn StepHook,
+    ) -> Result<u64, DynamicsError> {
+        let (dt, guard) = (self.settings.dt, self.settings.guard);
+        self.step += 1;
+        let (step, eval) = (self.step, &mut self.eval);
         let t = step as f64 * dt;
         let disp = dt * eval.max_force();
         if disp > guard.max_step {
@@ -100,14 +120,15 @@ pub fn euler(
             col[3] -= dt * g[3];
         }
         let step_events = hook.after_step(tissue, t, dt)?;
-        events += step_events;
-        model.evaluate(tissue, &mut eval);
-        check_finite("euler", &eval, step, t, dt)?;
+        self.events += step_events;
+        model.evaluate(tissue, eval);
+        check_finite("euler", eval, step, t, dt)?;
         if step_events > 0 {
             // A topology change moves the energy by a jump of its own: measure rises afresh.
-            lowest = eval.total;
-        } else if check_rise {
-            lowest = lowest.min(eval.total);
+            self.lowest = eval.total;
+        } else if self.check_rise {
+            self.lowest = self.lowest.min(eval.total);
+            let lowest = self.lowest;
             if eval.total - lowest > guard.max_rise * lowest.abs().max(1.0) {
                 return Err(DynamicsError::Unstable {
                     dt,
@@ -120,9 +141,48 @@ pub fn euler(
                 });
             }
         }
-        observer.observe(step, t, &eval);
+        Ok(step_events)
     }
-    let mut r = report("euler", model, &eval, n_steps, n_steps + 1, n_steps as f64 * dt, events);
-    r.dt = Some(dt);
-    Ok(r)
+
+    /// The evaluation at the current positions.
+    pub fn evaluation(&self) -> &Evaluation {
+        &self.eval
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// Simulated time so far.
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.settings.dt
+    }
+
+    /// What the run did so far.
+    pub fn report(&self, model: &Model) -> RelaxReport {
+        let mut r = report("euler", model, &self.eval, self.step, self.step + 1, self.time(), self.events);
+        r.dt = Some(self.settings.dt);
+        r
+    }
+}
+
+/// Integrates `dr/dt = −∇w` with explicit Euler for `settings.time`.
+///
+/// After every step the hook runs (noise, T1s), then energy and forces are evaluated once; that
+/// evaluation serves both the stability checks and the next step, so a step costs exactly one
+/// kernel call.
+pub fn euler(
+    tissue: &mut Tissue,
+    model: &mut Model,
+    settings: &EulerSettings,
+    hook: &mut dyn StepHook,
+    observer: &mut dyn Observer,
+) -> Result<RelaxReport, DynamicsError> {
+    let mut stepper = EulerStepper::new(tissue, model, settings, hook)?;
+    for _ in 0..settings.steps() {
+        stepper.step(tissue, model, hook)?;
+        observer.observe(stepper.steps(), stepper.time(), stepper.evaluation());
+    }
+    Ok(stepper.report(model))
 }

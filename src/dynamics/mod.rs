@@ -9,7 +9,7 @@ mod euler;
 mod fire;
 mod tissue_dynamics;
 
-pub use euler::{euler, EulerSettings, StabilityGuard};
+pub use euler::{euler, EulerSettings, EulerStepper, StabilityGuard};
 pub use fire::{fire, fire_tied, fire_watched, FireSettings, Tie};
 pub use tissue_dynamics::{junction_edge_lengths, junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
 

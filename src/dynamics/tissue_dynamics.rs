@@ -2,12 +2,11 @@
 
 use super::StepHook;
 use crate::error::DynamicsError;
-use crate::state::{FourFold, Tissue};
+use crate::state::{FourFold, JunctionEdit, Tissue};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 
 /// T1 parameters (SPEC §3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -48,6 +47,8 @@ pub struct TissueDynamics {
     rng: ChaCha8Rng,
     four_fold: Vec<FourFold>,
     prev_len: Vec<f64>,
+    /// This step's junction lengths (kept to reuse its allocation).
+    len: Vec<f64>,
     t1_count: u64,
     initialised: bool,
 }
@@ -61,6 +62,7 @@ impl TissueDynamics {
             rng: ChaCha8Rng::seed_from_u64(seed),
             four_fold: Vec::new(),
             prev_len: Vec::new(),
+            len: Vec::new(),
             t1_count: 0,
             initialised: false,
         }
@@ -116,16 +118,17 @@ impl TissueDynamics {
         let sigma = self.noise.map_or(0.0, |n| n.sigma);
         let rng = &mut self.rng;
         let mut fresh = || sigma * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng);
-        let map = tissue.resolve_four_fold(ff, split, &mut fresh).expect("a recorded 4-fold column resolves");
-        self.remap_lengths(tissue, &map);
+        let edit = tissue.resolve_four_fold(ff, split, &mut fresh).expect("a recorded 4-fold column resolves");
+        self.follow_edit(tissue, &edit);
     }
 
-    fn remap_lengths(&mut self, tissue: &Tissue, map: &[Option<u32>]) {
+    /// Carries the previous lengths through a topology edit: a new junction's previous length is
+    /// its current one (it cannot be shrinking yet).
+    fn follow_edit(&mut self, tissue: &Tissue, edit: &JunctionEdit) {
         if self.t1.is_none() {
             return;
         }
-        let now = junction_lengths(tissue);
-        self.prev_len = map.iter().zip(&now).map(|(m, &l)| m.map_or(l, |i| self.prev_len[i as usize])).collect();
+        edit.apply(&mut self.prev_len, |j| junction_length(tissue, j));
     }
 
     fn t1_step(&mut self, tissue: &mut Tissue, t: f64, dt: f64, s: T1Settings) -> u64 {
@@ -138,29 +141,28 @@ impl TissueDynamics {
             self.resolve(tissue, ff);
         }
         // Merge junctions that are short and shrinking.
-        let len = junction_lengths(tissue);
-        let candidates: Vec<(u32, u32)> = tissue
-            .topology()
-            .junctions
+        fill_junction_lengths(tissue, &mut self.len);
+        let mut candidates: Vec<Option<u32>> = self
+            .len
             .iter()
-            .zip(len.iter().zip(&self.prev_len))
+            .zip(&self.prev_len)
+            .enumerate()
             .filter(|(_, (&l, &p))| l < s.threshold && l < p)
-            .map(|(j, _)| (j.cols[0], j.cols[1]))
+            .map(|(j, _)| Some(j as u32))
             .collect();
-        self.prev_len = len;
+        std::mem::swap(&mut self.prev_len, &mut self.len);
         let mut merges = 0;
-        let mut index: Option<BTreeMap<(u32, u32), usize>> = None;
-        for pair in candidates {
-            // Junction indices change with every merge: look the pair up in the current topology.
-            let current = index.get_or_insert_with(|| {
-                tissue.topology().junctions.iter().enumerate().map(|(i, j)| ((j.cols[0], j.cols[1]), i)).collect()
-            });
-            let Some(&j) = current.get(&pair) else { continue };
-            if let Ok((ff, map)) = tissue.merge_junction(j, t) {
-                self.remap_lengths(tissue, &map);
+        for i in 0..candidates.len() {
+            // A merge moves the last junction into the merged one's index: follow the rest.
+            let Some(j) = candidates[i] else { continue };
+            if let Ok((ff, edit)) = tissue.merge_junction(j as usize, t) {
+                let n_before = self.prev_len.len();
+                self.follow_edit(tissue, &edit);
+                for c in &mut candidates[i + 1..] {
+                    *c = c.and_then(|c| edit.follow(c, n_before));
+                }
                 self.four_fold.push(ff);
                 merges += 1;
-                index = None;
             }
         }
         self.t1_count += merges;
@@ -181,10 +183,9 @@ impl StepHook for TissueDynamics {
             // Euler–Maruyama with the simulation step: γ ← γ − γ/τ Δt + sqrt(2σ²Δt/τ) ξ.
             let decay = dt / n.tau;
             let kick = (2.0 * n.sigma * n.sigma * dt / n.tau).sqrt();
-            let count = tissue.n_junctions();
-            let xi: Vec<f64> = (0..count).map(|_| self.normal()).collect();
             if let Some(g) = tissue.junction_tensions_mut() {
-                for (g, x) in g.iter_mut().zip(xi) {
+                for g in g.iter_mut() {
+                    let x: f64 = StandardNormal.sample(&mut self.rng);
                     *g += -*g * decay + kick * x;
                 }
             }
@@ -202,20 +203,33 @@ impl StepHook for TissueDynamics {
 
 /// `ℓ = (l_a + l_b)/2` of every junction.
 pub fn junction_lengths(t: &Tissue) -> Vec<f64> {
-    junction_edge_lengths(t).iter().map(|&[la, lb]| 0.5 * (la + lb)).collect()
+    let mut out = Vec::new();
+    fill_junction_lengths(t, &mut out);
+    out
+}
+
+/// [`junction_lengths`] into a reused buffer.
+fn fill_junction_lengths(t: &Tissue, out: &mut Vec<f64>) {
+    out.clear();
+    out.extend((0..t.n_junctions()).map(|j| junction_length(t, j)));
+}
+
+/// `ℓ = (l_a + l_b)/2` of junction `j`.
+fn junction_length(t: &Tissue, j: usize) -> f64 {
+    let [la, lb] = edge_lengths(t.columns(), &t.topology().junctions[j]);
+    0.5 * (la + lb)
+}
+
+/// Apical and basal lengths of a junction.
+#[inline]
+fn edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
+    let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
+    let (ax, ay) = (q[0] + j.shift[0] - p[0], q[1] + j.shift[1] - p[1]);
+    let (bx, by) = (q[2] + j.shift[0] - p[2], q[3] + j.shift[1] - p[3]);
+    [(ax * ax + ay * ay).sqrt(), (bx * bx + by * by).sqrt()]
 }
 
 /// Apical and basal edge lengths `[l_a, l_b]` of every junction, in junction order.
 pub fn junction_edge_lengths(t: &Tissue) -> Vec<[f64; 2]> {
-    let cols = t.columns();
-    t.topology()
-        .junctions
-        .iter()
-        .map(|j| {
-            let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
-            let (ax, ay) = (q[0] + j.shift[0] - p[0], q[1] + j.shift[1] - p[1]);
-            let (bx, by) = (q[2] + j.shift[0] - p[2], q[3] + j.shift[1] - p[3]);
-            [(ax * ax + ay * ay).sqrt(), (bx * bx + by * by).sqrt()]
-        })
-        .collect()
+    t.topology().junctions.iter().map(|j| edge_lengths(t.columns(), j)).collect()
 }

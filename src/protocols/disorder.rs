@@ -75,7 +75,8 @@ pub struct DisorderReport {
 }
 
 /// Runs the disorder protocol. Pending 4-fold columns at the end are resolved, so the returned
-/// tissue has 3-fold columns only; its junction tensions are kept in the state.
+/// tissue has 3-fold columns only; its junction tensions are kept in the state. The returned
+/// tissue is canonical ([`Tissue::canonicalize`]).
 pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> anyhow::Result<(Tissue, DisorderReport)> {
     spec.validate()?;
     let mut tissue = honeycomb(&HoneycombSpec::regular(spec.nx, spec.ny, spec.h0))?;
@@ -87,6 +88,8 @@ pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> an
     let settings = EulerSettings { dt: spec.dt, time: spec.time, guard: StabilityGuard::default() };
     euler(&mut tissue, &mut model, &settings, &mut dynamics, observer)?;
     let resolved_at_end = dynamics.resolve_all(&mut tissue)?;
+    // Handed on canonical: the same bits whether the next run continues in memory or reloads it.
+    tissue.canonicalize();
     let report = DisorderReport { t1_count: dynamics.t1_count(), resolved_at_end, shape: ShapeSummary::of(&tissue) };
     Ok((tissue, report))
 }

@@ -586,7 +586,9 @@ pub fn sample_junctions(n: usize, count: usize, seed: u64) -> Vec<usize> {
 
 /// T1 barriers (SPEC §5): for each sampled junction, contract it to a 4-fold column on both
 /// sides at once, relax at fixed topology (`δw`), then resolve the column the other way (the T1
-/// completed), relax again (`w' − w`, new length `l'`).
+/// completed), relax again (`w' − w`, new length `l'`). The `count` junctions are sampled among
+/// those at least as long as the T1 threshold in the relaxed reference state; one whose merge
+/// the topology forbids is recorded as refused, with the reason.
 pub fn t1_barriers(
     reference: &Tissue,
     model: &mut Model,
@@ -601,20 +603,26 @@ pub fn t1_barriers(
     let terms: Vec<String> = reference_energies.iter().map(|t| t.0.clone()).collect();
     let w_ref: Vec<f64> = reference_energies.iter().map(|t| t.1).collect();
     let lengths = crate::dynamics::junction_lengths(&base);
-    let picks = sample_junctions(base.n_junctions(), count, seed);
+    // The sample is drawn among the junctions that exist physically: one the reference
+    // relaxation held closed (both layers at HELD, shorter than the T1 threshold) is a 4-fold
+    // column in all but name, with no barrier to measure (the dynamics with T1s would have
+    // merged it).
+    let threshold = crate::dynamics::T1Settings::default().threshold;
+    let open: Vec<usize> = (0..base.n_junctions()).filter(|&j| lengths[j] >= threshold).collect();
+    let picks: Vec<usize> = sample_junctions(open.len(), count, seed).into_iter().map(|k| open[k]).collect();
     let mut junctions = Vec::with_capacity(picks.len());
     let diff = |t: &Tissue, model: &mut Model| -> Vec<f64> {
         term_energies(t, model).iter().zip(&w_ref).map(|(a, b)| a.1 - b).collect()
     };
     for j in picks {
         let mut t = base.clone();
-        let ff = match t.merge_junction(j, 0.0) {
+        let ff = match t.merge_junction(j, 0.0).map_err(|e| e.to_string()) {
             Ok((ff, _)) => ff,
             Err(e) => {
                 junctions.push(JunctionBarrier {
                     junction: j,
                     length: lengths[j],
-                    refused: Some(e.to_string()),
+                    refused: Some(e),
                     dw4: 0.0,
                     dw4_terms: vec![0.0; terms.len()],
                     dw_after: 0.0,

@@ -31,8 +31,15 @@ pub struct StateFile {
 }
 
 impl StateFile {
-    /// The state of a tissue, with optional provenance.
+    /// The state of a tissue, with optional provenance. Junction tensions are written in the
+    /// order of a compiled topology (the order loading gives them), whatever local topology
+    /// edits did to the tissue's own order.
     pub fn from_tissue(t: &Tissue, provenance: Option<serde_json::Value>) -> Self {
+        if !t.is_canonical() {
+            let mut c = t.clone();
+            c.canonicalize();
+            return Self::from_tissue(&c, provenance);
+        }
         let bx = t.periodic_box();
         Self {
             bbox: [bx.lx, bx.ly],

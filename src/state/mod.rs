@@ -6,13 +6,15 @@ mod periodic_box;
 mod t1;
 mod tissue;
 mod topology;
+mod topology_edit;
 
 pub use honeycomb::{hexagon_edge, honeycomb, HoneycombSpec};
 pub use io::{load_state, save_state, StateFile};
 pub use periodic_box::PeriodicBox;
-pub use t1::{FourFold, JunctionMap, T1Refusal};
+pub use t1::{FourFold, T1Refusal};
 pub use tissue::Tissue;
 pub use topology::{CellBlock, Junction, JunctionLanes, Topology, LANES};
+pub use topology_edit::JunctionEdit;
 
 /// Index of the apical x coordinate in a column `[x_a, y_a, x_b, y_b]`.
 pub const XA: usize = 0;

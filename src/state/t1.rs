@@ -10,7 +10,7 @@
 //! the old junction, centred on the 4-fold basal point, each apical point keeping the 4-fold
 //! column's apical–basal offset. `e_u` and `e_v` gain a side: 6,6,6,6 → 5,5,7,7.
 
-use super::Tissue;
+use super::{JunctionEdit, Tissue};
 use crate::error::StateError;
 use serde::{Deserialize, Serialize};
 
@@ -50,9 +50,6 @@ pub enum T1Refusal {
     SameEnds(usize),
 }
 
-/// Old junction index of each new junction (`None`: created by the operation).
-pub type JunctionMap = Vec<Option<u32>>;
-
 impl Tissue {
     /// Cells incident to every column (in ring order of the cells).
     pub fn column_cells(&self) -> Vec<Vec<u32>> {
@@ -66,9 +63,10 @@ impl Tissue {
     }
 
     /// Merges junction `j` into a 4-fold column at time `t`. Junction tensions, if present, follow
-    /// their junctions; `fresh` is not called (a merge creates no junction). Returns the 4-fold
-    /// record and the map from new to old junction indices.
-    pub fn merge_junction(&mut self, j: usize, t: f64) -> Result<(FourFold, JunctionMap), T1Refusal> {
+    /// their junctions. Returns the 4-fold record and how the junction list changed (junction `j`
+    /// removed, the last junction taking its index). The topology is edited locally: the cost
+    /// does not depend on the tissue's size.
+    pub fn merge_junction(&mut self, j: usize, t: f64) -> Result<(FourFold, JunctionEdit), T1Refusal> {
         let topo = self.topology();
         let jn = topo.junctions[j];
         let [u, v] = jn.cols;
@@ -127,19 +125,20 @@ impl Tissue {
                 k
             }
         };
-        let map = self.apply_ring_edit(edits, rename, &[(u, merged)]);
+        let edit = self.edit_rings(edits, &rename, &[(u, merged)]).expect("a T1 keeps the topology valid");
         let ff = FourFold { column: u, spare: v, separated: [c0, c1], joined: [eu, ev], normal, since: t };
-        Ok((ff, map))
+        Ok((ff, edit))
     }
 
-    /// Resolves a 4-fold column into the new topology (module docs). New junction tensions, if
-    /// the tissue has tensions, are drawn with `fresh`.
+    /// Resolves a 4-fold column into the new topology (module docs). The new junction is
+    /// appended to the junction list; its tension, if the tissue has tensions, is drawn with
+    /// `fresh`. The topology is edited locally, as by [`Tissue::merge_junction`].
     pub fn resolve_four_fold(
         &mut self,
         ff: &FourFold,
         split: f64,
         fresh: &mut dyn FnMut() -> f64,
-    ) -> Result<JunctionMap, StateError> {
+    ) -> Result<JunctionEdit, StateError> {
         let (w, w2) = (ff.column, ff.spare);
         let [_, c1] = ff.separated;
         let [eu, ev] = ff.joined;
@@ -179,74 +178,18 @@ impl Tissue {
                 k
             }
         };
-        let map = self.apply_ring_edit(
+        let edit = self.edit_rings(
             edits,
-            rename,
+            &rename,
             &[(w, [b1[0] + ox, b1[1] + oy, b1[0], b1[1]]), (w2, [b2[0] + ox, b2[1] + oy, b2[0], b2[1]])],
-        );
+        )?;
+        let n = self.n_junctions();
         if let Some(g) = self.junction_tensions_mut() {
-            for (k, m) in map.iter().enumerate() {
-                if m.is_none() {
-                    g[k] = fresh();
-                }
+            for k in n - edit.created as usize..n {
+                g[k] = fresh();
             }
         }
-        Ok(map)
-    }
-
-    /// Replaces the edited rings, moves the named columns, recompiles, and carries junction
-    /// tensions over by column-pair identity (after `rename`). New junctions get tension 0 here
-    /// (the caller draws fresh ones). Returns the new-to-old junction map.
-    fn apply_ring_edit(
-        &mut self,
-        edits: Vec<(u32, Vec<u32>)>,
-        rename: impl Fn((u32, u32)) -> (u32, u32),
-        moves: &[(u32, [f64; 4])],
-    ) -> JunctionMap {
-        // Old junctions under their new names, bucketed by their smaller column (counting sort).
-        let n_cols = self.n_columns();
-        let keyed: Vec<(u32, u32)> = self
-            .topology()
-            .junctions
-            .iter()
-            .map(|j| {
-                let (a, b) = rename((j.cols[0], j.cols[1]));
-                (a.min(b), a.max(b))
-            })
-            .collect();
-        let mut start = vec![0u32; n_cols + 1];
-        for &(a, _) in &keyed {
-            start[a as usize + 1] += 1;
-        }
-        for c in 0..n_cols {
-            start[c + 1] += start[c];
-        }
-        let mut fill = start.clone();
-        let mut bucket = vec![(0u32, 0u32); keyed.len()];
-        for (i, &(a, b)) in keyed.iter().enumerate() {
-            bucket[fill[a as usize] as usize] = (b, i as u32);
-            fill[a as usize] += 1;
-        }
-        for &(c, p) in moves {
-            self.columns_mut()[c as usize] = p;
-        }
-        let old_tensions = self.junction_tensions().map(<[f64]>::to_vec);
-        self.replace_rings(edits).expect("a T1 keeps the topology valid");
-        let map: JunctionMap = self
-            .topology()
-            .junctions
-            .iter()
-            .map(|j| {
-                let (a, b) = (j.cols[0].min(j.cols[1]), j.cols[0].max(j.cols[1]));
-                let range = start[a as usize] as usize..start[a as usize + 1] as usize;
-                bucket[range].iter().find(|&&(o, _)| o == b).map(|&(_, i)| i)
-            })
-            .collect();
-        if let Some(g) = old_tensions {
-            let carried = map.iter().map(|m| m.map_or(0.0, |i| g[i as usize])).collect();
-            self.set_junction_tensions(Some(carried)).expect("one tension per junction");
-        }
-        map
+        Ok(edit)
     }
 
     /// Live columns: those some cell uses (spares of 4-fold columns are not).

@@ -9,8 +9,14 @@ use crate::error::StateError;
 /// one lateral quadrilateral per junction (SPEC §1). The unit of motion is a vertex column
 /// `[x_a, y_a, x_b, y_b]`; cells are rings of column indices, counter-clockwise seen from +z.
 ///
-/// The rings are the source of truth; [`Topology`] is derived from them and rebuilt whenever they
-/// change, so the force kernel always reads a flat, consistent layout.
+/// The rings are the source of truth; [`Topology`] is derived from them: compiled whole when a
+/// tissue is built, wrapped or rescaled, and edited locally by T1 transitions, so the force
+/// kernel always reads a flat, consistent layout and a T1 costs the same at any tissue size.
+///
+/// A tissue is *canonical* when its topology is as [`Topology::compile`] makes it from the rings
+/// and positions (see [`Tissue::canonicalize`]); a tissue loaded from a state file is canonical,
+/// and so is every tissue a protocol hands on, so that a run continued in memory and one
+/// continued from a saved state give the same bits.
 #[derive(Clone, Debug)]
 pub struct Tissue {
     bx: PeriodicBox,
@@ -19,6 +25,7 @@ pub struct Tissue {
     cells: Vec<Vec<u32>>,
     tensions: Option<Vec<f64>>,
     topo: Topology,
+    canonical: bool,
 }
 
 impl Tissue {
@@ -33,7 +40,7 @@ impl Tissue {
             return Err(StateError::OutOfRange { field: "columns", value: *v, allowed: "finite numbers" });
         }
         let topo = Topology::compile(&bx, &columns, &cells)?;
-        let tissue = Self { bx, h0, columns, cells, tensions: None, topo };
+        let tissue = Self { bx, h0, columns, cells, tensions: None, topo, canonical: true };
         for c in 0..tissue.n_cells() {
             let area = tissue.apical_area(c);
             if area.is_nan() || area <= 0.0 {
@@ -159,10 +166,41 @@ impl Tissue {
         Ok(())
     }
 
-    /// Rebuilds the compiled topology from the rings (after a topology change or wrapping).
+    /// Rebuilds the compiled topology from the rings and the current positions (a full compile:
+    /// the tissue becomes canonical). Junction tensions follow their junctions (by column pair)
+    /// into the compiled order.
     pub fn recompile(&mut self) -> Result<(), StateError> {
-        self.topo = Topology::compile(&self.bx, &self.columns, &self.cells)?;
+        let topo = Topology::compile(&self.bx, &self.columns, &self.cells)?;
+        if let Some(g) = &self.tensions {
+            let index: std::collections::HashMap<[u32; 2], usize> =
+                self.topo.junctions.iter().enumerate().map(|(i, j)| (j.cols, i)).collect();
+            let carried = topo
+                .junctions
+                .iter()
+                .map(|j| {
+                    let i = index.get(&j.cols).or_else(|| index.get(&[j.cols[1], j.cols[0]]));
+                    g[*i.expect("a recompile keeps every junction")]
+                })
+                .collect();
+            self.tensions = Some(carried);
+        }
+        self.topo = topo;
+        self.canonical = true;
         Ok(())
+    }
+
+    /// Whether the topology is as a full compile makes it (see the type's docs).
+    pub fn is_canonical(&self) -> bool {
+        self.canonical
+    }
+
+    /// Makes the tissue canonical (a full compile, see [`Tissue::recompile`]) if local topology
+    /// edits left it otherwise; a no-op on a canonical tissue. Protocols call it where they hand
+    /// a tissue on, so that what continues in memory equals what a state file reloads.
+    pub fn canonicalize(&mut self) {
+        if !self.canonical {
+            self.recompile().expect("locally edited topologies stay valid");
+        }
     }
 
     /// Replaces the rings (a topology change) and recompiles. Junction tensions, if any, must be
@@ -171,26 +209,46 @@ impl Tissue {
         let topo = Topology::compile(&self.bx, &self.columns, &cells)?;
         self.cells = cells;
         self.topo = topo;
+        self.canonical = true;
         self.tensions = None;
         self.set_junction_tensions(tensions)
     }
 
-    /// Replaces the rings of some cells in place and recompiles; on a validation error the old
-    /// rings are restored. Junction tensions must be re-supplied by the caller.
-    pub(super) fn replace_rings(&mut self, edits: Vec<(u32, Vec<u32>)>) -> Result<(), StateError> {
+    /// Moves the named columns, replaces the rings of some cells and edits the topology locally
+    /// ([`Topology`]'s local edits; `rename` names old junctions after the edit). Junction
+    /// tensions follow the edit; new junctions get tension 0 (the caller draws fresh ones). A refused
+    /// edit changes nothing: the old rings and positions are restored and the error returned.
+    pub(super) fn edit_rings(
+        &mut self,
+        edits: Vec<(u32, Vec<u32>)>,
+        rename: &dyn Fn((u32, u32)) -> (u32, u32),
+        moves: &[(u32, [f64; 4])],
+    ) -> Result<super::JunctionEdit, StateError> {
+        let old_positions: Vec<(u32, [f64; 4])> = moves.iter().map(|&(c, _)| (c, self.columns[c as usize])).collect();
+        for &(c, p) in moves {
+            self.columns[c as usize] = p;
+        }
+        let mut edited: Vec<u32> = edits.iter().map(|e| e.0).collect();
+        edited.sort_unstable();
+        edited.dedup();
         let mut old = Vec::with_capacity(edits.len());
         for (c, ring) in edits {
             old.push((c, std::mem::replace(&mut self.cells[c as usize], ring)));
         }
-        self.tensions = None;
-        match Topology::compile(&self.bx, &self.columns, &self.cells) {
-            Ok(topo) => {
-                self.topo = topo;
-                Ok(())
+        match self.topo.edit_cells(&self.bx, &self.columns, &self.cells, &edited, rename) {
+            Ok(edit) => {
+                if let Some(g) = self.tensions.as_mut() {
+                    edit.apply(g, |_| 0.0);
+                }
+                self.canonical = false;
+                Ok(edit)
             }
             Err(e) => {
-                for (c, ring) in old {
+                for (c, ring) in old.into_iter().rev() {
                     self.cells[c as usize] = ring;
+                }
+                for (c, p) in old_positions.into_iter().rev() {
+                    self.columns[c as usize] = p;
                 }
                 Err(e)
             }

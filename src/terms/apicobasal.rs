@@ -42,7 +42,8 @@ pub(crate) struct FusedBuffers {
     pub(super) corners: Vec<[Lane; 8]>,
     /// Apical length per junction.
     pub(super) len: Vec<Lane>,
-    /// Volume contributions: blocks of side 0, then blocks of side 1.
+    /// Volume contributions: blocks of side 0, then blocks of side 1 from
+    /// [`Topology::side_stride`].
     pub(super) t: Vec<Lane>,
     /// Per cell: perimeter tension and volume tension.
     pub(super) cell: Vec<[f64; 2]>,
@@ -67,10 +68,12 @@ impl EnergyTerm for ApicobasalKernel {
         let topo = t.topology();
         let cols = t.columns();
         let nb = topo.junctions.len().div_ceil(LANES);
+        // Volume contributions: side 0 of every junction block, then side 1, `side_stride` apart.
+        let stride = topo.side_stride as usize / LANES;
         let buf = &mut ws.fused;
         buf.corners.resize(nb, [[0.0; LANES]; 8]);
         buf.len.resize(nb, [0.0; LANES]);
-        buf.t.resize(2 * nb, [0.0; LANES]);
+        buf.t.resize(2 * stride, [0.0; LANES]);
         let (kp, p0) = (self.perimeter.kp, self.perimeter.p0);
         let (kv, v0, h6) = (self.volume.kv, self.volume.v0, t.h0() / 6.0);
         let h0 = t.h0();
@@ -110,11 +113,11 @@ impl EnergyTerm for ApicobasalKernel {
         }
         // Pass 1: lengths and volume contributions.
         buf.coef.resize(nb, [[0.0; LANES]; 3]);
-        let (t0, t1) = buf.t.split_at_mut(nb);
+        let (t0, t1) = buf.t.split_at_mut(stride);
         pass_one(cols, topo, &mut buf.corners, &mut buf.len, t0, t1);
         // Cell pass: perimeters, volumes, energies, tensions.
         let (len, tv) = (buf.len.as_flattened(), buf.t.as_flattened());
-        let side_offset = nb * LANES;
+        let side_offset = topo.side_stride as usize;
         let (mut ep, mut ev) = (0.0, 0.0);
         for (c, tension) in buf.cell.iter_mut().enumerate() {
             let (mut p, mut s) = (0.0, 0.0);

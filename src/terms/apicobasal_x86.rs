@@ -100,7 +100,7 @@ unsafe fn pass_one<M: Movers>(
 ///
 /// # Safety
 /// As [`Movers`]; `len` and `tv` must be the flattened pass-1 buffers of `topo` (`LANES` values
-/// per junction block, and twice that).
+/// per junction block; both sides' volume contributions, [`Topology::side_stride`] apart).
 #[inline(always)]
 unsafe fn cell_pass<M: Movers>(
     topo: &Topology,
@@ -112,7 +112,8 @@ unsafe fn cell_pass<M: Movers>(
     (kv, v0, h6): (f64, f64, f64),
 ) {
     let n = LANES * topo.junction_lanes.len();
-    assert!(len.len() >= n && tv.len() >= 2 * n, "pass-1 buffers shorter than the topology");
+    let stride = topo.side_stride as usize;
+    assert!(len.len() >= n && tv.len() >= 2 * stride && stride >= n, "pass-1 buffers shorter than the topology");
     assert!(cell.len() == topo.n_cells() && dev.len() == topo.n_cells());
     for block in &topo.cell_blocks {
         let mut mask = 0u8;
@@ -243,8 +244,8 @@ macro_rules! isa_passes {
                 pass_two::<$m>(topo, pos, roots, len, cell, grad, faces)
             }
             let b = self.buf;
-            let nb = self.topo.junction_lanes.len();
-            let (t0, t1) = b.t.split_at_mut(nb);
+            let stride = self.topo.side_stride as usize / LANES;
+            let (t0, t1) = b.t.split_at_mut(stride);
             let lateral = one(self.cols, self.topo, &mut b.corners, &mut b.len, t0, t1, &mut b.roots, self.faces);
             let (len, tv) = (b.len.as_flattened(), b.t.as_flattened());
             cells(self.topo, len, tv, &mut b.cell, &mut b.dev, self.perimeter, self.volume);
