@@ -1,7 +1,8 @@
 //! What the dynamics costs beyond the force kernel:
 //!
 //! - `t1_event/N`: one T1 (merge of a junction into a 4-fold column and its resolution, the
-//!   topology edited locally) on an `N`-cell jittered honeycomb; flat in `N`;
+//!   topology edited locally) on an `N`-cell jittered honeycomb, in steady state (the same
+//!   junction flipping back and forth); flat in `N`;
 //! - `disorder/N`: the disorder protocol (σ = 0.35, T1s, OU line tensions, Euler Δt = 10⁻³) for
 //!   a time 0.2 on an already disordered tissue (made with t = 10 from the honeycomb), per
 //!   iteration; 576 and 2304 cells;
@@ -21,17 +22,17 @@ use std::hint::black_box;
 fn t1_event(c: &mut Criterion) {
     let mut group = c.benchmark_group("t1_event");
     for n in [12usize, 32, 64] {
-        let tissue = honeycomb(&HoneycombSpec { nx: n, ny: n, h0: 1.5, jitter: 0.02, seed: 1 }).unwrap();
-        let j = tissue.n_junctions() / 2;
-        group.bench_with_input(BenchmarkId::from_parameter(n * n), &tissue, |b, t| {
-            b.iter_batched_ref(
-                || t.clone(),
-                |t| {
-                    let (ff, _) = t.merge_junction(j, 0.0).unwrap();
-                    black_box(t.resolve_four_fold(&ff, 1e-3, &mut || 0.0).unwrap())
-                },
-                BatchSize::LargeInput,
-            )
+        let mut t = honeycomb(&HoneycombSpec { nx: n, ny: n, h0: 1.5, jitter: 0.02, seed: 1 }).unwrap();
+        // Steady state: the junction made by the previous T1 (the last one) goes through a T1
+        // again, which restores the previous topology; every iteration is one whole T1 (merge
+        // and resolution) on a tissue whose buffers are already grown.
+        let (ff, _) = t.merge_junction(t.n_junctions() / 2, 0.0).unwrap();
+        t.resolve_four_fold(&ff, 1e-3, &mut || 0.0).unwrap();
+        group.bench_function(BenchmarkId::from_parameter(n * n), |b| {
+            b.iter(|| {
+                let (ff, _) = t.merge_junction(t.n_junctions() - 1, 0.0).unwrap();
+                black_box(t.resolve_four_fold(&ff, 1e-3, &mut || 0.0).unwrap())
+            })
         });
     }
     group.finish();
