@@ -65,6 +65,8 @@ pub struct EulerStepper {
     settings: EulerSettings,
     check_rise: bool,
     eval: Evaluation,
+    /// `eval`'s largest force.
+    max_force: f64,
     step: u64,
     lowest: f64,
     events: u64,
@@ -82,9 +84,9 @@ impl EulerStepper {
         hook.start(tissue);
         let mut eval = Evaluation::default();
         model.evaluate(tissue, &mut eval);
-        check_finite("euler", &eval, 0, 0.0, settings.dt)?;
+        let max_force = check_finite("euler", &eval, 0, 0.0, settings.dt)?;
         let lowest = eval.total;
-        Ok(Self { settings: *settings, check_rise, eval, step: 0, lowest, events: 0 })
+        Ok(Self { settings: *settings, check_rise, eval, max_force, step: 0, lowest, events: 0 })
     }
 
     /// One step: move every point by `−Δt ∇w`, run the hook (noise, T1s), evaluate once (that
@@ -100,7 +102,7 @@ impl EulerStepper {
         self.step += 1;
         let (step, eval) = (self.step, &mut self.eval);
         let t = step as f64 * dt;
-        let disp = dt * eval.max_force();
+        let disp = dt * self.max_force;
         if disp > guard.max_step {
             return Err(DynamicsError::Unstable {
                 dt,
@@ -108,8 +110,7 @@ impl EulerStepper {
                 t,
                 reason: format!(
                     "a point would move {disp:.3e} in one step (limit {:.3e}); max |F| = {:.3e}",
-                    guard.max_step,
-                    eval.max_force()
+                    guard.max_step, self.max_force
                 ),
             });
         }
@@ -122,7 +123,7 @@ impl EulerStepper {
         let step_events = hook.after_step(tissue, t, dt)?;
         self.events += step_events;
         model.evaluate(tissue, eval);
-        check_finite("euler", eval, step, t, dt)?;
+        self.max_force = check_finite("euler", eval, step, t, dt)?;
         if step_events > 0 {
             // A topology change moves the energy by a jump of its own: measure rises afresh.
             self.lowest = eval.total;

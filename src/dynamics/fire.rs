@@ -199,15 +199,15 @@ pub fn fire_watched(
     let mut eval = Evaluation::default();
     model.evaluate(tissue, &mut eval);
     apply_ties(&mut eval.gradient, &clusters);
-    check_finite("fire", &eval, 0, 0.0, s.dt_start)?;
+    let mut fmax = check_finite("fire", &eval, 0, 0.0, s.dt_start)?;
     let (mut dt, mut alpha) = (s.dt_start, s.alpha_start);
     let (mut n_pos, mut n_neg) = (0u32, 0u32);
     let mut time = 0.0;
     let mut steps = 0u64;
     let mut evaluations = 1u64;
-    while eval.max_force() > s.ftol {
+    while fmax > s.ftol {
         if steps >= s.max_steps {
-            return Err(DynamicsError::NotConverged { steps, max_force: eval.max_force(), ftol: s.ftol });
+            return Err(DynamicsError::NotConverged { steps, max_force: fmax, ftol: s.ftol });
         }
         steps += 1;
         // Power P = F·v with F = −∇w.
@@ -223,7 +223,7 @@ pub fn fire_watched(
             n_pos = 0;
             n_neg += 1;
             if n_neg > s.n_negative_max {
-                return Err(DynamicsError::NotConverged { steps, max_force: eval.max_force(), ftol: s.ftol });
+                return Err(DynamicsError::NotConverged { steps, max_force: fmax, ftol: s.ftol });
             }
             if steps >= u64::from(s.n_delay) {
                 if dt * s.f_dec >= s.dt_min {
@@ -258,10 +258,10 @@ pub fn fire_watched(
         model.evaluate(tissue, &mut eval);
         apply_ties(&mut eval.gradient, &clusters);
         evaluations += 1;
-        check_finite("fire", &eval, steps, time, dt)?;
+        fmax = check_finite("fire", &eval, steps, time, dt)?;
         observer.observe(steps, time, &eval);
-        if eval.max_force() > s.ftol && stop(steps, tissue) {
-            return Err(DynamicsError::NotConverged { steps, max_force: eval.max_force(), ftol: s.ftol });
+        if fmax > s.ftol && stop(steps, tissue) {
+            return Err(DynamicsError::NotConverged { steps, max_force: fmax, ftol: s.ftol });
         }
     }
     Ok(report("fire", model, &eval, steps, evaluations, time, 0))

@@ -121,20 +121,22 @@ impl Observer for Silent {
     fn observe(&mut self, _: u64, _: f64, _: &Evaluation) {}
 }
 
+/// Checks an evaluation for a non-finite energy or force; returns its largest force.
 pub(crate) fn check_finite(
     integrator: &'static str,
     eval: &Evaluation,
     step: u64,
     t: f64,
     dt: f64,
-) -> Result<(), DynamicsError> {
+) -> Result<f64, DynamicsError> {
     if !eval.total.is_finite() {
         return Err(DynamicsError::NonFinite { integrator, what: "energy", step, t, dt });
     }
-    if !eval.max_force().is_finite() {
+    let max_force = eval.max_force();
+    if !max_force.is_finite() {
         return Err(DynamicsError::NonFinite { integrator, what: "force", step, t, dt });
     }
-    Ok(())
+    Ok(max_force)
 }
 
 pub(crate) fn report(

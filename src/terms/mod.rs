@@ -157,13 +157,33 @@ impl Evaluation {
 
 /// `max` over points of the Euclidean norm of their in-plane vectors (apical and basal separately).
 pub fn max_point_norm(v: &[[f64; 4]]) -> f64 {
-    let mut m2: f64 = 0.0;
-    for g in v {
+    // Lane-wise maxima (which the compiler vectorises; `f64::max` in one chain it cannot), then
+    // their maximum: the maximum is exact, so the order does not matter. A NaN anywhere gives NaN.
+    let mut m = [0.0f64; LANES];
+    let mut nan = false;
+    let chunks = v.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for l in 0..LANES {
+            let g = c[l];
+            let a = g[0] * g[0] + g[1] * g[1];
+            let b = g[2] * g[2] + g[3] * g[3];
+            let x = if a > b { a } else { b };
+            nan |= a.is_nan() | b.is_nan();
+            m[l] = if x > m[l] { x } else { m[l] };
+        }
+    }
+    for (l, g) in rest.iter().enumerate() {
         let a = g[0] * g[0] + g[1] * g[1];
         let b = g[2] * g[2] + g[3] * g[3];
-        m2 = m2.max(a).max(b);
+        let x = if a > b { a } else { b };
+        nan |= a.is_nan() | b.is_nan();
+        m[l] = if x > m[l] { x } else { m[l] };
     }
-    m2.sqrt()
+    if nan {
+        return f64::NAN;
+    }
+    m.iter().fold(0.0f64, |a, &b| a.max(b)).sqrt()
 }
 
 /// The energy of a simulation: a list of terms.
