@@ -128,9 +128,9 @@ enum Command {
         /// Folder of the scripts, the plan and the task logs.
         #[arg(long, default_value = "slurm")]
         dir: PathBuf,
-        /// Folder the assembly writes the figures to.
-        #[arg(short, long, default_value = "figures")]
-        output: PathBuf,
+        /// Folder the assembly writes the figures to (default: as `figure`, per preset).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
         /// Plan every run, cached or not.
         #[arg(long)]
         all: bool,
@@ -180,9 +180,10 @@ enum Command {
         /// Cache folder.
         #[arg(long, default_value = "cache")]
         cache: PathBuf,
-        /// Output folder.
-        #[arg(short, long, default_value = "figures")]
-        output: PathBuf,
+        /// Output folder (default: `figures` for `quick`, `figures/PRESET` for the others, so that
+        /// no preset overwrites another's files).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
         /// Parallel runs.
         #[arg(long, default_value_t = 2)]
         jobs: usize,
@@ -428,7 +429,7 @@ fn main() -> Result<()> {
                     None => std::env::current_exe()?,
                 },
                 cache: cache.root().to_path_buf(),
-                figures_out: std::path::absolute(&output)?,
+                figures_out: std::path::absolute(output.unwrap_or_else(|| monolayer::figures::default_output(preset)))?,
                 workdir: std::env::current_dir()?,
             };
             let mut comments = plan_comments(&ids, preset, &cache, all, None);
@@ -471,14 +472,15 @@ fn main() -> Result<()> {
                 }
             }
         }
-        Command::Figure { ids, output, .. } if ids.is_empty() => {
+        Command::Figure { ids, output, preset, .. } if ids.is_empty() => {
+            let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             use monolayer::figures::{distinct_runs, last_build, Preset, EXTRA, FIGURES, GROUPS};
-            let presets = [Preset::Smoke, Preset::Quick, Preset::Paper];
-            println!("{:<8} {:<20} {:<18} content", "id", "runs smoke/quick/paper", "last build");
+            let presets = [Preset::Smoke, Preset::Quick, Preset::Converged, Preset::Paper];
+            println!("{:<8} {:<28} {:<18} content", "id", "runs smoke/quick/conv./paper", "last build");
             for f in FIGURES.iter().chain(EXTRA) {
                 let runs: Vec<String> = presets.iter().map(|&p| (f.scenes)(p).len().to_string()).collect();
                 let last = last_build(&output, f.id).map_or("-".into(), |(p, s)| format!("{p}, {s:.0} s"));
-                println!("{:<8} {:<20} {:<18} {}", f.id, runs.join(" / "), last, f.about);
+                println!("{:<8} {:<28} {:<18} {}", f.id, runs.join(" / "), last, f.about);
             }
             let all: Vec<_> = FIGURES.iter().collect();
             let distinct: Vec<String> = presets.iter().map(|&p| distinct_runs(&all, p).to_string()).collect();
@@ -493,6 +495,7 @@ fn main() -> Result<()> {
             println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
         }
         Command::Figure { ids, preset, cache, output, jobs, force, cache_only, .. } => {
+            let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             let defs = figure_defs(&ids)?;
             let cache = monolayer::cache::RunCache::new(cache);
             let runs = if cache_only {

@@ -193,3 +193,37 @@ fn paper_claims_one_to_five_at_quick() {
     let (lo, hi) = (law(2.0).0.n0, law(2.25).0.n0);
     assert!(lo.min(hi) < 2.5 && lo.max(hi) > 1.5, "claim 5: apical n0 at 2.0, 2.25: {lo} {hi}");
 }
+
+/// The `converged` preset is the paper's scale — its tissues, grids, junction samples and
+/// disorder time, as the verbatim `paper` preset — with every relaxation run to measured
+/// convergence: T1 relaxations for `CONVERGED_RELAXATION_TIME`, fixed-topology relaxations by
+/// FIRE to 10⁻⁶ with held cusps.
+#[test]
+fn the_converged_preset_is_the_papers_scale_relaxed_to_convergence() {
+    use monolayer::figures::mech::{self, MechanicsSweep};
+    use monolayer::scene::{Integrator, Protocol, TissueSource};
+    let (c, p) = (Preset::Converged, Preset::Paper);
+    assert_eq!(sweep::grid(c), sweep::grid(p));
+    assert_eq!(sweep::coarse_grid(c), sweep::grid(p));
+    assert_eq!(sweep::grid(c).len(), 29);
+    let shape = sweep::ShapeSweep::DISORDERED.scene(c, 3.81);
+    let TissueSource::Disorder(d) = &shape.tissue else { panic!("{shape:?}") };
+    assert_eq!((d.nx, d.ny, d.time), (32, 32, 1000.0));
+    assert_eq!(shape.stages[0].integrator, Integrator::Euler { dt: 1e-3, time: sweep::CONVERGED_RELAXATION_TIME });
+    assert!(shape.stages[0].t1.is_some());
+    assert_eq!(mech::grid(c), mech::grid(p));
+    let prep = MechanicsSweep::DISORDERED.preparation(c, 3.6);
+    let TissueSource::Disorder(d) = &prep.tissue else { panic!("{prep:?}") };
+    assert_eq!((d.nx, d.ny, d.time), (12, 12, 1000.0));
+    assert_eq!(prep.stages[1].integrator, mech::fire_relaxation());
+    let barrier = MechanicsSweep::DISORDERED.barrier(c, 3.6);
+    let Some(Protocol::T1Barrier { junctions, relax, .. }) = barrier.protocol else { panic!("{barrier:?}") };
+    assert_eq!((junctions, relax), (44, mech::fire_relaxation()));
+    // The verbatim preset keeps the paper's fixed-time Euler relaxations.
+    let Some(Protocol::T1Barrier { relax, .. }) = MechanicsSweep::DISORDERED.barrier(p, 3.6).protocol else { panic!() };
+    assert_eq!(relax, Integrator::Euler { dt: 1e-4, time: 1000.0 });
+    assert_eq!(
+        sweep::ShapeSweep::DISORDERED.scene(p, 3.81).stages[0].integrator,
+        Integrator::Euler { dt: 1e-3, time: 1000.0 }
+    );
+}

@@ -167,8 +167,8 @@ pub fn knobs(preset: Preset) -> Vec<Knob> {
                 },
             ]
         }
-        Preset::Quick | Preset::Paper => {
-            let n = if preset == Preset::Paper { 32 } else { 12 };
+        Preset::Quick | Preset::Converged | Preset::Paper => {
+            let n = if preset == Preset::Quick { 12 } else { 32 };
             let reference = Protocol::paper(n);
             let quick = Protocol { disorder_time: 100.0, relax_time: 100.0, ..Protocol::paper(n) };
             vec![
@@ -220,8 +220,8 @@ pub fn knobs(preset: Preset) -> Vec<Knob> {
 pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, Protocol)> {
     match preset {
         Preset::Smoke => vec![],
-        Preset::Quick | Preset::Paper => {
-            let n = if preset == Preset::Paper { 32 } else { 12 };
+        Preset::Quick | Preset::Converged | Preset::Paper => {
+            let n = if preset == Preset::Quick { 12 } else { 32 };
             vec![
                 ("smoke", Protocol { cells: n, disorder_time: 10.0, relax_time: 5.0, ..Protocol::paper(n) }),
                 ("quick", Protocol { disorder_time: 100.0, relax_time: 100.0, ..Protocol::paper(n) }),

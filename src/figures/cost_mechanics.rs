@@ -84,7 +84,7 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
             strains: super::mech::strains(Preset::Smoke),
             junctions: 2,
         },
-        Preset::Quick | Preset::Paper => MechanicsProtocol {
+        Preset::Quick | Preset::Converged | Preset::Paper => MechanicsProtocol {
             seed: 1,
             disorder_time: 1000.0,
             t1_stage: euler(1e-3, 1000.0),
@@ -115,7 +115,7 @@ pub fn knobs(preset: Preset) -> Vec<Knob> {
             },
             Knob { name: "FIRE tolerance", relaxations: [1e-2, 1e-4, 1e-6, 1e-8].map(fire).to_vec() },
         ],
-        Preset::Quick | Preset::Paper => vec![
+        Preset::Quick | Preset::Converged | Preset::Paper => vec![
             Knob {
                 name: "Euler relaxation time",
                 relaxations: [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0].map(|t| euler(1e-3, t)).to_vec(),
@@ -133,7 +133,7 @@ pub fn knobs(preset: Preset) -> Vec<Knob> {
 pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, MechanicsProtocol)> {
     match preset {
         Preset::Smoke => vec![],
-        Preset::Quick | Preset::Paper => {
+        Preset::Quick | Preset::Converged | Preset::Paper => {
             let d = MechanicsSweep::DISORDERED;
             vec![("smoke", d.protocol(Preset::Smoke)), ("quick", d.protocol(Preset::Quick))]
         }

@@ -35,7 +35,7 @@ pub const FIGURE: FigureDef = FigureDef {
 /// `(target ρ, σ)` of the three panels at a preset.
 pub fn levels(preset: Preset) -> [(f64, f64); 3] {
     match preset {
-        Preset::Paper => [(0.35, PAPER_SIGMA[0]), (0.46, PAPER_SIGMA[1]), (0.58, PAPER_SIGMA[2])],
+        Preset::Paper | Preset::Converged => [(0.35, PAPER_SIGMA[0]), (0.46, PAPER_SIGMA[1]), (0.58, PAPER_SIGMA[2])],
         Preset::Quick | Preset::Smoke => [(0.35, 0.19), (0.46, 0.25), (0.58, 0.4)],
     }
 }

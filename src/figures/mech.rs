@@ -5,6 +5,7 @@
 //! | preset | tissue | T1 stage | fixed-topology relaxations | q_a0 grid | strains | junctions |
 //! | --- | --- | --- | --- | --- | --- | --- |
 //! | `paper` | 12 × 12, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | 3.0–4.0 step 0.1, 3.95 | 13 in [0.97, 1.03] | 44 |
+//! | `converged` | 12 × 12, t = 1000 | Euler Δt = 10⁻³, t = 100 | FIRE to max\|F\| ≤ 10⁻⁶ (2D as `quick`) | as `paper` | 13 in [0.97, 1.03] | 44 |
 //! | `quick` | 12 × 12, t = 100 | Euler Δt = 10⁻³, t = 100 | FIRE to max\|F\| ≤ 10⁻⁶ ([`fire_relaxation`]; 2D: [`fire_relaxation_2d`]) | 3.0, 3.4, 3.6, 3.8, 3.95, 4.0 | 13 in [0.97, 1.03] | 8 |
 //! | `smoke` | 12 × 12, t = 10 | Euler Δt = 10⁻³, t = 5 | Euler Δt = 10⁻³, t = 2 | 3.6, 3.95 | 5 in [0.97, 1.03] | 4 |
 //!
@@ -64,7 +65,7 @@ impl MechanicsSweep {
     /// relaxes the 2D model by [`fire_relaxation_2d`].
     pub fn protocol(&self, preset: Preset) -> MechanicsProtocol {
         let p = MechanicsProtocol::of(preset);
-        if preset == Preset::Quick && self.ape_2d {
+        if matches!(preset, Preset::Quick | Preset::Converged) && self.ape_2d {
             let fire = fire_relaxation_2d();
             return MechanicsProtocol { preparation_relax: fire, relax: fire, ..p };
         }
@@ -159,6 +160,7 @@ impl MechanicsProtocol {
     pub fn of(preset: Preset) -> Self {
         let (disorder_time, dt, time, junctions) = match preset {
             Preset::Paper => (1000.0, 1e-4, 1000.0, 44),
+            Preset::Converged => (1000.0, 1e-3, super::sweep::CONVERGED_RELAXATION_TIME, 44),
             Preset::Quick => (100.0, 1e-3, 100.0, 8),
             Preset::Smoke => (10.0, 1e-3, 5.0, 4),
         };
@@ -198,7 +200,7 @@ pub fn fire_relaxation_2d() -> Integrator {
 pub fn relaxation(preset: Preset) -> Integrator {
     match preset {
         Preset::Paper => Integrator::Euler { dt: 1e-4, time: 1000.0 },
-        Preset::Quick => fire_relaxation(),
+        Preset::Quick | Preset::Converged => fire_relaxation(),
         Preset::Smoke => Integrator::Euler { dt: 1e-3, time: 2.0 },
     }
 }
@@ -212,7 +214,7 @@ pub fn strains(preset: Preset) -> Vec<f64> {
 /// The q_a0 grid of the mechanics sweeps (SPEC §6: 3.0 to 4.0 step 0.1 plus 3.95).
 pub fn grid(preset: Preset) -> Vec<f64> {
     let q: Vec<f64> = match preset {
-        Preset::Paper => (0..=10).map(|k| 3.0 + 0.1 * k as f64).chain([3.95]).collect(),
+        Preset::Paper | Preset::Converged => (0..=10).map(|k| 3.0 + 0.1 * k as f64).chain([3.95]).collect(),
         Preset::Quick => vec![3.0, 3.4, 3.6, 3.8, 3.95, 4.0],
         Preset::Smoke => vec![3.6, 3.95],
     };

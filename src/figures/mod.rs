@@ -56,7 +56,10 @@ pub enum Preset {
     Smoke,
     /// Minutes on a 2-core laptop: smaller tissue, coarser grid, shorter runs.
     Quick,
-    /// The paper's protocol exactly.
+    /// The paper's scale (its tissues, q_a0 grids, junction samples and disorder time), each
+    /// relaxation run to measured convergence instead of for the paper's fixed times.
+    Converged,
+    /// The paper's protocol exactly (for a cluster: `plan`, `slurm`).
     Paper,
 }
 
@@ -66,8 +69,19 @@ impl Preset {
         match self {
             Preset::Smoke => "smoke",
             Preset::Quick => "quick",
+            Preset::Converged => "converged",
             Preset::Paper => "paper",
         }
+    }
+}
+
+/// Where a preset's figures go by default: `figures` for `quick` (the committed set),
+/// `figures/PRESET` for every other preset, so that building one preset never overwrites
+/// another's files.
+pub fn default_output(preset: Preset) -> PathBuf {
+    match preset {
+        Preset::Quick => PathBuf::from("figures"),
+        p => Path::new("figures").join(p.name()),
     }
 }
 
