@@ -57,7 +57,11 @@ slurm-test FIGURE="figS10":
 rho-check:
     cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture
 
-# Fig. 1 b-i at a preset (smoke, quick, paper): figures/fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv).
+# Every figure of the paper at the paper's scale, relaxed to convergence (preset converged), into figures/converged.
+paper-scale:
+    cargo run --release -- figure all --preset converged
+
+# Fig. 1 b-i at a preset (smoke, quick, converged, paper): figures/fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv).
 fig1 PRESET="quick":
     cargo run --release -- figure fig1 --preset {{PRESET}}
 

@@ -72,25 +72,46 @@ pub struct DisorderReport {
     pub resolved_at_end: usize,
     /// Shape summary of the final tissue (ρ, side histogram, …).
     pub shape: ShapeSummary,
+    /// The Euler step the run completed with (`dt`, or a halving of it, see
+    /// [`DISORDER_HALVINGS`]).
+    #[serde(default)]
+    pub dt: f64,
 }
 
-/// Runs the disorder protocol. Pending 4-fold columns at the end are resolved, so the returned
+/// How often disorder generation restarts at Δt/2 when the Euler stability guard trips.
+pub const DISORDER_HALVINGS: u32 = 3;
+
+/// Runs the disorder protocol; if the Euler stability guard trips, it starts again at Δt/2, up to
+/// [`DISORDER_HALVINGS`] times (the Δt used is in the report). Pending 4-fold columns at the end are resolved, so the returned
 /// tissue has 3-fold columns only; its junction tensions are kept in the state. The returned
 /// tissue is canonical ([`Tissue::canonicalize`]).
 pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> anyhow::Result<(Tissue, DisorderReport)> {
     spec.validate()?;
-    let mut tissue = honeycomb(&HoneycombSpec::regular(spec.nx, spec.ny, spec.h0))?;
     let mut model =
         Model::new().with(LateralTension::default()).with(VolumeElasticity { kv: spec.kv, v0: 1.0 }).with(LineTension);
     let noise = (spec.sigma > 0.0).then_some(LineTensionNoise { sigma: spec.sigma, tau: spec.tau });
-    let mut dynamics = TissueDynamics::new(Some(spec.t1), noise, spec.seed);
-    dynamics.init(&mut tissue);
-    let settings = EulerSettings { dt: spec.dt, time: spec.time, guard: StabilityGuard::default() };
-    euler(&mut tissue, &mut model, &settings, &mut dynamics, observer)?;
+    let mut dt = spec.dt;
+    let (mut tissue, mut dynamics) = loop {
+        let mut tissue = honeycomb(&HoneycombSpec::regular(spec.nx, spec.ny, spec.h0))?;
+        let mut dynamics = TissueDynamics::new(Some(spec.t1), noise, spec.seed);
+        dynamics.init(&mut tissue);
+        let settings = EulerSettings { dt, time: spec.time, guard: StabilityGuard::default() };
+        match euler(&mut tissue, &mut model, &settings, &mut dynamics, observer) {
+            Ok(_) => break (tissue, dynamics),
+            // As scene stages do: restart from the start at Δt/2 (a run the guard never stops is
+            // unchanged). Measured: σ = 0.2–0.4 on 1024 cells tripped the step guard once at
+            // Δt = 10⁻³ (max|F| = 213 at t = 288).
+            Err(crate::error::DynamicsError::Unstable { .. }) if dt > spec.dt / 2f64.powi(DISORDER_HALVINGS as i32) => {
+                dt *= 0.5;
+            }
+            Err(e) => return Err(e.into()),
+        }
+    };
     let resolved_at_end = dynamics.resolve_all(&mut tissue)?;
     // Handed on canonical: the same bits whether the next run continues in memory or reloads it.
     tissue.canonicalize();
-    let report = DisorderReport { t1_count: dynamics.t1_count(), resolved_at_end, shape: ShapeSummary::of(&tissue) };
+    let report =
+        DisorderReport { t1_count: dynamics.t1_count(), resolved_at_end, shape: ShapeSummary::of(&tissue), dt };
     Ok((tissue, report))
 }
 
