@@ -68,12 +68,14 @@ simd_kernel! {
         let n = pos.len();
         let grad = &mut grad[..n];
         let mut energy = [0.0; LANES];
-        // Written as a conservative screen: a corner can only be active if its edges point the
-        // same way, `e₁·e₂ > 0`, and `(e₁·e₂)² > 0.99 cos²α0 |e₁|²|e₂|²` (the exact test below is
-        // `cos α > cos α0`; 1 % covers its rounding). Almost every corner fails the screen, and
-        // a row of corners that all fail it would add only zeros: it is skipped, at the cost of
-        // a few multiplications instead of a square root and three divisions per corner.
+        // A conservative screen, for α0 < π/2 (cos α0 > 0; otherwise every row is computed): a
+        // corner can only be active if its edges point the same way, `e₁·e₂ > 0`, and
+        // `(e₁·e₂)² > 0.99 cos²α0 |e₁|²|e₂|²` (the exact test below is `cos α > cos α0`; 1 %
+        // covers its rounding). Almost every corner fails the screen, and a row of corners that
+        // all fail it would add only zeros: it is skipped, at the cost of a few multiplications
+        // instead of a square root and three divisions per corner.
         let screen = 0.99 * cos0 * cos0;
+        let screening = cos0 > 0.0;
         for k in 0..n {
             let kp = if k == 0 { n - 1 } else { k - 1 };
             let kn = if k + 1 == n { 0 } else { k + 1 };
@@ -83,7 +85,7 @@ simd_kernel! {
                 let e2 = [pos[kn][0][l] - pos[k][0][l], pos[kn][1][l] - pos[k][1][l]];
                 let (q1, q2) = (e1[0] * e1[0] + e1[1] * e1[1], e2[0] * e2[0] + e2[1] * e2[1]);
                 let dot = e1[0] * e2[0] + e1[1] * e2[1];
-                any |= dot > 0.0 && dot * dot > screen * (q1 * q2);
+                any |= !screening || (dot > 0.0 && dot * dot > screen * (q1 * q2));
             }
             if !any {
                 continue;
