@@ -227,7 +227,7 @@ impl Topology {
             topo.derive_junction(bx, j)?;
         }
         topo.column_degree = degree;
-        topo.build_cell_blocks(n_cols);
+        topo.build_cell_blocks();
         topo.side_stride = Self::stride_for(topo.junctions.len());
         topo.build_junction_lanes();
         Ok(topo)
@@ -246,32 +246,14 @@ impl Topology {
     /// column in a row or wind around the torus.
     pub(super) fn walk_ring(&mut self, bx: &PeriodicBox, columns: &[[f64; 4]], c: usize) -> Result<(), StateError> {
         let r = self.ring(c);
-        let mut image = [0i32; 2];
+        let images = super::topology_edit::ring_images(bx, columns, c, &self.ring_col[r.clone()])?;
         let mut m = [0.0; 2];
-        for e in r.clone() {
-            let col = self.ring_col[e];
-            if e > r.start {
-                let prev = columns[self.ring_col[e - 1] as usize];
-                let cur = columns[col as usize];
-                let jump = bx.image_of([cur[2] - prev[2], cur[3] - prev[3]]);
-                image = [image[0] - jump[0], image[1] - jump[1]];
-            }
-            let next = self.ring_col[self.next_entry(c, e)];
-            if next == col {
-                return Err(StateError::RepeatedColumn { cell: c, column: col as usize });
-            }
+        for (e, image) in r.clone().zip(images) {
             self.ring_image[e] = image;
             self.ring_shift[e] = bx.shift(image);
-            let p = columns[col as usize];
+            let p = columns[self.ring_col[e] as usize];
             m[0] += p[2] + self.ring_shift[e][0];
             m[1] += p[3] + self.ring_shift[e][1];
-        }
-        // The ring must close without winding around the torus.
-        let last = columns[self.ring_col[r.end - 1] as usize];
-        let first = columns[self.ring_col[r.start] as usize];
-        let jump = bx.image_of([first[2] - last[2], first[3] - last[3]]);
-        if image[0] - jump[0] != 0 || image[1] - jump[1] != 0 {
-            return Err(StateError::WindingRing { cell: c });
         }
         let n = r.len() as f64;
         self.references[c] = [m[0] / n, m[1] / n];
@@ -398,7 +380,7 @@ impl Topology {
     }
 
     /// Groups cells by side count (stable in cell index) into blocks of [`LANES`] cells.
-    fn build_cell_blocks(&mut self, n_cols: usize) {
+    fn build_cell_blocks(&mut self) {
         // Counting sort by side count, stable in cell index.
         let max_sides = self.ring_len.iter().copied().max().unwrap_or(0) as usize;
         let mut first = vec![0usize; max_sides + 2];
@@ -414,7 +396,6 @@ impl Topology {
             order[*slot] = c as u32;
             *slot += 1;
         }
-        debug_assert_eq!(self.column_degree.len(), n_cols);
         self.cell_lane = vec![[0; 2]; self.n_cells()];
         let mut i = 0;
         while i < order.len() {

@@ -468,9 +468,15 @@ fn sub_i(a: [i32; 2], b: [i32; 2]) -> [i32; 2] {
     [a[0] - b[0], a[1] - b[1]]
 }
 
-/// The images of a ring's entries relative to its first, by the minimum-image walk of
-/// [`Topology::walk_ring`], refusing rings that repeat a column in a row or wind around the torus.
-fn ring_images(bx: &PeriodicBox, columns: &[[f64; 4]], c: usize, ring: &[u32]) -> Result<Vec<[i32; 2]>, StateError> {
+/// The images of a ring's entries relative to its first, by the minimum-image convention on the
+/// basal points (the walk of every compile and edit), refusing rings that repeat a column in a row
+/// or wind around the torus.
+pub(super) fn ring_images(
+    bx: &PeriodicBox,
+    columns: &[[f64; 4]],
+    c: usize,
+    ring: &[u32],
+) -> Result<Vec<[i32; 2]>, StateError> {
     let mut out = Vec::with_capacity(ring.len());
     let mut image = [0i32; 2];
     for k in 0..ring.len() {

@@ -161,24 +161,22 @@ pub fn max_point_norm(v: &[[f64; 4]]) -> f64 {
     // their maximum: the maximum is exact, so the order does not matter. A NaN anywhere gives NaN.
     let mut m = [0.0f64; LANES];
     let mut nan = false;
-    let chunks = v.chunks_exact(LANES);
-    let rest = chunks.remainder();
-    for c in chunks {
-        for l in 0..LANES {
-            let g = c[l];
-            let a = g[0] * g[0] + g[1] * g[1];
-            let b = g[2] * g[2] + g[3] * g[3];
-            let x = if a > b { a } else { b };
-            nan |= a.is_nan() | b.is_nan();
-            m[l] = if x > m[l] { x } else { m[l] };
-        }
-    }
-    for (l, g) in rest.iter().enumerate() {
+    let mut take = |l: usize, g: &[f64; 4]| {
         let a = g[0] * g[0] + g[1] * g[1];
         let b = g[2] * g[2] + g[3] * g[3];
         let x = if a > b { a } else { b };
         nan |= a.is_nan() | b.is_nan();
         m[l] = if x > m[l] { x } else { m[l] };
+    };
+    let chunks = v.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for l in 0..LANES {
+            take(l, &c[l]);
+        }
+    }
+    for (l, g) in rest.iter().enumerate() {
+        take(l, g);
     }
     if nan {
         return f64::NAN;
