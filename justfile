@@ -33,11 +33,11 @@ disorder NX="32" NY="32" SIGMA="0.35" SEED="1":
 hard-case NAME="":
     cargo run --release -- hard-case {{NAME}}
 
-# The cost study (figures/cost.svg, .csv): error vs wall time, Pareto front, presets. quick: about 40 min on 2 cores.
+# The cost study (figures/quick/cost.svg, .csv): error vs wall time, Pareto front, presets. quick: about 40 min on 2 cores.
 cost PRESET="quick":
     cargo run --release -- figure cost --preset {{PRESET}}
 
-# The mechanics half of the cost study (figures/cost_mechanics.svg, .csv): G, G_p, G_v, mean δw. quick: about 45 min on 2 cores.
+# The mechanics half of the cost study (figures/quick/cost_mechanics.svg, .csv): G, G_p, G_v, mean δw. quick: about 45 min on 2 cores.
 cost-mechanics PRESET="quick":
     cargo run --release -- figure cost_mechanics --preset {{PRESET}}
 
@@ -57,11 +57,11 @@ slurm-test FIGURE="figS10":
 rho-check:
     cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture
 
-# Every figure of the paper at the paper's scale, relaxed to convergence (preset converged), into figures/converged.
+# Every figure of the paper at the paper's scale, relaxed to convergence (preset converged), into figures/ (the committed set).
 paper-scale:
     cargo run --release -- figure all --preset converged
 
-# Fig. 1 b-i at a preset (smoke, quick, converged, paper): figures/fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv).
+# Fig. 1 b-i at a preset (smoke, quick, converged, paper): fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv) in figures/PRESET (figures/ for converged).
 fig1 PRESET="quick":
     cargo run --release -- figure fig1 --preset {{PRESET}}
 

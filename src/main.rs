@@ -180,7 +180,7 @@ enum Command {
         /// Cache folder.
         #[arg(long, default_value = "cache")]
         cache: PathBuf,
-        /// Output folder (default: `figures` for `quick`, `figures/PRESET` for the others, so that
+        /// Output folder (default: `figures` for `converged`, `figures/PRESET` for the others, so that
         /// no preset overwrites another's files).
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -485,7 +485,7 @@ fn main() -> Result<()> {
             let all: Vec<_> = FIGURES.iter().collect();
             let distinct: Vec<String> = presets.iter().map(|&p| distinct_runs(&all, p).to_string()).collect();
             println!(
-                "\nthe paper's figures share runs through the cache: {} distinct runs (smoke/quick/paper)",
+                "\nthe paper's figures share runs through the cache: {} distinct runs (smoke/quick/converged/paper)",
                 distinct.join(" / ")
             );
             for (g, ids) in GROUPS {

@@ -1,4 +1,4 @@
-//! The cost study at `smoke` (CI's small version of `figures/cost.svg`): the trends the study
+//! The cost study at `smoke` (CI's small version of `figures/quick/cost.svg`): the trends the study
 //! rests on are monotone, the Euler stability limit agrees with 2/λ_max where the model is smooth,
 //! and the Pareto front is the set of undominated points.
 

@@ -227,3 +227,25 @@ fn the_converged_preset_is_the_papers_scale_relaxed_to_convergence() {
         Integrator::Euler { dt: 1e-3, time: 1000.0 }
     );
 }
+
+/// The committed set in `figures/` is the paper's scale: every figure of the paper is there, and
+/// the provenance of each says it was built at `converged`. Every other preset builds into its
+/// own folder, so that no build overwrites the committed files.
+#[test]
+fn the_committed_figures_are_the_papers_scale() {
+    use monolayer::figures::{default_output, last_build};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    assert_eq!(default_output(Preset::Converged), std::path::Path::new("figures"));
+    let others = [Preset::Smoke, Preset::Quick, Preset::Paper].map(default_output);
+    for (i, o) in others.iter().enumerate() {
+        assert!(o.starts_with("figures") && o != std::path::Path::new("figures"), "{o:?}");
+        assert!(others[..i].iter().all(|p| p != o), "two presets share {o:?}");
+    }
+    for def in FIGURES {
+        let (preset, wall) = last_build(&root.join("figures"), def.id)
+            .unwrap_or_else(|| panic!("figures/{}.csv is missing or has no provenance", def.id));
+        assert_eq!(preset, "converged", "figures/{}.csv was built at {preset}", def.id);
+        assert!(wall > 0.0, "figures/{}.csv records no wall time", def.id);
+        assert!(root.join("figures").join(format!("{}.svg", def.id)).is_file(), "figures/{}.svg", def.id);
+    }
+}

@@ -75,12 +75,12 @@ impl Preset {
     }
 }
 
-/// Where a preset's figures go by default: `figures` for `quick` (the committed set),
-/// `figures/PRESET` for every other preset, so that building one preset never overwrites
-/// another's files.
+/// Where a preset's figures go by default: `figures` for `converged` (the committed set at the
+/// paper's scale), `figures/PRESET` for every other preset, so that building one preset never
+/// overwrites another's files.
 pub fn default_output(preset: Preset) -> PathBuf {
     match preset {
-        Preset::Quick => PathBuf::from("figures"),
+        Preset::Converged => PathBuf::from("figures"),
         p => Path::new("figures").join(p.name()),
     }
 }
