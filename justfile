@@ -25,7 +25,7 @@ bench:
 kernel-budget:
     .ci/kernel_budget.sh
 
-# A disordered initial tissue (SPEC §4): line-tension noise with T1s, k_p = 0, t = 1000.
+# A disordered initial tissue (docs/model.md §4): line-tension noise with T1s, k_p = 0, t = 1000.
 disorder NX="32" NY="32" SIGMA="0.35" SEED="1":
     cargo run --release -- disorder --nx {{NX}} --ny {{NY}} --sigma {{SIGMA}} --seed {{SEED}} -o target/disorder.json
 
@@ -53,13 +53,18 @@ slurm FIGURES PRESET="paper":
 slurm-test FIGURE="figS10":
     .ci/slurm-test {{FIGURE}}
 
-# Slow: σ = 0.35 on 1024 cells gives ρ ≈ 0.54 (SPEC §4); prints the value.
+# Slow: σ = 0.35 on 1024 cells gives ρ ≈ 0.54 (docs/model.md §4); prints the value.
 rho-check:
     cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture
 
-# Every figure of the paper at the paper's scale, relaxed to convergence (preset converged), into figures/ (the committed set).
+# Every figure of the paper at the paper's scale, relaxed to convergence (preset converged), into figures/ (the committed set), then its claims report.
 paper-scale:
     cargo run --release -- figure all --preset converged
+    cargo run --release -- claims --preset converged
+
+# The paper's claims checked on a preset's runs: claims.md and claims.json beside its figures.
+claims PRESET="quick":
+    cargo run --release -- claims --preset {{PRESET}}
 
 # Fig. 1 b-i at a preset (smoke, quick, converged, paper): fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv) in figures/PRESET (figures/ for converged).
 fig1 PRESET="quick":

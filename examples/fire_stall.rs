@@ -1,5 +1,5 @@
 //! FIRE on a prepared mechanics tissue, and the cusp it used to stall at (diagnostic, see
-//! `relax_fixed` and README *Mechanics*).
+//! `relax_fixed` and `docs/findings.md`, Mechanics).
 //!
 //! Takes the cached `quick` preparation of the disordered tissue at q_a0 (default 3.95; run
 //! `monolayer figure fig3` first), minimises it at fixed topology with FIRE to 10⁻⁸ (closing

@@ -1,4 +1,4 @@
-//! Reference geometry: cell perimeters, areas, lateral areas and volumes (SPEC §1).
+//! Reference geometry: cell perimeters, areas, lateral areas and volumes (docs/model.md §1).
 //!
 //! These functions are written for clarity with plain 3D vector algebra: they are the
 //! independent reference the optimised force kernel ([`crate::terms`]) is tested against, and
@@ -79,7 +79,7 @@ pub fn lateral_quad(ai: [f64; 2], aj: [f64; 2], bj: [f64; 2], bi: [f64; 2], h0: 
     [[ai[0], ai[1], h0], [aj[0], aj[1], h0], [bj[0], bj[1], 0.0], [bi[0], bi[1], 0.0]]
 }
 
-/// Everything SPEC §1 measures on one cell.
+/// Everything docs/model.md §1 measures on one cell.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CellGeometry {
     /// Number of sides (junctions).
@@ -147,7 +147,7 @@ pub fn measure_all(t: &Tissue) -> Vec<CellGeometry> {
     (0..t.n_cells()).map(|c| measure_cell(t, c)).collect()
 }
 
-/// Prismatoid volume `v = (h0/6)·(A_a + A_b + 4·A_m)` of cell `c` (SPEC §1), with `A_m` the
+/// Prismatoid volume `v = (h0/6)·(A_a + A_b + 4·A_m)` of cell `c` (docs/model.md §1), with `A_m` the
 /// shoelace area of the ring of midpoints. Equal to the triangulated volume to rounding.
 pub fn prismatoid_volume(t: &Tissue, c: usize) -> f64 {
     let pts: Vec<[f64; 4]> = t.cell_points(c).collect();

@@ -3,7 +3,7 @@
 //! The reference reproducibility suite for the 3D apicobasal vertex model of epithelial
 //! monolayers of Rozman, Krajnc and Ziherl, *Basolateral mechanics prevents rigidity transition
 //! in epithelial monolayers*. The model, every protocol and every figure are specified in
-//! `SPEC.md`; this crate is the engine:
+//! `docs/model.md` of the repository; this crate is the engine:
 //!
 //! - [`state`]: the periodic box, vertex columns, cells and their compiled topology;
 //! - [`geometry`]: reference measurements of cells (perimeters, areas, lateral areas, volumes);
@@ -12,7 +12,9 @@
 //! - [`dynamics`]: explicit Euler and FIRE, with blow-up detection;
 //! - [`observables`]: the reduced numbers the figures plot;
 //! - [`scene`], [`cache`], [`figures`]: seeded scenes, the run cache and the figure registry;
-//! - [`plan`], [`slurm`]: the runs figures need as plan lines, and SLURM job arrays over them.
+//! - [`plan`], [`slurm`]: the runs figures need as plan lines, and SLURM job arrays over them;
+//! - [`claims`]: the paper's eleven claims as checks on a preset's runs, and the 2D rigidity
+//!   transition located by bisection.
 //!
 //! ```
 //! use monolayer::{honeycomb, HoneycombSpec, terms::{Model, MonolayerParams}};
@@ -28,6 +30,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod cache;
+pub mod claims;
 pub mod dynamics;
 pub mod error;
 pub mod figures;

@@ -170,30 +170,21 @@ enum Command {
     Figure {
         /// Figure ids, groups (`fig1` = Fig. 1 b–i) or `all`.
         ids: Vec<String>,
-        /// Fidelity preset.
-        #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
-        preset: monolayer::figures::Preset,
         /// List the figures, their runs per preset and last build; with an ID, that figure's
         /// scenes at the preset.
         #[arg(long)]
         list: bool,
-        /// Cache folder.
-        #[arg(long, default_value = "cache")]
-        cache: PathBuf,
-        /// Output folder (default: `figures` for `converged`, `figures/PRESET` for the others, so that
-        /// no preset overwrites another's files).
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-        /// Parallel runs.
-        #[arg(long, default_value_t = 2)]
-        jobs: usize,
+        #[command(flatten)]
+        build: BuildArgs,
         /// Recompute cached runs.
         #[arg(long, conflicts_with = "cache_only")]
         force: bool,
-        /// Only assemble from the cache (after a cluster run); fail, counting them, if runs are
-        /// missing.
-        #[arg(long)]
-        cache_only: bool,
+    },
+    /// Check the paper's claims 1–11 on a preset's runs and locate the 2D model's rigidity
+    /// transition; writes `claims.md` and `claims.json` beside the preset's figures.
+    Claims {
+        #[command(flatten)]
+        build: BuildArgs,
     },
     /// Run a named hard case (numerical stability scene) and print its JSON report.
     HardCase {
@@ -244,6 +235,28 @@ enum Command {
 enum Integrator {
     Euler,
     Fire,
+}
+
+/// What a build of figures or of the claims report reads and writes.
+#[derive(Args)]
+struct BuildArgs {
+    /// Fidelity preset.
+    #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
+    preset: monolayer::figures::Preset,
+    /// Cache folder.
+    #[arg(long, default_value = "cache")]
+    cache: PathBuf,
+    /// Output folder (default: `figures` for `converged`, `figures/PRESET` for the others, so that
+    /// no preset overwrites another's files).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Parallel runs.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// Only assemble from the cache (after a cluster run); fail, counting them, if runs are
+    /// missing.
+    #[arg(long)]
+    cache_only: bool,
 }
 
 #[derive(Args, Clone, Copy)]
@@ -462,7 +475,7 @@ fn main() -> Result<()> {
             println!("submit:   bash {}", files.submit.display());
             println!("assemble: {}", files.assemble);
         }
-        Command::Figure { list: true, ids, preset, .. } if !ids.is_empty() => {
+        Command::Figure { list: true, ids, build: BuildArgs { preset, .. }, .. } if !ids.is_empty() => {
             // The scenes of figures (or groups) at a preset: cache key and description.
             for def in figure_defs(&ids)? {
                 let scenes = (def.scenes)(preset);
@@ -472,7 +485,7 @@ fn main() -> Result<()> {
                 }
             }
         }
-        Command::Figure { ids, output, preset, .. } if ids.is_empty() => {
+        Command::Figure { ids, build: BuildArgs { output, preset, .. }, .. } if ids.is_empty() => {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             use monolayer::figures::{distinct_runs, last_build, Preset, EXTRA, FIGURES, GROUPS};
             let presets = [Preset::Smoke, Preset::Quick, Preset::Converged, Preset::Paper];
@@ -494,7 +507,7 @@ fn main() -> Result<()> {
             println!("group all: the paper's figures (not the cost study)");
             println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
         }
-        Command::Figure { ids, preset, cache, output, jobs, force, cache_only, .. } => {
+        Command::Figure { ids, build: BuildArgs { preset, cache, output, jobs, cache_only }, force, .. } => {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             let defs = figure_defs(&ids)?;
             let cache = monolayer::cache::RunCache::new(cache);
@@ -517,6 +530,36 @@ fn main() -> Result<()> {
                 bar.suspend(|| println!("wrote {} and {}", svg.display(), csv.display()));
             }
             bar.finish_and_clear();
+        }
+        Command::Claims { build: BuildArgs { preset, cache, output, jobs, cache_only } } => {
+            let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
+            let cache = monolayer::cache::RunCache::new(cache);
+            let runs = if cache_only {
+                monolayer::figures::Runs::CacheOnly
+            } else {
+                monolayer::figures::Runs::Compute { jobs, force: false }
+            };
+            let bar = Bar::runs(monolayer::claims::scenes(preset).len() as u64).0;
+            let report = monolayer::claims::write_report(preset, &cache, runs, &output, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            for c in &report.claims {
+                let n = c.checks.iter().filter(|k| k.holds).count();
+                println!(
+                    "claim {:>2}: {} ({n}/{} checks)",
+                    c.number,
+                    if c.holds() { "holds" } else { "FAILS" },
+                    c.checks.len()
+                );
+            }
+            for t in &report.transitions {
+                println!(
+                    "2D rigidity transition, seed {}: {:.4} ± {:.4}",
+                    t.seed,
+                    t.estimate(),
+                    0.5 * (t.floppy - t.solid)
+                );
+            }
+            println!("wrote {} and {}", report.markdown.display(), report.json.display());
         }
         Command::HardCase { name: None, .. } => {
             for c in monolayer::protocols::hard_cases::HARD_CASES {

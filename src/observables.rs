@@ -23,7 +23,7 @@ impl MeanSd {
     }
 }
 
-/// Cell-shape summary of a tissue (SPEC §5, shape relaxation).
+/// Cell-shape summary of a tissue (docs/model.md §5, shape relaxation).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ShapeSummary {
     /// Apical shape index `q_a` over cells.
@@ -113,7 +113,7 @@ pub struct AreaBySides {
     pub relative_area: MeanSd,
 }
 
-/// The Lewis law on one side (SPEC §5): `A(n)/Ā` by side count and the fit
+/// The Lewis law on one side (docs/model.md §5): `A(n)/Ā` by side count and the fit
 /// `A(n)/Ā = (n − n0)/(6 − n0)`, excluding 4-sided cells.
 ///
 /// The fit line passes through `(6, 1)` whatever n0 is, so it is one-parameter least squares

@@ -54,7 +54,7 @@ pub enum TissueSource {
         #[serde(default)]
         seed: u64,
     },
-    /// A disordered or ordered tissue from line-tension noise (SPEC §4); cached on its own.
+    /// A disordered or ordered tissue from line-tension noise (docs/model.md §4); cached on its own.
     Disorder(DisorderSpec),
     /// The end state of another scene (e.g. the mechanics preparation shared by the shear and
     /// T1-barrier protocols); served from that scene's cached run.
@@ -212,7 +212,7 @@ fn two() -> u32 {
     2
 }
 
-/// A measurement on the scene's final state (SPEC §5 mechanics); at fixed topology.
+/// A measurement on the scene's final state (docs/model.md §5 mechanics); at fixed topology.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Protocol {
@@ -253,7 +253,7 @@ pub struct Scene {
     pub seed: u64,
     /// Initial tissue.
     pub tissue: TissueSource,
-    /// Rescale the initial tissue to this height (SPEC §4), if set.
+    /// Rescale the initial tissue to this height (docs/model.md §4), if set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rescale_h0: Option<f64>,
     /// Energy terms.

@@ -68,7 +68,7 @@ fn assemble_and_compare(dir: &Path, cache: &str, reference: &(String, String, Ve
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
 
-/// The local cluster workflow of the README: per level, plan the missing lines and run them with
+/// The local cluster workflow of `docs/cluster.md`: per level, plan the missing lines and run them with
 /// `xargs -P 2`; then assemble from the cache only.
 #[test]
 fn plan_run_collect_with_xargs_equals_a_local_build() {

@@ -8,7 +8,7 @@ use monolayer::protocols::{generate_disorder, rescale_height, DisorderSpec};
 use monolayer::terms::{Model, MonolayerParams};
 use monolayer::{honeycomb, HoneycombSpec, Tissue};
 
-/// Every topological and geometric invariant of SPEC §1–3 (junction pairing is enforced by the
+/// Every topological and geometric invariant of docs/model.md §1–3 (junction pairing is enforced by the
 /// topology compiler itself, which would have refused the rings).
 /// `volume_tol` bounds |v − 1| per cell (pass `f64::INFINITY` for unrelaxed tissues); the total
 /// volume is always exact, because apical, basal and mid-plane rings tile the box.
@@ -265,7 +265,7 @@ fn rescaling_height_keeps_volumes() {
     }
 }
 
-/// SPEC §4: σ = 0.35 gives ρ ≈ 0.54 on the paper's 1024-cell tissue. Slow (`just rho-check`).
+/// docs/model.md §4: σ = 0.35 gives ρ ≈ 0.54 on the paper's 1024-cell tissue. Slow (`just rho-check`).
 #[test]
 #[ignore]
 fn rho_of_the_paper_disordered_tissue() {

@@ -1,4 +1,4 @@
-//! What happens between integration steps: T1 transitions and line-tension noise (SPEC §3–4).
+//! What happens between integration steps: T1 transitions and line-tension noise (docs/model.md §3–4).
 
 use super::StepHook;
 use crate::error::DynamicsError;
@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-/// T1 parameters (SPEC §3).
+/// T1 parameters (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct T1Settings {
     /// Merge a junction when `ℓ = (l_a + l_b)/2` falls below this and decreased since the
@@ -26,7 +26,7 @@ impl Default for T1Settings {
     }
 }
 
-/// Ornstein–Uhlenbeck line tensions, `dγ = −γ/τ dt + sqrt(2σ²/τ) dW` (SPEC §2).
+/// Ornstein–Uhlenbeck line tensions, `dγ = −γ/τ dt + sqrt(2σ²/τ) dW` (docs/model.md §2).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LineTensionNoise {
     /// Stationary standard deviation σ.
@@ -99,7 +99,7 @@ impl TissueDynamics {
         self.four_fold.push(ff);
     }
 
-    /// Resolves every 4-fold column now, whatever its age (SPEC: "resolve all 4-fold columns").
+    /// Resolves every 4-fold column now, whatever its age (docs/model.md §5: every 4-fold column resolved).
     pub fn resolve_all(&mut self, tissue: &mut Tissue) -> Result<usize, DynamicsError> {
         let pending = std::mem::take(&mut self.four_fold);
         let n = pending.len();

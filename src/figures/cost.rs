@@ -1,4 +1,4 @@
-//! What accuracy costs in time (SPEC §9): the cost study, its figure `cost`, and the evidence for
+//! What accuracy costs in time (docs/cost-study.md): the cost study, its figure `cost`, and the evidence for
 //! the presets' choices.
 //!
 //! The study runs the shape-relaxation scenes the figures rest on (disordered tissue at
@@ -54,7 +54,7 @@ pub struct Protocol {
 }
 
 impl Protocol {
-    /// The paper's protocol (SPEC §3) on `cells × cells`.
+    /// The paper's protocol (docs/model.md §3) on `cells × cells`.
     pub const fn paper(cells: usize) -> Self {
         Self { cells, disorder_time: 1000.0, relax_time: 1000.0, dt: 1e-3, t1: true, fire: None }
     }

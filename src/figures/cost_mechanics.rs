@@ -1,4 +1,4 @@
-//! What accuracy costs in time for the mechanics protocols (SPEC §9, Fig. 3 and S6–S10): the
+//! What accuracy costs in time for the mechanics protocols (docs/cost-study.md, Fig. 3 and S6–S10): the
 //! figure `cost_mechanics`, the mechanics half of the study in [`super::cost`].
 //!
 //! Scenes: the disordered 144-cell tissue at h0 = 1.5 and q_a0 = 3.6 and 3.95, pure shear (13

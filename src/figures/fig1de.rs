@@ -1,6 +1,6 @@
 //! Fig. 1 d, e: mean cell-shape index of the apical and basal sides vs the apical target shape
 //! index, for a disordered (d) and an ordered (e) initial tissue; shaded: standard deviation over
-//! cells; dashed at 3.72, dotted at 3.81; thick black q = q_a0 (SPEC §6).
+//! cells; dashed at 3.72, dotted at 3.81; thick black q = q_a0 (docs/model.md §6).
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] over the shape grid (presets in
 //! [`super::sweep`]); the small-angle term is on for the disordered tissue only, as in the paper.

@@ -1,8 +1,8 @@
 //! Fig. 1 f, g: collapse of the mean apical (f) and basal (g) shape indices of the disordered
-//! tissue for cell heights h0 = 1, 1.5 and 2 at equal q_a0 (SPEC §8 claim 3).
+//! tissue for cell heights h0 = 1, 1.5 and 2 at equal q_a0 (docs/model.md §8 claim 3).
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] over the shape grid at each height; the initial tissue is the
-//! h0 = 1.5 one rescaled in plane by `sqrt(1.5/h0)` (SPEC §4), and h0 = 1.5 is Fig. 1 d's sweep.
+//! h0 = 1.5 one rescaled in plane by `sqrt(1.5/h0)` (docs/model.md §4), and h0 = 1.5 is Fig. 1 d's sweep.
 
 use super::plot::{xy_panel, Axes, Curve, Style};
 use super::sweep::{chunks, grid, ShapeSweep};

@@ -1,7 +1,7 @@
 //! Fig. 1 h, i: energy per cell of the 3D tissue against the matched 2D APE model (paper Eq. 3:
 //! `k_p' = k_p`, `p0' = p_a0 − h0/(4 k_p)`, `k_a = k_V h0²`, `a0 = 1/h0`, plus the constant
 //! `C = N_c k_p (p_a0² − p0'²)`), for a disordered (h) and an ordered (i) tissue. The lower
-//! panels show the difference `w_3D − w_2D` per cell (SPEC §8 claim 4: never positive).
+//! panels show the difference `w_3D − w_2D` per cell (docs/model.md §8 claim 4: never positive).
 //!
 //! - Disordered: the 2D APE model is simulated from the same initial tissue's apical layer, with
 //!   its own T1s and the same protocol (the small-angle term is a 3D auxiliary and is off in 2D).

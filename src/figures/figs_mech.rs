@@ -5,12 +5,12 @@
 //! - S7: after the T1 completes, (w' − w)/w0 (a) and l'/l0 (b) vs l/l0 at 3.95, three heights,
 //!   each beside the lateral-tension model (k_p = 0) started from the same tissue and junctions
 //!   ([`MechanicsSweep::lateral_barrier`]); (c) the lateral-tension relation
-//!   `w' − w = Ā (l² − l'²)` ([`T1Relation`], SPEC §8 claim 8).
+//!   `w' − w = Ā (l² − l'²)` ([`T1Relation`], docs/model.md §8 claim 8).
 //! - S8: per-term δw vs l/l0 at 3.6 (a–c) and 3.95 (d–f), per-term mean δw vs q_a0 (g–i).
 //! - S9: for three heights, h0 times the perimeter parts, in the model's energy unit (not over
 //!   w0, see [`PerimeterCollapse`]): Δw_p(ξ) at 3.6 (a), G_p with its value at q_a0 = 4
 //!   subtracted (b), δw_p per junction at 3.6 (c), the mean δw_p with its value at 4 subtracted
-//!   (d) (SPEC §8 claim 9).
+//!   (d) (docs/model.md §8 claim 9).
 //! - S10: the ordered tissue's G (a) and mean δw (b) vs q_a0 (claim 10).
 
 use super::fig3::{sweeps, HEIGHTS};
@@ -327,7 +327,7 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
 }
 
 /// The perimeter parts of one height's mechanics in the model's energy unit, multiplied by h0
-/// (Fig. S9, SPEC §8 claim 9): the perimeter term `k_p (p_a − p0)²` is `(k_p/h0)(q̃_a − q_a0)²`
+/// (Fig. S9, docs/model.md §8 claim 9): the perimeter term `k_p (p_a − p0)²` is `(k_p/h0)(q̃_a − q_a0)²`
 /// with `q̃_a = p_a √h0` (cells of volume 1 have `h0 a_a ≈ 1`), so `h0 ×` its energies is the same
 /// function of the shape indices at every height. Energies are *not* divided by w0 here: w0 ∝ √h0
 /// would leave a factor √h0 between the heights.

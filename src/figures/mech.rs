@@ -1,4 +1,4 @@
-//! The mechanics sweeps shared by Fig. 3 and S6–S10 (SPEC §5): a preparation scene per
+//! The mechanics sweeps shared by Fig. 3 and S6–S10 (docs/model.md §5): a preparation scene per
 //! (tissue, height, model, q_a0), and the pure-shear and T1-barrier scenes that start from its end
 //! state ([`TissueSource::Relaxed`]), so both protocols share one preparation through the cache.
 //!
@@ -38,7 +38,7 @@ impl MechanicsSweep {
     pub const DISORDERED: Self = Self { ordered: false, h0: 1.5, ape_2d: false };
     /// The ordered 3D sweep (Fig. S10).
     pub const ORDERED: Self = Self { ordered: true, ..Self::DISORDERED };
-    /// The matched 2D APE model on the disordered tissue (the contrast of SPEC §8 claim 11).
+    /// The matched 2D APE model on the disordered tissue (the contrast of docs/model.md §8 claim 11).
     pub const APE_2D: Self = Self { ape_2d: true, ..Self::DISORDERED };
 
     fn disorder(&self, p: &MechanicsProtocol) -> DisorderSpec {
@@ -211,7 +211,7 @@ pub fn strains(preset: Preset) -> Vec<f64> {
     (0..n).map(|k| 0.97 + 0.06 * k as f64 / (n - 1) as f64).map(|x| (x * 1e4).round() / 1e4).collect()
 }
 
-/// The q_a0 grid of the mechanics sweeps (SPEC §6: 3.0 to 4.0 step 0.1 plus 3.95).
+/// The q_a0 grid of the mechanics sweeps (docs/model.md §6: 3.0 to 4.0 step 0.1 plus 3.95).
 pub fn grid(preset: Preset) -> Vec<f64> {
     let q: Vec<f64> = match preset {
         Preset::Paper | Preset::Converged => (0..=10).map(|k| 3.0 + 0.1 * k as f64).chain([3.95]).collect(),
@@ -249,7 +249,7 @@ pub fn barrier_stats(b: &crate::protocols::mechanics::BarrierResult, term: Optio
     (m.mean, m.sd)
 }
 
-/// The relations of the lateral-tension model after a completed T1 (Fig. S7, SPEC §8 claim 8)
+/// The relations of the lateral-tension model after a completed T1 (Fig. S7, docs/model.md §8 claim 8)
 /// in one T1-barrier run, lengths over l0 and energies over w0.
 ///
 /// With the quadratic barrier law `δw ≈ Ā l²` of Fig. 3c on both sides of the 4-fold column

@@ -1,4 +1,4 @@
-//! The shape-relaxation sweeps shared by Fig. 1, 2 and S1–S5 (SPEC §5): one scene per target
+//! The shape-relaxation sweeps shared by Fig. 1, 2 and S1–S5 (docs/model.md §5): one scene per target
 //! shape index, built identically wherever a figure needs it, so that the run cache serves a run
 //! to every figure that plots it (Fig. 2 and S5 reuse the Fig. 1 d sweep, Fig. 1 b, c and S2
 //! its end states).
@@ -52,9 +52,9 @@ pub const SIGMA_ORDERED: f64 = 0.05;
 /// One shape-relaxation sweep over q_a0: everything but q_a0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShapeSweep {
-    /// σ of the line-tension noise that made the initial tissue (SPEC §4).
+    /// σ of the line-tension noise that made the initial tissue (docs/model.md §4).
     pub sigma: f64,
-    /// Cell height (the initial tissue is made at 1.5 and rescaled, SPEC §4).
+    /// Cell height (the initial tissue is made at 1.5 and rescaled, docs/model.md §4).
     pub h0: f64,
     /// Apical perimeter modulus.
     pub kp: f64,
@@ -141,7 +141,7 @@ fn rounded(mut q: Vec<f64>) -> Vec<f64> {
     q
 }
 
-/// The q_a0 grid of the shape sweeps (SPEC §6): 1.5–4.0 plus 3.72, 3.81, 3.95.
+/// The q_a0 grid of the shape sweeps (docs/model.md §6): 1.5–4.0 plus 3.72, 3.81, 3.95.
 pub fn grid(preset: Preset) -> Vec<f64> {
     let mut q: Vec<f64> = match preset {
         Preset::Paper | Preset::Converged => (0..=25).map(|k| 1.5 + 0.1 * k as f64).collect(),

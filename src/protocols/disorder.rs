@@ -1,4 +1,4 @@
-//! Initial tissues (SPEC §4): disorder from line-tension fluctuations with T1s.
+//! Initial tissues (docs/model.md §4): disorder from line-tension fluctuations with T1s.
 
 use crate::dynamics::{euler, EulerSettings, LineTensionNoise, Observer, StabilityGuard, T1Settings, TissueDynamics};
 use crate::error::StateError;
@@ -115,7 +115,7 @@ pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> an
     Ok((tissue, report))
 }
 
-/// Rescales a tissue made at one height to `h0`: x and y by `sqrt(h_old / h0)` (SPEC §4:
+/// Rescales a tissue made at one height to `h0`: x and y by `sqrt(h_old / h0)` (docs/model.md §4:
 /// `sqrt(1.5/h0)` from the generation height), which keeps every volume.
 pub fn rescale_height(tissue: &mut Tissue, h0: f64) -> Result<(), StateError> {
     let f = (tissue.h0() / h0).sqrt();

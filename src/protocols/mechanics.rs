@@ -1,4 +1,4 @@
-//! Mechanics protocols (SPEC §5, Supplement Sec. II): the pure-shear modulus and T1 energy
+//! Mechanics protocols (docs/model.md §5, Supplement Sec. II): the pure-shear modulus and T1 energy
 //! barriers of a prepared tissue, at fixed topology, with every energy split by term.
 //!
 //! Both start from a reference state (the end of a preparation scene: relaxation with T1s,
@@ -505,7 +505,7 @@ pub struct ShearResult {
     pub term_fits: Vec<HarmonicFit>,
 }
 
-/// Pure shear (SPEC §5): for every ξ, map box and points `x → ξx, y → y/ξ` from the reference,
+/// Pure shear (docs/model.md §5): for every ξ, map box and points `x → ξx, y → y/ξ` from the reference,
 /// relax at fixed topology, record Δw per term; then fit.
 pub fn pure_shear(
     reference: &Tissue,
@@ -584,7 +584,7 @@ pub fn sample_junctions(n: usize, count: usize, seed: u64) -> Vec<usize> {
     v
 }
 
-/// T1 barriers (SPEC §5): for each sampled junction, contract it to a 4-fold column on both
+/// T1 barriers (docs/model.md §5): for each sampled junction, contract it to a 4-fold column on both
 /// sides at once, relax at fixed topology (`δw`), then resolve the column the other way (the T1
 /// completed), relax again (`w' − w`, new length `l'`). The `count` junctions are sampled among
 /// those at least as long as the T1 threshold in the relaxed reference state; one whose merge

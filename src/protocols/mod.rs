@@ -1,4 +1,4 @@
-//! Protocols of SPEC §4–5: how the paper's tissues are made and measured.
+//! Protocols of docs/model.md §4–5: how the paper's tissues are made and measured.
 
 mod disorder;
 pub mod hard_cases;

@@ -1,4 +1,4 @@
-//! Paired apical–basal T1 transitions through 4-fold columns (SPEC §3), as operations on the
+//! Paired apical–basal T1 transitions through 4-fold columns (docs/model.md §3), as operations on the
 //! tissue's rings. When to perform them is the dynamics' business ([`crate::dynamics::TissueDynamics`]).
 //!
 //! A junction `u → v` (cell `c0` on its left, `c1` on its right, `e_u` and `e_v` the third cells

@@ -6,7 +6,7 @@ use crate::error::StateError;
 /// A monolayer of `N_c` cells in a periodic box.
 ///
 /// Every cell is a polyhedron with an apical polygon on `z = h0`, a basal polygon on `z = 0` and
-/// one lateral quadrilateral per junction (SPEC §1). The unit of motion is a vertex column
+/// one lateral quadrilateral per junction (docs/model.md §1). The unit of motion is a vertex column
 /// `[x_a, y_a, x_b, y_b]`; cells are rings of column indices, counter-clockwise seen from +z.
 ///
 /// The rings are the source of truth; [`Topology`] is derived from them: compiled whole when a
@@ -136,7 +136,7 @@ impl Tissue {
     }
 
     /// Maps box and points by `x → sx·x`, `y → sy·y` (pure shear is `sx = ξ`, `sy = 1/ξ`; the
-    /// height rescaling of SPEC §4 is `sx = sy`). Periodic images are unchanged; the compiled
+    /// height rescaling of docs/model.md §4 is `sx = sy`). Periodic images are unchanged; the compiled
     /// topology is rebuilt for the new box.
     pub fn scale_in_plane(&mut self, sx: f64, sy: f64) {
         self.bx = PeriodicBox::new(self.bx.lx * sx, self.bx.ly * sy);

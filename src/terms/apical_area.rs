@@ -4,7 +4,7 @@ use super::{CellRows, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
-/// Area elasticity of the apical polygons, used by the matched 2D APE model (SPEC §2).
+/// Area elasticity of the apical polygons, used by the matched 2D APE model (docs/model.md §2).
 ///
 /// ```text
 /// w_a = Σ_cells k_a (a − a0)²,   a = ½ Σ_k a_k × a_{k+1},   ∂a/∂a_k = ½ (a_{k+1} − a_{k−1})^⊥

@@ -4,7 +4,7 @@ use super::{CellRows, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
-/// Apical perimeter elasticity (SPEC §2), the actomyosin term.
+/// Apical perimeter elasticity (docs/model.md §2), the actomyosin term.
 ///
 /// ```text
 /// w_p = Σ_cells k_p (p_a − p_0)²,   p_a = Σ_k |a_{k+1} − a_k|,   ∂p_a/∂a_k = e_{k−1} − e_k

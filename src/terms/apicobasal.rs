@@ -6,7 +6,7 @@ use super::{ApicalPerimeterElasticity, Element, EnergyTerm, Lane, LateralTension
 use crate::simd_kernel;
 use crate::state::{Junction, Tissue, Topology, LANES};
 
-/// Lateral tension, apical perimeter elasticity and volume elasticity (SPEC §2) in one kernel,
+/// Lateral tension, apical perimeter elasticity and volume elasticity (docs/model.md §2) in one kernel,
 /// the model of every figure; energies are reported per component as by the separate terms
 /// ([`LateralTension`], [`ApicalPerimeterElasticity`], [`VolumeElasticity`]), which it matches to
 /// rounding (tested).

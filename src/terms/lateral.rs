@@ -5,7 +5,7 @@ use super::{Element, EnergyTerm, JunctionBlock, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
-/// Lateral surface tension (SPEC §2, the `½ a_l` term).
+/// Lateral surface tension (docs/model.md §2, the `½ a_l` term).
 ///
 /// Each junction's lateral face `(a_i, a_j, b_j, b_i)` is shared by its two cells, so the sum of
 /// `½ a_l` over cells is the sum of the face areas over junctions:

@@ -5,7 +5,7 @@ use super::{Element, EnergyTerm, JunctionBlock, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
-/// Line tension on apical and basal edges with one tension `γ_k` per junction (SPEC §2), the
+/// Line tension on apical and basal edges with one tension `γ_k` per junction (docs/model.md §2), the
 /// driving term of disorder generation. The tensions are tissue state
 /// ([`Tissue::junction_tensions`](crate::Tissue::junction_tensions)) so that they follow junctions through T1 transitions and are
 /// saved with the state; their Ornstein–Uhlenbeck dynamics lives in [`crate::dynamics`]. A tissue

@@ -2,7 +2,7 @@
 //!
 //! A [`Model`] is the list of terms a scene enables (HOOMD-style): a term that is not in the list
 //! is never evaluated. Every term returns its own energy, so every evaluation reports energy per
-//! term; a term may be excluded from the *reported* energy (the small-angle guard, SPEC §2) while
+//! term; a term may be excluded from the *reported* energy (the small-angle guard, docs/model.md §2) while
 //! still acting in the dynamics.
 //!
 //! Gradients are exact and analytic; each term is checked against central finite differences in
@@ -68,7 +68,7 @@ pub trait EnergyTerm: Debug + Send + Sync {
     }
 }
 
-/// Parameters of the 3D apicobasal model, SPEC §2.
+/// Parameters of the 3D apicobasal model, docs/model.md §2.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MonolayerParams {
     /// Apical perimeter modulus `k_p` (default 10).
@@ -107,7 +107,7 @@ impl MonolayerParams {
     }
 }
 
-/// Parameters of the matched 2D APE model (SPEC §2, paper Eq. 3) on the apical layer.
+/// Parameters of the matched 2D APE model (docs/model.md §2, paper Eq. 3) on the apical layer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ApeParams {
     /// Perimeter modulus `k_p`.
@@ -228,7 +228,7 @@ impl Model {
         self.terms.push(term);
     }
 
-    /// The 3D model of SPEC §2: lateral tension, apical perimeter elasticity and volume
+    /// The 3D model of docs/model.md §2: lateral tension, apical perimeter elasticity and volume
     /// elasticity, as the fused [`ApicobasalKernel`]. A term whose modulus is zero is left out
     /// (and so costs nothing): the model then falls back to the separate terms.
     pub fn monolayer(p: &MonolayerParams, h0: f64) -> Self {

@@ -4,7 +4,7 @@ use super::{CellRows, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
-/// Small-angle repulsion (SPEC §2): at every apical corner of every cell,
+/// Small-angle repulsion (docs/model.md §2): at every apical corner of every cell,
 ///
 /// ```text
 /// w_α = Σ_cells Σ_corners k_α · H(α0 − α) · cos α,   cos α = e₁·e₂ / (|e₁||e₂|)

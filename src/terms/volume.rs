@@ -4,10 +4,10 @@ use super::{CellRows, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
-/// Volume elasticity (SPEC §2), near-incompressibility of the cells.
+/// Volume elasticity (docs/model.md §2), near-incompressibility of the cells.
 ///
 /// Because every vertex lies on one of the two planes, the face-centre triangulation encloses the
-/// prismatoid volume (SPEC §1), which in 2D cross products reads
+/// prismatoid volume (docs/model.md §1), which in 2D cross products reads
 ///
 /// ```text
 /// v = (h0/6) Σ_k ( a_k × m_{k+1} + b_k × n_{k+1} ),   m = a + ½ b,   n = b + ½ a
