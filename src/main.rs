@@ -291,7 +291,19 @@ impl ParamArgs {
     }
 }
 
+/// A closed stdout (`monolayer figure --list | head -1`) ends the process quietly, as `cat` and
+/// ripgrep do, instead of a panic in `println!`: SIGPIPE gets back its default action, which the
+/// Rust runtime replaces by "ignore" at start-up.
+fn quiet_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any thread exists; SIG_DFL is a valid disposition.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> Result<()> {
+    quiet_on_closed_pipe();
     match Cli::parse().command {
         Command::Honeycomb { nx, ny, h0, jitter, seed, output } => {
             let spec = HoneycombSpec { nx, ny, h0, jitter, seed };

@@ -133,3 +133,32 @@ fn cli_energy_json_reports_every_term_and_the_forces() {
     assert_eq!(forces[7][2].as_f64().unwrap(), -e.gradient[7][2]);
     assert!(v["mean_qa"].as_f64().unwrap() > 3.0);
 }
+
+/// A closed stdout ends the CLI quietly (SIGPIPE's default action, as `cat` and ripgrep), never
+/// with a panic in `println!` (exit 101): `figure --list | head -c 0`, and the same for a JSON
+/// energy report.
+#[test]
+fn cli_exits_quietly_when_stdout_is_closed() {
+    use std::process::Stdio;
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let path = tmp("hc-pipe.json");
+    let ok = Command::new(exe)
+        .args(["honeycomb", "--nx", "4", "--ny", "4", "-o", path.to_str().unwrap()])
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    for args in [vec!["figure", "--list"], vec!["energy", path.to_str().unwrap(), "--json"]] {
+        let mut child = Command::new(exe).args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take()); // the reader goes away before the first line is written
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_ne!(out.status.code(), Some(101), "{args:?}: {stderr}");
+        #[cfg(unix)]
+        {
+            use std::os::unix::process::ExitStatusExt;
+            assert!(out.status.signal() == Some(13) || out.status.success(), "{args:?}: {:?}", out.status);
+        }
+    }
+}
