@@ -699,32 +699,102 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> 
     Ok(())
 }
 
-/// Progress on stderr (hidden when stderr is not a terminal).
+/// Progress on stderr: a bar on a terminal; elsewhere (SLURM logs, `2> file`) one plain line at
+/// most every [`LOG_EVERY`].
 struct Bar(ProgressBar);
 
+/// How often progress is written when stderr is not a terminal.
+const LOG_EVERY: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// A stand-in terminal for non-terminal stderr: keeps the bar's latest line and writes it as a
+/// line of its own when [`LOG_EVERY`] has passed since the last one.
+#[derive(Debug)]
+struct LogLines {
+    last: std::sync::Mutex<Option<std::time::Instant>>,
+}
+
+impl LogLines {
+    fn write(&self, s: &str) {
+        let s = s.trim();
+        if s.is_empty() {
+            return;
+        }
+        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        if last.is_none_or(|t| t.elapsed() >= LOG_EVERY) {
+            eprintln!("{s}");
+            *last = Some(std::time::Instant::now());
+        }
+    }
+}
+
+impl indicatif::TermLike for LogLines {
+    fn width(&self) -> u16 {
+        160
+    }
+    fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn write_line(&self, s: &str) -> std::io::Result<()> {
+        self.write(s);
+        Ok(())
+    }
+    fn write_str(&self, s: &str) -> std::io::Result<()> {
+        self.write(s);
+        Ok(())
+    }
+    fn clear_line(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn flush(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
 impl Bar {
-    fn steps(n: u64) -> Self {
-        let b = ProgressBar::new(n);
-        b.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {msg}  [{elapsed_precise} < {eta_precise}]")
-                .expect("valid template"),
-        );
+    /// A bar over `n` items of `unit`, drawn for a terminal or logged as lines.
+    fn new(n: Option<u64>, unit: &str) -> Self {
+        use std::io::IsTerminal;
+        let terminal = std::io::stderr().is_terminal();
+        let b = match n {
+            Some(n) => ProgressBar::new(n),
+            None => ProgressBar::new_spinner(),
+        };
+        if !terminal {
+            b.set_draw_target(indicatif::ProgressDrawTarget::term_like_with_hz(
+                Box::new(LogLines { last: std::sync::Mutex::new(None) }),
+                1,
+            ));
+        }
+        let template = match (n.is_some(), terminal) {
+            (true, true) => {
+                format!("{{bar:40}} {{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed_precise}} < {{eta_precise}}]")
+            }
+            (true, false) => format!("{{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed_precise}} < {{eta_precise}}]"),
+            (false, _) => format!("{{spinner}} {{pos}} {unit}  {{msg}}  [{{elapsed_precise}}]"),
+        };
+        b.set_style(ProgressStyle::with_template(&template).expect("valid template"));
         Self(b)
+    }
+
+    fn steps(n: u64) -> Self {
+        Self::new(Some(n), "steps")
     }
 
     fn runs(n: u64) -> Self {
-        let b = ProgressBar::new(n);
-        b.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg}  [{elapsed_precise} < {eta_precise}]")
-                .expect("valid template"),
-        );
-        Self(b)
+        Self::new(Some(n), "runs")
     }
 
     fn spinner() -> Self {
-        let b = ProgressBar::new_spinner();
-        b.set_style(ProgressStyle::with_template("{spinner} {pos} steps  {msg}  [{elapsed_precise}]").expect("valid"));
-        Self(b)
+        Self::new(None, "steps")
     }
 }
 

@@ -162,3 +162,24 @@ fn cli_exits_quietly_when_stdout_is_closed() {
         }
     }
 }
+
+/// Progress shows when stderr is not a terminal (a SLURM log, `2> file`): plain lines, no
+/// terminal control codes.
+#[test]
+fn cli_progress_is_logged_when_stderr_is_not_a_terminal() {
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let (state, out) = (tmp("hc-progress.json"), tmp("hc-progress-relaxed.json"));
+    let ok = Command::new(exe)
+        .args(["honeycomb", "--nx", "4", "--ny", "4", "--jitter", "0.05", "--seed", "1", "-o", state.to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let run = Command::new(exe)
+        .args(["relax", state.to_str().unwrap(), "--integrator", "euler", "--t", "2", "-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.lines().any(|l| l.contains("/2000 steps")), "{stderr}");
+    assert!(!stderr.contains('\u{1b}'), "terminal control codes in a log: {stderr:?}");
+}
