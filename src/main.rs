@@ -237,6 +237,23 @@ enum Integrator {
     Fire,
 }
 
+/// Parallel runs asked for with `--jobs`: refused at 0 or above [`MAX_JOBS`], and clamped, with a
+/// note on stderr, to the cores this machine has.
+fn checked_jobs(jobs: usize) -> Result<usize> {
+    if jobs == 0 || jobs > MAX_JOBS {
+        bail!("--jobs = {jobs} is out of range: 1 to {MAX_JOBS}");
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if jobs > cores {
+        eprintln!("--jobs {jobs}: this machine has {cores} cores; running {cores} at a time");
+        return Ok(cores);
+    }
+    Ok(jobs)
+}
+
+/// The most parallel runs `--jobs` accepts.
+const MAX_JOBS: usize = 1024;
+
 /// What a build of figures or of the claims report reads and writes.
 #[derive(Args)]
 struct BuildArgs {
@@ -367,7 +384,7 @@ fn main() -> Result<()> {
             }
             let cache = monolayer::cache::RunCache::new(cache);
             let bar = Bar::runs(parsed.len() as u64).0;
-            let results = cache.run_all(&parsed, jobs, force, &|| bar.inc(1))?;
+            let results = cache.run_all(&parsed, checked_jobs(jobs)?, force, &|| bar.inc(1))?;
             bar.finish_and_clear();
             for ((path, scene), r) in files.iter().zip(&parsed).zip(&results) {
                 println!(
@@ -532,7 +549,7 @@ fn main() -> Result<()> {
                 }
                 monolayer::figures::Runs::CacheOnly
             } else {
-                monolayer::figures::Runs::Compute { jobs, force }
+                monolayer::figures::Runs::Compute { jobs: checked_jobs(jobs)?, force }
             };
             let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
             let bar = Bar::runs(n as u64).0;
@@ -549,7 +566,7 @@ fn main() -> Result<()> {
             let runs = if cache_only {
                 monolayer::figures::Runs::CacheOnly
             } else {
-                monolayer::figures::Runs::Compute { jobs, force: false }
+                monolayer::figures::Runs::Compute { jobs: checked_jobs(jobs)?, force: false }
             };
             let bar = Bar::runs(monolayer::claims::scenes(preset).len() as u64).0;
             let report = monolayer::claims::write_report(preset, &cache, runs, &output, &|| bar.inc(1))?;

@@ -171,9 +171,9 @@ fn cli_progress_is_logged_when_stderr_is_not_a_terminal() {
     let (state, out) = (tmp("hc-progress.json"), tmp("hc-progress-relaxed.json"));
     let ok = Command::new(exe)
         .args(["honeycomb", "--nx", "4", "--ny", "4", "--jitter", "0.05", "--seed", "1", "-o", state.to_str().unwrap()])
-        .status()
+        .output()
         .unwrap();
-    assert!(ok.success());
+    assert!(ok.status.success());
     let run = Command::new(exe)
         .args(["relax", state.to_str().unwrap(), "--integrator", "euler", "--t", "2", "-o", out.to_str().unwrap()])
         .output()
@@ -182,4 +182,41 @@ fn cli_progress_is_logged_when_stderr_is_not_a_terminal() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.lines().any(|l| l.contains("/2000 steps")), "{stderr}");
     assert!(!stderr.contains('\u{1b}'), "terminal control codes in a log: {stderr:?}");
+}
+
+/// CLI values that make no sense are refused with the field and its range: a relaxation shorter
+/// than one step, one of more than 10¹⁰ steps, `--jobs 0`.
+#[test]
+fn cli_refuses_senseless_values() {
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let state = tmp("hc-senseless.json");
+    let ok = Command::new(exe)
+        .args(["honeycomb", "--nx", "4", "--ny", "4", "-o", state.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(ok.status.success());
+    let out = tmp("never-senseless.json");
+    for (args, want) in [
+        (vec!["--dt", "0.1", "--t", "0.01"], "t = 0.01 is out of range: 0, or at least half of dt (one step)"),
+        (vec!["--t", "1e300"], "is out of range: at most 10^10 steps of dt"),
+    ] {
+        let mut all = vec!["relax", state.to_str().unwrap(), "--integrator", "euler", "-o", out.to_str().unwrap()];
+        all.extend(args);
+        let r = Command::new(exe).args(&all).output().unwrap();
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert!(!r.status.success() && stderr.contains(want), "{all:?}: {stderr}");
+        assert!(!out.exists());
+    }
+    let scene = tmp("senseless.toml");
+    std::fs::write(
+        &scene,
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/honeycomb-relax.toml")).unwrap(),
+    )
+    .unwrap();
+    let r = Command::new(exe)
+        .args(["run", scene.to_str().unwrap(), "--jobs", "0", "--cache", tmp("senseless-cache").to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && stderr.contains("--jobs = 0 is out of range: 1 to 1024"), "{stderr}");
 }

@@ -37,6 +37,10 @@ pub struct EulerSettings {
     pub guard: StabilityGuard,
 }
 
+/// The most steps one Euler run may take (10¹⁰: about a day of a 1024-cell step here; the
+/// paper's longest relaxation is 10⁷ steps).
+pub const MAX_EULER_STEPS: u64 = 10_000_000_000;
+
 impl EulerSettings {
     /// Checks Δt and t, naming the field.
     pub fn validate(&self) -> Result<(), crate::error::StateError> {
@@ -46,6 +50,16 @@ impl EulerSettings {
         }
         if !(self.time.is_finite() && self.time >= 0.0) {
             return Err(OutOfRange { field: "t", value: self.time, allowed: "a finite number >= 0" });
+        }
+        if self.time > 0.0 && self.time < 0.5 * self.dt {
+            return Err(OutOfRange { field: "t", value: self.time, allowed: "0, or at least half of dt (one step)" });
+        }
+        if self.time / self.dt > MAX_EULER_STEPS as f64 {
+            return Err(OutOfRange {
+                field: "t",
+                value: self.time,
+                allowed: "at most 10^10 steps of dt (t/dt <= 1e10)",
+            });
         }
         Ok(())
     }
