@@ -403,6 +403,13 @@ impl Scene {
                 }
             }
         }
+        match &self.tissue {
+            TissueSource::Honeycomb { nx, ny, h0, jitter, seed } => {
+                HoneycombSpec { nx: *nx, ny: *ny, h0: *h0, jitter: *jitter, seed: *seed }.validate()?
+            }
+            TissueSource::Disorder(spec) => spec.validate()?,
+            TissueSource::Relaxed { scene } => scene.validate()?,
+        }
         MonolayerParams { kp: self.model.kp, kv: self.model.kv, qa0: self.model.qa0 }.validate()
     }
 

@@ -220,3 +220,40 @@ fn cli_refuses_senseless_values() {
     let stderr = String::from_utf8_lossy(&r.stderr);
     assert!(!r.status.success() && stderr.contains("--jobs = 0 is out of range: 1 to 1024"), "{stderr}");
 }
+
+/// Sizes are bounded before anything is allocated: a huge or overflowing nx·ny is refused with the
+/// limit, from the CLI and from a scene, instead of a capacity-overflow panic or an abort.
+#[test]
+fn huge_tissues_are_refused_before_allocation() {
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let out = tmp("never-huge.json");
+    for (nx, ny) in [("9223372036854775807", "4"), ("100000", "100000"), ("4294967296", "4294967296")] {
+        let r = Command::new(exe)
+            .args(["honeycomb", "--nx", nx, "--ny", ny, "-o", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert!(!r.status.success() && stderr.contains("at most 2^20 = 1048576 cells"), "{nx} x {ny}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        let r =
+            Command::new(exe).args(["disorder", "--nx", nx, "--ny", ny, "-o", out.to_str().unwrap()]).output().unwrap();
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            !r.status.success() && stderr.contains("at most 2^20 = 1048576 cells"),
+            "disorder {nx} x {ny}: {stderr}"
+        );
+        assert!(!out.exists());
+    }
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/honeycomb-relax.toml")).unwrap();
+    let huge = with_nx(&text, "9223372036854775807");
+    let err = monolayer::scene::Scene::from_toml(&huge).unwrap_err();
+    assert!(format!("{err:#}").contains("at most 2^20 = 1048576 cells"), "{err:#}");
+}
+
+/// The scene text with its `nx = …` line set to `nx = VALUE`.
+fn with_nx(text: &str, value: &str) -> String {
+    text.lines()
+        .map(|l| if l.trim_start().starts_with("nx =") { format!("nx = {value}") } else { l.to_string() })
+        .collect::<Vec<_>>()
+        .join("\n")
+}

@@ -59,6 +59,7 @@ impl DisorderSpec {
         if !(self.tau.is_finite() && self.tau > 0.0) {
             return Err(OutOfRange { field: "tau", value: self.tau, allowed: "a finite number > 0" });
         }
+        HoneycombSpec::regular(self.nx, self.ny, self.h0).validate()?;
         EulerSettings { dt: self.dt, time: self.time, guard: StabilityGuard::default() }.validate()
     }
 }

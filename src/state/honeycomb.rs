@@ -35,23 +35,45 @@ impl HoneycombSpec {
     }
 }
 
+/// The most cells a tissue may have: 2²⁰ (1024 × 1024, about a gigabyte of compiled topology and
+/// kernel buffers; the paper's largest tissue has 1024 cells).
+pub const MAX_CELLS: usize = 1 << 20;
+
+impl HoneycombSpec {
+    /// Checks every field: nx ≥ 3, ny even ≥ 4, nx·ny ≤ [`MAX_CELLS`], h0 finite > 0,
+    /// 0 ≤ jitter < l0/4. Nothing is allocated before this passes.
+    pub fn validate(&self) -> Result<(), StateError> {
+        let HoneycombSpec { nx, ny, h0, jitter, .. } = *self;
+        if nx < 3 {
+            return Err(StateError::OutOfRange { field: "nx", value: nx as f64, allowed: "an integer >= 3" });
+        }
+        if ny < 4 || ny % 2 != 0 {
+            return Err(StateError::OutOfRange { field: "ny", value: ny as f64, allowed: "an even integer >= 4" });
+        }
+        if nx.checked_mul(ny).is_none_or(|n| n > MAX_CELLS) {
+            return Err(StateError::OutOfRange {
+                field: "nx × ny",
+                value: nx as f64 * ny as f64,
+                allowed: "at most 2^20 = 1048576 cells",
+            });
+        }
+        if !(h0.is_finite() && h0 > 0.0) {
+            return Err(StateError::OutOfRange { field: "h0", value: h0, allowed: "a finite number > 0" });
+        }
+        let l0 = hexagon_edge(h0);
+        if !(jitter.is_finite() && (0.0..0.25 * l0).contains(&jitter)) {
+            return Err(StateError::OutOfRange { field: "jitter", value: jitter, allowed: "0 <= jitter < l0/4" });
+        }
+        Ok(())
+    }
+}
+
 /// Builds the honeycomb of `spec`: pointy-top hexagons, box `L_x = n_x·sqrt(3)·l0`,
 /// `L_y = n_y·1.5·l0`, cells numbered row by row, rings counter-clockwise.
 pub fn honeycomb(spec: &HoneycombSpec) -> Result<Tissue, StateError> {
+    spec.validate()?;
     let HoneycombSpec { nx, ny, h0, jitter, seed } = *spec;
-    if nx < 3 {
-        return Err(StateError::OutOfRange { field: "nx", value: nx as f64, allowed: "an integer >= 3" });
-    }
-    if ny < 4 || ny % 2 != 0 {
-        return Err(StateError::OutOfRange { field: "ny", value: ny as f64, allowed: "an even integer >= 4" });
-    }
-    if !(h0.is_finite() && h0 > 0.0) {
-        return Err(StateError::OutOfRange { field: "h0", value: h0, allowed: "a finite number > 0" });
-    }
     let l0 = hexagon_edge(h0);
-    if !(jitter.is_finite() && (0.0..0.25 * l0).contains(&jitter)) {
-        return Err(StateError::OutOfRange { field: "jitter", value: jitter, allowed: "0 <= jitter < l0/4" });
-    }
     let w = 3f64.sqrt() * l0;
     let bx = PeriodicBox::new(nx as f64 * w, ny as f64 * 1.5 * l0);
     // An offset keeps every vertex off the box edges so that wrapping is unambiguous.
