@@ -20,24 +20,19 @@
 //! not an instability (the energy keeps falling between flips), but at Δt ≥ 6.25·10⁻⁵ it exceeds
 //! the guard's allowance of 10⁻⁴ of the energy; the run completes at Δt = 3.125·10⁻⁵.
 
-//! What `quick` trades, as measured by the cost study ([`super::cost`], `figures/quick/cost.csv`: four
-//! study scenes × 3 seeds, errors of ensemble means, ± the standard error of the seed-paired
-//! differences):
+//! What `quick` trades, as measured by the cost study ([`super::cost`], `figures/quick/cost.csv`
+//! and `docs/cost-study.md`: four study scenes × 3 seeds, errors of ensemble means, ± the standard
+//! error of the seed-paired differences):
 //!
-//! - relaxation t = 100 (paper 1000): |Δq_a| = 8·10⁻⁵, |Δq_b| = 2·10⁻⁵, Δρ = 0, |Δw/N| = 3·10⁻⁵
-//!   against t = 1000, at 38 % of the wall time (disorder generation included); on the front of
-//!   the relaxation-time knob (t = 30 already costs |Δq_b| = 2·10⁻³);
-//! - Δt = 10⁻³: a smaller Δt only changes the T1 sequence (|Δq_a| = 3·10⁻⁴ at 10⁻⁴, within its
-//!   noise) at 2.3 times the cost; Δt = 3·10⁻³ needs restarts in 9 of 12 runs and saves 10 %;
-//! - disorder t_d = 100 (paper 1000): the dominant error, |Δq_a| = 5·10⁻³ ± 7·10⁻³,
-//!   |Δq_b| = 9·10⁻³ ± 2·10⁻², Δρ = 0.013 ± 0.014, |Δw/N| = 0.027 ± 0.064 — every one within its
-//!   seed noise — for a 14 times cheaper start (the quick preset's point: 5.2 s per scene against
-//!   75 s for the paper protocol on the same 144 cells);
-//! - 12 × 12 cells (paper 32 × 32): against 1024 cells at the quick protocol, |Δq_a| = 7·10⁻³ ±
-//!   6·10⁻³, |Δq_b| = 0.014 ± 0.011, |Δw/N| = 0.05 ± 0.04 at 1/13 of the time.
-//!
-//! The quick point is on the study's Pareto front for ρ and w/N; for q_a and q_b it lies within
-//! the seed noise of the smoke point, so 3 seeds do not order the two.
+//! - relaxation t = 100 (paper 1000): |Δq_a| = 9·10⁻⁵, |Δq_b| = 2·10⁻⁵, Δρ = 0, |Δw/N| = 3·10⁻⁵
+//!   against t = 1000, at 57 % of the wall time (disorder generation included);
+//! - Δt = 10⁻³: a smaller Δt changes the T1 sequence (|Δq_a| = 1.8·10⁻³ at 10⁻⁴, about twice its
+//!   noise) at 1.7 times the cost; Δt = 3·10⁻³ needs restarts in 8 of 12 runs;
+//! - disorder t_d = 100 (paper 1000): the dominant error of the preset, |Δq_a| = 3.2·10⁻³ ±
+//!   1.6·10⁻³, |Δq_b| = 5.9·10⁻³ ± 4.9·10⁻³, Δρ = 0.024 ± 0.027, |Δw/N| = 0.046 ± 0.023, for a
+//!   10 times cheaper scene (2.4 s against 23.5 s for the paper protocol on the same 144 cells);
+//! - 12 × 12 cells (paper 32 × 32): against 1024 cells at the quick protocol, |Δq_a| = 4.3·10⁻³ ±
+//!   5.0·10⁻³, |Δq_b| = 5.0·10⁻³ ± 1.0·10⁻², |Δw/N| = 0.012 ± 0.056 at 1/7 of the time.
 
 use super::Preset;
 use crate::dynamics::T1Settings;
