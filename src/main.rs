@@ -211,8 +211,8 @@ enum Command {
         #[command(flatten)]
         params: ParamArgs,
         /// Integrator.
-        #[arg(long, value_enum, default_value_t = Integrator::Euler)]
-        integrator: Integrator,
+        #[arg(long, value_enum, default_value_t = IntegratorArg::Euler)]
+        integrator: IntegratorArg,
         /// Euler time step Δt.
         #[arg(long, default_value_t = 1e-3)]
         dt: f64,
@@ -231,8 +231,10 @@ enum Command {
     },
 }
 
+/// `relax --integrator`: which integrator the command line picks (the scene and protocol
+/// integrator with its parameters is `monolayer::dynamics::Integrator`).
 #[derive(Clone, Copy, ValueEnum)]
-enum Integrator {
+enum IntegratorArg {
     Euler,
     Fire,
 }
@@ -611,7 +613,7 @@ fn main() -> Result<()> {
             let mut tissue = load_state(&state)?;
             let (_, mut model) = params.model(tissue.h0())?;
             let (report, settings) = match integrator {
-                Integrator::Euler => {
+                IntegratorArg::Euler => {
                     let s = EulerSettings { dt, time: t, guard: StabilityGuard::default() };
                     s.validate()?;
                     let mut bar = Bar::steps(s.steps());
@@ -619,7 +621,7 @@ fn main() -> Result<()> {
                     bar.0.finish_and_clear();
                     (r, json!({"integrator": "euler", "dt": dt, "t": t}))
                 }
-                Integrator::Fire => {
+                IntegratorArg::Fire => {
                     let s = FireSettings { ftol, max_steps, ..FireSettings::default() };
                     s.validate()?;
                     let mut bar = Bar::spinner();

@@ -7,11 +7,11 @@
 //! stated force tolerance). The reference is re-relaxed with that integrator first, so that Δw
 //! compares states relaxed alike.
 
+use crate::dynamics::Integrator;
 use crate::dynamics::{
     euler, fire_watched, EulerSettings, FireSettings, NoHook, Prismatic, Silent, StabilityGuard, Tie,
 };
 use crate::error::DynamicsError;
-use crate::scene::Integrator;
 use crate::state::Tissue;
 use crate::terms::Model;
 use rand::seq::index::sample;

@@ -1,0 +1,35 @@
+//! The integrator a relaxation uses, as scenes and protocols name it: Euler for a time, or FIRE to
+//! a force tolerance.
+
+use serde::{Deserialize, Serialize};
+
+/// How a stage integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Explicit Euler for a time.
+    Euler {
+        /// Time step.
+        dt: f64,
+        /// Duration.
+        time: f64,
+    },
+    /// FIRE to a force tolerance (fixed topology only).
+    Fire {
+        /// Tolerance on max |F|.
+        ftol: f64,
+        /// Iteration budget.
+        #[serde(default = "max_steps")]
+        max_steps: u64,
+        /// In a mechanics protocol's fixed-topology relaxations: a FIRE run that stalls short of
+        /// `ftol` (no closing edge left to hold) or spends its budget ends with the state it
+        /// reached instead of failing; its `max_force` says how far it got. For the cost study,
+        /// where a stall is a result. (Scene stages have their own `allow_unconverged`.)
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        allow_unconverged: bool,
+    },
+}
+
+fn max_steps() -> u64 {
+    1_000_000
+}
