@@ -24,8 +24,8 @@
 //! ```
 
 use crate::dynamics::{
-    euler, EulerSettings, FireSettings, NoHook, Observer, Prismatic, RelaxReport, StabilityGuard, StepHook, T1Settings,
-    TissueDynamics,
+    euler, with_halvings, EulerSettings, FireSettings, NoHook, Observer, Prismatic, RelaxReport, StabilityGuard,
+    StepHook, T1Settings, TissueDynamics,
 };
 use crate::error::StateError;
 use crate::observables::{self_overlapping_cells, ShapeSummary};
@@ -405,43 +405,33 @@ impl Scene {
             let report = match st.integrator {
                 Integrator::Euler { dt, time } => {
                     let start = tissue.clone();
-                    let mut dt_used = dt;
-                    let mut attempt = 0;
-                    loop {
-                        let s = EulerSettings { dt: dt_used, time, guard: StabilityGuard::default() };
+                    let ((r, dynamics), _) = with_halvings(dt, st.halvings, |dt| {
+                        tissue = start.clone();
+                        let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
                         let mut dynamics = st.t1.map(|t1| TissueDynamics::new(Some(t1), None, self.seed));
                         let mut frozen = NoHook;
                         let hook: &mut dyn StepHook = match dynamics.as_mut() {
                             Some(d) => d,
                             None => &mut frozen,
                         };
-                        let run = if prism {
+                        let r = if prism {
                             euler(&mut tissue, &mut model, &s, &mut Prismatic(hook), observer)
                         } else {
                             euler(&mut tissue, &mut model, &s, hook, observer)
-                        };
-                        match run {
-                            Ok(r) => {
-                                if let Some(mut d) = dynamics {
-                                    t1_count += d.t1_count();
-                                    if st.resolve_four_fold {
-                                        d.resolve_all(&mut tissue)?;
-                                    } else {
-                                        four_fold = d.four_fold().len();
-                                    }
-                                }
-                                // The next stage starts from what a state file would reload.
-                                tissue.canonicalize();
-                                break r;
-                            }
-                            Err(crate::error::DynamicsError::Unstable { .. }) if attempt < st.halvings => {
-                                tissue = start.clone();
-                                dt_used *= 0.5;
-                                attempt += 1;
-                            }
-                            Err(e) => return Err(e.into()),
+                        }?;
+                        Ok((r, dynamics))
+                    })?;
+                    if let Some(mut d) = dynamics {
+                        t1_count += d.t1_count();
+                        if st.resolve_four_fold {
+                            d.resolve_all(&mut tissue)?;
+                        } else {
+                            four_fold = d.four_fold().len();
                         }
                     }
+                    // The next stage starts from what a state file would reload.
+                    tissue.canonicalize();
+                    r
                 }
                 Integrator::Fire { .. } => {
                     // Fixed-topology minimisation that handles closing edges (see relax_fixed).

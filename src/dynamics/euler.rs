@@ -37,6 +37,30 @@ pub struct EulerSettings {
     pub guard: StabilityGuard,
 }
 
+/// Runs `attempt` at `dt`; each time the stability guard stops it ([`DynamicsError::Unstable`]),
+/// runs it again at half the previous step, at most `halvings` more times, and returns its result
+/// with the step it completed at. `attempt` starts from its own initial state each time: the
+/// Δt-halving restart of scene stages, disorder generation and fixed-topology relaxations. A run
+/// the guard never stops is unchanged.
+pub fn with_halvings<T>(
+    dt: f64,
+    halvings: u32,
+    mut attempt: impl FnMut(f64) -> Result<T, DynamicsError>,
+) -> Result<(T, f64), DynamicsError> {
+    let mut dt_used = dt;
+    let mut left = halvings;
+    loop {
+        match attempt(dt_used) {
+            Ok(r) => return Ok((r, dt_used)),
+            Err(DynamicsError::Unstable { .. }) if left > 0 => {
+                dt_used *= 0.5;
+                left -= 1;
+            }
+            Err(e) => return Err(e),
+        }
+    }
+}
+
 /// The most steps one Euler run may take (10¹⁰: about a day of a 1024-cell step here; the
 /// paper's longest relaxation is 10⁷ steps).
 pub const MAX_EULER_STEPS: u64 = 10_000_000_000;
@@ -200,4 +224,42 @@ pub fn euler(
         observer.observe(stepper.steps(), stepper.time(), stepper.evaluation());
     }
     Ok(stepper.report(model))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unstable(dt: f64) -> DynamicsError {
+        DynamicsError::Unstable { dt, step: 1, t: dt, reason: "test".into() }
+    }
+
+    /// The retry halves Δt only on the stability guard, at most `halvings` times, and reports the
+    /// step it completed at; any other error ends it at once.
+    #[test]
+    fn with_halvings_restarts_only_on_the_guard() {
+        let mut tried = Vec::new();
+        let (r, dt) = with_halvings(1.0, 3, |dt| {
+            tried.push(dt);
+            if dt > 0.3 {
+                Err(unstable(dt))
+            } else {
+                Ok(dt * 10.0)
+            }
+        })
+        .unwrap();
+        assert_eq!((tried, r, dt), (vec![1.0, 0.5, 0.25], 2.5, 0.25));
+        let mut n = 0;
+        let e = with_halvings(1.0, 1, |dt| -> Result<(), _> {
+            n += 1;
+            Err(unstable(dt))
+        });
+        assert!(matches!(e, Err(DynamicsError::Unstable { dt, .. }) if dt == 0.5) && n == 2, "{e:?}");
+        let mut n = 0;
+        let e = with_halvings(1.0, 5, |_| -> Result<(), _> {
+            n += 1;
+            Err(DynamicsError::NonFinite { integrator: "euler", what: "energy", step: 0, t: 0.0, dt: 1.0 })
+        });
+        assert!(matches!(e, Err(DynamicsError::NonFinite { .. })) && n == 1);
+    }
 }

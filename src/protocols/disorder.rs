@@ -1,6 +1,8 @@
 //! Initial tissues (docs/model.md §4): disorder from line-tension fluctuations with T1s.
 
-use crate::dynamics::{euler, EulerSettings, LineTensionNoise, Observer, StabilityGuard, T1Settings, TissueDynamics};
+use crate::dynamics::{
+    euler, with_halvings, EulerSettings, LineTensionNoise, Observer, StabilityGuard, T1Settings, TissueDynamics,
+};
 use crate::error::StateError;
 use crate::observables::ShapeSummary;
 use crate::state::{honeycomb, HoneycombSpec, Tissue};
@@ -91,23 +93,17 @@ pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> an
     let mut model =
         Model::new().with(LateralTension::default()).with(VolumeElasticity { kv: spec.kv, v0: 1.0 }).with(LineTension);
     let noise = (spec.sigma > 0.0).then_some(LineTensionNoise { sigma: spec.sigma, tau: spec.tau });
-    let mut dt = spec.dt;
-    let (mut tissue, mut dynamics) = loop {
-        let mut tissue = honeycomb(&HoneycombSpec::regular(spec.nx, spec.ny, spec.h0))?;
+    // As scene stages do: restart from the start at Δt/2 (measured: σ = 0.2–0.4 on 1024 cells
+    // tripped the step guard once at Δt = 10⁻³, max|F| = 213 at t = 288).
+    let start = honeycomb(&HoneycombSpec::regular(spec.nx, spec.ny, spec.h0))?;
+    let ((mut tissue, mut dynamics), dt) = with_halvings(spec.dt, DISORDER_HALVINGS, |dt| {
+        let mut tissue = start.clone();
         let mut dynamics = TissueDynamics::new(Some(spec.t1), noise, spec.seed);
         dynamics.init(&mut tissue);
         let settings = EulerSettings { dt, time: spec.time, guard: StabilityGuard::default() };
-        match euler(&mut tissue, &mut model, &settings, &mut dynamics, observer) {
-            Ok(_) => break (tissue, dynamics),
-            // As scene stages do: restart from the start at Δt/2 (a run the guard never stops is
-            // unchanged). Measured: σ = 0.2–0.4 on 1024 cells tripped the step guard once at
-            // Δt = 10⁻³ (max|F| = 213 at t = 288).
-            Err(crate::error::DynamicsError::Unstable { .. }) if dt > spec.dt / 2f64.powi(DISORDER_HALVINGS as i32) => {
-                dt *= 0.5;
-            }
-            Err(e) => return Err(e.into()),
-        }
-    };
+        euler(&mut tissue, &mut model, &settings, &mut dynamics, observer)?;
+        Ok((tissue, dynamics))
+    })?;
     let resolved_at_end = dynamics.resolve_all(&mut tissue)?;
     // Handed on canonical: the same bits whether the next run continues in memory or reloads it.
     tissue.canonicalize();

@@ -9,7 +9,7 @@
 
 use crate::dynamics::Integrator;
 use crate::dynamics::{
-    euler, fire_watched, EulerSettings, FireSettings, NoHook, Prismatic, Silent, StabilityGuard, Tie,
+    euler, fire_watched, with_halvings, EulerSettings, FireSettings, NoHook, Prismatic, Silent, StabilityGuard, Tie,
 };
 use crate::error::DynamicsError;
 use crate::state::Tissue;
@@ -59,6 +59,9 @@ pub struct FixedRelaxation {
     pub opening: f64,
 }
 
+/// How often a fixed-topology Euler relaxation restarts at Δt/2 when a step is too large.
+pub const FIXED_TOPOLOGY_HALVINGS: u32 = 3;
+
 /// A fixed-topology relaxation. `prismatic` keeps the basal layer a copy of the apical one
 /// (2D APE model).
 ///
@@ -94,37 +97,22 @@ pub fn relax_fixed(
             // chatters there with rises of order F²Δt: measured after a 2D T1 resolution whose
             // new junction closes again), which is not an instability: the energy-rise check is
             // off, the step-size and finiteness checks stay. A step that is too large restarts
-            // with Δt halved (up to 3 times), as in scene stages.
+            // with Δt halved (up to FIXED_TOPOLOGY_HALVINGS times), as in scene stages.
             let start = tissue.clone();
-            let mut dt_used = dt;
-            for attempt in 0..=3 {
+            let (r, dt_used) = with_halvings(dt, FIXED_TOPOLOGY_HALVINGS, |dt| {
+                *tissue = start.clone();
                 let guard = StabilityGuard { max_rise: 0.0, ..StabilityGuard::default() };
-                let s = EulerSettings { dt: dt_used, time, guard };
-                let r = if prismatic {
+                let s = EulerSettings { dt, time, guard };
+                if prismatic {
                     euler(tissue, model, &s, &mut Prismatic(NoHook), &mut Silent)
                 } else {
                     euler(tissue, model, &s, &mut NoHook, &mut Silent)
-                };
-                match r {
-                    Ok(r) => {
-                        if prismatic {
-                            tissue.make_prismatic();
-                        }
-                        return Ok(FixedRelaxation {
-                            max_force: r.max_force,
-                            steps: r.steps,
-                            dt: Some(dt_used),
-                            ..out
-                        });
-                    }
-                    Err(DynamicsError::Unstable { .. }) if attempt < 3 => {
-                        *tissue = start.clone();
-                        dt_used *= 0.5;
-                    }
-                    Err(e) => return Err(e.into()),
                 }
+            })?;
+            if prismatic {
+                tissue.make_prismatic();
             }
-            unreachable!("the last attempt returns")
+            return Ok(FixedRelaxation { max_force: r.max_force, steps: r.steps, dt: Some(dt_used), ..out });
         }
         Integrator::Fire { ftol, max_steps, allow_unconverged } => (ftol, max_steps, allow_unconverged),
     };
