@@ -7,7 +7,7 @@ use monolayer::dynamics::{self, EulerSettings, FireSettings, NoHook, Observer, S
 use monolayer::observables::ShapeSummary;
 use monolayer::provenance::Provenance;
 use monolayer::state::{load_state, save_state};
-use monolayer::terms::{Evaluation, Model, MonolayerParams, SmallAngleRepulsion};
+use monolayer::terms::{Evaluation, Model, MonolayerParams};
 use monolayer::{honeycomb, HoneycombSpec, Tissue};
 use serde_json::json;
 use std::path::PathBuf;
@@ -296,13 +296,14 @@ struct ParamArgs {
 
 impl ParamArgs {
     fn model(&self, h0: f64) -> Result<(MonolayerParams, Model)> {
-        let p = MonolayerParams { kp: self.kp, kv: self.kv, qa0: self.qa0 };
-        p.validate()?;
-        let mut m = Model::monolayer(&p, h0);
-        if self.small_angle {
-            m = m.with(SmallAngleRepulsion::default());
-        }
-        Ok((p, m))
+        let spec = monolayer::scene::ModelSpec {
+            kp: self.kp,
+            kv: self.kv,
+            qa0: self.qa0,
+            small_angle: self.small_angle.then(monolayer::scene::AngleSpec::default),
+            ape_2d: false,
+        };
+        Ok((spec.params(), spec.build(h0)?))
     }
 
     fn json(&self) -> serde_json::Value {

@@ -95,14 +95,23 @@ pub struct AngleSpec {
     pub min_edge: f64,
 }
 
+// The small-angle defaults have one home, the term itself.
 fn min_edge() -> f64 {
-    0.01
+    SmallAngleRepulsion::default().min_edge
 }
 fn one() -> f64 {
-    1.0
+    SmallAngleRepulsion::default().k_alpha
 }
 fn alpha0() -> f64 {
-    0.05
+    SmallAngleRepulsion::default().alpha0
+}
+
+impl Default for AngleSpec {
+    /// The paper's k_α = 1, α0 = 0.05, with corners inactive below the T1 threshold.
+    fn default() -> Self {
+        let d = SmallAngleRepulsion::default();
+        Self { k_alpha: d.k_alpha, alpha0: d.alpha0, min_edge: d.min_edge }
+    }
 }
 fn kp_default() -> f64 {
     10.0
@@ -133,9 +142,14 @@ pub struct ModelSpec {
 }
 
 impl ModelSpec {
+    /// The 3D model's parameters (k_p, k_V, q_a0).
+    pub fn params(&self) -> MonolayerParams {
+        MonolayerParams { kp: self.kp, kv: self.kv, qa0: self.qa0 }
+    }
+
     /// The model with exactly the enabled terms.
     pub fn build(&self, h0: f64) -> Result<Model, StateError> {
-        let p = MonolayerParams { kp: self.kp, kv: self.kv, qa0: self.qa0 };
+        let p = self.params();
         p.validate()?;
         let mut m = if self.ape_2d {
             if self.kp <= 0.0 {
@@ -382,7 +396,7 @@ impl Scene {
             TissueSource::Disorder(spec) => spec.validate()?,
             TissueSource::Relaxed { scene } => scene.validate()?,
         }
-        MonolayerParams { kp: self.model.kp, kv: self.model.kv, qa0: self.model.qa0 }.validate()
+        self.model.params().validate()
     }
 
     /// Runs the scene from a given initial tissue (see [`crate::cache::RunCache`] for the cached,

@@ -20,7 +20,7 @@ use super::sweep::{chunks, grid, ShapeSweep};
 use super::{plot_error, FigureDef, Inputs, Preset};
 use crate::scene::Scene;
 use crate::state::{honeycomb, HoneycombSpec};
-use crate::terms::{ApeParams, Model, MonolayerParams};
+use crate::terms::{ApeParams, Model};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -45,7 +45,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 /// The 2D APE energy per cell (constant C included) of the ordered tissue: the regular
 /// hexagonal lattice while its perimeter exceeds the target, else the lower bound C.
 pub fn ordered_ape_energy_per_cell(model: &crate::scene::ModelSpec, nx: usize, ny: usize, h0: f64) -> Result<f64> {
-    let p = MonolayerParams { kp: model.kp, kv: model.kv, qa0: model.qa0 };
+    let p = model.params();
     let ape = ApeParams::matched(&p, h0);
     let tissue = honeycomb(&HoneycombSpec { nx, ny, h0, jitter: 0.0, seed: 0 })?;
     let n = tissue.n_cells() as f64;
@@ -67,7 +67,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
     let mut dis = Vec::new();
     for ((s, r3), r2) in d3.0.iter().zip(d3.1).zip(d2.1) {
         let n = r3.state.cells.len();
-        let p = MonolayerParams { kp: s.model.kp, kv: s.model.kv, qa0: s.model.qa0 };
+        let p = s.model.params();
         let c = ApeParams::constant(&p, r3.state.h0, n) / n as f64;
         let (w3, w2) = (r3.energy / n as f64, r2.energy / n as f64 + c);
         writeln!(csv, "disordered,{},{w3},{w2},{c},simulated", s.model.qa0)?;
@@ -82,7 +82,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             _ => unreachable!("the ordered sweep starts from a disorder-protocol tissue"),
         };
         let w2 = ordered_ape_energy_per_cell(&s.model, spec.nx, spec.ny, r3.state.h0)?;
-        let p = MonolayerParams { kp: s.model.kp, kv: s.model.kv, qa0: s.model.qa0 };
+        let p = s.model.params();
         let c = ApeParams::constant(&p, r3.state.h0, n) / n as f64;
         let w3 = r3.energy / n as f64;
         writeln!(csv, "ordered,{},{w3},{w2},{c},exact", s.model.qa0)?;
