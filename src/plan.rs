@@ -295,8 +295,9 @@ impl Plan {
             };
             if job.key() != key {
                 bail!(
-                    "{}: key {key} is not this build's key {} of the job (crate {}, physics {}); the plan was \
-                     made by another version: make it again with this binary",
+                    "{}: the line does not match its key: key {key}, but this build's key of the job is {} \
+                     (crate {}, physics {}); the line was edited by hand, or the plan was made by another \
+                     version: make it again with this binary",
                     ctx(),
                     job.key(),
                     env!("CARGO_PKG_VERSION"),

@@ -199,7 +199,7 @@ fn plans_are_stable_and_checked() {
     // A line edited (or made by another version) is refused, naming the line.
     let tampered = a.replacen("\"qa0\":3.6", "\"qa0\":3.7", 1);
     let err = format!("{:#}", Plan::parse(&tampered).unwrap_err());
-    assert!(err.contains("is not this build's key"), "{err}");
+    assert!(err.contains("the line does not match its key"), "{err}");
     // An index out of range names the range.
     std::fs::write(dir.join("p.txt"), &a).unwrap();
     let out = monolayer(&dir, &["run", "--plan", "p.txt", "--index", "999", "--cache", "c"]);
