@@ -87,6 +87,9 @@ pub enum StateError {
         /// Signed apical area.
         area: f64,
     },
+    /// A tissue without cells.
+    #[error("the tissue has no cells; a state needs at least one cell")]
+    NoCells,
     /// A parameter outside its allowed range.
     #[error("{field} = {value} is out of range: {allowed}")]
     OutOfRange {

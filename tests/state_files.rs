@@ -257,3 +257,11 @@ fn with_nx(text: &str, value: &str) -> String {
         .collect::<Vec<_>>()
         .join("\n")
 }
+
+/// A state without cells is refused naming what is wrong (not run to a NaN energy).
+#[test]
+fn empty_tissues_are_refused() {
+    let mut f = valid();
+    f.cells.clear();
+    assert_eq!(error_of(&f), "the tissue has no cells; a state needs at least one cell");
+}

@@ -29,9 +29,9 @@ pub struct Tissue {
 }
 
 impl Tissue {
-    /// Builds and validates a tissue: ring indices in range, rings of at least three columns,
-    /// every junction shared by exactly two cells, rings counter-clockwise on both sides, and
-    /// `h0 > 0`, box sides `> 0`, every coordinate finite.
+    /// Builds and validates a tissue: at least one cell, ring indices in range, rings of at least
+    /// three columns, every junction shared by exactly two cells, rings
+    /// counter-clockwise on both sides, and `h0 > 0`, box sides `> 0`, every coordinate finite.
     pub fn new(bx: PeriodicBox, h0: f64, columns: Vec<[f64; 4]>, cells: Vec<Vec<u32>>) -> Result<Self, StateError> {
         positive_finite("h0", h0)?;
         positive_finite("box[0] (Lx)", bx.lx)?;
@@ -39,6 +39,11 @@ impl Tissue {
         if let Some(v) = columns.iter().flatten().find(|v| !v.is_finite()) {
             return Err(StateError::OutOfRange { field: "columns", value: *v, allowed: "finite numbers" });
         }
+        if cells.is_empty() {
+            return Err(StateError::NoCells);
+        }
+        // A column no ring uses is allowed: it is the spare of a pending 4-fold column (a state
+        // saved between a T1's merge and its resolution).
         let topo = Topology::compile(&bx, &columns, &cells)?;
         let tissue = Self { bx, h0, columns, cells, tensions: None, topo, canonical: true };
         for c in 0..tissue.n_cells() {
