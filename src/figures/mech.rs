@@ -176,12 +176,13 @@ impl MechanicsProtocol {
     }
 }
 
-/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: `quick`'s relaxation of the 3D tissues.
-/// Measured by the mechanics cost study ([`super::cost_mechanics`], on the reference tissue at
-/// q_a0 = 3.6 and 3.95): errors ΔG = 2·10⁻⁷ w0, ΔG_p = 1.4·10⁻⁴ w0, ΔG_v = 7·10⁻⁶ w0,
-/// Δ mean δw = 7·10⁻¹¹ w0 against FIRE 10⁻¹⁰, for less than the cost of Euler t = 10, whose
-/// errors are 2.0, 3.2, 0.29 and 4·10⁻³ w0 (Euler t = 50 was `quick`'s relaxation before: it
-/// leaves G_p and G_v at 3.95 unresolved).
+/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: the relaxation of the 3D mechanics tissues at
+/// `quick` and `converged`. Measured by the mechanics cost study ([`super::cost_mechanics`], on
+/// the reference tissue at q_a0 = 3.6 and 3.95, `docs/cost-study.md`): errors ΔG = 0.018 w0,
+/// ΔG_p = 0.025 w0, ΔG_v = 0.006 w0, Δ mean δw = 10⁻¹⁰ w0 against FIRE 10⁻¹⁰ (the G errors are
+/// another held-edge set at some strains, the same at 10⁻⁸), at the cost of Euler t = 10, whose
+/// errors are 0.87, 0.06, 0.012 and 2·10⁻³ w0; the paper's Euler t = 1000 is off by 0.06, 0.03,
+/// 0.005 and 9·10⁻⁶ w0 at 6 times the cost.
 pub fn fire_relaxation() -> Integrator {
     Integrator::Fire { ftol: 1e-6, max_steps: 1_000_000, allow_unconverged: false }
 }
