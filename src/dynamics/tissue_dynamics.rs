@@ -141,7 +141,7 @@ impl TissueDynamics {
             self.resolve(tissue, ff);
         }
         // Merge junctions that are short and shrinking.
-        fill_junction_lengths(tissue, &mut self.len);
+        fill_t1_lengths(tissue, s.threshold, &mut self.len);
         let mut candidates: Vec<Option<u32>> = self
             .len
             .iter()
@@ -212,6 +212,29 @@ pub fn junction_lengths(t: &Tissue) -> Vec<f64> {
 fn fill_junction_lengths(t: &Tissue, out: &mut Vec<f64>) {
     out.clear();
     out.extend((0..t.n_junctions()).map(|j| junction_length(t, j)));
+}
+
+/// The lengths the T1 criterion compares, into a reused buffer: `ℓ = (l_a + l_b)/2` of every
+/// junction that could be below `threshold`, and `+∞` for the others. A junction with
+/// `l_a² > 4.0001 threshold²` (or the same for `l_b`) has `ℓ ≥ l_a/2 > threshold`, so it is no
+/// candidate now, and as a previous length `+∞` and its true value give the same decision
+/// (`ℓ < threshold ≤ ℓ_prev`): the merges are those of the exact lengths, without two square
+/// roots per junction and step.
+fn fill_t1_lengths(t: &Tissue, threshold: f64, out: &mut Vec<f64>) {
+    let screen = 4.0001 * threshold * threshold;
+    let cols = t.columns();
+    out.clear();
+    out.extend(t.topology().junctions.iter().map(|j| {
+        let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
+        let (ax, ay) = (q[0] + j.shift[0] - p[0], q[1] + j.shift[1] - p[1]);
+        let (bx, by) = (q[2] + j.shift[0] - p[2], q[3] + j.shift[1] - p[3]);
+        let (a2, b2) = (ax * ax + ay * ay, bx * bx + by * by);
+        if a2 > screen || b2 > screen {
+            f64::INFINITY
+        } else {
+            0.5 * (a2.sqrt() + b2.sqrt())
+        }
+    }));
 }
 
 /// `ℓ = (l_a + l_b)/2` of junction `j`.
