@@ -172,8 +172,14 @@ impl Workspace {
         (&self.rows, &mut self.row_grad, &mut self.scratch)
     }
 
-    /// Adds the current cell block's gradient to the columns (padding lanes are dropped).
+    /// Adds the current cell block's gradient to the columns (padding lanes are dropped). A block
+    /// whose gradient is all zero (the small-angle term with no active corner, nearly every block)
+    /// is skipped: a column's gradient starts at +0 and sums of additions never make it −0, so
+    /// adding ±0 would leave every bit as it is.
     pub(crate) fn scatter_cells(&self, t: &Tissue, block: &CellBlock, grad: &mut [[f64; 4]]) {
+        if self.row_grad.iter().all(|r| r.iter().all(|c| c.iter().all(|&x| x == 0.0))) {
+            return;
+        }
         let topo = t.topology();
         let r0 = block.row_start as usize;
         let n = block.sides as usize;
