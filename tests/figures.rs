@@ -54,6 +54,22 @@ fn every_figure_at_smoke_matches_its_golden_values() {
         );
         settings.set_description(def.about);
         settings.bind(|| insta::assert_snapshot!(format!("{}_smoke", def.id), rounded_csv(&body)));
+        // insta compares the contents only: the inputs recorded in the golden file's header (preset,
+        // seeds, precision) must match what the figure was built from, too.
+        let golden = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden").join(format!("{}_smoke.snap", def.id)),
+        )
+        .unwrap();
+        // The header is the YAML between the file's two `---` lines.
+        let header = format!("{}\n", golden.split("\n---\n").next().unwrap_or_default());
+        let recorded: String = seeds.iter().map(|(a, b)| format!("    - - {a}\n      - {b}\n")).collect();
+        assert!(
+            header.contains("  preset: smoke\n")
+                && header.contains("  precision: 6 decimals\n")
+                && header.contains(&format!("  tissue_and_scene_seeds:\n{recorded}")),
+            "{}: the golden file's header does not record this build's inputs:\n{header}",
+            def.id
+        );
     }
     let before = std::fs::read_dir(dir.join("cache").join("runs")).unwrap().count();
     for def in FIGURES {
