@@ -53,7 +53,16 @@ fn all_simd_levels_give_identical_bits() {
         }
         results.push((used, per_tissue));
     }
-    eprintln!("levels exercised: {:?}", results.iter().map(|r| r.0).collect::<Vec<_>>());
+    // Said plainly (CI prints this line): a level this CPU lacks is capped to a lower one, and
+    // then it is not compared.
+    let mut distinct: Vec<SimdLevel> = results.iter().map(|r| r.0).collect();
+    distinct.dedup();
+    let missing: Vec<SimdLevel> =
+        [SimdLevel::Avx2, SimdLevel::Avx512].into_iter().filter(|l| !distinct.contains(l)).collect();
+    println!(
+        "simd levels compared bit for bit: {distinct:?}{}",
+        if missing.is_empty() { String::new() } else { format!("; not on this CPU, not compared: {missing:?}") }
+    );
     for (level, per_tissue) in &results[1..] {
         for ((name, _), (b, base)) in tissues.iter().zip(per_tissue.iter().zip(&results[0].1)) {
             assert_eq!(b, base, "{level:?} differs from baseline on {name}");
