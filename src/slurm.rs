@@ -66,9 +66,41 @@ impl SlurmOptions {
                 bail!("{name} {} must be an absolute path (tasks run on other nodes)", p.display());
             }
         }
+        for (name, p) in [
+            ("--binary", &self.binary),
+            ("--cache", &self.cache),
+            ("--output", &self.figures_out),
+            ("the working directory", &self.workdir),
+        ] {
+            if p.to_string_lossy().contains(['\n', '\r']) {
+                bail!("{name} {:?}: a path with a line break cannot go into a SLURM script", p.display());
+            }
+        }
         if let Some(t) = &self.time {
             if t.is_empty() || !t.chars().all(|c| c.is_ascii_digit() || c == ':' || c == '-') {
                 bail!("--time {t:?}: allowed SLURM time formats such as MM, HH:MM:SS or D-HH:MM:SS");
+            }
+        }
+        // Everything below goes into #SBATCH lines and the submission script: SLURM's own syntax
+        // only, so that no value can add a line or run a command at submission.
+        let digits = self.mem.trim_end_matches(['K', 'M', 'G', 'T']);
+        if digits.is_empty() || !digits.chars().all(|c| c.is_ascii_digit()) || self.mem.len() - digits.len() > 1 {
+            bail!("--mem {:?}: allowed a whole number with an optional unit K, M, G or T (e.g. 500M, 1G)", self.mem);
+        }
+        for (name, v) in [("--partition", &self.partition), ("--account", &self.account)] {
+            if let Some(v) = v {
+                if v.is_empty() || !v.chars().all(|c| c.is_ascii_alphanumeric() || "_.-,".contains(c)) {
+                    bail!("{name} {v:?}: allowed SLURM names of letters, digits and _ . - (a comma between several)");
+                }
+            }
+        }
+        for e in &self.extra {
+            let allowed = |c: char| c.is_ascii_alphanumeric() || "-_=.,:/@%+".contains(c);
+            if !e.starts_with("--") || !e.chars().all(allowed) {
+                bail!(
+                    "--sbatch {e:?}: allowed one sbatch option --NAME or --NAME=VALUE of letters, digits and - _ = . , : / @ % + \
+                     (no spaces, quotes, newlines or shell characters)"
+                );
             }
         }
         Ok(())
@@ -163,6 +195,9 @@ pub fn write_scripts(
 ) -> Result<SlurmFiles> {
     o.validate()?;
     let dir = std::path::absolute(dir)?;
+    if dir.to_string_lossy().contains(['\n', '\r']) {
+        bail!("--dir {:?}: a path with a line break cannot go into a SLURM script", dir.display());
+    }
     let (plan_path, sbatch, submit) = (dir.join("plan.txt"), dir.join("array.sbatch"), dir.join("submit.sh"));
     let logs = dir.join("logs");
     std::fs::create_dir_all(&logs)?;
@@ -254,8 +289,8 @@ pub fn write_scripts(
     let mut opts = format!(
         "--job-name=monolayer-assemble --time=00:30:00 --mem={} --output={}/assemble-%j.out --chdir={}",
         o.mem,
-        logs.display(),
-        o.workdir.display()
+        quote(&logs),
+        quote(&o.workdir)
     );
     if let Some(p) = &o.partition {
         let _ = write!(opts, " --partition={p}");

@@ -247,3 +247,44 @@ fn slurm_scripts_submit_levels_in_order() {
     let out = monolayer(&dir, &["slurm", FIG, "--preset", "smoke", "--dir", "job3", "--max-parallel", "0"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("--max-parallel = 0 is out of range"));
 }
+
+/// Hostile SLURM option values are refused before any script is written: a command substitution
+/// in a partition, a newline in `--mem` or in an `--sbatch` option, shell characters in an account.
+#[test]
+fn slurm_values_cannot_inject_commands_or_lines() {
+    let dir = tmpdir("slurm-hostile");
+    for (flag, value, want) in [
+        ("--partition", "p $(id)", "--partition \"p $(id)\": allowed SLURM names"),
+        ("--account", "a;rm -rf x", "--account \"a;rm -rf x\": allowed SLURM names"),
+        ("--mem", "1G\n#SBATCH --wrap=id", "--mem \"1G\\n#SBATCH --wrap=id\": allowed a whole number"),
+        ("--mem", "lots", "--mem \"lots\": allowed a whole number"),
+        ("--sbatch", "--qos=short\n#SBATCH --x", "--sbatch \"--qos=short\\n#SBATCH --x\": allowed one sbatch option"),
+        ("--sbatch", "--comment=$(id)", "--sbatch \"--comment=$(id)\": allowed one sbatch option"),
+    ] {
+        let arg = format!("{flag}={value}");
+        let out = monolayer(&dir, &["slurm", FIG, "--preset", "smoke", "--cache", "c", "--dir", "job", &arg]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(want), "{flag} {value:?}: {err}");
+        assert!(!dir.join("job/submit.sh").exists(), "{flag}: a script was written");
+    }
+    // Values in SLURM's syntax pass.
+    ok(
+        &dir,
+        &[
+            "slurm",
+            FIG,
+            "--preset",
+            "smoke",
+            "--cache",
+            "c",
+            "--dir",
+            "job",
+            "--mem",
+            "500M",
+            "--partition",
+            "short,long",
+            "--sbatch=--qos=short",
+        ],
+    );
+    assert!(dir.join("job/submit.sh").exists());
+}
