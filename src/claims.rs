@@ -223,10 +223,6 @@ impl<'a> Evidence<'a> {
     }
 }
 
-fn fmt_q(q: f64) -> String {
-    format!("{q}")
-}
-
 /// Evaluates claims 1–11 on the runs of [`scenes`] at the evidence's preset.
 pub fn evaluate(ev: &Evidence) -> Result<Vec<Claim>> {
     let checks = [
@@ -259,12 +255,12 @@ fn claim_1(ev: &Evidence) -> Result<Vec<Check>> {
         let r = ev.shape(dis, q)?;
         let (qa, qb) = (r.shape.qa.mean, r.shape.qb.mean);
         if q <= 3.5 {
-            c.push(Check::above(format!("q_b − q_a at q_a0 = {}", fmt_q(q)), qb - qa, 0.02));
+            c.push(Check::above(format!("q_b − q_a at q_a0 = {q}"), qb - qa, 0.02));
         } else if q == 3.81 {
             c.push(Check::below("|q_a − q_b| at q_a0 = 3.81", (qa - qb).abs(), 0.03));
         } else if q >= 3.95 {
-            c.push(Check::above(format!("q_a − q_b at q_a0 = {}", fmt_q(q)), qa - qb, 0.05));
-            c.push(Check::below(format!("|q_a − q_a0| at q_a0 = {}", fmt_q(q)), (qa - q).abs(), 0.02));
+            c.push(Check::above(format!("q_a − q_b at q_a0 = {q}"), qa - qb, 0.05));
+            c.push(Check::below(format!("|q_a − q_a0| at q_a0 = {q}"), (qa - q).abs(), 0.02));
         }
     }
     Ok(c)
@@ -279,9 +275,9 @@ fn claim_2(ev: &Evidence) -> Result<Vec<Check>> {
         let (qa, qb) = (r.shape.qa.mean, r.shape.qb.mean);
         if q <= 3.72 {
             let off = (qa - hex).abs().max((qb - hex).abs());
-            c.push(Check::below(format!("max |q − 3.7224| at q_a0 = {}", fmt_q(q)), off, 1e-4));
+            c.push(Check::below(format!("max |q − 3.7224| at q_a0 = {q}"), off, 1e-4));
         } else if q >= 3.81 {
-            c.push(Check::above(format!("q_a − q_b at q_a0 = {}", fmt_q(q)), qa - qb, 0.05));
+            c.push(Check::above(format!("q_a − q_b at q_a0 = {q}"), qa - qb, 0.05));
         }
     }
     Ok(c)
@@ -305,11 +301,7 @@ fn claim_3(ev: &Evidence) -> Result<Vec<Check>> {
             let spread =
                 m.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - m.iter().cloned().fold(f64::INFINITY, f64::min);
             let scale = sd.iter().cloned().fold(f64::INFINITY, f64::min).min(0.1);
-            c.push(Check::below(
-                format!("spread of mean {name} over h0 at q_a0 = {} (bound: min sd)", fmt_q(q)),
-                spread,
-                scale,
-            ));
+            c.push(Check::below(format!("spread of mean {name} over h0 at q_a0 = {q} (bound: min sd)"), spread, scale));
         }
     }
     Ok(c)
@@ -328,11 +320,7 @@ fn claim_4(ev: &Evidence) -> Result<Vec<Check>> {
         let n = r2.state.cells.len();
         let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: q };
         let w2 = per_cell(r2) + ApeParams::constant(&p, r2.state.h0, n) / n as f64;
-        c.push(Check::above(
-            format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {}", fmt_q(q)),
-            (w2 - per_cell(r3)) / w2,
-            5e-3,
-        ));
+        c.push(Check::above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q}"), (w2 - per_cell(r3)) / w2, 5e-3));
     }
     for q in sweep::grid(ev.preset) {
         let s = ord.scene(ev.preset, q);
@@ -343,10 +331,10 @@ fn claim_4(ev: &Evidence) -> Result<Vec<Check>> {
         let w2 = fig1hi::ordered_ape_energy_per_cell(&s.model, d.nx, d.ny, r3.state.h0)?;
         let gap = (w2 - per_cell(r3)) / w2;
         if q <= 3.72 {
-            c.push(Check::below(format!("|W_2D − W_3D|/W_2D, ordered, q_a0 = {}", fmt_q(q)), gap.abs(), 1e-9));
+            c.push(Check::below(format!("|W_2D − W_3D|/W_2D, ordered, q_a0 = {q}"), gap.abs(), 1e-9));
         } else {
             let margin = if q < 3.81 { 1e-4 } else { 5e-3 };
-            c.push(Check::above(format!("(W_2D − W_3D)/W_2D, ordered, q_a0 = {}", fmt_q(q)), gap, margin));
+            c.push(Check::above(format!("(W_2D − W_3D)/W_2D, ordered, q_a0 = {q}"), gap, margin));
         }
     }
     Ok(c)
@@ -389,8 +377,8 @@ fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
     let mut c = Vec::new();
     for q in mech::grid(p) {
         let f = &shear_of(ev.of(&MechanicsSweep::DISORDERED.shear(p, q))?)?.fit;
-        c.push(Check::above(format!("G/w0 at q_a0 = {}", fmt_q(q)), f.g / w0, 50.0));
-        c.push(Check::above(format!("G / its standard error at q_a0 = {}", fmt_q(q)), f.g / f.se_g, 5.0));
+        c.push(Check::above(format!("G/w0 at q_a0 = {q}"), f.g / w0, 50.0));
+        c.push(Check::above(format!("G / its standard error at q_a0 = {q}"), f.g / f.se_g, 5.0));
     }
     Ok(c)
 }
@@ -497,8 +485,8 @@ fn claim_10(ev: &Evidence) -> Result<Vec<Check>> {
     let mut c = Vec::new();
     for q in mech::grid(p) {
         let f = &shear_of(ev.of(&o.shear(p, q))?)?.fit;
-        c.push(Check::above(format!("G/w0 at q_a0 = {}", fmt_q(q)), f.g / w0, 50.0));
-        c.push(Check::above(format!("G / its standard error at q_a0 = {}", fmt_q(q)), f.g / f.se_g, 5.0));
+        c.push(Check::above(format!("G/w0 at q_a0 = {q}"), f.g / w0, 50.0));
+        c.push(Check::above(format!("G / its standard error at q_a0 = {q}"), f.g / f.se_g, 5.0));
     }
     let b = barrier_of(ev.of(&o.barrier(p, 3.95))?)?;
     let done: Vec<_> = b.junctions.iter().filter(|j| j.refused.is_none()).collect();
@@ -527,7 +515,7 @@ fn claim_11(ev: &Evidence) -> Result<Vec<Check>> {
         }
         let (g3, g2) = (shear_of(ev.of(&d3.shear(p, q))?)?.fit.g, shear_of(ev.of(&d2.shear(p, q))?)?.fit.g);
         if q >= 3.95 {
-            c.push(Check::below(format!("G_2D / G_3D at q_a0 = {}", fmt_q(q)), g2 / g3, 0.05));
+            c.push(Check::below(format!("G_2D / G_3D at q_a0 = {q}"), g2 / g3, 0.05));
         } else {
             c.push(Check::above("G_2D / G_3D at q_a0 = 3", g2 / g3, 0.5));
         }
@@ -729,14 +717,10 @@ pub fn write_report(
     out: &std::path::Path,
     on_done: &(dyn Fn() + Sync),
 ) -> Result<Report> {
-    use crate::figures::Runs;
     let scenes = scenes(preset);
-    let results = match runs {
-        Runs::Compute { jobs, force } => cache.run_all(&scenes, jobs, force, on_done)?,
-        Runs::CacheOnly => cache.get_all(&scenes).map_err(|missing| {
-            anyhow!("{missing} of the {} runs the claims need are not in the cache", scenes.len())
-        })?,
-    };
+    let results = runs.results(cache, &scenes, on_done, |missing| {
+        anyhow!("{missing} of the {} runs the claims need are not in the cache", scenes.len())
+    })?;
     let ev = Evidence::new(preset, &scenes, &results)?;
     let claims = evaluate(&ev)?;
     let base = MechanicsSweep::APE_2D.protocol(preset).seed;
@@ -751,16 +735,7 @@ pub fn write_report(
             RIGIDITY_TOLERANCE,
             RIGIDITY_THRESHOLD,
             &mut |s| {
-                let r = match runs {
-                    Runs::Compute { force, .. } => cache.run(s, force)?.0,
-                    Runs::CacheOnly => cache.get(s).ok_or_else(|| {
-                        anyhow!(
-                            "the bisection's run {} ({}) is not in the cache",
-                            crate::cache::RunCache::key(s),
-                            s.describe()
-                        )
-                    })?,
-                };
+                let r = runs.result(cache, s)?;
                 on_done();
                 Ok(shear_of(&r)?.fit.g)
             },

@@ -253,6 +253,15 @@ fn checked_jobs(jobs: usize) -> Result<usize> {
     Ok(jobs)
 }
 
+/// Where a build's runs come from: only the cache, or computed on `--jobs` threads.
+fn runs_of(cache_only: bool, jobs: usize, force: bool) -> Result<monolayer::figures::Runs> {
+    Ok(if cache_only {
+        monolayer::figures::Runs::CacheOnly
+    } else {
+        monolayer::figures::Runs::Compute { jobs: checked_jobs(jobs)?, force }
+    })
+}
+
 /// The most parallel runs `--jobs` accepts.
 const MAX_JOBS: usize = 1024;
 
@@ -543,17 +552,15 @@ fn main() -> Result<()> {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             let defs = figure_defs(&ids)?;
             let cache = monolayer::cache::RunCache::new(cache);
-            let runs = if cache_only {
+            if cache_only {
                 // Check every figure first, so that nothing is written unless all can be.
                 let scenes: Vec<_> = defs.iter().flat_map(|d| (d.scenes)(preset)).collect();
                 if let Err(missing) = cache.get_all(&scenes) {
                     let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
                     bail!(monolayer::figures::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
                 }
-                monolayer::figures::Runs::CacheOnly
-            } else {
-                monolayer::figures::Runs::Compute { jobs: checked_jobs(jobs)?, force }
-            };
+            }
+            let runs = runs_of(cache_only, jobs, force)?;
             let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
             let bar = Bar::runs(n as u64).0;
             for def in defs {
@@ -566,11 +573,7 @@ fn main() -> Result<()> {
         Command::Claims { build: BuildArgs { preset, cache, output, jobs, cache_only } } => {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             let cache = monolayer::cache::RunCache::new(cache);
-            let runs = if cache_only {
-                monolayer::figures::Runs::CacheOnly
-            } else {
-                monolayer::figures::Runs::Compute { jobs: checked_jobs(jobs)?, force: false }
-            };
+            let runs = runs_of(cache_only, jobs, false)?;
             let bar = Bar::runs(monolayer::claims::scenes(preset).len() as u64).0;
             let report = monolayer::claims::write_report(preset, &cache, runs, &output, &|| bar.inc(1))?;
             bar.finish_and_clear();

@@ -134,6 +134,17 @@ fn cli_energy_json_reports_every_term_and_the_forces() {
     assert!(v["mean_qa"].as_f64().unwrap() > 3.0);
 }
 
+/// A 4 × 4 jittered honeycomb state written by the CLI to the temporary file `name`.
+fn cli_honeycomb(name: &str) -> std::path::PathBuf {
+    let path = tmp(name);
+    let out = Command::new(env!("CARGO_BIN_EXE_monolayer"))
+        .args(["honeycomb", "--nx", "4", "--ny", "4", "--jitter", "0.05", "--seed", "1", "-o", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    path
+}
+
 /// A closed stdout ends the CLI quietly (SIGPIPE's default action, as `cat` and ripgrep), never
 /// with a panic in `println!` (exit 101): `figure --list | head -c 0`, and the same for a JSON
 /// energy report.
@@ -141,13 +152,7 @@ fn cli_energy_json_reports_every_term_and_the_forces() {
 fn cli_exits_quietly_when_stdout_is_closed() {
     use std::process::Stdio;
     let exe = env!("CARGO_BIN_EXE_monolayer");
-    let path = tmp("hc-pipe.json");
-    let ok = Command::new(exe)
-        .args(["honeycomb", "--nx", "4", "--ny", "4", "-o", path.to_str().unwrap()])
-        .stderr(Stdio::null())
-        .status()
-        .unwrap();
-    assert!(ok.success());
+    let path = cli_honeycomb("hc-pipe.json");
     for args in [vec!["figure", "--list"], vec!["energy", path.to_str().unwrap(), "--json"]] {
         let mut child = Command::new(exe).args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
         drop(child.stdout.take()); // the reader goes away before the first line is written
@@ -168,12 +173,7 @@ fn cli_exits_quietly_when_stdout_is_closed() {
 #[test]
 fn cli_progress_is_logged_when_stderr_is_not_a_terminal() {
     let exe = env!("CARGO_BIN_EXE_monolayer");
-    let (state, out) = (tmp("hc-progress.json"), tmp("hc-progress-relaxed.json"));
-    let ok = Command::new(exe)
-        .args(["honeycomb", "--nx", "4", "--ny", "4", "--jitter", "0.05", "--seed", "1", "-o", state.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(ok.status.success());
+    let (state, out) = (cli_honeycomb("hc-progress.json"), tmp("hc-progress-relaxed.json"));
     let run = Command::new(exe)
         .args(["relax", state.to_str().unwrap(), "--integrator", "euler", "--t", "2", "-o", out.to_str().unwrap()])
         .output()
@@ -189,12 +189,7 @@ fn cli_progress_is_logged_when_stderr_is_not_a_terminal() {
 #[test]
 fn cli_refuses_senseless_values() {
     let exe = env!("CARGO_BIN_EXE_monolayer");
-    let state = tmp("hc-senseless.json");
-    let ok = Command::new(exe)
-        .args(["honeycomb", "--nx", "4", "--ny", "4", "-o", state.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(ok.status.success());
+    let state = cli_honeycomb("hc-senseless.json");
     let out = tmp("never-senseless.json");
     for (args, want) in [
         (vec!["--dt", "0.1", "--t", "0.01"], "t = 0.01 is out of range: 0, or at least half of dt (one step)"),

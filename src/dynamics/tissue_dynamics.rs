@@ -225,10 +225,7 @@ fn fill_t1_lengths(t: &Tissue, threshold: f64, out: &mut Vec<f64>) {
     let cols = t.columns();
     out.clear();
     out.extend(t.topology().junctions.iter().map(|j| {
-        let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
-        let (ax, ay) = (q[0] + j.shift[0] - p[0], q[1] + j.shift[1] - p[1]);
-        let (bx, by) = (q[2] + j.shift[0] - p[2], q[3] + j.shift[1] - p[3]);
-        let (a2, b2) = (ax * ax + ay * ay, bx * bx + by * by);
+        let [a2, b2] = squared_edge_lengths(cols, j);
         if a2 > screen || b2 > screen {
             f64::INFINITY
         } else {
@@ -243,13 +240,19 @@ fn junction_length(t: &Tissue, j: usize) -> f64 {
     0.5 * (la + lb)
 }
 
-/// Apical and basal lengths of a junction.
+/// Squared apical and basal lengths of a junction.
 #[inline]
-fn edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
+fn squared_edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
     let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
     let (ax, ay) = (q[0] + j.shift[0] - p[0], q[1] + j.shift[1] - p[1]);
     let (bx, by) = (q[2] + j.shift[0] - p[2], q[3] + j.shift[1] - p[3]);
-    [(ax * ax + ay * ay).sqrt(), (bx * bx + by * by).sqrt()]
+    [ax * ax + ay * ay, bx * bx + by * by]
+}
+
+/// Apical and basal lengths of a junction.
+#[inline]
+fn edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
+    squared_edge_lengths(cols, j).map(f64::sqrt)
 }
 
 /// Apical and basal edge lengths `[l_a, l_b]` of every junction, in junction order.

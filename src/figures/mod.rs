@@ -214,6 +214,33 @@ pub enum Runs {
     CacheOnly,
 }
 
+impl Runs {
+    /// The results of `scenes`, in order: computed where the cache lacks them, or only read from
+    /// it; `missing` makes the error for the number of runs the cache lacks.
+    pub fn results(
+        self,
+        cache: &RunCache,
+        scenes: &[Scene],
+        on_done: &(dyn Fn() + Sync),
+        missing: impl FnOnce(usize) -> anyhow::Error,
+    ) -> Result<Vec<RunResult>> {
+        match self {
+            Runs::Compute { jobs, force } => cache.run_all(scenes, jobs, force, on_done),
+            Runs::CacheOnly => cache.get_all(scenes).map_err(missing),
+        }
+    }
+
+    /// The result of one scene, computed or read as [`Runs::results`] does.
+    pub fn result(self, cache: &RunCache, scene: &Scene) -> Result<RunResult> {
+        match self {
+            Runs::Compute { force, .. } => Ok(cache.run(scene, force)?.0),
+            Runs::CacheOnly => cache.get(scene).ok_or_else(|| {
+                anyhow::anyhow!("the run {} ({}) is not in the cache", RunCache::key(scene), scene.describe())
+            }),
+        }
+    }
+}
+
 /// The distinct integrators a figure's scenes relax with (every stage and protocol relaxation,
 /// the scenes they start from included), in first-seen order: the tolerance or time of every
 /// relaxation is in every output.
@@ -261,13 +288,9 @@ pub fn make_figure(
 ) -> Result<(PathBuf, PathBuf)> {
     let start = std::time::Instant::now();
     let scenes = (def.scenes)(preset);
-    let results = match runs {
-        Runs::Compute { jobs, force } => cache.run_all(&scenes, jobs, force, on_done)?,
-        Runs::CacheOnly => match cache.get_all(&scenes) {
-            Ok(r) => r,
-            Err(missing) => bail!(missing_runs_message(&[def.id], preset, cache, missing, scenes.len())),
-        },
-    };
+    let results = runs.results(cache, &scenes, on_done, |missing| {
+        anyhow::anyhow!(missing_runs_message(&[def.id], preset, cache, missing, scenes.len()))
+    })?;
     let results = match runs {
         Runs::Compute { jobs, force: false } if def.timed => {
             let untimed: Vec<Scene> = scenes.iter().filter(|s| cache.cost_seconds(s).is_none()).cloned().collect();
