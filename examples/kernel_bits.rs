@@ -27,7 +27,7 @@ fn main() -> anyhow::Result<()> {
             let g: Vec<f64> = (0..t.n_junctions()).map(|k| (k as f64 * 1.3).cos() * 0.3).collect();
             t.set_junction_tensions(Some(g))?;
             let full = Model::monolayer(&params, h0)
-                .with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 2.0, min_edge: 0.01 })
+                .with(SmallAngleRepulsion::new(1.0, 2.0, 0.01))
                 .with(LineTension)
                 .evaluation(&t);
             t.set_junction_tensions(None)?;

@@ -20,7 +20,7 @@ fn main() -> anyhow::Result<()> {
         let qa0: f64 = q.parse()?;
         let mut t = base.clone();
         let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0 };
-        let angle = SmallAngleRepulsion { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 };
+        let angle = SmallAngleRepulsion::new(1.0, 0.05, 0.01);
         let mut model = Model::monolayer(&p, t.h0()).with(angle);
         let mut hook = TissueDynamics::new(Some(T1Settings::default()), None, 1);
         let settings = EulerSettings { dt: 1e-3, time: 1000.0, guard: StabilityGuard::default() };

@@ -97,20 +97,20 @@ pub struct AngleSpec {
 
 // The small-angle defaults have one home, the term itself.
 fn min_edge() -> f64 {
-    SmallAngleRepulsion::default().min_edge
+    SmallAngleRepulsion::default().min_edge()
 }
 fn one() -> f64 {
-    SmallAngleRepulsion::default().k_alpha
+    SmallAngleRepulsion::default().k_alpha()
 }
 fn alpha0() -> f64 {
-    SmallAngleRepulsion::default().alpha0
+    SmallAngleRepulsion::default().alpha0()
 }
 
 impl Default for AngleSpec {
     /// The paper's k_α = 1, α0 = 0.05, with corners inactive below the T1 threshold.
     fn default() -> Self {
         let d = SmallAngleRepulsion::default();
-        Self { k_alpha: d.k_alpha, alpha0: d.alpha0, min_edge: d.min_edge }
+        Self { k_alpha: d.k_alpha(), alpha0: d.alpha0(), min_edge: d.min_edge() }
     }
 }
 fn kp_default() -> f64 {
@@ -160,7 +160,7 @@ impl ModelSpec {
             Model::monolayer(&p, h0)
         };
         if let Some(a) = self.small_angle {
-            m = m.with(SmallAngleRepulsion { k_alpha: a.k_alpha, alpha0: a.alpha0, min_edge: a.min_edge });
+            m = m.with(SmallAngleRepulsion::new(a.k_alpha, a.alpha0, a.min_edge));
         }
         Ok(m)
     }

@@ -92,8 +92,7 @@ fn right_prisms_have_ape_energy_plus_constant() {
 #[test]
 fn forces_sum_to_zero_and_translations_leave_energy_unchanged() {
     let t = jittered(8, 8, 1.5, 0.08, 21);
-    let mut model =
-        Model::monolayer(&params(3.8), 1.5).with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 2.5, min_edge: 0.01 });
+    let mut model = Model::monolayer(&params(3.8), 1.5).with(SmallAngleRepulsion::new(1.0, 2.5, 0.01));
     let e = model.evaluation(&t);
     let mut sum = [0.0; 4];
     for g in &e.gradient {

@@ -60,7 +60,7 @@ fn small_angle_gradient_on_sharp_corners() {
     // A threshold far above every corner angle makes every corner active, so the smooth branch
     // of the term is checked everywhere (the Heaviside step itself has no gradient).
     for (name, t) in tissues() {
-        let err = gradient_error(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 3.0, min_edge: 0.01 }, &t, 1e-6);
+        let err = gradient_error(SmallAngleRepulsion::new(1.0, 3.0, 0.01), &t, 1e-6);
         assert!(err <= TOL, "small angle: {name}: relative gradient error {err:.3e}");
     }
 }
@@ -86,7 +86,7 @@ fn small_angle_force_stays_bounded_at_a_vanishing_apical_edge() {
     t.columns_mut()[b][0] += shift[0];
     t.columns_mut()[b][1] += shift[1];
     let max_force = |min_edge: f64| {
-        let mut m = Model::new().with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 3.1, min_edge });
+        let mut m = Model::new().with(SmallAngleRepulsion::new(1.0, 3.1, min_edge));
         let e = m.evaluation(&t);
         e.gradient.iter().map(|g| (g[0] * g[0] + g[1] * g[1]).sqrt()).fold(0.0, f64::max)
     };

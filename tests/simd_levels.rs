@@ -36,7 +36,7 @@ fn all_simd_levels_give_identical_bits() {
         let used = set_level(cap);
         let model = || {
             Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.9 }, 1.5)
-                .with(SmallAngleRepulsion { k_alpha: 1.0, alpha0: 2.0, min_edge: 0.01 })
+                .with(SmallAngleRepulsion::new(1.0, 2.0, 0.01))
                 .with(LineTension)
                 .with(ApicalAreaElasticity { ka: 225.0, a0: 0.66 })
         };

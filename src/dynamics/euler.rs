@@ -152,12 +152,7 @@ impl EulerStepper {
                 ),
             });
         }
-        for (col, g) in tissue.columns_mut().iter_mut().zip(&eval.gradient) {
-            col[0] -= dt * g[0];
-            col[1] -= dt * g[1];
-            col[2] -= dt * g[2];
-            col[3] -= dt * g[3];
-        }
+        descend(tissue.columns_mut(), &eval.gradient, dt);
         let step_events = hook.after_step(tissue, t, dt)?;
         self.events += step_events;
         model.evaluate(tissue, eval);
@@ -203,6 +198,17 @@ impl EulerStepper {
         let mut r = report("euler", model, &self.eval, self.step, self.step + 1, self.time(), self.events);
         r.dt = Some(self.settings.dt);
         r
+    }
+}
+
+crate::simd_kernel! {
+    /// `r ← r − Δt ∇w` for every point (the same bits at every vector width: no contraction).
+    fn descend(cols: &mut [[f64; 4]], grad: &[[f64; 4]], dt: f64) {
+        for (col, g) in cols.iter_mut().zip(grad) {
+            for d in 0..4 {
+                col[d] -= dt * g[d];
+            }
+        }
     }
 }
 

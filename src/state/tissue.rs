@@ -26,6 +26,8 @@ pub struct Tissue {
     tensions: Option<Vec<f64>>,
     topo: Topology,
     canonical: bool,
+    /// Counts the topology's changes (see [`Tissue::topology_revision`]).
+    revision: u64,
 }
 
 impl Tissue {
@@ -45,7 +47,7 @@ impl Tissue {
         // A column no ring uses is allowed: it is the spare of a pending 4-fold column (a state
         // saved between a T1's merge and its resolution).
         let topo = Topology::compile(&bx, &columns, &cells)?;
-        let tissue = Self { bx, h0, columns, cells, tensions: None, topo, canonical: true };
+        let tissue = Self { bx, h0, columns, cells, tensions: None, topo, canonical: true, revision: 0 };
         for c in 0..tissue.n_cells() {
             let area = tissue.apical_area(c);
             if area.is_nan() || area <= 0.0 {
@@ -53,6 +55,12 @@ impl Tissue {
             }
         }
         Ok(tissue)
+    }
+
+    /// A number that changes whenever the topology does (a T1 edit, a recompile, new rings), so
+    /// that whoever keeps data per junction can tell whether its junction list is still this one.
+    pub fn topology_revision(&self) -> u64 {
+        self.revision
     }
 
     /// The periodic box.
@@ -191,6 +199,7 @@ impl Tissue {
         }
         self.topo = topo;
         self.canonical = true;
+        self.revision += 1;
         Ok(())
     }
 
@@ -215,6 +224,7 @@ impl Tissue {
         self.cells = cells;
         self.topo = topo;
         self.canonical = true;
+        self.revision += 1;
         self.tensions = None;
         self.set_junction_tensions(tensions)
     }
@@ -242,6 +252,7 @@ impl Tissue {
         }
         match self.topo.edit_cells(&self.bx, &self.columns, &self.cells, &edited, rename) {
             Ok(edit) => {
+                self.revision += 1;
                 if let Some(g) = self.tensions.as_mut() {
                     edit.apply(g, |_| 0.0);
                 }

@@ -28,6 +28,7 @@ pub use small_angle::SmallAngleRepulsion;
 pub use volume::VolumeElasticity;
 pub use workspace::{jslot, CellRows, Element, JunctionBlock, Lane, Workspace};
 
+use crate::simd_kernel;
 use crate::state::{Tissue, LANES};
 use std::fmt::Debug;
 
@@ -58,6 +59,23 @@ pub trait EnergyTerm: Debug + Send + Sync {
     fn cell_block(&self, cells: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
         let _ = (cells, grad, scratch);
         [0.0; crate::state::LANES]
+    }
+
+    /// For cell terms: whether the term screens blocks with [`EnergyTerm::may_act`] (default
+    /// `false`). When every cell term of a model does, the model gathers each block's apical rows
+    /// first, and gathers, computes and scatters only the blocks some term may act on.
+    fn screens_blocks(&self) -> bool {
+        false
+    }
+
+    /// For cell terms that screen blocks: `false` only when the block certainly adds nothing (zero
+    /// energy in every lane, zero gradient), judged from its apical rows `x_a, y_a` per lane
+    /// (relative to each lane cell's first basal point, as in [`CellRows`]; padding lanes are
+    /// zero). Skipping a block that would add only zeros leaves every bit of the result as it is,
+    /// so the screen changes the cost only.
+    fn may_act(&self, apical: &[[Lane; 2]]) -> bool {
+        let _ = apical;
+        true
     }
 
     /// For whole-tissue terms (fused kernels that organise their own passes): adds `∇w` to `grad`
@@ -155,6 +173,7 @@ impl Evaluation {
     }
 }
 
+simd_kernel! {
 /// `max` over points of the Euclidean norm of their in-plane vectors (apical and basal separately).
 pub fn max_point_norm(v: &[[f64; 4]]) -> f64 {
     // Lane-wise maxima (which the compiler vectorises; `f64::max` in one chain it cannot), then
@@ -183,6 +202,7 @@ pub fn max_point_norm(v: &[[f64; 4]]) -> f64 {
     }
     m.iter().fold(0.0f64, |a, &b| a.max(b)).sqrt()
 }
+}
 
 /// The energy of a simulation: a list of terms.
 #[derive(Debug, Default)]
@@ -193,6 +213,8 @@ pub struct Model {
     components: Vec<&'static str>,
     junction_terms: Vec<usize>,
     cell_terms: Vec<usize>,
+    /// Whether every cell term screens blocks ([`EnergyTerm::screens_blocks`]).
+    cells_screened: bool,
     tissue_terms: Vec<usize>,
     ws: Workspace,
     acc: Vec<Lane>,
@@ -215,7 +237,10 @@ impl Model {
         let i = self.terms.len();
         match term.element() {
             Element::Junction => self.junction_terms.push(i),
-            Element::Cell => self.cell_terms.push(i),
+            Element::Cell => {
+                self.cells_screened = term.screens_blocks() && (self.cell_terms.is_empty() || self.cells_screened);
+                self.cell_terms.push(i);
+            }
             Element::Tissue => self.tissue_terms.push(i),
         }
         let parts = term.components();
@@ -317,6 +342,12 @@ impl Model {
         }
         if !self.cell_terms.is_empty() {
             for block in &topo.cell_blocks {
+                if self.cells_screened {
+                    let apical = self.ws.gather_apical(tissue, block);
+                    if !self.cell_terms.iter().any(|&ti| self.terms[ti].may_act(apical)) {
+                        continue;
+                    }
+                }
                 let (mask, ws) = self.ws.gather_cells(tissue, block);
                 let (rows, grad, scratch) = ws.cell_buffers();
                 let cells = CellRows { pos: rows, mask: &mask, h0, block };

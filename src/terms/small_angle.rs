@@ -30,17 +30,38 @@ use crate::state::LANES;
 /// `k_α (1 − cos α0)` = 1.2·10⁻³ there, and the force stays below `k_α sin α0 / min_edge`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SmallAngleRepulsion {
+    k_alpha: f64,
+    alpha0: f64,
+    min_edge: f64,
+    /// `cos α0`, taken once: every cell block needs it.
+    cos0: f64,
+}
+
+impl SmallAngleRepulsion {
+    /// The term with modulus `k_α`, threshold angle `α0` and shortest active edge `min_edge`.
+    pub fn new(k_alpha: f64, alpha0: f64, min_edge: f64) -> Self {
+        Self { k_alpha, alpha0, min_edge, cos0: alpha0.cos() }
+    }
+
     /// Modulus `k_α` (default 1).
-    pub k_alpha: f64,
+    pub fn k_alpha(&self) -> f64 {
+        self.k_alpha
+    }
+
     /// Threshold angle `α0` (default 0.05).
-    pub alpha0: f64,
+    pub fn alpha0(&self) -> f64 {
+        self.alpha0
+    }
+
     /// Corners with an apical edge shorter than this are inactive (default 0.01).
-    pub min_edge: f64,
+    pub fn min_edge(&self) -> f64 {
+        self.min_edge
+    }
 }
 
 impl Default for SmallAngleRepulsion {
     fn default() -> Self {
-        Self { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 }
+        Self::new(1.0, 0.05, 0.01)
     }
 }
 
@@ -57,8 +78,57 @@ impl EnergyTerm for SmallAngleRepulsion {
         Element::Cell
     }
 
+    fn screens_blocks(&self) -> bool {
+        true
+    }
+
+    fn may_act(&self, apical: &[[Lane; 2]]) -> bool {
+        any_corner_may_act(apical, self.cos0)
+    }
+
     fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], _: &mut [[Lane; 4]]) -> Lane {
-        angle_block(c.pos, c.mask, grad, self.k_alpha, self.alpha0.cos(), self.min_edge * self.min_edge)
+        angle_block(c.pos, c.mask, grad, self.k_alpha, self.cos0, self.min_edge * self.min_edge)
+    }
+}
+
+/// Whether any lane's corner at row `k` (of `n` rows) passes the conservative screen.
+///
+/// For α0 < π/2 (`cos α0 > 0`; otherwise every corner passes): a corner can only be active if
+/// its edges point the same way, `e₁·e₂ > 0`, and `(e₁·e₂)² > 0.99 cos²α0 |e₁|²|e₂|²` (the exact
+/// test is `cos α > cos α0`; the 1 % covers its rounding). Almost every corner fails it, at the
+/// cost of a few multiplications instead of a square root and three divisions per corner.
+#[inline(always)]
+fn row_may_act<const R: usize>(pos: &[[Lane; R]], k: usize, cos0: f64) -> bool {
+    if cos0 <= 0.0 {
+        return true;
+    }
+    let n = pos.len();
+    let kp = if k == 0 { n - 1 } else { k - 1 };
+    let kn = if k + 1 == n { 0 } else { k + 1 };
+    let screen = 0.99 * cos0 * cos0;
+    let mut any = false;
+    for l in 0..LANES {
+        let e1 = [pos[kp][0][l] - pos[k][0][l], pos[kp][1][l] - pos[k][1][l]];
+        let e2 = [pos[kn][0][l] - pos[k][0][l], pos[kn][1][l] - pos[k][1][l]];
+        let (q1, q2) = (e1[0] * e1[0] + e1[1] * e1[1], e2[0] * e2[0] + e2[1] * e2[1]);
+        let dot = e1[0] * e2[0] + e1[1] * e2[1];
+        // `&`, not `&&`: branch-free, so the lanes vectorise.
+        any |= (dot > 0.0) & (dot * dot > screen * (q1 * q2));
+    }
+    any
+}
+
+simd_kernel! {
+    /// Whether any corner of a cell block passes [`row_may_act`]'s screen: a block where none
+    /// does has no active corner, zero energy and zero gradient.
+    fn any_corner_may_act(pos: &[[Lane; 2]], cos0: f64) -> bool {
+        // A loop, not `Iterator::any`: a closure would not inherit the kernel's target features.
+        for k in 0..pos.len() {
+            if row_may_act(pos, k, cos0) {
+                return true;
+            }
+        }
+        false
     }
 }
 
@@ -68,28 +138,13 @@ simd_kernel! {
         let n = pos.len();
         let grad = &mut grad[..n];
         let mut energy = [0.0; LANES];
-        // A conservative screen, for α0 < π/2 (cos α0 > 0; otherwise every row is computed): a
-        // corner can only be active if its edges point the same way, `e₁·e₂ > 0`, and
-        // `(e₁·e₂)² > 0.99 cos²α0 |e₁|²|e₂|²` (the exact test below is `cos α > cos α0`; 1 %
-        // covers its rounding). Almost every corner fails the screen, and a row of corners that
-        // all fail it would add only zeros: it is skipped, at the cost of a few multiplications
-        // instead of a square root and three divisions per corner.
-        let screen = 0.99 * cos0 * cos0;
-        let screening = cos0 > 0.0;
         for k in 0..n {
-            let kp = if k == 0 { n - 1 } else { k - 1 };
-            let kn = if k + 1 == n { 0 } else { k + 1 };
-            let mut any = false;
-            for l in 0..LANES {
-                let e1 = [pos[kp][0][l] - pos[k][0][l], pos[kp][1][l] - pos[k][1][l]];
-                let e2 = [pos[kn][0][l] - pos[k][0][l], pos[kn][1][l] - pos[k][1][l]];
-                let (q1, q2) = (e1[0] * e1[0] + e1[1] * e1[1], e2[0] * e2[0] + e2[1] * e2[1]);
-                let dot = e1[0] * e2[0] + e1[1] * e2[1];
-                any |= !screening || (dot > 0.0 && dot * dot > screen * (q1 * q2));
-            }
-            if !any {
+            // A row of corners that all fail the screen would add only zeros: it is skipped.
+            if !row_may_act(pos, k, cos0) {
                 continue;
             }
+            let kp = if k == 0 { n - 1 } else { k - 1 };
+            let kn = if k + 1 == n { 0 } else { k + 1 };
             for l in 0..LANES {
                 let e1 = [pos[kp][0][l] - pos[k][0][l], pos[kp][1][l] - pos[k][1][l]];
                 let e2 = [pos[kn][0][l] - pos[k][0][l], pos[kn][1][l] - pos[k][1][l]];

@@ -80,6 +80,8 @@ pub struct CellRows<'a> {
 pub struct Workspace {
     rows: Vec<[Lane; 4]>,
     row_grad: Vec<[Lane; 4]>,
+    /// Apical rows of one cell block, for the terms' screens.
+    apical: Vec<[Lane; 2]>,
     /// Per-row scratch for the cell terms (edge unit vectors and the like).
     pub(crate) scratch: Vec<[Lane; 4]>,
     /// Buffers of the fused kernel.
@@ -167,15 +169,34 @@ impl Workspace {
         (mask, self)
     }
 
+    /// Gathers the apical rows of cell block `block`, with the values [`Workspace::gather_cells`]
+    /// gives them (padding lanes zero).
+    pub(crate) fn gather_apical(&mut self, t: &Tissue, block: &CellBlock) -> &[[Lane; 2]] {
+        let topo = t.topology();
+        let cols = t.columns();
+        let (r0, n) = (block.row_start as usize, block.sides as usize);
+        self.apical.resize(n, [[0.0; LANES]; 2]);
+        let origin = topo.slot_col[r0].map(|c| cols.get(c as usize).map_or([0.0; 2], |p| [p[2], p[3]]));
+        let slots = topo.slot_col[r0..r0 + n].iter().zip(&topo.slot_shift[r0..r0 + n]);
+        for (row, (scol, sshift)) in self.apical.iter_mut().zip(slots) {
+            for l in 0..LANES {
+                let p = cols.get(scol[l] as usize).copied().unwrap_or([0.0; 4]);
+                row[0][l] = p[0] + (sshift[l][0] - origin[l][0]);
+                row[1][l] = p[1] + (sshift[l][1] - origin[l][1]);
+            }
+        }
+        &self.apical
+    }
+
     /// The gathered rows, their gradient and the scratch rows.
     pub(crate) fn cell_buffers(&mut self) -> (&[Row], &mut [Row], &mut [Row]) {
         (&self.rows, &mut self.row_grad, &mut self.scratch)
     }
 
     /// Adds the current cell block's gradient to the columns (padding lanes are dropped). A block
-    /// whose gradient is all zero (the small-angle term with no active corner, nearly every block)
-    /// is skipped: a column's gradient starts at +0 and sums of additions never make it −0, so
-    /// adding ±0 would leave every bit as it is.
+    /// whose gradient is all zero (the small-angle term with corners that pass its screen but are
+    /// not active) is skipped: a column's gradient starts at +0 and sums of additions never make
+    /// it −0, so adding ±0 would leave every bit as it is.
     pub(crate) fn scatter_cells(&self, t: &Tissue, block: &CellBlock, grad: &mut [[f64; 4]]) {
         if self.row_grad.iter().all(|r| r.iter().all(|c| c.iter().all(|&x| x == 0.0))) {
             return;
