@@ -127,6 +127,32 @@ impl RunCache {
         Self::load(&self.run_path(scene), scene)
     }
 
+    /// The scene and result of the run entry with key `key` (the name of a file in
+    /// `CACHE/runs/` without `.json`): an error names the file if it is missing, unreadable, made
+    /// by another version, or holds a scene whose key is not its name.
+    pub fn get_by_key(&self, key: &str) -> Result<(Scene, RunResult)> {
+        if key.is_empty() || !key.chars().all(|c| c.is_ascii_hexdigit()) {
+            anyhow::bail!("run key {key:?}: a key is the hexadecimal name of a file in {}/runs", self.root.display());
+        }
+        let path = self.root.join("runs").join(format!("{key}.json"));
+        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+        let e: Entry<Scene, RunResult> =
+            serde_json::from_str(&text).with_context(|| format!("{} is not a run entry", path.display()))?;
+        if e.crate_version != env!("CARGO_PKG_VERSION") || e.physics_version != PHYSICS_VERSION {
+            anyhow::bail!(
+                "{} was made by monolayer {} at physics version {} (this is {} at {PHYSICS_VERSION}); run its scene again",
+                path.display(),
+                e.crate_version,
+                e.physics_version,
+                env!("CARGO_PKG_VERSION")
+            );
+        }
+        if Self::key(&e.request) != key {
+            anyhow::bail!("{} holds a scene whose key is {}, not its name", path.display(), Self::key(&e.request));
+        }
+        Ok((e.request, e.result))
+    }
+
     /// The key of a tissue source (the cache entry of a disorder tissue).
     pub fn tissue_key(source: &TissueSource) -> String {
         Self::key_of(&toml::to_string(source).expect("plain data"))

@@ -45,5 +45,6 @@ pub mod simd;
 pub mod slurm;
 pub mod state;
 pub mod terms;
+pub mod vtk;
 
 pub use state::{hexagon_edge, honeycomb, HoneycombSpec, PeriodicBox, Tissue};

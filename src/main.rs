@@ -204,6 +204,34 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write a tissue as VTK XML (.vtu, for ParaView, VisIt, meshio): a state file, or the end
+    /// state of a cached run named by its scene file or its key.
+    Export {
+        /// State file (or --scene, or --key).
+        state: Option<PathBuf>,
+        /// A scene file: export the end state of its run in the cache.
+        #[arg(long, conflicts_with_all = ["state", "key"])]
+        scene: Option<PathBuf>,
+        /// A run's cache key (a file name in CACHE/runs without .json).
+        #[arg(long, conflicts_with = "state")]
+        key: Option<String>,
+        /// Cache folder (with --scene or --key).
+        #[arg(long, default_value = "cache")]
+        cache: PathBuf,
+        /// For a state file: the apical target shape index q_a0, which adds per-cell energies
+        /// (a run's scene supplies its own model).
+        #[arg(long)]
+        qa0: Option<f64>,
+        /// For a state file with --qa0: the apical perimeter modulus k_p.
+        #[arg(long, default_value_t = 10.0)]
+        kp: f64,
+        /// For a state file with --qa0: the volume modulus k_V.
+        #[arg(long, default_value_t = 100.0)]
+        kv: f64,
+        /// Output .vtu file.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance).
     Relax {
         /// State file.
@@ -225,6 +253,13 @@ enum Command {
         /// FIRE iteration budget.
         #[arg(long, default_value_t = 1_000_000)]
         max_steps: u64,
+        /// Write the relaxation as a VTK time series into this folder (frame_NNNNNNNN.vtu and
+        /// trajectory.pvd; Euler only).
+        #[arg(long)]
+        trajectory: Option<PathBuf>,
+        /// With --trajectory: a frame every this many steps (and the first and last).
+        #[arg(long, default_value_t = 1000)]
+        every: u64,
         /// Output state file.
         #[arg(short, long)]
         output: PathBuf,
@@ -613,17 +648,85 @@ fn main() -> Result<()> {
             let eval = model.evaluation(&t);
             print_energy(&t, &model, &eval, json)?;
         }
-        Command::Relax { state, params, integrator, dt, t, ftol, max_steps, output } => {
+        Command::Export { state, scene, key, cache, qa0, kp, kv, output } => {
+            let (tissue, params, source) = if let Some(path) = state {
+                let params = qa0.map(|qa0| MonolayerParams { kp, kv, qa0 });
+                if let Some(p) = &params {
+                    p.validate()?;
+                }
+                (load_state(&path)?, params, json!({"state": path.display().to_string()}))
+            } else {
+                let cache = monolayer::cache::RunCache::new(&cache);
+                let (scene, result) = match (scene, key) {
+                    (Some(path), _) => {
+                        let text = std::fs::read_to_string(&path)
+                            .map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
+                        let scene = monolayer::scene::Scene::from_toml(&text)
+                            .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
+                        let result = cache.get(&scene).ok_or_else(|| {
+                            anyhow::anyhow!(
+                                "{} has no run in {} (run it first: monolayer run {} --cache {})",
+                                path.display(),
+                                cache.root().display(),
+                                path.display(),
+                                cache.root().display()
+                            )
+                        })?;
+                        (scene, result)
+                    }
+                    (None, Some(key)) => cache.get_by_key(&key)?,
+                    (None, None) => bail!("export needs a state file, --scene FILE or --key KEY"),
+                };
+                let params = (!scene.model.ape_2d).then(|| scene.model.params());
+                let source = json!({"run": monolayer::cache::RunCache::key(&scene), "scene": scene});
+                (result.state.into_tissue()?, params, source)
+            };
+            if output.extension().is_none_or(|e| e != "vtu") {
+                bail!("--output {}: the file name must end in .vtu", output.display());
+            }
+            let prov = Provenance::new("export", json!({"source": source, "model": params})).to_json();
+            let doc = monolayer::vtk::vtu(&tissue, params.as_ref(), &prov);
+            monolayer::io_util::write_atomic(&output, doc.as_bytes())?;
+            eprintln!("{} cells; wrote {}", tissue.n_cells(), output.display());
+        }
+        Command::Relax { state, params, integrator, dt, t, ftol, max_steps, trajectory, every, output } => {
             let mut tissue = load_state(&state)?;
-            let (_, mut model) = params.model(tissue.h0())?;
+            let (model_params, mut model) = params.model(tissue.h0())?;
+            if trajectory.is_some() && every == 0 {
+                bail!("--every 0: a frame needs at least one step between frames (allowed: >= 1)");
+            }
             let (report, settings) = match integrator {
                 IntegratorArg::Euler => {
                     let s = EulerSettings { dt, time: t, guard: StabilityGuard::default() };
                     s.validate()?;
                     let mut bar = Bar::steps(s.steps());
-                    let r = dynamics::euler(&mut tissue, &mut model, &s, &mut NoHook, &mut bar)?;
+                    let r = match &trajectory {
+                        None => dynamics::euler(&mut tissue, &mut model, &s, &mut NoHook, &mut bar)?,
+                        Some(dir) => {
+                            let prov = Provenance::new(
+                                "relax --trajectory",
+                                json!({"input": state.display().to_string(), "model": params.json(), "dt": dt, "t": t}),
+                            )
+                            .to_json();
+                            let mut frames = Trajectory { dir, provenance: prov, params: model_params, steps: Vec::new() };
+                            let mut stepper = dynamics::EulerStepper::new(&mut tissue, &mut model, &s, &mut NoHook)?;
+                            frames.write(&tissue, 0, 0.0)?;
+                            for i in 1..=s.steps() {
+                                stepper.step(&mut tissue, &mut model, &mut NoHook)?;
+                                bar.observe(i, stepper.time(), stepper.evaluation());
+                                if i % every == 0 || i == s.steps() {
+                                    frames.write(&tissue, i, stepper.time())?;
+                                }
+                            }
+                            eprintln!("{} frames; wrote {}", frames.steps.len(), dir.join("trajectory.pvd").display());
+                            stepper.report(&model)
+                        }
+                    };
                     bar.0.finish_and_clear();
                     (r, json!({"integrator": "euler", "dt": dt, "t": t}))
+                }
+                IntegratorArg::Fire if trajectory.is_some() => {
+                    bail!("--trajectory records Euler steps; use --integrator euler (or export the FIRE result)")
                 }
                 IntegratorArg::Fire => {
                     let s = FireSettings { ftol, max_steps, ..FireSettings::default() };
@@ -652,6 +755,27 @@ fn main() -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// A relaxation written as a VTK time series: one `.vtu` per frame and a `.pvd` that lists them,
+/// rewritten after every frame so that an interrupted run leaves a valid series.
+struct Trajectory<'a> {
+    dir: &'a std::path::Path,
+    provenance: serde_json::Value,
+    params: MonolayerParams,
+    steps: Vec<(f64, String)>,
+}
+
+impl Trajectory<'_> {
+    fn write(&mut self, tissue: &Tissue, step: u64, t: f64) -> Result<()> {
+        let name = format!("frame_{step:08}.vtu");
+        let mut prov = self.provenance.clone();
+        prov["frame"] = json!({"step": step, "t": t});
+        let doc = monolayer::vtk::vtu(tissue, Some(&self.params), &prov);
+        monolayer::io_util::write_atomic(&self.dir.join(&name), doc.as_bytes())?;
+        self.steps.push((t, name));
+        monolayer::io_util::write_atomic(&self.dir.join("trajectory.pvd"), monolayer::vtk::pvd(&self.steps).as_bytes())
+    }
 }
 
 /// The figures named by ids and groups, each once, in the order given.
