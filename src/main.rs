@@ -600,8 +600,10 @@ fn main() -> Result<()> {
             let bar = Bar::runs(n as u64).0;
             for def in defs {
                 bar.set_message(def.id);
-                let (svg, csv) = monolayer::figures::make_figure(def, preset, &cache, runs, &output, &|| bar.inc(1))?;
-                bar.suspend(|| println!("wrote {} and {}", svg.display(), csv.display()));
+                let (svg, tables) =
+                    monolayer::figures::make_figure(def, preset, &cache, runs, &output, &|| bar.inc(1))?;
+                let tables: Vec<String> = tables.iter().map(|p| p.display().to_string()).collect();
+                bar.suspend(|| println!("wrote {} and {}", svg.display(), tables.join(", ")));
             }
             bar.finish_and_clear();
         }
@@ -708,7 +710,8 @@ fn main() -> Result<()> {
                                 json!({"input": state.display().to_string(), "model": params.json(), "dt": dt, "t": t}),
                             )
                             .to_json();
-                            let mut frames = Trajectory { dir, provenance: prov, params: model_params, steps: Vec::new() };
+                            let mut frames =
+                                Trajectory { dir, provenance: prov, params: model_params, steps: Vec::new() };
                             let mut stepper = dynamics::EulerStepper::new(&mut tissue, &mut model, &s, &mut NoHook)?;
                             frames.write(&tissue, 0, 0.0)?;
                             for i in 1..=s.steps() {

@@ -114,7 +114,9 @@ pub fn vtu(tissue: &Tissue, params: Option<&MonolayerParams>, provenance: &serde
     // `--` may not appear inside an XML comment.
     s.push_str(&serde_json::to_string_pretty(provenance).unwrap_or_default().replace("--", "- -"));
     s.push_str("\n-->\n");
-    s.push_str("<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n");
+    s.push_str(
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n",
+    );
     s.push_str("<UnstructuredGrid>\n");
     let _ = writeln!(s, "<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{n_cells}\">", points.len());
     s.push_str("<Points>\n");
@@ -141,7 +143,13 @@ pub fn vtu(tissue: &Tissue, params: Option<&MonolayerParams>, provenance: &serde
 }
 
 /// One ASCII data array; floats in Rust's shortest representation that reads back to the same bits.
-fn array<T: std::fmt::Display>(s: &mut String, ty: &str, name: &str, components: usize, values: impl Iterator<Item = T>) {
+fn array<T: std::fmt::Display>(
+    s: &mut String,
+    ty: &str,
+    name: &str,
+    components: usize,
+    values: impl Iterator<Item = T>,
+) {
     let _ = write!(s, "<DataArray type=\"{ty}\" Name=\"{name}\"");
     if components > 1 {
         let _ = write!(s, " NumberOfComponents=\"{components}\"");

@@ -33,14 +33,21 @@ fn every_figure_at_smoke_matches_its_golden_values() {
     settings.set_snapshot_path("../golden");
     settings.set_prepend_module_to_snapshot(false);
     for def in FIGURES {
-        let (svg, csv) =
+        let (svg, tables) =
             make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("out"), &|| {})
                 .unwrap();
         let svg = std::fs::read_to_string(svg).unwrap();
         assert!(svg.starts_with("<svg") && svg.len() > 5000, "{}: svg", def.id);
-        let csv = std::fs::read_to_string(csv).unwrap();
-        assert!(csv.starts_with("# {") && csv.contains("\"preset\": \"smoke\"") && csv.contains("git_revision"));
-        let body: String = csv.lines().filter(|l| !l.starts_with('#')).map(|l| format!("{l}\n")).collect();
+        // The golden body: the one table, or each table under a `[file name]` line.
+        let mut body = String::new();
+        for path in &tables {
+            let csv = std::fs::read_to_string(path).unwrap();
+            assert!(csv.starts_with("# {") && csv.contains("\"preset\": \"smoke\"") && csv.contains("git_revision"));
+            if tables.len() > 1 {
+                body.push_str(&format!("[{}]\n", path.file_name().unwrap().to_string_lossy()));
+            }
+            body.extend(csv.lines().filter(|l| !l.starts_with('#')).map(|l| format!("{l}\n")));
+        }
         let scenes = (def.scenes)(Preset::Smoke);
         let seeds: Vec<(u64, u64)> = scenes
             .iter()
@@ -132,5 +139,57 @@ fn the_committed_figures_are_the_papers_scale() {
         assert_eq!(preset, "converged", "figures/{}.csv was built at {preset}", def.id);
         assert!(wall > 0.0, "figures/{}.csv records no wall time", def.id);
         assert!(root.join("figures").join(format!("{}.svg", def.id)).is_file(), "figures/{}.svg", def.id);
+    }
+}
+
+/// Every committed data table (`figures/`, `figures/*/`) is one rectangular table with named,
+/// distinct columns, none of them a generic `x`/`y`, and every column is documented in
+/// docs/data.md in the section that names the file.
+#[test]
+fn every_committed_table_is_tidy_and_documented() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/data.md")).unwrap();
+    let mut files = Vec::new();
+    for dir in std::iter::once(root.join("figures"))
+        .chain(std::fs::read_dir(root.join("figures")).unwrap().flatten().map(|e| e.path()).filter(|p| p.is_dir()))
+    {
+        files.extend(
+            std::fs::read_dir(&dir)
+                .unwrap()
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|e| e == "csv")),
+        );
+    }
+    assert!(files.len() > 40, "{} tables", files.len());
+    for path in files {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut rows = text.lines().filter(|l| !l.starts_with('#'));
+        let header: Vec<&str> = rows.next().unwrap_or_else(|| panic!("{name}: no header")).split(',').collect();
+        let distinct: std::collections::BTreeSet<&str> = header.iter().copied().collect();
+        assert_eq!(distinct.len(), header.len(), "{name}: repeated columns {header:?}");
+        for generic in ["x", "y", "y_err", "value"] {
+            assert!(!header.contains(&generic), "{name}: generic column {generic}");
+        }
+        for (i, row) in rows.enumerate() {
+            assert_eq!(
+                row.split(',').count(),
+                header.len(),
+                "{name}: row {} is not {} wide: {row}",
+                i + 1,
+                header.len()
+            );
+        }
+        let at = doc.find(&format!("`{name}`")).unwrap_or_else(|| panic!("docs/data.md does not name {name}"));
+        let start = doc[..at].rfind("\n### ").unwrap_or(0);
+        let end = doc[at..].find("\n### ").map_or(doc.len(), |e| at + e);
+        let section = &doc[start..end];
+        for column in &header {
+            assert!(
+                section.contains(&format!("`{column}`")),
+                "docs/data.md does not document {name}'s column {column}"
+            );
+        }
     }
 }

@@ -260,3 +260,89 @@ fn empty_tissues_are_refused() {
     f.cells.clear();
     assert_eq!(error_of(&f), "the tissue has no cells; a state needs at least one cell");
 }
+
+/// `export`: a state file with and without the model; a cached run by its scene and by its key
+/// (the same document but for the provenance's source); a relaxation's trajectory; and bad
+/// requests refused with the thing at fault named, writing nothing.
+#[test]
+fn cli_exports_states_runs_and_trajectories_as_vtk() {
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let run = |args: &[&str]| Command::new(exe).args(args).output().unwrap();
+    let state = cli_honeycomb("hc-export.json");
+    let (plain, with_model) = (tmp("plain.vtu"), tmp("model.vtu"));
+    assert!(run(&["export", state.to_str().unwrap(), "-o", plain.to_str().unwrap()]).status.success());
+    assert!(run(&["export", state.to_str().unwrap(), "--qa0", "3.8", "-o", with_model.to_str().unwrap()])
+        .status
+        .success());
+    let (plain, with_model) = (std::fs::read_to_string(plain).unwrap(), std::fs::read_to_string(with_model).unwrap());
+    assert!(plain.contains("NumberOfCells=\"16\"") && !plain.contains("energy_volume"));
+    assert!(with_model.contains("Name=\"energy_volume\""));
+    // A cached run, by scene and by key.
+    let scene = tmp("export.toml");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/honeycomb-relax.toml"), &scene).unwrap();
+    let cache = tmp("export-cache");
+    let (s, c) = (scene.to_str().unwrap(), cache.to_str().unwrap());
+    let missing = run(&["export", "--scene", s, "--cache", c, "-o", tmp("never.vtu").to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert!(
+        !missing.status.success() && stderr.contains("has no run in") && stderr.contains("monolayer run"),
+        "{stderr}"
+    );
+    assert!(run(&["run", s, "--cache", c]).status.success());
+    let (by_scene, by_key) = (tmp("by-scene.vtu"), tmp("by-key.vtu"));
+    assert!(run(&["export", "--scene", s, "--cache", c, "-o", by_scene.to_str().unwrap()]).status.success());
+    let key = std::fs::read_dir(cache.join("runs")).unwrap().flatten().next().unwrap().path();
+    let key = key.file_stem().unwrap().to_str().unwrap().to_string();
+    assert!(run(&["export", "--key", &key, "--cache", c, "-o", by_key.to_str().unwrap()]).status.success());
+    let body = |p: &PathBuf| std::fs::read_to_string(p).unwrap().split("-->").nth(1).unwrap().to_string();
+    assert_eq!(body(&by_scene), body(&by_key));
+    assert!(body(&by_key).contains("Name=\"energy_lateral\""));
+    // Bad requests.
+    let never = tmp("never-export.vtu");
+    let n = never.to_str().unwrap();
+    for (args, want) in [
+        (vec!["export", "--key", "zz", "--cache", c, "-o", n], "a key is the hexadecimal name of a file"),
+        (vec!["export", "--key", "0123456789abcdef", "--cache", c, "-o", n], "0123456789abcdef.json"),
+        (vec!["export", "-o", n], "export needs a state file, --scene FILE or --key KEY"),
+        (vec!["export", state.to_str().unwrap(), "-o", "out.json"], "must end in .vtu"),
+        (vec!["export", state.to_str().unwrap(), "--qa0=-1", "-o", n], "qa0 = -1 is out of range"),
+    ] {
+        let r = run(&args);
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert!(!r.status.success() && stderr.contains(want), "{args:?}: {stderr}");
+        assert!(!never.exists());
+    }
+    // A trajectory: frames at 0, every 20 steps and the last, listed in the .pvd.
+    let dir = tmp("trajectory");
+    let out = tmp("relaxed-export.json");
+    let r = run(&[
+        "relax",
+        state.to_str().unwrap(),
+        "--qa0",
+        "3.8",
+        "--t",
+        "0.05",
+        "--trajectory",
+        dir.to_str().unwrap(),
+        "--every",
+        "20",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let pvd = std::fs::read_to_string(dir.join("trajectory.pvd")).unwrap();
+    for frame in ["frame_00000000.vtu", "frame_00000020.vtu", "frame_00000040.vtu", "frame_00000050.vtu"] {
+        assert!(pvd.contains(frame) && dir.join(frame).is_file(), "{frame}: {pvd}");
+    }
+    let r = run(&[
+        "relax",
+        state.to_str().unwrap(),
+        "--integrator",
+        "fire",
+        "--trajectory",
+        dir.to_str().unwrap(),
+        "-o",
+        n,
+    ]);
+    assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("--integrator euler"));
+}

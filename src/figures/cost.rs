@@ -26,7 +26,7 @@
 //! protocol (a 144-cell reference cannot measure finite-size error).
 
 use super::plot::{xy_panel, Axes, Curve, Style};
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
 use crate::dynamics::{euler, EulerSettings, NoHook, Silent, StabilityGuard};
 use crate::figures::sweep::ShapeSweep;
 use crate::scene::{Integrator, RunResult, Scene, Stage};
@@ -602,7 +602,7 @@ const KNOB_COLORS: [RGBColor; 7] = [
     RGBColor(90, 90, 90),
 ];
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let preset = inputs.preset;
     let points = points(inputs)?;
     let limits = stability_limits(inputs)?;
@@ -635,11 +635,11 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             ",".repeat(2 * N_OBSERVABLES)
         ));
     }
-    csv.push_str(
-        "\nscene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge\n",
+    let mut stability = String::from(
+        "scene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge\n",
     );
     for (name, l) in &limits {
-        csv.push_str(&format!(
+        stability.push_str(&format!(
             "{name},{},{},{},{},{},{}\n",
             l.measured,
             l.unstable,
@@ -740,5 +740,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         xy_panel(&areas[N_OBSERVABLES], &axes, &curves).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered { svg, tables: vec![Table { name: "", csv }, Table { name: "stability", csv: stability }] })
 }

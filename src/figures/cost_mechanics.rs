@@ -37,7 +37,7 @@
 use super::cost::{front_curve, log_span, preset_curve};
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
 use super::plot::{xy_panel, Axes, Curve, Style};
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
 use crate::protocols::mechanics::{w0, ShearResult};
 use crate::scene::{Integrator, RunResult, Scene};
 use anyhow::{Context, Result};
@@ -321,7 +321,7 @@ pub fn points(inputs: &Inputs) -> Result<(Vec<Point>, Measured)> {
 
 const KNOB_COLORS: [RGBColor; 3] = [RGBColor(200, 60, 40), RGBColor(40, 90, 200), RGBColor(60, 150, 70)];
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     use std::fmt::Write as _;
     let preset = inputs.preset;
     let (points, refm) = points(inputs)?;
@@ -344,18 +344,18 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         refm.wall_seconds,
         refm.residual
     )?;
-    csv.push_str("\nscene,seed");
+    let mut references = String::from("scene,seed");
     for (name, _) in OBSERVABLES {
-        write!(csv, ",reference_{name}")?;
+        write!(references, ",reference_{name}")?;
     }
-    csv.push('\n');
+    references.push('\n');
     for ((name, _), v) in study_scenes(preset).iter().zip(&refm.values) {
         for (i, s) in seeds(preset).iter().enumerate() {
-            write!(csv, "{name},{s}")?;
+            write!(references, "{name},{s}")?;
             for x in v {
-                write!(csv, ",{}", x[i])?;
+                write!(references, ",{}", x[i])?;
             }
-            csv.push('\n');
+            references.push('\n');
         }
     }
 
@@ -372,7 +372,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             shown.push((relax_label(w), *w, KNOB_COLORS[i % KNOB_COLORS.len()]));
         }
     }
-    csv.push_str("\nscene,relaxation,term,xi,dw_over_w0\n");
+    let mut terms = String::from("scene,relaxation,term,xi,dw_over_w0\n");
     let u = w0(1.5);
     let mut term_curves: [Vec<Curve>; 2] = Default::default();
     for (label, relax, color) in &shown {
@@ -382,7 +382,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             let t = term(sh, name)?;
             let pts: Vec<(f64, f64)> = sh.points.iter().map(|p| (p.xi, p.dw_terms[t] / u)).collect();
             for (x, y) in &pts {
-                writeln!(csv, "{qname},{},{name},{x},{y}", relax_label(relax))?;
+                writeln!(terms, "{qname},{},{name},{x},{y}", relax_label(relax))?;
             }
             term_curves[slot].push(Curve { label: label.clone(), color: *color, points: pts, style: Style::Line });
         }
@@ -482,5 +482,10 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    let tables = vec![
+        Table { name: "", csv },
+        Table { name: "reference", csv: references },
+        Table { name: "terms", csv: terms },
+    ];
+    Ok(Rendered { svg, tables })
 }

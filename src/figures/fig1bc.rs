@@ -6,7 +6,7 @@
 
 use super::sweep::{at, ShapeSweep};
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Inputs, Preset};
+use super::{FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use anyhow::{Context, Result};
 
@@ -25,7 +25,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &QA0)
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let panels = QA0
         .iter()

@@ -7,7 +7,7 @@
 
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
 use super::sweep::{chunks, grid, ShapeSweep};
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::{RunResult, Scene};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -48,7 +48,7 @@ pub(super) fn band_range<'a>(bands: impl Iterator<Item = &'a (f64, f64, f64)>) -
     ((lo - 0.05).min(3.6), (hi + 0.05).max(4.0))
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,energy,t1s,self_overlapping,inverted\n");
@@ -89,5 +89,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }

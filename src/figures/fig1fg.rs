@@ -6,7 +6,7 @@
 
 use super::plot::{xy_panel, Axes, Curve, Style};
 use super::sweep::{chunks, grid, ShapeSweep};
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -33,7 +33,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     HEIGHTS.iter().flat_map(|&(h0, _)| sweep(h0).scenes(preset, &grid(preset))).collect()
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("h0,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,inverted\n");
@@ -90,5 +90,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }

@@ -17,7 +17,7 @@
 
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::{chunks, grid, ShapeSweep};
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use crate::state::{honeycomb, HoneycombSpec};
 use crate::terms::{ApeParams, Model};
@@ -57,7 +57,7 @@ pub fn ordered_ape_energy_per_cell(model: &crate::scene::ModelSpec, nx: usize, n
 /// `(q_a0, w_3D, w_2D)` per cell.
 type EnergyPoints = Vec<(f64, f64, f64)>;
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,w3d_per_cell,w2d_per_cell,c_per_cell,w2d_source\n");
@@ -143,5 +143,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }

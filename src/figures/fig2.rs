@@ -7,7 +7,7 @@
 
 use super::plot::lewis_panel;
 use super::sweep::{at, ShapeSweep};
-use super::{lewis, plot_error, FigureDef, Inputs, Preset};
+use super::{lewis, plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
@@ -27,7 +27,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &QA0)
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let mut csv = String::from(lewis::HEADER);
     let mut panels = Vec::new();
@@ -44,5 +44,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }

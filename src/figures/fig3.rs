@@ -9,7 +9,7 @@
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::chunks;
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
 use crate::protocols::mechanics::{l0, w0};
 use crate::scene::Scene;
 use anyhow::Result;
@@ -74,13 +74,17 @@ fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
 /// Title, x label, y label, x range (`(0, 0)`: from the data), curves, reference lines, legend.
 type Panel<'a> = (&'a str, &'a str, &'a str, (f64, f64), &'a [Curve], bool, SeriesLabelPosition);
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let sw = sweeps();
     let parts = chunks(scenes, results, g.len());
     let (shears, barriers) = parts.split_at(sw.len());
-    let mut csv = String::from("panel,model,h0,qa0,x,y,y_err\n");
+    // One table per panel (docs/data.md).
+    let mut csv_a = String::from("model,h0,qa0,xi,dw_over_w0\n");
+    let mut csv_b = String::from("model,h0,qa0,g_over_w0,g_se_over_w0\n");
+    let mut csv_c = String::from("model,h0,qa0,l_over_l0,dw4_over_w0\n");
+    let mut csv_d = String::from("model,h0,qa0,mean_dw4_over_w0,sd_dw4_over_w0\n");
     // (b) G/w0 and (a) Δw(ξ) at 3.95 for h0 = 1.5.
     let mut moduli = Vec::new();
     let mut panel_a = (Vec::new(), Vec::new());
@@ -90,11 +94,11 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         for (scene, r) in sc.iter().zip(*rs) {
             let sh = shear_of(r)?;
             let q = scene.model.qa0;
-            writeln!(csv, "b,{},{},{q},{q},{},{}", model(s), s.h0, sh.fit.g / u, sh.fit.se_g / u)?;
+            writeln!(csv_b, "{},{},{q},{},{}", model(s), s.h0, sh.fit.g / u, sh.fit.se_g / u)?;
             pts.push((q, sh.fit.g / u));
             if q == 3.95 && *s == MechanicsSweep::DISORDERED {
                 for p in &sh.points {
-                    writeln!(csv, "a,{},{},{q},{},{},", model(s), s.h0, p.xi, p.dw / u)?;
+                    writeln!(csv_a, "{},{},{q},{},{}", model(s), s.h0, p.xi, p.dw / u)?;
                     panel_a.0.push((p.xi, p.dw / u));
                 }
                 let f = sh.fit;
@@ -119,7 +123,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
             let b = barrier_of(r)?;
             let q = scene.model.qa0;
             let (mean, sd) = barrier_stats(b, None);
-            writeln!(csv, "d,{},{},{q},{q},{},{}", model(s), s.h0, mean / u, sd / u)?;
+            writeln!(csv_d, "{},{},{q},{},{}", model(s), s.h0, mean / u, sd / u)?;
             m.push((q, mean / u));
             lo.push((q, (mean - sd) / u));
             hi.push((q, (mean + sd) / u));
@@ -127,7 +131,7 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
                 let pts: Vec<(f64, f64)> =
                     b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| (j.length / l, j.dw4 / u)).collect();
                 for p in &pts {
-                    writeln!(csv, "c,{},{},{q},{},{},", model(s), s.h0, p.0, p.1)?;
+                    writeln!(csv_c, "{},{},{q},{},{}", model(s), s.h0, p.0, p.1)?;
                 }
                 let color = HEIGHTS.iter().find(|h| h.0 == s.h0).map_or(BLACK, |h| h.1);
                 scatter.push(Curve { label: label(s), color, points: pts, style: Style::Points });
@@ -197,5 +201,6 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    let tables = [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)];
+    Ok(Rendered { svg, tables: tables.into_iter().map(|(name, csv)| Table { name, csv }).collect() })
 }

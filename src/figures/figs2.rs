@@ -6,7 +6,7 @@
 
 use super::sweep::ShapeSweep;
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Inputs, Preset};
+use super::{FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use anyhow::Result;
 
@@ -32,7 +32,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
         .collect()
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, results) = (inputs.preset, inputs.results);
     let panels: Vec<TilingPanel> = PANELS
         .iter()

@@ -7,7 +7,7 @@
 use super::fig1de::{band_range, bands};
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
 use super::sweep::{chunks, coarse_grid, ShapeSweep};
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -37,7 +37,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     sweeps().iter().flat_map(|(_, s)| s.scenes(preset, &coarse_grid(preset))).collect()
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = coarse_grid(preset);
     let mut csv = String::from("tissue,kp,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
@@ -71,5 +71,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }

@@ -17,7 +17,7 @@
 use super::fig1de::{band_range, bands};
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
 use super::sweep::{chunks, coarse_grid, ShapeSweep};
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -50,7 +50,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
         .collect()
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = coarse_grid(preset);
     let mut csv = String::from("sigma,initial_rho,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
@@ -90,5 +90,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         }
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }

@@ -7,7 +7,7 @@
 
 use super::plot::{lewis_panel, xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::{grid, ShapeSweep};
-use super::{lewis, plot_error, FigureDef, Inputs, Preset};
+use super::{lewis, plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
@@ -25,7 +25,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &grid(preset))
 }
 
-fn render(inputs: &Inputs) -> Result<(String, String)> {
+fn render(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let mut csv = String::from(lewis::HEADER);
     let mut panel_a = None;
@@ -100,5 +100,5 @@ fn render(inputs: &Inputs) -> Result<(String, String)> {
         xy_panel(&bottom, &axes, &s).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }

@@ -17,7 +17,7 @@ use super::fig3::{sweeps, HEIGHTS};
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, T1Relation};
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
 use super::sweep::chunks;
-use super::{plot_error, FigureDef, Inputs, Preset};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
 use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
 use anyhow::{Context, Result};
@@ -167,13 +167,14 @@ fn draw(size: (u32, u32), rows: usize, cols: usize, preset: Preset, panels: Vec<
 
 const LETTERS: [&str; 9] = ["a", "b", "c", "d", "e", "f", "g", "h", "i"];
 
-fn render_s6(inputs: &Inputs) -> Result<(String, String)> {
+fn render_s6(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let u = w0(1.5);
     let terms = m.shear[k][0].terms.clone();
-    let mut csv = String::from("panel,model,h0,qa0,term,x,y,y_err\n");
+    let mut csv_dw = String::from("model,h0,qa0,term,xi,dw_over_w0\n");
+    let mut csv_g = String::from("model,h0,qa0,term,g_over_w0,g_se_over_w0\n");
     let mut panels = Vec::new();
     let mut letter = LETTERS.iter();
     for q in [3.6, 3.95] {
@@ -181,7 +182,7 @@ fn render_s6(inputs: &Inputs) -> Result<(String, String)> {
         for (t, term) in terms.iter().enumerate() {
             let pts: Vec<(f64, f64)> = sh.points.iter().map(|p| (p.xi, p.dw_terms[t] / u)).collect();
             for p in &pts {
-                writeln!(csv, "dw,3d,1.5,{q},{term},{},{},", p.0, p.1)?;
+                writeln!(csv_dw, "3d,1.5,{q},{term},{},{}", p.0, p.1)?;
             }
             let f = sh.term_fits[t];
             let fit: Vec<(f64, f64)> = (0..=60)
@@ -202,14 +203,15 @@ fn render_s6(inputs: &Inputs) -> Result<(String, String)> {
             let u = w0(s.h0);
             let pts: Vec<(f64, f64)> = m.grid.iter().zip(sh).map(|(&q, r)| (q, r.term_fits[t].g / u)).collect();
             for ((q, g), r) in pts.iter().zip(sh) {
-                writeln!(csv, "modulus,3d,{},{q},{term},{q},{g},{}", s.h0, r.term_fits[t].se_g / u)?;
+                writeln!(csv_g, "3d,{},{q},{term},{g},{}", s.h0, r.term_fits[t].se_g / u)?;
             }
             curves.push(Curve { label: name_of(s), color: color_of(s), points: pts, style: Style::Line });
         }
         let title = format!("{}   G of the {term} term", letter.next().expect("9 panels"));
         panels.push(Panel::new(title, "target shape index qₐ⁰", "G/w₀", curves, true));
     }
-    Ok((draw((1500, 1200), 3, 3, preset, panels)?, csv))
+    let svg = draw((1500, 1200), 3, 3, preset, panels)?;
+    Ok(Rendered { svg, tables: vec![Table { name: "dw", csv: csv_dw }, Table { name: "modulus", csv: csv_g }] })
 }
 
 /// The Fig. 3 runs, then the lateral-tension model's barriers at 3.95 on each height's tissue.
@@ -224,7 +226,7 @@ fn lateral_sweeps() -> impl Iterator<Item = MechanicsSweep> {
     sweeps().into_iter().filter(|s| !s.ape_2d)
 }
 
-fn render_s7(inputs: &Inputs) -> Result<(String, String)> {
+fn render_s7(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let split = scenes.len() - lateral_sweeps().count();
     let m = Mech::of(preset, &scenes[..split], &results[..split], sweeps())?;
@@ -270,16 +272,17 @@ fn render_s7(inputs: &Inputs) -> Result<(String, String)> {
         )
         .legend(SeriesLabelPosition::UpperLeft),
     ];
-    Ok((draw((1800, 600), 1, 3, preset, panels)?, csv))
+    Ok(Rendered::one(draw((1800, 600), 1, 3, preset, panels)?, csv))
 }
 
-fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
+fn render_s8(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let (u, l) = (w0(1.5), l0(1.5));
     let terms = m.barrier[k][0].terms.clone();
-    let mut csv = String::from("panel,model,h0,qa0,term,x,y,y_err\n");
+    let mut csv_b = String::from("model,h0,qa0,term,l_over_l0,dw4_over_w0\n");
+    let mut csv_m = String::from("model,h0,qa0,term,mean_dw4_over_w0,sd_dw4_over_w0\n");
     let mut panels = Vec::new();
     let mut letter = LETTERS.iter();
     for q in [3.6, 3.95] {
@@ -292,7 +295,7 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
                 .map(|j| (j.length / l, j.dw4_terms[t] / u))
                 .collect();
             for p in &pts {
-                writeln!(csv, "barrier,3d,1.5,{q},{term},{},{},", p.0, p.1)?;
+                writeln!(csv_b, "3d,1.5,{q},{term},{},{}", p.0, p.1)?;
             }
             let curves = vec![Curve { label: "junctions".into(), color: BASAL, points: pts, style: Style::Points }];
             let title = format!("{}   δw of the {term} term, qₐ⁰ = {q}", letter.next().expect("9 panels"));
@@ -313,7 +316,7 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
                 })
                 .collect();
             for p in &pts {
-                writeln!(csv, "mean,3d,{},{},{term},{},{},{}", s.h0, p.0, p.0, p.1, p.2)?;
+                writeln!(csv_m, "3d,{},{},{term},{},{}", s.h0, p.0, p.1, p.2)?;
             }
             let points = pts.iter().map(|p| (p.0, p.1)).collect();
             curves.push(Curve { label: name_of(s), color: color_of(s), points, style: Style::Line });
@@ -323,7 +326,8 @@ fn render_s8(inputs: &Inputs) -> Result<(String, String)> {
         let legend = if term == "perimeter" { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::LowerLeft };
         panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true).legend(legend));
     }
-    Ok((draw((1500, 1200), 3, 3, preset, panels)?, csv))
+    let svg = draw((1500, 1200), 3, 3, preset, panels)?;
+    Ok(Rendered { svg, tables: vec![Table { name: "barrier", csv: csv_b }, Table { name: "mean", csv: csv_m }] })
 }
 
 /// The perimeter parts of one height's mechanics in the model's energy unit, multiplied by h0
@@ -354,11 +358,14 @@ impl PerimeterCollapse {
     }
 }
 
-fn render_s9(inputs: &Inputs) -> Result<(String, String)> {
+fn render_s9(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let i = m.at(3.6)?;
-    let mut csv = String::from("panel,h0,x,h0_times_value\n");
+    let mut csv_a = String::from("h0,qa0,xi,h0_dw_p\n");
+    let mut csv_b = String::from("h0,qa0,h0_delta_g_p\n");
+    let mut csv_c = String::from("h0,qa0,l_over_l0,h0_dw4_p\n");
+    let mut csv_d = String::from("h0,qa0,h0_delta_mean_dw4_p\n");
     let (mut dw, mut g_curves, mut dj, mut b_curves) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for ((s, sh), b) in m.sweeps.iter().zip(&m.shear).zip(&m.barrier).filter(|((s, _), _)| !s.ape_2d) {
         let (label, color, h0) = (name_of(s), color_of(s), s.h0);
@@ -374,10 +381,17 @@ fn render_s9(inputs: &Inputs) -> Result<(String, String)> {
         let col = PerimeterCollapse::of(h0, &m.grid, sh, b)?;
         let gs: Vec<(f64, f64)> = m.grid.iter().copied().zip(col.modulus.iter().copied()).collect();
         let bs: Vec<(f64, f64)> = m.grid.iter().copied().zip(col.barrier.iter().copied()).collect();
-        for (panel, pts) in [("dw_p_3.6", &a), ("G_p", &gs), ("dw4_p_3.6", &c), ("mean_dw4_p", &bs)] {
-            for (x, y) in pts {
-                writeln!(csv, "{panel},{h0},{x},{y}")?;
-            }
+        for (x, y) in &a {
+            writeln!(csv_a, "{h0},3.6,{x},{y}")?;
+        }
+        for (q, y) in &gs {
+            writeln!(csv_b, "{h0},{q},{y}")?;
+        }
+        for (x, y) in &c {
+            writeln!(csv_c, "{h0},3.6,{x},{y}")?;
+        }
+        for (q, y) in &bs {
+            writeln!(csv_d, "{h0},{q},{y}")?;
         }
         dw.push(Curve { label: label.clone(), color, points: a, style: Style::Line });
         g_curves.push(Curve { label: label.clone(), color, points: gs, style: Style::Line });
@@ -392,7 +406,9 @@ fn render_s9(inputs: &Inputs) -> Result<(String, String)> {
             .legend(SeriesLabelPosition::UpperLeft),
         Panel::new("d   h₀ (⟨δw_p⟩ − ⟨δw_p⟩(4))".to_string(), "target shape index qₐ⁰", "h₀ Δ⟨δw_p⟩", b_curves, true),
     ];
-    Ok((draw((1200, 1040), 2, 2, preset, panels)?, csv))
+    let svg = draw((1200, 1040), 2, 2, preset, panels)?;
+    let tables = [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)];
+    Ok(Rendered { svg, tables: tables.into_iter().map(|(name, csv)| Table { name, csv }).collect() })
 }
 
 fn s10_scenes(preset: Preset) -> Vec<Scene> {
@@ -401,7 +417,7 @@ fn s10_scenes(preset: Preset) -> Vec<Scene> {
     g.iter().map(|&q| o.shear(preset, q)).chain(g.iter().map(|&q| o.barrier(preset, q))).collect()
 }
 
-fn render_s10(inputs: &Inputs) -> Result<(String, String)> {
+fn render_s10(inputs: &Inputs) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, vec![MechanicsSweep::ORDERED])?;
     let u = w0(1.5);
@@ -429,5 +445,5 @@ fn render_s10(inputs: &Inputs) -> Result<(String, String)> {
             true,
         ),
     ];
-    Ok((draw((1200, 520), 1, 2, preset, panels)?, csv))
+    Ok(Rendered::one(draw((1200, 520), 1, 2, preset, panels)?, csv))
 }

@@ -44,7 +44,7 @@ mod tilings;
 use crate::cache::RunCache;
 use crate::provenance::Provenance;
 use crate::scene::{RunResult, Scene};
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -98,8 +98,45 @@ pub struct Inputs<'a> {
     pub cache: &'a RunCache,
 }
 
-/// A figure's renderer: `(svg, csv body)`.
-pub type Render = fn(&Inputs) -> Result<(String, String)>;
+/// One table of a figure's data, written as `ID.csv` when `name` is empty and as `ID_NAME.csv`
+/// otherwise: a header line of named columns and one row per observation (docs/data.md).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// The file name's suffix (`""` for a figure's only table).
+    pub name: &'static str,
+    /// The CSV body: header line and rows.
+    pub csv: String,
+}
+
+/// What a renderer makes: the figure and its data, one table per kind of row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rendered {
+    /// The SVG document.
+    pub svg: String,
+    /// The data tables, in the order of the figure's panels.
+    pub tables: Vec<Table>,
+}
+
+impl Rendered {
+    /// A figure with one table (`ID.csv`).
+    pub fn one(svg: String, csv: String) -> Self {
+        Self { svg, tables: vec![Table { name: "", csv }] }
+    }
+}
+
+impl Table {
+    /// The table's file name for figure `id`.
+    pub fn file_name(&self, id: &str) -> String {
+        if self.name.is_empty() {
+            format!("{id}.csv")
+        } else {
+            format!("{id}_{}.csv", self.name)
+        }
+    }
+}
+
+/// A figure's renderer.
+pub type Render = fn(&Inputs) -> Result<Rendered>;
 
 /// One figure of the suite.
 pub struct FigureDef {
@@ -190,9 +227,34 @@ pub fn missing_runs_message(ids: &[&str], preset: Preset, cache: &RunCache, miss
     )
 }
 
-/// Preset and wall time recorded in the provenance header of a figure's CSV, if it exists.
+/// The data tables of figure `id` in `out`: `ID.csv`, or else every `ID_NAME.csv`, sorted.
+pub fn table_files(out: &Path, id: &str) -> Vec<PathBuf> {
+    let one = out.join(format!("{id}.csv"));
+    if one.is_file() {
+        return vec![one];
+    }
+    // `cost_mechanics_*.csv` are not tables of `cost`: files of a figure whose id extends this
+    // one's are left out.
+    let prefix = format!("{id}_");
+    let longer: Vec<&str> = FIGURES.iter().chain(EXTRA).map(|d| d.id).filter(|o| o.starts_with(&prefix)).collect();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(out)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+            name.starts_with(&prefix) && name.ends_with(".csv") && !longer.iter().any(|o| name.starts_with(o))
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// Preset and wall time recorded in the provenance header of a figure's (first) table, if it
+/// exists.
 pub fn last_build(out: &Path, id: &str) -> Option<(String, f64)> {
-    let text = std::fs::read_to_string(out.join(format!("{id}.csv"))).ok()?;
+    let text = std::fs::read_to_string(table_files(out, id).first()?).ok()?;
     let json: String = text.lines().take_while(|l| l.starts_with('#')).map(|l| &l[1..]).collect::<Vec<_>>().join("\n");
     let v: serde_json::Value = serde_json::from_str(&json).ok()?;
     let p = v.get("parameters")?;
@@ -276,8 +338,9 @@ fn largest_final_force(results: &[RunResult]) -> f64 {
     worst
 }
 
-/// Computes (or loads) a figure's runs and writes `OUT/<id>.svg` and `OUT/<id>.csv`, the CSV
-/// headed by `#` lines of provenance. Returns the two paths.
+/// Computes (or loads) a figure's runs and writes `OUT/<id>.svg` and its tables
+/// (`OUT/<id>.csv`, or `OUT/<id>_<name>.csv` for a figure of several), each CSV headed by `#`
+/// lines of provenance. Returns the SVG's path and the tables' paths.
 pub fn make_figure(
     def: &FigureDef,
     preset: Preset,
@@ -285,7 +348,7 @@ pub fn make_figure(
     runs: Runs,
     out: &Path,
     on_done: &(dyn Fn() + Sync),
-) -> Result<(PathBuf, PathBuf)> {
+) -> Result<(PathBuf, Vec<PathBuf>)> {
     let start = std::time::Instant::now();
     let scenes = (def.scenes)(preset);
     let results = runs.results(cache, &scenes, on_done, |missing| {
@@ -303,7 +366,7 @@ pub fn make_figure(
         }
         _ => results,
     };
-    let (svg, csv) = (def.render)(&Inputs { preset, scenes: &scenes, results: &results, cache })?;
+    let rendered = (def.render)(&Inputs { preset, scenes: &scenes, results: &results, cache })?;
     let prov = Provenance::new(
         def.id,
         serde_json::json!({
@@ -317,8 +380,21 @@ pub fn make_figure(
         }),
     );
     let header: String = serde_json::to_string_pretty(&prov)?.lines().map(|l| format!("# {l}\n")).collect();
-    let (svg_path, csv_path) = (out.join(format!("{}.svg", def.id)), out.join(format!("{}.csv", def.id)));
-    crate::io_util::write_atomic(&svg_path, svg.as_bytes())?;
-    crate::io_util::write_atomic(&csv_path, format!("{header}{csv}").as_bytes())?;
-    Ok((svg_path, csv_path))
+    let svg_path = out.join(format!("{}.svg", def.id));
+    crate::io_util::write_atomic(&svg_path, rendered.svg.as_bytes())?;
+    let mut tables = Vec::new();
+    for table in &rendered.tables {
+        let path = out.join(table.file_name(def.id));
+        crate::io_util::write_atomic(&path, format!("{header}{}", table.csv).as_bytes())?;
+        tables.push(path);
+    }
+    // Tables of this figure left from another layout would be read as its data: remove them.
+    let mut stale = table_files(out, def.id);
+    if rendered.tables.len() > 1 {
+        stale.push(out.join(format!("{}.csv", def.id)));
+    }
+    for path in stale.iter().filter(|p| p.is_file() && !tables.contains(p)) {
+        std::fs::remove_file(path).with_context(|| format!("removing the stale table {}", path.display()))?;
+    }
+    Ok((svg_path, tables))
 }

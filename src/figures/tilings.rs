@@ -3,6 +3,7 @@
 
 use super::plot::{side_legend, tiling_panel, tiling_window, Layer};
 use super::plot_error;
+use super::Rendered;
 use crate::scene::RunResult;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -22,7 +23,7 @@ pub struct TilingPanel<'a> {
 
 /// SVG and CSV of a tiling figure. The CSV has one row per panel: its shape summary, side-count
 /// histogram (n = 3 … 10) and self-overlapping cells.
-pub fn render(panels: &[TilingPanel]) -> Result<(String, String)> {
+pub fn render(panels: &[TilingPanel]) -> Result<Rendered> {
     let mut csv = String::from(
         "panel,qa0,cells,rho,qa_mean,qa_sd,qb_mean,qb_sd,self_overlapping,inverted,n3,n4,n5,n6,n7,n8,n9,n10,energy\n",
     );
@@ -74,5 +75,5 @@ pub fn render(panels: &[TilingPanel]) -> Result<(String, String)> {
         side_legend(&legend).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok((svg, csv))
+    Ok(Rendered::one(svg, csv))
 }
