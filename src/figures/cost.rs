@@ -703,6 +703,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 y_range,
                 reference_lines: false,
                 legend: SeriesLabelPosition::LowerLeft,
+                log_y: false,
             };
             xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
         }
@@ -736,6 +737,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
             y_range: (lo, hi),
             reference_lines: false,
             legend: SeriesLabelPosition::UpperLeft,
+            log_y: false,
         };
         xy_panel(&areas[N_OBSERVABLES], &axes, &curves).map_err(plot_error)?;
         root.present().map_err(plot_error)?;

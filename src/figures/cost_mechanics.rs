@@ -457,6 +457,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 y_range,
                 reference_lines: false,
                 legend: SeriesLabelPosition::LowerLeft,
+                log_y: false,
             };
             xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
         }
@@ -477,6 +478,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 y_range: (lo - pad, hi + pad),
                 reference_lines: false,
                 legend: SeriesLabelPosition::UpperMiddle,
+                log_y: false,
             };
             xy_panel(&areas[4 + slot], &axes, curves).map_err(plot_error)?;
         }

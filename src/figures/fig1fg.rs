@@ -85,6 +85,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 y_range: y,
                 reference_lines: true,
                 legend: SeriesLabelPosition::UpperLeft,
+                log_y: false,
             };
             xy_panel(area, &axes, &curves).map_err(plot_error)?;
         }

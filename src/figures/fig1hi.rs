@@ -123,6 +123,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 y_range: (lo - pad, hi + pad),
                 reference_lines: true,
                 legend: SeriesLabelPosition::UpperRight,
+                log_y: false,
             };
             xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
             let diff: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1 - p.2)).collect();
@@ -138,6 +139,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 y_range: (dlo - pad, dhi + pad),
                 reference_lines: true,
                 legend: SeriesLabelPosition::LowerRight,
+                log_y: false,
             };
             xy_panel(&areas[k + 2], &axes, &curves).map_err(plot_error)?;
         }

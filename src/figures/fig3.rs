@@ -7,7 +7,7 @@
 //! `l0 = sqrt(2/(3√3 h0))`, energies over `w0 = l0 h0`, per height.
 
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
-use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
+use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
 use super::sweep::chunks;
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
 use crate::protocols::mechanics::{l0, w0};
@@ -110,7 +110,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                     .collect();
             }
         }
-        let color = if s.ape_2d { BLACK } else { HEIGHTS.iter().find(|h| h.0 == s.h0).map_or(BLACK, |h| h.1) };
+        let color = if s.ape_2d { MODEL_2D } else { HEIGHTS.iter().find(|h| h.0 == s.h0).map_or(BLACK, |h| h.1) };
         let style = if s.ape_2d { Style::Dashed } else { Style::Line };
         moduli.push(Curve { label: label(s), color, points: pts, style });
     }
@@ -138,7 +138,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
             }
         }
         if s.h0 == 1.5 {
-            let (color, name) = if s.ape_2d { (BLACK, "2D APE") } else { (APICAL, "3D") };
+            let (color, name) = if s.ape_2d { (MODEL_2D, "2D APE") } else { (APICAL, "3D") };
             means.push(Curve { label: format!("{name} mean"), color, points: m, style: Style::Line });
             means.push(Curve { label: format!("{name} ± sd"), color, points: lo, style: Style::Dashed });
             means.push(Curve { label: String::new(), color, points: hi, style: Style::Dashed });
@@ -164,7 +164,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 false,
                 SeriesLabelPosition::UpperMiddle,
             ),
-            ("b   shear modulus", "target shape index qₐ⁰", "G/w₀", x, &moduli, true, SeriesLabelPosition::UpperRight),
+            ("b   shear modulus", "target shape index qₐ⁰", "G/w₀", x, &moduli, true, SeriesLabelPosition::LowerLeft),
             (
                 "c   T1 barriers, qₐ⁰ = 3.95",
                 "junction length l/l₀",
@@ -184,10 +184,13 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 SeriesLabelPosition::UpperRight,
             ),
         ];
-        for (area, (title, xd, yd, xr, curves, refs, legend)) in areas.iter().zip(panels) {
+        // G and the mean barrier span decades between the 3D and the 2D model (2D G ~ 10⁻⁸ w0
+        // against 3D ~ 300 w0 at 3.95): log axes for panels b and d.
+        for (k, (area, (title, xd, yd, xr, curves, refs, legend))) in areas.iter().zip(panels).enumerate() {
             let pts = || curves.iter().flat_map(|c| c.points.iter().copied());
+            let log_y = (k == 1 || k == 3) && spans_decades(pts().map(|p| p.1));
             let xr = if xr == (0.0, 0.0) { range(pts().map(|p| p.0), 0.08) } else { xr };
-            let yr = range(pts().map(|p| p.1).chain([0.0]), 0.1);
+            let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1).chain([0.0]), 0.1) };
             let axes = Axes {
                 title: &format!("{title} ({preset:?})"),
                 x_desc: xd,
@@ -196,6 +199,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
                 y_range: yr,
                 reference_lines: refs,
                 legend,
+                log_y,
             };
             xy_panel(area, &axes, curves).map_err(plot_error)?;
         }

@@ -80,6 +80,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
             y_range: (lo, hi),
             reference_lines: true,
             legend: SeriesLabelPosition::UpperRight,
+            log_y: false,
         };
         xy_panel(&top, &axes, &curves).map_err(plot_error)?;
         let s = [
@@ -96,6 +97,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
             y_range: (slo - pad, shi + pad),
             reference_lines: true,
             legend: SeriesLabelPosition::UpperRight,
+            log_y: false,
         };
         xy_panel(&bottom, &axes, &s).map_err(plot_error)?;
         root.present().map_err(plot_error)?;

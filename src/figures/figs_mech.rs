@@ -15,7 +15,7 @@
 
 use super::fig3::{sweeps, HEIGHTS};
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, T1Relation};
-use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
+use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
 use super::sweep::chunks;
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
 use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
@@ -96,7 +96,7 @@ impl<'a> Mech<'a> {
 
 fn color_of(s: &MechanicsSweep) -> RGBColor {
     if s.ape_2d {
-        BLACK
+        MODEL_2D
     } else {
         HEIGHTS.iter().find(|h| h.0 == s.h0).map_or(BLACK, |h| h.1)
     }
@@ -126,11 +126,18 @@ struct Panel {
     curves: Vec<Curve>,
     refs: bool,
     legend: SeriesLabelPosition,
+    log_y: bool,
 }
 
 impl Panel {
     fn new(title: String, x: &'static str, y: &'static str, curves: Vec<Curve>, refs: bool) -> Self {
-        Self { title, x, y, curves, refs, legend: SeriesLabelPosition::UpperRight }
+        Self { title, x, y, curves, refs, legend: SeriesLabelPosition::UpperRight, log_y: false }
+    }
+
+    /// A log y axis where the values span decades (moduli and mean barriers across the
+    /// transition).
+    fn log(self) -> Self {
+        Self { log_y: true, ..self }
     }
 
     fn legend(self, legend: SeriesLabelPosition) -> Self {
@@ -146,7 +153,9 @@ fn draw(size: (u32, u32), rows: usize, cols: usize, preset: Preset, panels: Vec<
         root.fill(&WHITE).map_err(plot_error)?;
         for (area, p) in root.split_evenly((rows, cols)).iter().zip(panels) {
             let pts = || p.curves.iter().flat_map(|c| c.points.iter().copied());
-            let (xr, yr) = (range(pts().map(|p| p.0), false), range(pts().map(|p| p.1), true));
+            let xr = range(pts().map(|p| p.0), false);
+            let log_y = p.log_y && spans_decades(pts().map(|p| p.1));
+            let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1), true) };
             let xr = if p.refs { (xr.0.min(3.7), xr.1.max(3.85)) } else { xr };
             let title = format!("{} ({preset:?})", p.title);
             let axes = Axes {
@@ -157,6 +166,7 @@ fn draw(size: (u32, u32), rows: usize, cols: usize, preset: Preset, panels: Vec<
                 y_range: yr,
                 reference_lines: p.refs,
                 legend: p.legend,
+                log_y,
             };
             xy_panel(area, &axes, &p.curves).map_err(plot_error)?;
         }
@@ -208,7 +218,7 @@ fn render_s6(inputs: &Inputs) -> Result<Rendered> {
             curves.push(Curve { label: name_of(s), color: color_of(s), points: pts, style: Style::Line });
         }
         let title = format!("{}   G of the {term} term", letter.next().expect("9 panels"));
-        panels.push(Panel::new(title, "target shape index qₐ⁰", "G/w₀", curves, true));
+        panels.push(Panel::new(title, "target shape index qₐ⁰", "G/w₀", curves, true).log());
     }
     let svg = draw((1500, 1200), 3, 3, preset, panels)?;
     Ok(Rendered { svg, tables: vec![Table { name: "dw", csv: csv_dw }, Table { name: "modulus", csv: csv_g }] })
@@ -324,7 +334,7 @@ fn render_s8(inputs: &Inputs) -> Result<Rendered> {
         let title = format!("{}   mean δw of the {term} term", letter.next().expect("9 panels"));
         // The lateral and volume means peak at the transition, under an upper-right legend.
         let legend = if term == "perimeter" { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::LowerLeft };
-        panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true).legend(legend));
+        panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true).legend(legend).log());
     }
     let svg = draw((1500, 1200), 3, 3, preset, panels)?;
     Ok(Rendered { svg, tables: vec![Table { name: "barrier", csv: csv_b }, Table { name: "mean", csv: csv_m }] })
@@ -436,14 +446,16 @@ fn render_s10(inputs: &Inputs) -> Result<Rendered> {
             "G/w₀",
             vec![Curve { label: "3D, h₀ = 1.5".into(), color: APICAL, points: g, style: Style::Line }],
             true,
-        ),
+        )
+        .log(),
         Panel::new(
             "b   mean T1 barrier, ordered".to_string(),
             "target shape index qₐ⁰",
             "δw/w₀",
             vec![Curve { label: "3D, h₀ = 1.5".into(), color: APICAL, points: b, style: Style::Line }],
             true,
-        ),
+        )
+        .log(),
     ];
     Ok(Rendered::one(draw((1200, 520), 1, 2, preset, panels)?, csv))
 }

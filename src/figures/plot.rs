@@ -194,67 +194,156 @@ pub struct Axes<'a> {
     pub y_desc: &'a str,
     /// x range.
     pub x_range: (f64, f64),
-    /// y range.
+    /// y range (with `log_y`, both ends > 0).
     pub y_range: (f64, f64),
     /// Draw the reference lines at q_a0 = 3.72 (dashed) and 3.81 (dotted).
     pub reference_lines: bool,
     /// Where the legend goes.
     pub legend: SeriesLabelPosition,
+    /// A logarithmic y axis, for values that span decades (points ≤ 0 are not drawn).
+    pub log_y: bool,
 }
 
-/// A panel of curves with markers.
+/// Colour of the matched 2D APE model beside the 3D model's heights.
+pub const MODEL_2D: RGBColor = RGBColor(120, 50, 160);
+
+/// A tick label without spurious digits: `14000`, `0.05`, `3.9`; far from 1, `1e-8`.
+pub fn tick(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+        // Four significant digits, trailing zeros dropped: 9.9999999e-5 reads 1e-4.
+        let e = format!("{v:.3e}");
+        let (mantissa, exponent) = e.split_once('e').unwrap_or((&e, "0"));
+        let mantissa =
+            if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { mantissa };
+        return format!("{mantissa}e{exponent}");
+    }
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// Whether positive `values` span more than two decades (a log axis shows them; within two
+/// decades a linear axis reads better, and plotters labels too few or too many log ticks).
+pub fn spans_decades(values: impl Iterator<Item = f64>) -> bool {
+    let (lo, hi) = log_range_raw(values);
+    lo <= hi && hi > 100.0 * lo
+}
+
+fn log_range_raw(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)))
+}
+
+/// A log axis's range covering the positive values of `values`, padded by a factor on each side.
+pub fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = log_range_raw(values);
+    if lo > hi {
+        return (0.1, 10.0);
+    }
+    let pad = (hi / lo).powf(0.05).max(1.5);
+    (lo / pad, hi * pad)
+}
+
+/// A panel of curves with markers; a curve's legend entry is drawn as the curve is (line and
+/// marker, dashes, or marker).
 pub fn xy_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     axes: &Axes,
     curves: &[Curve],
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let Axes { title, x_desc, y_desc, x_range, y_range, reference_lines, .. } = *axes;
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(46)
-        .y_label_area_size(64)
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 17))
-        .draw()?;
-    let (y0, y1) = y_range;
-    if reference_lines {
+    let Axes { title, x_desc, y_desc, x_range, y_range, .. } = *axes;
+    let mut builder = ChartBuilder::on(area);
+    builder.caption(title, ("sans-serif", 20)).margin(12).x_label_area_size(46).y_label_area_size(70);
+    let x_tick = |v: &f64| tick(*v);
+    if axes.log_y {
+        let mut chart = builder.build_cartesian_2d(x_range.0..x_range.1, (y_range.0..y_range.1).log_scale())?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .x_label_formatter(&x_tick)
+            .y_label_formatter(&|v: &f64| tick(*v))
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .draw()?;
+        draw_curves(&mut chart, axes, curves)
+    } else {
+        let mut chart = builder.build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .x_label_formatter(&x_tick)
+            .y_label_formatter(&|v: &f64| tick(*v))
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .draw()?;
+        draw_curves(&mut chart, axes, curves)
+    }
+}
+
+/// The reference lines, curves and legend of an [`xy_panel`], on a linear or a log y axis.
+fn draw_curves<'a, DB: DrawingBackend + 'a, Y: plotters::coord::ranged1d::Ranged<ValueType = f64>>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    axes: &Axes,
+    curves: &[Curve],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (x_range, (y0, y1)) = (axes.x_range, axes.y_range);
+    if axes.reference_lines {
         chart.draw_series(DashedLineSeries::new(vec![(3.72, y0), (3.72, y1)], 8, 5, BLACK.stroke_width(1)))?;
         chart.draw_series(DashedLineSeries::new(vec![(3.81, y0), (3.81, y1)], 2, 4, BLACK.stroke_width(1)))?;
     }
     let inside = |&(x, y): &(f64, f64)| x >= x_range.0 && x <= x_range.1 && y >= y0 && y <= y1;
+    // On a log axis a point ≤ 0 has no place: such points are left out (a line breaks there).
+    let drawable =
+        |c: &Curve| -> Vec<(f64, f64)> { c.points.iter().copied().filter(|p| !axes.log_y || p.1 > 0.0).collect() };
     for c in curves {
-        let color = c.color;
-        let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2));
-        if c.style == Style::Points {
-            let s =
-                chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 4, color.filled())))?;
-            if !c.label.is_empty() {
-                s.label(c.label.as_str()).legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+        let (color, points) = (c.color, drawable(c));
+        let labelled = !c.label.is_empty();
+        match c.style {
+            Style::Points => {
+                let s = chart
+                    .draw_series(points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 4, color.filled())))?;
+                if labelled {
+                    s.label(c.label.as_str()).legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+                }
             }
-        } else if c.style == Style::Hollow {
-            let open = color.stroke_width(2);
-            let s = chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 7, open)))?;
-            if !c.label.is_empty() {
-                s.label(c.label.as_str()).legend(move |(x, y)| Circle::new((x + 10, y), 7, open));
+            Style::Hollow => {
+                let open = color.stroke_width(2);
+                let s = chart.draw_series(points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 7, open)))?;
+                if labelled {
+                    s.label(c.label.as_str()).legend(move |(x, y)| Circle::new((x + 10, y), 7, open));
+                }
             }
-        } else if c.style == Style::Dashed {
-            let s = chart.draw_series(DashedLineSeries::new(c.points.clone(), 6, 4, color.stroke_width(2)))?;
-            if !c.label.is_empty() {
-                s.label(c.label.as_str()).legend(legend);
+            Style::Dashed => {
+                let s = chart.draw_series(DashedLineSeries::new(points, 6, 4, color.stroke_width(2)))?;
+                if labelled {
+                    s.label(c.label.as_str()).legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (6, 0)], color.stroke_width(2))
+                            + PathElement::new(vec![(10, 0), (16, 0)], color.stroke_width(2))
+                            + PathElement::new(vec![(20, 0), (24, 0)], color.stroke_width(2))
+                    });
+                }
             }
-        } else {
-            let s = chart.draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))?;
-            if !c.label.is_empty() {
-                s.label(c.label.as_str()).legend(legend);
+            Style::Line => {
+                let s = chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
+                if labelled {
+                    s.label(c.label.as_str()).legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (24, 0)], color.stroke_width(2))
+                            + Circle::new((12, 0), 3, color.filled())
+                    });
+                }
+                chart.draw_series(points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 3, color.filled())))?;
             }
-            chart.draw_series(c.points.iter().filter(|p| inside(p)).map(|&p| Circle::new(p, 3, color.filled())))?;
         }
     }
     if curves.iter().any(|c| !c.label.is_empty()) {
@@ -336,4 +425,23 @@ pub fn lewis_panel<DB: DrawingBackend>(
         .label_font(("sans-serif", 15))
         .draw()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    /// Tick labels carry no spurious digits.
+    #[test]
+    fn tick_labels_are_short() {
+        for (v, want) in [
+            (14000.0, "14000"),
+            (0.05, "0.05"),
+            (3.9000000000000004, "3.9"),
+            (-0.0, "0"),
+            (9.99999999999e-5, "1e-4"),
+            (2.5e-8, "2.5e-8"),
+            (1e6, "1e6"),
+        ] {
+            assert_eq!(super::tick(v), want, "{v}");
+        }
+    }
 }
