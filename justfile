@@ -66,7 +66,7 @@ paper-scale:
 claims PRESET="quick":
     cargo run --release -- claims --preset {{PRESET}}
 
-# Fig. 1 b-i at a preset (smoke, quick, converged, paper): fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv) in figures/PRESET (figures/ for converged).
+# Fig. 1 a-i at a preset (smoke, quick, converged, paper): fig1a, fig1bc, fig1de, fig1fg, fig1hi (.svg, .csv) in figures/PRESET (figures/ for converged).
 fig1 PRESET="quick":
     cargo run --release -- figure fig1 --preset {{PRESET}}
 

@@ -19,10 +19,11 @@
 //!
 //! | `figS6` … `figS10` | the Supplement's mechanics figures | [`figs_mech`] |
 //!
-//! Groups ([`GROUPS`]): `fig1` is Fig. 1 b–i.
+//! Groups ([`GROUPS`]): `fig1` is Fig. 1 a–i.
 
 pub mod cost;
 pub mod cost_mechanics;
+pub mod fig1a;
 pub mod fig1bc;
 pub mod fig1de;
 pub mod fig1fg;
@@ -155,6 +156,7 @@ pub struct FigureDef {
 
 /// Every figure, in the paper's order.
 pub const FIGURES: &[FigureDef] = &[
+    fig1a::FIGURE,
     fig1bc::FIGURE,
     fig1de::FIGURE,
     fig1fg::FIGURE,
@@ -176,8 +178,8 @@ pub const FIGURES: &[FigureDef] = &[
 /// Figures of the suite beyond the paper: the cost study (not in `all`: it is the expensive one).
 pub const EXTRA: &[FigureDef] = &[cost::FIGURE, cost_mechanics::FIGURE];
 
-/// Names for several figures at once: `fig1` is the paper's Fig. 1 b–i, `all` every figure.
-pub const GROUPS: &[(&str, &[&str])] = &[("fig1", &["fig1bc", "fig1de", "fig1fg", "fig1hi"])];
+/// Names for several figures at once: `fig1` is the paper's Fig. 1 a–i, `all` every figure.
+pub const GROUPS: &[(&str, &[&str])] = &[("fig1", &["fig1a", "fig1bc", "fig1de", "fig1fg", "fig1hi"])];
 
 /// Looks a figure up by id.
 pub fn figure(id: &str) -> Result<&'static FigureDef> {

@@ -1,0 +1,198 @@
+//! Fig. 1 a: the 3D cells themselves. A patch of the relaxed disordered tissue at q_a0 = 3 and
+//! 3.95, seen obliquely from above: apical polygons (at z = h0) coloured by side count, lateral
+//! faces shaded by their orientation, the basal polygons (z = 0) beneath. The paper's panel is a
+//! schematic; this one draws the model's own cells, so the twist of the lateral faces and the
+//! different apical and basal shapes at 3.95 are visible as computed.
+//!
+//! Runs: the two scenes of Fig. 1 b, c (no runs of its own).
+//!
+//! The projection is drawing, not numerics: a rotation about z, a tilt, and faces painted far to
+//! near (painter's algorithm) with the lateral quadrilaterals split about their centres as the
+//! model splits them.
+
+use super::plot::side_color;
+use super::sweep::{at, ShapeSweep};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use crate::scene::Scene;
+use crate::state::Tissue;
+use anyhow::{Context, Result};
+use plotters::prelude::*;
+use std::fmt::Write;
+
+/// The registry entry.
+pub const FIGURE: FigureDef = FigureDef {
+    id: "fig1a",
+    about: "Fig. 1 a: a patch of the relaxed 3D cells at q_a0 = 3 and 3.95 (oblique view)",
+    scenes,
+    render,
+    timed: false,
+};
+
+const QA0: [f64; 2] = [3.0, 3.95];
+
+/// Cells whose apical centre lies within this distance of the box centre are drawn (about 30
+/// cells at h0 = 1.5).
+const PATCH_RADIUS: f64 = 2.6;
+
+fn scenes(preset: Preset) -> Vec<Scene> {
+    ShapeSweep::DISORDERED.scenes(preset, &QA0)
+}
+
+/// A face to paint: its projected corners, depth (larger is nearer), fill and whether its outline
+/// is drawn (the lateral triangles are filled only; their quadrilateral is outlined).
+struct Face {
+    corners: Vec<(i32, i32)>,
+    depth: f64,
+    fill: Option<RGBColor>,
+    outline: bool,
+}
+
+/// The oblique view: rotation by 30° about z, then a tilt of 55° from the vertical; `scale`
+/// pixels per unit length, `origin` the screen point of the patch centre.
+struct View {
+    cos_r: f64,
+    sin_r: f64,
+    cos_t: f64,
+    sin_t: f64,
+    scale: f64,
+    origin: (f64, f64),
+}
+
+impl View {
+    fn new(scale: f64, origin: (f64, f64)) -> Self {
+        let (r, t) = (30f64.to_radians(), 55f64.to_radians());
+        Self { cos_r: r.cos(), sin_r: r.sin(), cos_t: t.cos(), sin_t: t.sin(), scale, origin }
+    }
+
+    /// Screen point and depth of `p` (relative to the patch centre).
+    fn project(&self, p: [f64; 3]) -> ((i32, i32), f64) {
+        let x = self.cos_r * p[0] - self.sin_r * p[1];
+        let y = self.sin_r * p[0] + self.cos_r * p[1];
+        // Seen from −y, tilted: up on the screen is z·sin t + y·cos t; depth grows towards the eye.
+        let up = p[2] * self.sin_t + y * self.cos_t;
+        let depth = p[2] * self.cos_t - y * self.sin_t;
+        (((self.origin.0 + self.scale * x).round() as i32, (self.origin.1 - self.scale * up).round() as i32), depth)
+    }
+}
+
+/// The faces of the cells of `tissue` near its centre, and the cells drawn.
+fn patch_faces(tissue: &Tissue, view: &View) -> (Vec<Face>, Vec<usize>) {
+    let bx = tissue.periodic_box();
+    let h0 = tissue.h0();
+    let centre = [0.5 * bx.lx, 0.5 * bx.ly];
+    let light = {
+        let l = [-0.4f64, -0.7, 0.6];
+        let n = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).sqrt();
+        [l[0] / n, l[1] / n, l[2] / n]
+    };
+    let (mut faces, mut cells) = (Vec::new(), Vec::new());
+    for c in 0..tissue.n_cells() {
+        let ring: Vec<[f64; 4]> = tissue.cell_points(c).collect();
+        let n = ring.len();
+        let mean = ring.iter().fold([0.0; 2], |s, p| [s[0] + p[0] / n as f64, s[1] + p[1] / n as f64]);
+        // The periodic image of the cell nearest the box centre.
+        let shift = [
+            ((centre[0] - mean[0]) / bx.lx).round() * bx.lx - centre[0],
+            ((centre[1] - mean[1]) / bx.ly).round() * bx.ly - centre[1],
+        ];
+        let m = [mean[0] + shift[0], mean[1] + shift[1]];
+        if m[0].hypot(m[1]) > PATCH_RADIUS {
+            continue;
+        }
+        cells.push(c);
+        let top: Vec<[f64; 3]> = ring.iter().map(|p| [p[0] + shift[0], p[1] + shift[1], h0]).collect();
+        let bottom: Vec<[f64; 3]> = ring.iter().map(|p| [p[2] + shift[0], p[3] + shift[1], 0.0]).collect();
+        let polygon = |pts: &[[f64; 3]], fill: RGBColor| {
+            let projected: Vec<((i32, i32), f64)> = pts.iter().map(|&p| view.project(p)).collect();
+            let depth = projected.iter().map(|p| p.1).sum::<f64>() / projected.len() as f64;
+            Face { corners: projected.iter().map(|p| p.0).collect(), depth, fill: Some(fill), outline: true }
+        };
+        let basal_fill = side_color(n).mix_with(WHITE, 0.55);
+        faces.push(Face { depth: f64::NEG_INFINITY, ..polygon(&bottom, basal_fill) });
+        for k in 0..n {
+            let kn = (k + 1) % n;
+            let quad = [top[k], top[kn], bottom[kn], bottom[k]];
+            let mid = [0, 1, 2].map(|d| quad.iter().map(|p| p[d]).sum::<f64>() / 4.0);
+            let outline = polygon(&quad, WHITE);
+            let depth = outline.depth;
+            for i in 0..4 {
+                let (a, b) = (quad[i], quad[(i + 1) % 4]);
+                let (u, v) = ([0, 1, 2].map(|d| a[d] - mid[d]), [0, 1, 2].map(|d| b[d] - mid[d]));
+                let normal = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+                let len = (normal[0].powi(2) + normal[1].powi(2) + normal[2].powi(2)).sqrt().max(1e-300);
+                let lambert = ((normal[0] * light[0] + normal[1] * light[1] + normal[2] * light[2]) / len).abs();
+                let g = (95.0 + 140.0 * lambert) as u8;
+                let fill = RGBColor(g, g, (g as f64 * 1.04).min(255.0) as u8);
+                faces.push(Face { depth, outline: false, ..polygon(&[a, b, mid], fill) });
+            }
+            // Drawn right after its triangles (the sort is stable).
+            faces.push(Face { fill: None, ..outline });
+        }
+        faces.push(Face { depth: f64::INFINITY, ..polygon(&top, side_color(n)) });
+    }
+    // Far to near: basal polygons first, apical ones last.
+    faces.sort_by(|a, b| a.depth.total_cmp(&b.depth));
+    (faces, cells)
+}
+
+trait Mix {
+    fn mix_with(self, other: RGBColor, t: f64) -> RGBColor;
+}
+
+impl Mix for RGBColor {
+    fn mix_with(self, o: RGBColor, t: f64) -> RGBColor {
+        let m = |a: u8, b: u8| (a as f64 * (1.0 - t) + b as f64 * t).round() as u8;
+        RGBColor(m(self.0, o.0), m(self.1, o.1), m(self.2, o.2))
+    }
+}
+
+fn render(inputs: &Inputs) -> Result<Rendered> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let mut csv = String::from("panel,qa0,cells_shown,qa_mean_shown,qb_mean_shown\n");
+    let mut svg = String::new();
+    {
+        let (w, h) = (1200u32, 620u32);
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let (body, legend) = root.split_vertically(h - 40);
+        for (area, &q) in body.split_evenly((1, 2)).iter().zip(&QA0) {
+            let letter = "a";
+            let r = at(scenes, results, q).context("missing run")?;
+            let tissue = r.state.clone().into_tissue()?;
+            let (aw, ah) = area.dim_in_pixel();
+            let view = View::new(0.14 * aw as f64, (aw as f64 / 2.0, ah as f64 * 0.58));
+            let (faces, cells) = patch_faces(&tissue, &view);
+            for f in &faces {
+                if let Some(fill) = f.fill {
+                    // A thin stroke of the fill closes the hairline gaps between the triangles.
+                    area.draw(&Polygon::new(f.corners.clone(), fill.filled())).map_err(plot_error)?;
+                    if !f.outline {
+                        let mut edge = f.corners.clone();
+                        edge.push(f.corners[0]);
+                        area.draw(&PathElement::new(edge, fill.stroke_width(1))).map_err(plot_error)?;
+                    }
+                }
+                if f.outline {
+                    let mut outline = f.corners.clone();
+                    outline.push(f.corners[0]);
+                    area.draw(&PathElement::new(outline, RGBColor(40, 40, 40).stroke_width(1))).map_err(plot_error)?;
+                }
+            }
+            let title = format!("{letter}   3D cells, qₐ⁰ = {q} ({preset:?})");
+            area.draw(&Text::new(title, (20, 14), ("sans-serif", 20))).map_err(plot_error)?;
+            let g: Vec<_> = cells.iter().map(|&c| crate::geometry::measure_cell(&tissue, c)).collect();
+            let mean =
+                |f: &dyn Fn(&crate::geometry::CellGeometry) -> f64| g.iter().map(f).sum::<f64>() / g.len() as f64;
+            writeln!(
+                csv,
+                "{letter},{q},{},{},{}",
+                cells.len(),
+                mean(&|c| c.apical_shape_index()),
+                mean(&|c| c.basal_shape_index())
+            )?;
+        }
+        super::plot::side_legend(&legend).map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(Rendered::one(svg, csv))
+}
