@@ -13,7 +13,12 @@ use serde_json::json;
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "monolayer", version, about = "3D apicobasal vertex model of epithelial monolayers")]
+#[command(
+    name = "monolayer",
+    version = concat!(env!("CARGO_PKG_VERSION"), " (git ", env!("MONOLAYER_GIT_REV"), ")"),
+    about = "3D apicobasal vertex model of epithelial monolayers",
+    after_help = "Exit status: 0 success, 1 error, 2 bad command line, 3 a relaxation did not converge (FIRE out of its budget)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -92,6 +97,16 @@ enum Command {
         /// Parallel runs (results are identical to a serial run).
         #[arg(long, default_value_t = 2)]
         jobs: usize,
+        /// Print one JSON object per scene (file, key and the run's reduced observables).
+        #[arg(long, conflicts_with = "plan")]
+        json: bool,
+        /// Run one scene outside the cache and write its stages as a VTK time series into this
+        /// folder (frame_NNNNNN.vtu, trajectory.pvd).
+        #[arg(long, conflicts_with_all = ["plan", "force"])]
+        trajectory: Option<PathBuf>,
+        /// With --trajectory: a frame every this many Euler steps (and each stage's end).
+        #[arg(long, default_value_t = 1000, requires = "trajectory")]
+        every: u64,
     },
     /// List the runs figures need that the cache lacks, one self-contained line each, by level.
     Plan {
@@ -168,7 +183,7 @@ enum Command {
     },
     /// Compute and render a figure (`--list` shows them).
     Figure {
-        /// Figure ids, groups (`fig1` = Fig. 1 b–i) or `all`.
+        /// Figure ids, groups (`fig1` = Fig. 1 a–i) or `all`.
         ids: Vec<String>,
         /// List the figures, their runs per preset and last build; with an ID, that figure's
         /// scenes at the preset.
@@ -179,6 +194,9 @@ enum Command {
         /// Recompute cached runs.
         #[arg(long, conflicts_with = "cache_only")]
         force: bool,
+        /// Print one JSON object per figure (its SVG and tables) instead of text.
+        #[arg(long)]
+        json: bool,
     },
     /// Check the paper's claims 1–11 on a preset's runs and locate the 2D model's rigidity
     /// transition; writes `claims.md` and `claims.json` beside the preset's figures.
@@ -260,6 +278,9 @@ enum Command {
         /// With --trajectory: a frame every this many steps (and the first and last).
         #[arg(long, default_value_t = 1000)]
         every: u64,
+        /// Print the relaxation's report and the final energies as one JSON object.
+        #[arg(long)]
+        json: bool,
         /// Output state file.
         #[arg(short, long)]
         output: PathBuf,
@@ -366,9 +387,29 @@ fn quiet_on_closed_pipe() {
     }
 }
 
-fn main() -> Result<()> {
+/// Exit status when a relaxation did not converge (FIRE out of its budget), so that scripts can
+/// tell it from other errors (1) and from a bad command line (2, clap's).
+const EXIT_NOT_CONVERGED: u8 = 3;
+
+fn main() -> std::process::ExitCode {
     quiet_on_closed_pipe();
-    match Cli::parse().command {
+    match run(Cli::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("Error: {e:?}");
+            let not_converged = e.chain().any(|c| {
+                matches!(
+                    c.downcast_ref::<monolayer::error::DynamicsError>(),
+                    Some(monolayer::error::DynamicsError::NotConverged { .. })
+                )
+            });
+            std::process::ExitCode::from(if not_converged { EXIT_NOT_CONVERGED } else { 1 })
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
         Command::Honeycomb { nx, ny, h0, jitter, seed, output } => {
             let spec = HoneycombSpec { nx, ny, h0, jitter, seed };
             let t = honeycomb(&spec)?;
@@ -417,10 +458,37 @@ fn main() -> Result<()> {
                 start.elapsed().as_secs_f64()
             );
         }
-        Command::Run { scenes, scene, cache, force, jobs, .. } => {
+        Command::Run { scenes, scene, cache, force, jobs, json, trajectory, every, .. } => {
             let files: Vec<PathBuf> = scenes.into_iter().chain(scene).collect();
             if files.is_empty() {
                 bail!("no scene given: pass scene files (or --scene FILE), or --plan FILE --index I");
+            }
+            if let Some(dir) = trajectory {
+                let [path] = files.as_slice() else {
+                    bail!("--trajectory records one scene; {} were given", files.len());
+                };
+                let text =
+                    std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
+                let scene = monolayer::scene::Scene::from_toml(&text)
+                    .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
+                let cache = monolayer::cache::RunCache::new(cache);
+                let tissue = cache.tissue(&scene.tissue, false)?;
+                let params = (!scene.model.ape_2d).then(|| scene.model.params());
+                let key = monolayer::cache::RunCache::key(&scene);
+                let prov = Provenance::new("run --trajectory", json!({"scene": scene, "key": key})).to_json();
+                let mut frames = monolayer::vtk::Trajectory::new(&dir, every, params, prov)?;
+                let r = scene.run_from(tissue, &mut frames)?;
+                let n = frames.finish()?;
+                eprintln!("{n} frames; wrote {}", dir.join("trajectory.pvd").display());
+                println!(
+                    "{}  key {key}  q_a {:.6}  q_b {:.6}  w {:.10}  T1s {}",
+                    path.display(),
+                    r.shape.qa.mean,
+                    r.shape.qb.mean,
+                    r.energy,
+                    r.t1_count
+                );
+                return Ok(());
             }
             let mut parsed = Vec::new();
             for p in &files {
@@ -434,6 +502,22 @@ fn main() -> Result<()> {
             let results = cache.run_all(&parsed, checked_jobs(jobs)?, force, &|| bar.inc(1))?;
             bar.finish_and_clear();
             for ((path, scene), r) in files.iter().zip(&parsed).zip(&results) {
+                if json {
+                    let out = json!({
+                        "scene": path.display().to_string(),
+                        "key": monolayer::cache::RunCache::key(scene),
+                        "shape": r.shape,
+                        "energy": r.energy,
+                        "energies": r.energies,
+                        "t1_count": r.t1_count,
+                        "four_fold": r.four_fold,
+                        "self_overlapping": r.self_overlapping,
+                        "stages": r.stages,
+                        "measurement": r.measurement,
+                    });
+                    println!("{}", serde_json::to_string(&out)?);
+                    continue;
+                }
                 println!(
                     "{}  key {}  q_a {:.6} ± {:.6}  q_b {:.6} ± {:.6}  ρ {:.4}  w {:.10}  T1s {}",
                     path.display(),
@@ -583,7 +667,7 @@ fn main() -> Result<()> {
             println!("group all: the paper's figures (not the cost study)");
             println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
         }
-        Command::Figure { ids, build: BuildArgs { preset, cache, output, jobs, cache_only }, force, .. } => {
+        Command::Figure { ids, build: BuildArgs { preset, cache, output, jobs, cache_only }, force, json, .. } => {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             let defs = figure_defs(&ids)?;
             let cache = monolayer::cache::RunCache::new(cache);
@@ -603,7 +687,13 @@ fn main() -> Result<()> {
                 let (svg, tables) =
                     monolayer::figures::make_figure(def, preset, &cache, runs, &output, &|| bar.inc(1))?;
                 let tables: Vec<String> = tables.iter().map(|p| p.display().to_string()).collect();
-                bar.suspend(|| println!("wrote {} and {}", svg.display(), tables.join(", ")));
+                if json {
+                    let line =
+                        json!({"figure": def.id, "preset": preset, "svg": svg.display().to_string(), "tables": tables});
+                    bar.suspend(|| println!("{line}"));
+                } else {
+                    bar.suspend(|| println!("wrote {} and {}", svg.display(), tables.join(", ")));
+                }
             }
             bar.finish_and_clear();
         }
@@ -691,7 +781,19 @@ fn main() -> Result<()> {
             monolayer::io_util::write_atomic(&output, doc.as_bytes())?;
             eprintln!("{} cells; wrote {}", tissue.n_cells(), output.display());
         }
-        Command::Relax { state, params, integrator, dt, t, ftol, max_steps, trajectory, every, output } => {
+        Command::Relax {
+            state,
+            params,
+            integrator,
+            dt,
+            t,
+            ftol,
+            max_steps,
+            trajectory,
+            every,
+            json: as_json,
+            output,
+        } => {
             let mut tissue = load_state(&state)?;
             let (model_params, mut model) = params.model(tissue.h0())?;
             if trajectory.is_some() && every == 0 {
@@ -710,18 +812,18 @@ fn main() -> Result<()> {
                                 json!({"input": state.display().to_string(), "model": params.json(), "dt": dt, "t": t}),
                             )
                             .to_json();
-                            let mut frames =
-                                Trajectory { dir, provenance: prov, params: model_params, steps: Vec::new() };
+                            let mut frames = monolayer::vtk::Trajectory::new(dir, every, Some(model_params), prov)?;
                             let mut stepper = dynamics::EulerStepper::new(&mut tissue, &mut model, &s, &mut NoHook)?;
-                            frames.write(&tissue, 0, 0.0)?;
+                            frames.frame(&tissue, 0, 0.0)?;
                             for i in 1..=s.steps() {
                                 stepper.step(&mut tissue, &mut model, &mut NoHook)?;
                                 bar.observe(i, stepper.time(), stepper.evaluation());
                                 if i % every == 0 || i == s.steps() {
-                                    frames.write(&tissue, i, stepper.time())?;
+                                    frames.frame(&tissue, i, stepper.time())?;
                                 }
                             }
-                            eprintln!("{} frames; wrote {}", frames.steps.len(), dir.join("trajectory.pvd").display());
+                            let n = frames.finish()?;
+                            eprintln!("{n} frames; wrote {}", dir.join("trajectory.pvd").display());
                             stepper.report(&model)
                         }
                     };
@@ -754,31 +856,28 @@ fn main() -> Result<()> {
                 output.display()
             );
             let eval = model.evaluation(&tissue);
-            print_energy(&tissue, &model, &eval, false)?;
+            if as_json {
+                let shape = ShapeSummary::of(&tissue);
+                let energies: serde_json::Map<String, serde_json::Value> =
+                    model.reported_energies(&eval).into_iter().map(|(k, v)| (k, json!(v))).collect();
+                let out = json!({
+                    "output": output.display().to_string(),
+                    "report": report,
+                    "energies": energies,
+                    "total": eval.reported,
+                    "shape": shape,
+                    "max_force": eval.max_force(),
+                });
+                println!("{}", serde_json::to_string(&out)?);
+                if !eval.reported.is_finite() {
+                    bail!("the energy is not finite");
+                }
+            } else {
+                print_energy(&tissue, &model, &eval, false)?;
+            }
         }
     }
     Ok(())
-}
-
-/// A relaxation written as a VTK time series: one `.vtu` per frame and a `.pvd` that lists them,
-/// rewritten after every frame so that an interrupted run leaves a valid series.
-struct Trajectory<'a> {
-    dir: &'a std::path::Path,
-    provenance: serde_json::Value,
-    params: MonolayerParams,
-    steps: Vec<(f64, String)>,
-}
-
-impl Trajectory<'_> {
-    fn write(&mut self, tissue: &Tissue, step: u64, t: f64) -> Result<()> {
-        let name = format!("frame_{step:08}.vtu");
-        let mut prov = self.provenance.clone();
-        prov["frame"] = json!({"step": step, "t": t});
-        let doc = monolayer::vtk::vtu(tissue, Some(&self.params), &prov);
-        monolayer::io_util::write_atomic(&self.dir.join(&name), doc.as_bytes())?;
-        self.steps.push((t, name));
-        monolayer::io_util::write_atomic(&self.dir.join("trajectory.pvd"), monolayer::vtk::pvd(&self.steps).as_bytes())
-    }
 }
 
 /// The figures named by ids and groups, each once, in the order given.

@@ -415,11 +415,14 @@ impl Scene {
         let mut model = self.model.build(tissue.h0())?;
         let mut reports = Vec::new();
         let (mut t1_count, mut four_fold) = (0, 0);
-        for st in &self.stages {
+        for (k, st) in self.stages.iter().enumerate() {
             let report = match st.integrator {
                 Integrator::Euler { dt, time } => {
                     let start = tissue.clone();
+                    let mut attempt = 0;
                     let ((r, dynamics), _) = with_halvings(dt, st.halvings, |dt| {
+                        observer.stage_started(k, attempt);
+                        attempt += 1;
                         tissue = start.clone();
                         let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
                         let mut dynamics = st.t1.map(|t1| TissueDynamics::new(Some(t1), None, self.seed));
@@ -448,6 +451,7 @@ impl Scene {
                     r
                 }
                 Integrator::Fire { .. } => {
+                    observer.stage_started(k, 0);
                     // Fixed-topology minimisation that handles closing edges (see relax_fixed).
                     let r = match crate::protocols::mechanics::relax_fixed(
                         &mut tissue,
@@ -476,6 +480,7 @@ impl Scene {
             if prism {
                 tissue.make_prismatic();
             }
+            observer.stage_ended(k, &tissue);
             reports.push(report);
         }
         let measurement = match &self.protocol {

@@ -15,6 +15,7 @@
 //! readers that keep one block per cell shape (meshio) need each shape's cells contiguous. Cell
 //! data: see [`CELL_DATA`].
 
+use crate::dynamics::Observer;
 use crate::geometry::measure_cell;
 use crate::observables::polygon_self_intersects;
 use crate::state::Tissue;
@@ -178,6 +179,120 @@ fn xml_attribute(v: &str) -> String {
     v.replace('&', "&amp;").replace('"', "&quot;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
+/// A run written as a VTK time series in a folder: `frame_NNNNNN.vtu`, one every `every` Euler
+/// steps (and the state each stage hands on), and `trajectory.pvd` listing them, rewritten after
+/// every frame so that an interrupted run leaves a valid series. The `.pvd`'s timestep is the
+/// frame's number; each frame's provenance comment gives its stage, step and time.
+///
+/// As an [`Observer`] of a scene it follows the scene's stages: an attempt of a stage that the
+/// stability guard stopped is discarded (its frames are deleted) when the stage restarts at a
+/// smaller Δt.
+#[derive(Debug)]
+pub struct Trajectory {
+    dir: std::path::PathBuf,
+    every: u64,
+    params: Option<MonolayerParams>,
+    provenance: serde_json::Value,
+    frames: Vec<(f64, String)>,
+    stage: usize,
+    stage_first_frame: usize,
+    /// Whether the newest frame shows the current state (nothing moved since).
+    current: bool,
+    written: u64,
+    error: Option<anyhow::Error>,
+}
+
+impl Trajectory {
+    /// A writer into `dir` (created), a frame every `every` steps (at least 1).
+    pub fn new(
+        dir: &std::path::Path,
+        every: u64,
+        params: Option<MonolayerParams>,
+        provenance: serde_json::Value,
+    ) -> anyhow::Result<Self> {
+        if every == 0 {
+            anyhow::bail!("every = 0 is out of range: a frame every N >= 1 steps");
+        }
+        std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("creating {}: {e}", dir.display()))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            every,
+            params,
+            provenance,
+            frames: Vec::new(),
+            stage: 0,
+            stage_first_frame: 0,
+            current: false,
+            written: 0,
+            error: None,
+        })
+    }
+
+    /// Writes a frame of `tissue` at step `step` and time `t` of the current stage.
+    pub fn frame(&mut self, tissue: &Tissue, step: u64, t: f64) -> anyhow::Result<()> {
+        self.write(tissue, serde_json::json!({"stage": self.stage, "step": step, "t": t}))
+    }
+
+    fn write(&mut self, tissue: &Tissue, frame: serde_json::Value) -> anyhow::Result<()> {
+        let name = format!("frame_{:06}.vtu", self.written);
+        let mut prov = self.provenance.clone();
+        prov["frame"] = frame;
+        let doc = vtu(tissue, self.params.as_ref(), &prov);
+        crate::io_util::write_atomic(&self.dir.join(&name), doc.as_bytes())?;
+        self.written += 1;
+        self.frames.push((self.frames.len() as f64, name));
+        self.current = true;
+        crate::io_util::write_atomic(&self.dir.join("trajectory.pvd"), pvd(&self.frames).as_bytes())
+    }
+
+    /// The frames written, or the first error met while writing them as an observer.
+    pub fn finish(self) -> anyhow::Result<usize> {
+        match self.error {
+            Some(e) => Err(e),
+            None => Ok(self.frames.len()),
+        }
+    }
+
+    fn record(&mut self, result: anyhow::Result<()>) {
+        if let (Err(e), None) = (result, &self.error) {
+            self.error = Some(e);
+        }
+    }
+}
+
+impl Observer for Trajectory {
+    fn observe(&mut self, _: u64, _: f64, _: &crate::terms::Evaluation) {}
+
+    fn observe_tissue(&mut self, step: u64, t: f64, tissue: &Tissue) {
+        self.current = false;
+        if step.is_multiple_of(self.every) && self.error.is_none() {
+            let r = self.frame(tissue, step, t);
+            self.record(r);
+        }
+    }
+
+    fn stage_started(&mut self, stage: usize, attempt: u32) {
+        if attempt > 0 {
+            for (_, name) in self.frames.drain(self.stage_first_frame..) {
+                let _ = std::fs::remove_file(self.dir.join(name));
+            }
+            let r = crate::io_util::write_atomic(&self.dir.join("trajectory.pvd"), pvd(&self.frames).as_bytes());
+            self.record(r);
+        } else {
+            self.stage_first_frame = self.frames.len();
+        }
+        self.stage = stage;
+        self.current = false;
+    }
+
+    fn stage_ended(&mut self, _: usize, tissue: &Tissue) {
+        if !self.current && self.error.is_none() {
+            let r = self.write(tissue, serde_json::json!({"stage": self.stage, "end_of_stage": true}));
+            self.record(r);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,6 +313,34 @@ mod tests {
         assert_eq!(faces[0], 26.0);
         assert_eq!(section(&doc, "faceoffsets").len(), 16);
         assert!(section(&doc, "volume").iter().all(|v| (v - 1.0).abs() < 0.1));
+    }
+
+    /// A stage restarted at a smaller Δt discards its earlier attempt's frames; a stage's end is
+    /// written once (not again when its last step was a frame).
+    #[test]
+    fn a_restarted_stage_replaces_its_frames() {
+        let t = honeycomb(&HoneycombSpec { nx: 4, ny: 4, h0: 1.5, jitter: 0.05, seed: 1 }).unwrap();
+        let dir = std::env::temp_dir().join(format!("monolayer-vtk-{}", std::process::id()));
+        let mut w = Trajectory::new(&dir, 2, None, serde_json::json!({})).unwrap();
+        w.stage_started(0, 0);
+        for step in 0..5 {
+            w.observe_tissue(step, step as f64, &t);
+        }
+        assert_eq!(w.frames.len(), 3);
+        w.stage_started(0, 1);
+        assert!(w.frames.is_empty() && !dir.join("frame_000000.vtu").exists());
+        for step in 0..3 {
+            w.observe_tissue(step, step as f64, &t);
+        }
+        w.stage_ended(0, &t);
+        w.stage_started(1, 0);
+        w.stage_ended(1, &t);
+        let names: Vec<&str> = w.frames.iter().map(|f| f.1.as_str()).collect();
+        assert_eq!(names, ["frame_000003.vtu", "frame_000004.vtu", "frame_000005.vtu"]);
+        assert_eq!(w.finish().unwrap(), 3);
+        let pvd = std::fs::read_to_string(dir.join("trajectory.pvd")).unwrap();
+        assert_eq!(pvd.matches("<DataSet").count(), 3);
+        std::fs::remove_dir_all(dir).unwrap();
     }
 
     fn section(doc: &str, name: &str) -> Vec<f64> {

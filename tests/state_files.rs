@@ -331,9 +331,48 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
     ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let pvd = std::fs::read_to_string(dir.join("trajectory.pvd")).unwrap();
-    for frame in ["frame_00000000.vtu", "frame_00000020.vtu", "frame_00000040.vtu", "frame_00000050.vtu"] {
-        assert!(pvd.contains(frame) && dir.join(frame).is_file(), "{frame}: {pvd}");
+    for (k, step) in [0, 20, 40, 50].iter().enumerate() {
+        let frame = format!("frame_{k:06}.vtu");
+        assert!(pvd.contains(&frame), "{frame}: {pvd}");
+        let text = std::fs::read_to_string(dir.join(&frame)).unwrap();
+        assert!(text.contains(&format!("\"step\": {step}")), "{frame}");
     }
+    assert!(!dir.join("frame_000004.vtu").exists());
+    // A scene's stages: Euler frames every 20 steps, then the FIRE stage's end; the run equals the
+    // cached one.
+    let two = tmp("two-stages.toml");
+    std::fs::write(
+        &two,
+        "seed = 1\n[tissue]\nkind = \"honeycomb\"\nnx = 4\nny = 4\nh0 = 1.5\njitter = 0.05\nseed = 1\n[model]\nqa0 = 3.8\n\
+         [[stages]]\nintegrator = { kind = \"euler\", dt = 1e-3, time = 0.05 }\n\
+         [[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\n",
+    )
+    .unwrap();
+    let scene_dir = tmp("scene-trajectory");
+    let r = run(&[
+        "run",
+        two.to_str().unwrap(),
+        "--cache",
+        c,
+        "--trajectory",
+        scene_dir.to_str().unwrap(),
+        "--every",
+        "20",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let traced = String::from_utf8_lossy(&r.stdout).to_string();
+    let pvd = std::fs::read_to_string(scene_dir.join("trajectory.pvd")).unwrap();
+    assert_eq!(
+        pvd.matches("<DataSet").count(),
+        5,
+        "steps 0, 20, 40, the Euler stage's end, the FIRE stage's end: {pvd}"
+    );
+    let last = std::fs::read_to_string(scene_dir.join("frame_000004.vtu")).unwrap();
+    assert!(last.contains("\"end_of_stage\": true") && last.contains("\"stage\": 1"));
+    let cached = run(&["run", two.to_str().unwrap(), "--cache", c]);
+    let cached = String::from_utf8_lossy(&cached.stdout).to_string();
+    let energy = |s: &str| s.split("  w ").nth(1).unwrap().split_whitespace().next().unwrap().to_string();
+    assert_eq!(energy(&traced), energy(&cached), "{traced} against {cached}");
     let r = run(&[
         "relax",
         state.to_str().unwrap(),
@@ -345,4 +384,65 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
         n,
     ]);
     assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("--integrator euler"));
+}
+
+/// Machine-readable results and exit status: `--version` names the git revision; `relax`, `run`
+/// and `figure` print JSON with `--json`; a FIRE relaxation out of its budget exits with 3, a bad
+/// file with 1, a bad command line with 2.
+#[test]
+fn cli_json_results_and_exit_status() {
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let run = |args: &[&str]| Command::new(exe).args(args).output().unwrap();
+    let version = run(&["--version"]);
+    let version = String::from_utf8_lossy(&version.stdout).to_string();
+    assert!(version.contains(env!("CARGO_PKG_VERSION")) && version.contains("(git "), "{version}");
+    let state = cli_honeycomb("hc-json.json");
+    let out = tmp("relaxed-json.json");
+    let (s, o) = (state.to_str().unwrap(), out.to_str().unwrap());
+    let r = run(&["relax", s, "--integrator", "fire", "--qa0", "3.8", "--json", "-o", o]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    assert_eq!(v["report"]["integrator"], "fire");
+    assert!(v["energies"]["lateral"].as_f64().unwrap() > 0.0 && v["max_force"].as_f64().unwrap() < 1e-7, "{v}");
+    let r = run(&[
+        "relax",
+        s,
+        "--integrator",
+        "fire",
+        "--qa0",
+        "3.8",
+        "--max-steps",
+        "3",
+        "-o",
+        tmp("never-json.json").to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(3), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(!tmp("never-json.json").exists());
+    assert_eq!(run(&["energy", tmp("does-not-exist.json").to_str().unwrap()]).status.code(), Some(1));
+    assert_eq!(run(&["relax", s, "--no-such-flag"]).status.code(), Some(2));
+    // `run --json`: one object per scene.
+    let scene = tmp("json.toml");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/honeycomb-relax.toml"), &scene).unwrap();
+    let cache = tmp("json-cache");
+    let r = run(&["run", scene.to_str().unwrap(), "--cache", cache.to_str().unwrap(), "--json"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    assert!(v["key"].as_str().unwrap().len() == 16 && v["shape"]["qa"]["mean"].as_f64().is_some(), "{v}");
+    // `figure --json`: one object per figure, naming its files.
+    let dir = tmp("json-figures");
+    let r = run(&[
+        "figure",
+        "figS10",
+        "--preset",
+        "smoke",
+        "--cache",
+        cache.to_str().unwrap(),
+        "-o",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    assert_eq!(v["figure"], "figS10");
+    assert!(std::path::Path::new(v["tables"][0].as_str().unwrap()).is_file(), "{v}");
 }

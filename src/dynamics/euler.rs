@@ -225,9 +225,11 @@ pub fn euler(
     observer: &mut dyn Observer,
 ) -> Result<RelaxReport, DynamicsError> {
     let mut stepper = EulerStepper::new(tissue, model, settings, hook)?;
+    observer.observe_tissue(0, 0.0, tissue);
     for _ in 0..settings.steps() {
         stepper.step(tissue, model, hook)?;
         observer.observe(stepper.steps(), stepper.time(), stepper.evaluation());
+        observer.observe_tissue(stepper.steps(), stepper.time(), tissue);
     }
     Ok(stepper.report(model))
 }

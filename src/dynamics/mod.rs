@@ -113,6 +113,23 @@ impl<H: StepHook> StepHook for Prismatic<H> {
 pub trait Observer {
     /// Called every step with the step index, time and the fresh evaluation.
     fn observe(&mut self, step: u64, t: f64, eval: &Evaluation);
+
+    /// Called by Euler runs with the tissue: at step 0 before the first step, then after every
+    /// step (after [`Observer::observe`]). Default: nothing.
+    fn observe_tissue(&mut self, step: u64, t: f64, tissue: &Tissue) {
+        let _ = (step, t, tissue);
+    }
+
+    /// Called by a scene when attempt `attempt` (0, then one per Δt halving) of its stage
+    /// `stage` starts: what an observer kept from an earlier attempt of the stage is void.
+    fn stage_started(&mut self, stage: usize, attempt: u32) {
+        let _ = (stage, attempt);
+    }
+
+    /// Called by a scene when its stage `stage` has ended, with the tissue it hands on.
+    fn stage_ended(&mut self, stage: usize, tissue: &Tissue) {
+        let _ = (stage, tissue);
+    }
 }
 
 /// The observer that ignores everything.
