@@ -261,34 +261,30 @@ pub fn xy_panel<DB: DrawingBackend>(
     builder.caption(title, ("sans-serif", 20)).margin(12).x_label_area_size(46).y_label_area_size(70);
     let x_span = (x_range.1 - x_range.0).abs();
     let x_tick = move |v: &f64| tick(if v.abs() < 1e-9 * x_span { 0.0 } else { *v });
+    // The same mesh on either kind of y axis (their chart types differ).
+    macro_rules! mesh {
+        ($chart:expr, $y_tick:expr) => {
+            $chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc(x_desc)
+                .y_desc(y_desc)
+                .x_label_formatter(&x_tick)
+                .y_label_formatter($y_tick)
+                .label_style(("sans-serif", 15))
+                .axis_desc_style(("sans-serif", 17))
+                .draw()?
+        };
+    }
     if axes.log_y {
         let mut chart = builder.build_cartesian_2d(x_range.0..x_range.1, (y_range.0..y_range.1).log_scale())?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(x_desc)
-            .y_desc(y_desc)
-            .x_label_formatter(&x_tick)
-            .y_label_formatter(&|v: &f64| tick(*v))
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 17))
-            .draw()?;
+        mesh!(chart, &|v: &f64| tick(*v));
         draw_curves(&mut chart, axes, curves)
     } else {
         let mut chart = builder.build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
         // A tick meant to be 0 arrives as rounding noise (−2.2e-16): snap it.
         let span = (y_range.1 - y_range.0).abs();
-        let y_tick = move |v: &f64| tick(if v.abs() < 1e-9 * span { 0.0 } else { *v });
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(x_desc)
-            .y_desc(y_desc)
-            .x_label_formatter(&x_tick)
-            .y_label_formatter(&y_tick)
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 17))
-            .draw()?;
+        mesh!(chart, &move |v: &f64| tick(if v.abs() < 1e-9 * span { 0.0 } else { *v }));
         draw_curves(&mut chart, axes, curves)
     }
 }
