@@ -106,6 +106,37 @@ fn alpha0() -> f64 {
     SmallAngleRepulsion::default().alpha0()
 }
 
+/// The most Δt halvings a stage may ask for.
+pub const MAX_HALVINGS: u32 = 20;
+
+impl AngleSpec {
+    /// Checks the ranges, naming the field (`model.small_angle.…`).
+    pub fn validate(&self) -> Result<(), StateError> {
+        if !(self.k_alpha.is_finite() && self.k_alpha >= 0.0) {
+            return Err(StateError::OutOfRange {
+                field: "model.small_angle.k_alpha",
+                value: self.k_alpha,
+                allowed: "a finite number >= 0",
+            });
+        }
+        if !(self.alpha0.is_finite() && self.alpha0 > 0.0 && self.alpha0 < std::f64::consts::PI) {
+            return Err(StateError::OutOfRange {
+                field: "model.small_angle.alpha0",
+                value: self.alpha0,
+                allowed: "an angle in (0, π) radians",
+            });
+        }
+        if !(self.min_edge.is_finite() && self.min_edge >= 0.0) {
+            return Err(StateError::OutOfRange {
+                field: "model.small_angle.min_edge",
+                value: self.min_edge,
+                allowed: "a finite length >= 0",
+            });
+        }
+        Ok(())
+    }
+}
+
 impl Default for AngleSpec {
     /// The paper's k_α = 1, α0 = 0.05, with corners inactive below the T1 threshold.
     fn default() -> Self {
@@ -372,7 +403,20 @@ impl Scene {
                 }
             }
         }
+        if let Some(a) = &self.model.small_angle {
+            a.validate()?;
+        }
         for st in &self.stages {
+            if let Some(t1) = &st.t1 {
+                t1.validate()?;
+            }
+            if st.halvings > MAX_HALVINGS {
+                return Err(StateError::OutOfRange {
+                    field: "stages.halvings",
+                    value: st.halvings as f64,
+                    allowed: "0 to 20 (Δt / 2^20 is below any useful step)",
+                });
+            }
             match st.integrator {
                 Integrator::Euler { dt, time } => {
                     EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?

@@ -184,3 +184,41 @@ fn mechanics_scenes_start_from_a_cached_end_state() {
     bad.protocol = None;
     assert!(bad.validate().unwrap_err().to_string().contains("stages"));
 }
+
+/// Nested tables are checked like the top level: an unknown field in a disorder tissue table, in
+/// a stage's T1 settings or in the small-angle parameters is refused with its name, and every
+/// T1, small-angle and disorder parameter out of range is refused naming its field.
+#[test]
+fn nested_tables_refuse_unknown_fields_and_bad_values() {
+    let disorder = "[tissue]\nkind = \"disorder\"\nnx = 12\nny = 12\nh0 = 1.5\nsigma = 0.35\ntau = 1.0\nkv = 100.0\n\
+                    time = 10.0\ndt = 1e-3\nseed = 1\nt1 = { threshold = 0.01, t4 = 0.02, split = 0.001 }\n";
+    let stage = "[[stages]]\nintegrator = { kind = \"euler\", dt = 1e-3, time = 1.0 }\n";
+    let model = "[model]\nqa0 = 3.8\n";
+    let scene = |tissue: &str, model: &str, stage: &str| format!("seed = 1\n{tissue}{model}{stage}");
+    assert!(Scene::from_toml(&scene(disorder, model, stage)).is_ok());
+    for (text, want) in [
+        (scene(&disorder.replace("seed = 1\n", "seed = 1\nsigmaa = 0.4\n"), model, stage), "sigmaa"),
+        (scene(&disorder.replace("split = 0.001", "split = 0.001, spilt = 2"), model, stage), "spilt"),
+        (scene(disorder, "[model]\nqa0 = 3.8\nsmall_angle = { k_alpha = 1.0, alpha_0 = 0.05 }\n", stage), "alpha_0"),
+        (scene(&disorder.replace("kv = 100.0", "kv = -1.0"), model, stage), "kv = -1 is out of range"),
+        (scene(&disorder.replace("threshold = 0.01", "threshold = nan"), model, stage), "t1.threshold = NaN"),
+        (scene(&disorder.replace("t4 = 0.02", "t4 = -1.0"), model, stage), "t1.t4 = -1 is out of range"),
+        (scene(&disorder.replace("split = 0.001", "split = 0.05"), model, stage), "t1.split = 0.05 is out of range"),
+        (
+            scene(disorder, "[model]\nqa0 = 3.8\nsmall_angle = { alpha0 = 4.0 }\n", stage),
+            "model.small_angle.alpha0 = 4 is out of range",
+        ),
+        (
+            scene(disorder, "[model]\nqa0 = 3.8\nsmall_angle = { k_alpha = -1.0 }\n", stage),
+            "model.small_angle.k_alpha = -1 is out of range",
+        ),
+        (
+            scene(disorder, model, &format!("{stage}t1 = {{ threshold = 0.01, t4 = 0.02, split = -1.0 }}\n")),
+            "t1.split = -1 is out of range",
+        ),
+        (scene(disorder, model, &format!("{stage}halvings = 99\n")), "stages.halvings = 99 is out of range"),
+    ] {
+        let msg = format!("{:#}", Scene::from_toml(&text).unwrap_err());
+        assert!(msg.contains(want), "{want}: {msg}\n{text}");
+    }
+}

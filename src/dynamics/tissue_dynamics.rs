@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 /// T1 parameters (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct T1Settings {
     /// Merge a junction when `ℓ = (l_a + l_b)/2` falls below this and decreased since the
     /// previous step (default 0.01).
@@ -23,6 +24,27 @@ pub struct T1Settings {
 impl Default for T1Settings {
     fn default() -> Self {
         Self { threshold: 0.01, t4: 0.02, split: 0.001 }
+    }
+}
+
+impl T1Settings {
+    /// Checks the ranges, naming the field (`t1.threshold`, `t1.t4`, `t1.split`).
+    pub fn validate(&self) -> Result<(), crate::error::StateError> {
+        use crate::error::StateError::OutOfRange;
+        if !(self.threshold.is_finite() && self.threshold > 0.0) {
+            return Err(OutOfRange { field: "t1.threshold", value: self.threshold, allowed: "a finite length > 0" });
+        }
+        if !(self.t4.is_finite() && self.t4 >= 0.0) {
+            return Err(OutOfRange { field: "t1.t4", value: self.t4, allowed: "a finite time >= 0" });
+        }
+        if !(self.split.is_finite() && self.split > 0.0 && self.split < self.threshold) {
+            return Err(OutOfRange {
+                field: "t1.split",
+                value: self.split,
+                allowed: "a finite length > 0 and below t1.threshold (else the new junction merges again at once)",
+            });
+        }
+        Ok(())
     }
 }
 

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 /// Disorder generation: from the regular honeycomb, lateral tension and volume elasticity
 /// (`k_p = 0`), OU line tensions of strength σ, T1s on, Euler for `time`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DisorderSpec {
     /// Cells along x.
     pub nx: usize,
@@ -61,6 +62,14 @@ impl DisorderSpec {
         if !(self.tau.is_finite() && self.tau > 0.0) {
             return Err(OutOfRange { field: "tau", value: self.tau, allowed: "a finite number > 0" });
         }
+        if !(self.kv.is_finite() && self.kv > 0.0) {
+            return Err(OutOfRange {
+                field: "kv",
+                value: self.kv,
+                allowed: "a finite number > 0 (the volume term keeps cells from collapsing)",
+            });
+        }
+        self.t1.validate()?;
         HoneycombSpec::regular(self.nx, self.ny, self.h0).validate()?;
         EulerSettings { dt: self.dt, time: self.time, guard: StabilityGuard::default() }.validate()
     }
