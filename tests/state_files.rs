@@ -446,3 +446,21 @@ fn cli_json_results_and_exit_status() {
     assert_eq!(v["figure"], "figS10");
     assert!(std::path::Path::new(v["tables"][0].as_str().unwrap()).is_file(), "{v}");
 }
+
+/// Tissue heights far outside the model's regime are refused where they enter, naming `h0`: in a
+/// state file and on the command line, not as a jitter error or a failure far downstream.
+#[test]
+fn extreme_heights_are_refused_naming_h0() {
+    for h0 in [1e-300, 1e300, 0.0, -1.0] {
+        let mut f = valid();
+        f.h0 = h0;
+        let msg = error_of(&f);
+        assert!(msg.contains("h0 =") && msg.contains("between 0.001 and 1000"), "{h0}: {msg}");
+    }
+    let exe = env!("CARGO_BIN_EXE_monolayer");
+    let out = tmp("never-h0.json");
+    let r = Command::new(exe).args(["honeycomb", "--h0", "1e308", "-o", out.to_str().unwrap()]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && stderr.contains("h0 = ") && !stderr.contains("jitter"), "{stderr}");
+    assert!(!out.exists());
+}

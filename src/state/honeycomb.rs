@@ -40,7 +40,7 @@ impl HoneycombSpec {
 pub const MAX_CELLS: usize = 1 << 20;
 
 impl HoneycombSpec {
-    /// Checks every field: nx ≥ 3, ny even ≥ 4, nx·ny ≤ [`MAX_CELLS`], h0 finite > 0,
+    /// Checks every field: nx ≥ 3, ny even ≥ 4, nx·ny ≤ [`MAX_CELLS`], h0 in [`super::H0_RANGE`],
     /// 0 ≤ jitter < l0/4. Nothing is allocated before this passes.
     pub fn validate(&self) -> Result<(), StateError> {
         let HoneycombSpec { nx, ny, h0, jitter, .. } = *self;
@@ -57,9 +57,7 @@ impl HoneycombSpec {
                 allowed: "at most 2^20 = 1048576 cells",
             });
         }
-        if !(h0.is_finite() && h0 > 0.0) {
-            return Err(StateError::OutOfRange { field: "h0", value: h0, allowed: "a finite number > 0" });
-        }
+        super::tissue::check_h0("h0", h0)?;
         let l0 = hexagon_edge(h0);
         if !(jitter.is_finite() && (0.0..0.25 * l0).contains(&jitter)) {
             return Err(StateError::OutOfRange { field: "jitter", value: jitter, allowed: "0 <= jitter < l0/4" });

@@ -35,7 +35,7 @@ impl Tissue {
     /// three columns, every junction shared by exactly two cells, rings
     /// counter-clockwise on both sides, and `h0 > 0`, box sides `> 0`, every coordinate finite.
     pub fn new(bx: PeriodicBox, h0: f64, columns: Vec<[f64; 4]>, cells: Vec<Vec<u32>>) -> Result<Self, StateError> {
-        positive_finite("h0", h0)?;
+        check_h0("h0", h0)?;
         positive_finite("box[0] (Lx)", bx.lx)?;
         positive_finite("box[1] (Ly)", bx.ly)?;
         if let Some(v) = columns.iter().flatten().find(|v| !v.is_finite()) {
@@ -174,7 +174,7 @@ impl Tissue {
 
     /// Changes the tissue height to `h0` (the planes move; in-plane points stay).
     pub fn set_h0(&mut self, h0: f64) -> Result<(), StateError> {
-        positive_finite("h0", h0)?;
+        check_h0("h0", h0)?;
         self.h0 = h0;
         Ok(())
     }
@@ -283,6 +283,20 @@ impl Tissue {
     /// Signed (shoelace) apical area of cell `c`.
     pub fn apical_area(&self, c: usize) -> f64 {
         crate::geometry::shoelace(self.cell_points(c).map(|p| [p[0], p[1]]))
+    }
+}
+
+/// The tissue heights the suite accepts, `[10⁻³, 10³]`: cells have unit volume, so their area is
+/// `1/h0`, and beyond these bounds a cell is a needle or a sheet a million times wider than tall,
+/// far outside the model's regime (the paper uses 1 to 2), where lengths lose their digits.
+pub const H0_RANGE: (f64, f64) = (1e-3, 1e3);
+
+/// Checks a tissue height against [`H0_RANGE`], naming `field`.
+pub fn check_h0(field: &'static str, h0: f64) -> Result<(), StateError> {
+    if h0.is_finite() && (H0_RANGE.0..=H0_RANGE.1).contains(&h0) {
+        Ok(())
+    } else {
+        Err(StateError::OutOfRange { field, value: h0, allowed: "between 0.001 and 1000 (cell area is 1/h0)" })
     }
 }
 
