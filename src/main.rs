@@ -467,10 +467,7 @@ fn run(cli: Cli) -> Result<()> {
                 let [path] = files.as_slice() else {
                     bail!("--trajectory records one scene; {} were given", files.len());
                 };
-                let text =
-                    std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
-                let scene = monolayer::scene::Scene::from_toml(&text)
-                    .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
+                let scene = read_scene(path)?;
                 let cache = monolayer::cache::RunCache::new(cache);
                 let tissue = cache.tissue(&scene.tissue, false)?;
                 let params = (!scene.model.ape_2d).then(|| scene.model.params());
@@ -490,13 +487,7 @@ fn run(cli: Cli) -> Result<()> {
                 );
                 return Ok(());
             }
-            let mut parsed = Vec::new();
-            for p in &files {
-                let text = std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("reading {}: {e}", p.display()))?;
-                parsed.push(
-                    monolayer::scene::Scene::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", p.display()))?,
-                );
-            }
+            let parsed = files.iter().map(|p| read_scene(p)).collect::<Result<Vec<_>>>()?;
             let cache = monolayer::cache::RunCache::new(cache);
             let bar = Bar::runs(parsed.len() as u64).0;
             let results = cache.run_all(&parsed, checked_jobs(jobs)?, force, &|| bar.inc(1))?;
@@ -751,10 +742,7 @@ fn run(cli: Cli) -> Result<()> {
                 let cache = monolayer::cache::RunCache::new(&cache);
                 let (scene, result) = match (scene, key) {
                     (Some(path), _) => {
-                        let text = std::fs::read_to_string(&path)
-                            .map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
-                        let scene = monolayer::scene::Scene::from_toml(&text)
-                            .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
+                        let scene = read_scene(&path)?;
                         let result = cache.get(&scene).ok_or_else(|| {
                             anyhow::anyhow!(
                                 "{} has no run in {} (run it first: monolayer run {} --cache {})",
@@ -878,6 +866,12 @@ fn run(cli: Cli) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// A scene file, parsed and validated; errors name the file.
+fn read_scene(path: &std::path::Path) -> Result<monolayer::scene::Scene> {
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
+    monolayer::scene::Scene::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))
 }
 
 /// The figures named by ids and groups, each once, in the order given.

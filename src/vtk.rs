@@ -242,6 +242,10 @@ impl Trajectory {
         self.written += 1;
         self.frames.push((self.frames.len() as f64, name));
         self.current = true;
+        self.write_pvd()
+    }
+
+    fn write_pvd(&self) -> anyhow::Result<()> {
         crate::io_util::write_atomic(&self.dir.join("trajectory.pvd"), pvd(&self.frames).as_bytes())
     }
 
@@ -276,7 +280,7 @@ impl Observer for Trajectory {
             for (_, name) in self.frames.drain(self.stage_first_frame..) {
                 let _ = std::fs::remove_file(self.dir.join(name));
             }
-            let r = crate::io_util::write_atomic(&self.dir.join("trajectory.pvd"), pvd(&self.frames).as_bytes());
+            let r = self.write_pvd();
             self.record(r);
         } else {
             self.stage_first_frame = self.frames.len();

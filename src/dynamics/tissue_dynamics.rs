@@ -408,6 +408,7 @@ crate::simd_kernel! {
 /// `ℓ = (l_a + l_b)/2` from the squared lengths. Out of line and cold: the T1 scan calls it for
 /// the few junctions near the threshold, and as a call it stays a branch the CPU predicts,
 /// where inlined the compiler would take both square roots of every junction and select.
+/// (Also [`junction_length`]'s formula, outside the scan.)
 #[cold]
 #[inline(never)]
 fn mean_length(a2: f64, b2: f64) -> f64 {
@@ -416,8 +417,8 @@ fn mean_length(a2: f64, b2: f64) -> f64 {
 
 /// `ℓ = (l_a + l_b)/2` of junction `j`.
 fn junction_length(t: &Tissue, j: usize) -> f64 {
-    let [la, lb] = edge_lengths(t.columns(), &t.topology().junctions[j]);
-    0.5 * (la + lb)
+    let [a2, b2] = squared_edge_lengths(t.columns(), &t.topology().junctions[j]);
+    mean_length(a2, b2)
 }
 
 /// Squared apical and basal lengths of a junction.

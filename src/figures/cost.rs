@@ -26,7 +26,7 @@
 //! protocol (a 144-cell reference cannot measure finite-size error).
 
 use super::plot::{xy_panel, Axes, Curve, Style};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::dynamics::{euler, EulerSettings, NoHook, Silent, StabilityGuard};
 use crate::figures::sweep::ShapeSweep;
 use crate::scene::{Integrator, RunResult, Scene, Stage};
@@ -742,5 +742,5 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
         xy_panel(&areas[N_OBSERVABLES], &axes, &curves).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok(Rendered { svg, tables: vec![Table { name: "", csv }, Table { name: "stability", csv: stability }] })
+    Ok(Rendered::tables(svg, [("", csv), ("stability", stability)]))
 }

@@ -37,7 +37,7 @@
 use super::cost::{front_curve, log_span, preset_curve};
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
 use super::plot::{xy_panel, Axes, Curve, Style};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::protocols::mechanics::{w0, ShearResult};
 use crate::scene::{Integrator, RunResult, Scene};
 use anyhow::{Context, Result};
@@ -484,10 +484,5 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
         }
         root.present().map_err(plot_error)?;
     }
-    let tables = vec![
-        Table { name: "", csv },
-        Table { name: "reference", csv: references },
-        Table { name: "terms", csv: terms },
-    ];
-    Ok(Rendered { svg, tables })
+    Ok(Rendered::tables(svg, [("", csv), ("reference", references), ("terms", terms)]))
 }

@@ -9,7 +9,7 @@
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
 use super::sweep::chunks;
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::protocols::mechanics::{l0, w0};
 use crate::scene::Scene;
 use anyhow::Result;
@@ -205,6 +205,5 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
         }
         root.present().map_err(plot_error)?;
     }
-    let tables = [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)];
-    Ok(Rendered { svg, tables: tables.into_iter().map(|(name, csv)| Table { name, csv }).collect() })
+    Ok(Rendered::tables(svg, [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)]))
 }

@@ -17,7 +17,7 @@ use super::fig3::{sweeps, HEIGHTS};
 use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, T1Relation};
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
 use super::sweep::chunks;
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered, Table};
+use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
 use anyhow::{Context, Result};
@@ -221,7 +221,7 @@ fn render_s6(inputs: &Inputs) -> Result<Rendered> {
         panels.push(Panel::new(title, "target shape index qₐ⁰", "G/w₀", curves, true).log());
     }
     let svg = draw((1500, 1200), 3, 3, preset, panels)?;
-    Ok(Rendered { svg, tables: vec![Table { name: "dw", csv: csv_dw }, Table { name: "modulus", csv: csv_g }] })
+    Ok(Rendered::tables(svg, [("dw", csv_dw), ("modulus", csv_g)]))
 }
 
 /// The Fig. 3 runs, then the lateral-tension model's barriers at 3.95 on each height's tissue.
@@ -337,7 +337,7 @@ fn render_s8(inputs: &Inputs) -> Result<Rendered> {
         panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true).legend(legend).log());
     }
     let svg = draw((1500, 1200), 3, 3, preset, panels)?;
-    Ok(Rendered { svg, tables: vec![Table { name: "barrier", csv: csv_b }, Table { name: "mean", csv: csv_m }] })
+    Ok(Rendered::tables(svg, [("barrier", csv_b), ("mean", csv_m)]))
 }
 
 /// The perimeter parts of one height's mechanics in the model's energy unit, multiplied by h0
@@ -417,8 +417,7 @@ fn render_s9(inputs: &Inputs) -> Result<Rendered> {
         Panel::new("d   h₀ (⟨δw_p⟩ − ⟨δw_p⟩(4))".to_string(), "target shape index qₐ⁰", "h₀ Δ⟨δw_p⟩", b_curves, true),
     ];
     let svg = draw((1200, 1040), 2, 2, preset, panels)?;
-    let tables = [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)];
-    Ok(Rendered { svg, tables: tables.into_iter().map(|(name, csv)| Table { name, csv }).collect() })
+    Ok(Rendered::tables(svg, [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)]))
 }
 
 fn s10_scenes(preset: Preset) -> Vec<Scene> {

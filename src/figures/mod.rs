@@ -123,6 +123,11 @@ impl Rendered {
     pub fn one(svg: String, csv: String) -> Self {
         Self { svg, tables: vec![Table { name: "", csv }] }
     }
+
+    /// A figure with several tables, `(name, csv)` each (`ID_NAME.csv`; `""` is `ID.csv`).
+    pub fn tables(svg: String, tables: impl IntoIterator<Item = (&'static str, String)>) -> Self {
+        Self { svg, tables: tables.into_iter().map(|(name, csv)| Table { name, csv }).collect() }
+    }
 }
 
 impl Table {

@@ -138,11 +138,7 @@ impl Workspace {
     /// Coordinates are taken relative to each lane cell's first basal point, so that cells far
     /// from the origin keep every digit of their areas and volumes.
     pub(crate) fn gather_cells(&mut self, t: &Tissue, block: &CellBlock) -> (Lane, &mut Self) {
-        let topo = t.topology();
-        let cols = t.columns();
         let n = block.sides as usize;
-        let r0 = block.row_start as usize;
-        self.rows.resize(n, [[0.0; LANES]; 4]);
         self.row_grad.clear();
         self.row_grad.resize(n, [[0.0; LANES]; 4]);
         if self.scratch.len() < n {
@@ -152,39 +148,14 @@ impl Workspace {
         for l in 0..LANES {
             mask[l] = if block.cells[l] == u32::MAX { 0.0 } else { 1.0 };
         }
-        // Padding lanes name the dummy column `n_columns`: they read zeros and their gradient is
-        // dropped by the scatter.
-        let origin = topo.slot_col[r0].map(|c| cols.get(c as usize).map_or([0.0; 2], |p| [p[2], p[3]]));
-        let slots = topo.slot_col[r0..r0 + n].iter().zip(&topo.slot_shift[r0..r0 + n]);
-        for (row, (scol, sshift)) in self.rows.iter_mut().zip(slots) {
-            for l in 0..LANES {
-                let p = cols.get(scol[l] as usize).copied().unwrap_or([0.0; 4]);
-                let (sx, sy) = (sshift[l][0] - origin[l][0], sshift[l][1] - origin[l][1]);
-                row[0][l] = p[0] + sx;
-                row[1][l] = p[1] + sy;
-                row[2][l] = p[2] + sx;
-                row[3][l] = p[3] + sy;
-            }
-        }
+        gather_rows(t, block, &mut self.rows);
         (mask, self)
     }
 
     /// Gathers the apical rows of cell block `block`, with the values [`Workspace::gather_cells`]
     /// gives them (padding lanes zero).
     pub(crate) fn gather_apical(&mut self, t: &Tissue, block: &CellBlock) -> &[[Lane; 2]] {
-        let topo = t.topology();
-        let cols = t.columns();
-        let (r0, n) = (block.row_start as usize, block.sides as usize);
-        self.apical.resize(n, [[0.0; LANES]; 2]);
-        let origin = topo.slot_col[r0].map(|c| cols.get(c as usize).map_or([0.0; 2], |p| [p[2], p[3]]));
-        let slots = topo.slot_col[r0..r0 + n].iter().zip(&topo.slot_shift[r0..r0 + n]);
-        for (row, (scol, sshift)) in self.apical.iter_mut().zip(slots) {
-            for l in 0..LANES {
-                let p = cols.get(scol[l] as usize).copied().unwrap_or([0.0; 4]);
-                row[0][l] = p[0] + (sshift[l][0] - origin[l][0]);
-                row[1][l] = p[1] + (sshift[l][1] - origin[l][1]);
-            }
-        }
+        gather_rows(t, block, &mut self.apical);
         &self.apical
     }
 
@@ -212,6 +183,28 @@ impl Workspace {
                     c[2] += g[2][l];
                     c[3] += g[3][l];
                 }
+            }
+        }
+    }
+}
+
+/// The first `R` coordinates (`x_a, y_a[, x_b, y_b]`) of cell block `block`'s rows into `rows`,
+/// relative to each lane cell's first basal point. Padding lanes name the dummy column
+/// `n_columns`: they read zeros (and their gradient is dropped by the scatter).
+#[inline]
+fn gather_rows<const R: usize>(t: &Tissue, block: &CellBlock, rows: &mut Vec<[Lane; R]>) {
+    let topo = t.topology();
+    let cols = t.columns();
+    let (r0, n) = (block.row_start as usize, block.sides as usize);
+    rows.resize(n, [[0.0; LANES]; R]);
+    let origin = topo.slot_col[r0].map(|c| cols.get(c as usize).map_or([0.0; 2], |p| [p[2], p[3]]));
+    let slots = topo.slot_col[r0..r0 + n].iter().zip(&topo.slot_shift[r0..r0 + n]);
+    for (row, (scol, sshift)) in rows.iter_mut().zip(slots) {
+        for l in 0..LANES {
+            let p = cols.get(scol[l] as usize).copied().unwrap_or([0.0; 4]);
+            let s = [sshift[l][0] - origin[l][0], sshift[l][1] - origin[l][1]];
+            for d in 0..R {
+                row[d][l] = p[d] + s[d % 2];
             }
         }
     }
