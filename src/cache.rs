@@ -2,11 +2,16 @@
 //!
 //! An entry is `ROOT/runs/<key>.json` holding the scene, the code versions and the result;
 //! initial tissues made by disorder generation are entries of their own under `ROOT/tissues/`,
-//! shared by every scene that starts from them. The key is a 64-bit FNV-1a hash of the scene's
-//! canonical TOML, the crate version and [`PHYSICS_VERSION`]; an entry is served only if the
-//! scene and versions stored in it equal the request, so neither a hash collision nor an edited
-//! scene can return a stale result. Entries are written to a temporary file and renamed: an
-//! interrupted run leaves nothing that looks finished, and every finished run survives.
+//! shared by every scene that starts from them. The key is the SHA-256 of the scene's canonical
+//! TOML, the crate version and [`PHYSICS_VERSION`].
+//!
+//! The cache trusts nothing it cannot verify. A file is `{"digest": "sha256:…", "entry": {…}}`,
+//! the digest taken over the entry's exact text; an entry is served only if its digest matches,
+//! its scene and versions equal the request, and (for tissues) its state is a valid tissue. An
+//! entry that fails any of these, edited by hand or damaged, is reported by file, moved aside to
+//! `ROOT/invalid/` and recomputed. Entries are written to a temporary file, synced, renamed and
+//! the folder synced: an interrupted run leaves nothing that looks finished, and every finished
+//! run survives.
 
 use crate::dynamics::Silent;
 use crate::io_util::write_atomic;
@@ -35,14 +40,28 @@ pub const PHYSICS_VERSION: u32 = 5;
 /// closing edges are held while FIRE runs instead of after a stalled run.
 pub const FIRE_VERSION: u32 = 3;
 
-/// FNV-1a, 64 bit: a stable hash (unlike `std`'s, it is specified and never changes).
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
+/// SHA-256 of `bytes` as 64 lowercase hexadecimal digits: the cache's keys and digests.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// What a look-up of one cache file found.
+enum Lookup<R> {
+    /// No file.
+    Missing,
+    /// A verified entry for the request.
+    Found(R),
+    /// A file that cannot be served, and why.
+    Invalid(String),
+}
+
+/// The file form of an entry: the entry's exact text and its digest.
+#[derive(Deserialize)]
+struct Sealed<'a> {
+    digest: String,
+    #[serde(borrow)]
+    entry: &'a serde_json::value::RawValue,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -56,6 +75,15 @@ struct Entry<S, R> {
     /// estimates of [`crate::plan`]). Absent in entries written before it was recorded.
     #[serde(default)]
     wall_seconds: Option<f64>,
+}
+
+/// How a finished run was served (reported to progress callbacks).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Served {
+    /// Read from the cache.
+    Cached,
+    /// Computed now (and stored).
+    Computed,
 }
 
 /// A run cache rooted at a folder.
@@ -77,7 +105,7 @@ impl RunCache {
 
     fn key_of(text: &str) -> String {
         let material = format!("{text}\ncrate {}\nphysics {PHYSICS_VERSION}\n", env!("CARGO_PKG_VERSION"));
-        format!("{:016x}", fnv1a64(material.as_bytes()))
+        sha256_hex(material.as_bytes())
     }
 
     /// The key of a scene.
@@ -89,19 +117,90 @@ impl RunCache {
         Self::key_of(&text)
     }
 
+    /// Checks that the cache folder can be written (creating it), so that a read-only or
+    /// misspelt cache fails before any work, not after the first run.
+    pub fn check_writable(&self) -> Result<()> {
+        let runs = self.root.join("runs");
+        let probe = runs.join(format!(".probe.{}", std::process::id()));
+        write_atomic(&probe, b"probe")
+            .and_then(|()| std::fs::remove_file(&probe).with_context(|| format!("removing {}", probe.display())))
+            .with_context(|| format!("the cache folder {} is not writable", self.root.display()))
+    }
+
     /// Path of a scene's entry.
     pub fn run_path(&self, scene: &Scene) -> PathBuf {
         self.root.join("runs").join(format!("{}.json", Self::key(scene)))
     }
 
+    /// Reads and verifies the entry at `path` for `request`.
+    fn lookup<S: PartialEq + for<'de> Deserialize<'de>, R: for<'de> Deserialize<'de>>(
+        path: &Path,
+        request: &S,
+    ) -> Lookup<Entry<S, R>> {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Missing,
+            Err(e) => return Lookup::Invalid(format!("unreadable: {e}")),
+        };
+        let sealed: Sealed = match serde_json::from_str(&text) {
+            Ok(s) => s,
+            Err(e) => return Lookup::Invalid(format!("not a cache entry ({e})")),
+        };
+        let digest = format!("sha256:{}", sha256_hex(sealed.entry.get().as_bytes()));
+        if sealed.digest != digest {
+            return Lookup::Invalid("its content does not match its digest (edited or damaged)".into());
+        }
+        let e: Entry<S, R> = match serde_json::from_str(sealed.entry.get()) {
+            Ok(e) => e,
+            Err(e) => return Lookup::Invalid(format!("not a run entry of this build ({e})")),
+        };
+        if e.crate_version != env!("CARGO_PKG_VERSION") || e.physics_version != PHYSICS_VERSION {
+            return Lookup::Invalid(format!(
+                "made by monolayer {} at physics version {} (this is {} at {PHYSICS_VERSION})",
+                e.crate_version,
+                e.physics_version,
+                env!("CARGO_PKG_VERSION")
+            ));
+        }
+        if e.request != *request {
+            return Lookup::Invalid("it holds another request than the one its name is the key of".into());
+        }
+        Lookup::Found(e)
+    }
+
+    /// Moves an entry that cannot be served to `ROOT/invalid/`, saying so on stderr.
+    fn move_aside(&self, path: &Path, reason: &str) {
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+        let dest = self.root.join("invalid").join(format!("{name}.{stamp}.{}", std::process::id()));
+        let moved = std::fs::create_dir_all(self.root.join("invalid")).and_then(|()| std::fs::rename(path, &dest));
+        match moved {
+            Ok(()) => eprintln!(
+                "monolayer: cache entry {} cannot be served: {reason}; moved to {}",
+                path.display(),
+                dest.display()
+            ),
+            // Another process may have moved or replaced it already; the entry is not served.
+            Err(e) => {
+                eprintln!("monolayer: cache entry {} cannot be served: {reason} (not moved: {e})", path.display())
+            }
+        }
+    }
+
+    /// The verified result at `path` for `request`, moving an invalid entry aside.
     fn load<S: PartialEq + for<'de> Deserialize<'de>, R: for<'de> Deserialize<'de>>(
+        &self,
         path: &Path,
         request: &S,
     ) -> Option<R> {
-        let text = std::fs::read_to_string(path).ok()?;
-        let e: Entry<S, R> = serde_json::from_str(&text).ok()?;
-        (e.request == *request && e.crate_version == env!("CARGO_PKG_VERSION") && e.physics_version == PHYSICS_VERSION)
-            .then_some(e.result)
+        match Self::lookup::<S, R>(path, request) {
+            Lookup::Found(e) => Some(e.result),
+            Lookup::Missing => None,
+            Lookup::Invalid(reason) => {
+                self.move_aside(path, &reason);
+                None
+            }
+        }
     }
 
     fn store<S: Serialize, R: Serialize>(
@@ -119,38 +218,39 @@ impl RunCache {
             provenance: Provenance::new(producer, serde_json::to_value(request)?),
             wall_seconds: Some(wall_seconds),
         };
-        write_atomic(path, serde_json::to_string(&e)?.as_bytes())
+        let entry = serde_json::to_string(&e)?;
+        let sealed = format!("{{\"digest\":\"sha256:{}\",\"entry\":{entry}}}", sha256_hex(entry.as_bytes()));
+        write_atomic(path, sealed.as_bytes())
     }
 
-    /// The cached result of a scene, if present and valid.
+    /// The cached result of a scene, if present and valid (an invalid entry is moved aside).
     pub fn get(&self, scene: &Scene) -> Option<RunResult> {
-        Self::load(&self.run_path(scene), scene)
+        self.load(&self.run_path(scene), scene)
     }
 
     /// The scene and result of the run entry with key `key` (the name of a file in
     /// `CACHE/runs/` without `.json`): an error names the file if it is missing, unreadable, made
-    /// by another version, or holds a scene whose key is not its name.
+    /// by another version, does not match its digest, or holds a scene whose key is not its name.
     pub fn get_by_key(&self, key: &str) -> Result<(Scene, RunResult)> {
         if key.is_empty() || !key.chars().all(|c| c.is_ascii_hexdigit()) {
             anyhow::bail!("run key {key:?}: a key is the hexadecimal name of a file in {}/runs", self.root.display());
         }
         let path = self.root.join("runs").join(format!("{key}.json"));
+        // The request is read from the entry itself, and then checked against the name.
         let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-        let e: Entry<Scene, RunResult> =
-            serde_json::from_str(&text).with_context(|| format!("{} is not a run entry", path.display()))?;
-        if e.crate_version != env!("CARGO_PKG_VERSION") || e.physics_version != PHYSICS_VERSION {
-            anyhow::bail!(
-                "{} was made by monolayer {} at physics version {} (this is {} at {PHYSICS_VERSION}); run its scene again",
-                path.display(),
-                e.crate_version,
-                e.physics_version,
-                env!("CARGO_PKG_VERSION")
-            );
+        let scene: Scene = serde_json::from_str::<Sealed>(&text)
+            .ok()
+            .and_then(|s| serde_json::from_str::<Entry<Scene, serde::de::IgnoredAny>>(s.entry.get()).ok())
+            .map(|e| e.request)
+            .with_context(|| format!("{} is not a run entry of this build", path.display()))?;
+        if Self::key(&scene) != key {
+            anyhow::bail!("{} holds a scene whose key is {}, not its name", path.display(), Self::key(&scene));
         }
-        if Self::key(&e.request) != key {
-            anyhow::bail!("{} holds a scene whose key is {}, not its name", path.display(), Self::key(&e.request));
+        match Self::lookup::<Scene, RunResult>(&path, &scene) {
+            Lookup::Found(e) => Ok((e.request, e.result)),
+            Lookup::Missing => anyhow::bail!("{} is missing", path.display()),
+            Lookup::Invalid(reason) => anyhow::bail!("{} cannot be served: {reason}", path.display()),
         }
-        Ok((e.request, e.result))
     }
 
     /// The key of a tissue source (the cache entry of a disorder tissue).
@@ -165,7 +265,21 @@ impl RunCache {
 
     /// Whether the cache holds a valid entry for a disorder tissue.
     pub fn has_tissue(&self, source: &TissueSource) -> bool {
-        Self::load::<TissueSource, StateFile>(&self.tissue_path(source), source).is_some()
+        self.stored_tissue(source).is_some()
+    }
+
+    /// The cached disorder tissue of a source, verified down to its geometry: an entry whose
+    /// state is not a valid tissue is moved aside like any other invalid entry.
+    fn stored_tissue(&self, source: &TissueSource) -> Option<Tissue> {
+        let path = self.tissue_path(source);
+        let state: StateFile = self.load(&path, source)?;
+        match state.into_tissue() {
+            Ok(t) => Some(t),
+            Err(e) => {
+                self.move_aside(&path, &format!("it holds an invalid tissue ({e})"));
+                None
+            }
+        }
     }
 
     /// Wall time recorded with a scene's entry, if the entry exists and recorded one.
@@ -174,8 +288,10 @@ impl RunCache {
     }
 
     fn recorded_wall(path: &Path) -> Option<f64> {
+        // A cost estimate only: read without verifying (the run itself is verified when served).
         let text = std::fs::read_to_string(path).ok()?;
-        let e: Entry<serde::de::IgnoredAny, serde::de::IgnoredAny> = serde_json::from_str(&text).ok()?;
+        let sealed: Sealed = serde_json::from_str(&text).ok()?;
+        let e: Entry<serde::de::IgnoredAny, serde::de::IgnoredAny> = serde_json::from_str(sealed.entry.get()).ok()?;
         e.wall_seconds
     }
 
@@ -198,13 +314,21 @@ impl RunCache {
     /// The initial tissue of a source: disorder tissues are computed once and cached.
     pub fn tissue(&self, source: &TissueSource, force: bool) -> Result<Tissue> {
         if let TissueSource::Relaxed { scene } = source {
-            return Ok(self.run(scene, force)?.0.state.into_tissue()?);
+            let (result, cached) = self.run(scene, force)?;
+            return match result.state.into_tissue() {
+                Ok(t) => Ok(t),
+                Err(e) if cached => {
+                    self.move_aside(&self.run_path(scene), &format!("its end state is not a valid tissue ({e})"));
+                    Ok(self.run(scene, true)?.0.state.into_tissue()?)
+                }
+                Err(e) => Err(e).with_context(|| format!("the end state of run {}", Self::key(scene))),
+            };
         }
         let TissueSource::Disorder(spec) = source else { return source.build() };
         let path = self.tissue_path(source);
         if !force {
-            if let Some(state) = Self::load::<TissueSource, StateFile>(&path, source) {
-                return Ok(state.into_tissue()?);
+            if let Some(tissue) = self.stored_tissue(source) {
+                return Ok(tissue);
             }
         }
         let start = std::time::Instant::now();
@@ -243,13 +367,13 @@ impl RunCache {
 
     /// Runs many scenes on `jobs` threads (results in input order, bit-identical to a serial
     /// run: every run is independent and deterministic). Shared initial tissues are made first,
-    /// once each. `on_done` is called as runs finish (for progress bars).
+    /// once each. `on_done` is called as runs finish, saying how each was served (for progress).
     pub fn run_all(
         &self,
         scenes: &[Scene],
         jobs: usize,
         force: bool,
-        on_done: &(dyn Fn() + Sync),
+        on_done: &(dyn Fn(&Scene, Served) + Sync),
     ) -> Result<Vec<RunResult>> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().context("thread pool")?;
         // Shared initial tissues first, once each, innermost first: disorder tissues (depth 0),
@@ -282,9 +406,9 @@ impl RunCache {
             scenes
                 .par_iter()
                 .map(|s| {
-                    let r = self.run(s, force).map(|(r, _)| r);
-                    on_done();
-                    r
+                    let (r, cached) = self.run(s, force)?;
+                    on_done(s, if cached { Served::Cached } else { Served::Computed });
+                    Ok(r)
                 })
                 .collect()
         })

@@ -715,7 +715,7 @@ pub fn write_report(
     cache: &crate::cache::RunCache,
     runs: crate::figures::Runs,
     out: &std::path::Path,
-    on_done: &(dyn Fn() + Sync),
+    on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
 ) -> Result<Report> {
     let scenes = scenes(preset);
     let results = runs.results(cache, &scenes, on_done, |missing| {
@@ -735,8 +735,8 @@ pub fn write_report(
             RIGIDITY_TOLERANCE,
             RIGIDITY_THRESHOLD,
             &mut |s| {
-                let r = runs.result(cache, s)?;
-                on_done();
+                let (r, served) = runs.result(cache, s)?;
+                on_done(s, served);
                 Ok(shear_of(&r)?.fit.g)
             },
         )?);

@@ -80,12 +80,50 @@ pub enum StateError {
         cell: usize,
     },
     /// A ring that is clockwise (or degenerate) seen from +z.
-    #[error("cell {cell}: apical ring has signed area {area:.6e} <= 0; rings must be counter-clockwise seen from +z")]
+    #[error("cell {cell}: the ring is clockwise or degenerate seen from +z (signed area {area:.6e}); rings must be counter-clockwise")]
     Clockwise {
         /// Cell index.
         cell: usize,
         /// Signed apical area.
         area: f64,
+    },
+    /// A basal point far outside the box.
+    #[error("column {column}: basal {coord} = {value:e} lies more than {limit} box lengths ({length}) outside the box; wrap the points into the box", coord = ["x_b", "y_b"][*axis], limit = crate::state::MAX_BOXES_OUTSIDE)]
+    ColumnOutsideBox {
+        /// Column index.
+        column: usize,
+        /// 0 for x, 1 for y.
+        axis: usize,
+        /// The coordinate.
+        value: f64,
+        /// The box length along that axis.
+        length: f64,
+    },
+    /// An apical point half a box or more from its basal point.
+    #[error("column {column}: the apical point is {offset:e} from the basal point along {coord}, half the box ({half}) or more; a column's apical and basal points must be closer", coord = ["x", "y"][*axis], half = 0.5 * length)]
+    TiltedColumn {
+        /// Column index.
+        column: usize,
+        /// 0 for x, 1 for y.
+        axis: usize,
+        /// `x_a - x_b` or `y_a - y_b`.
+        offset: f64,
+        /// The box length along that axis.
+        length: f64,
+    },
+    /// A column no cell uses and the state file does not list as a spare.
+    #[error("column {column} is used by no cell; remove it, or list it in spare_columns if it is the spare of a pending 4-fold column")]
+    UnusedColumn {
+        /// Column index.
+        column: usize,
+    },
+    /// A listed spare column that a cell uses, or that does not exist.
+    #[error("spare_columns: column {column} {reason}")]
+    BadSpare {
+        /// Column index.
+        column: usize,
+        /// What is wrong with it.
+        reason: &'static str,
     },
     /// A tissue without cells.
     #[error("the tissue has no cells; a state needs at least one cell")]
@@ -142,6 +180,14 @@ pub enum DynamicsError {
         t: f64,
         /// What was seen.
         reason: String,
+    },
+    /// A 4-fold column that cannot be resolved in its periodic box.
+    #[error("T1: the 4-fold column {column} cannot be resolved: {reason} (a tissue of a few cells across is too small for its T1s: use more cells)")]
+    Unresolvable {
+        /// The 4-fold column.
+        column: u32,
+        /// What the topology compiler refused.
+        reason: StateError,
     },
     /// FIRE ran out of iterations before reaching the force tolerance.
     #[error("fire: max |force| = {max_force:.3e} after {steps} steps, above the tolerance {ftol:.1e} (raise --max-steps or loosen --ftol)")]

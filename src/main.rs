@@ -29,19 +29,19 @@ enum Command {
     /// Write a regular (optionally perturbed) honeycomb state file.
     Honeycomb {
         /// Cells along x (>= 3).
-        #[arg(long, default_value_t = 12)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 12)]
         nx: usize,
         /// Rows of cells along y (even, >= 4).
-        #[arg(long, default_value_t = 12)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 12)]
         ny: usize,
         /// Tissue height h0.
-        #[arg(long, default_value_t = 1.5)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1.5)]
         h0: f64,
         /// Perturb every coordinate uniformly in ±J.
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
         jitter: f64,
         /// Seed of the perturbation (ChaCha8).
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
         seed: u64,
         /// Output state file.
         #[arg(short, long)]
@@ -50,25 +50,25 @@ enum Command {
     /// Generate a disordered (or, at small σ, ordered) initial tissue: line-tension noise with T1s.
     Disorder {
         /// Cells along x.
-        #[arg(long, default_value_t = 32)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 32)]
         nx: usize,
         /// Rows along y (even).
-        #[arg(long, default_value_t = 32)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 32)]
         ny: usize,
         /// Stationary σ of the line tensions (0.35 disordered, 0.05 ordered).
-        #[arg(long, default_value_t = 0.35)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.35)]
         sigma: f64,
         /// Run time.
-        #[arg(long, default_value_t = 1000.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
         t: f64,
         /// Euler time step.
-        #[arg(long, default_value_t = 1e-3)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1e-3)]
         dt: f64,
         /// Seed of the noise (ChaCha8).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
         seed: u64,
         /// Rescale the result to this height (generated at h0 = 1.5).
-        #[arg(long, default_value_t = 1.5)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1.5)]
         h0: f64,
         /// Output state file.
         #[arg(short, long)]
@@ -95,7 +95,7 @@ enum Command {
         #[arg(long, conflicts_with = "plan")]
         force: bool,
         /// Parallel runs (results are identical to a serial run).
-        #[arg(long, default_value_t = 2)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 2)]
         jobs: usize,
         /// Print one JSON object per scene (file, key and the run's reduced observables).
         #[arg(long, conflicts_with = "plan")]
@@ -123,7 +123,7 @@ enum Command {
         #[arg(long)]
         all: bool,
         /// Only the lines of this dependency level (0 first; run the levels in order).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         level: Option<u32>,
         /// Output file (default: standard output).
         #[arg(short, long)]
@@ -150,10 +150,10 @@ enum Command {
         #[arg(long)]
         all: bool,
         /// Tasks of one array running at once (`--array=…%MAX`).
-        #[arg(long, default_value_t = 32)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 32)]
         max_parallel: usize,
         /// Tasks per array at most (the cluster's MaxArraySize); longer levels are split.
-        #[arg(long, default_value_t = 1000)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1000)]
         max_array: usize,
         /// Wall time per task (SLURM format), instead of the estimate.
         #[arg(long)]
@@ -162,11 +162,11 @@ enum Command {
         #[arg(long, default_value = "1G")]
         mem: String,
         /// Safety factor on the estimated time per task.
-        #[arg(long, default_value_t = 3.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]
         safety: f64,
         /// Seconds per cell-evaluation for the estimate (default: calibrated from the cache's
         /// recorded wall times, else 1.5e-7).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         seconds_per_work: Option<f64>,
         /// Partition.
         #[arg(long)]
@@ -209,7 +209,7 @@ enum Command {
         /// The case; omit to list them.
         name: Option<String>,
         /// Seed of the disordered start.
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
         seed: u64,
     },
     /// Print the energy per term, mean shape indices and max |force| of a state.
@@ -238,13 +238,13 @@ enum Command {
         cache: PathBuf,
         /// For a state file: the apical target shape index q_a0, which adds per-cell energies
         /// (a run's scene supplies its own model).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         qa0: Option<f64>,
         /// For a state file with --qa0: the apical perimeter modulus k_p.
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
         kp: f64,
         /// For a state file with --qa0: the volume modulus k_V.
-        #[arg(long, default_value_t = 100.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 100.0)]
         kv: f64,
         /// Output .vtu file.
         #[arg(short, long)]
@@ -260,23 +260,23 @@ enum Command {
         #[arg(long, value_enum, default_value_t = IntegratorArg::Euler)]
         integrator: IntegratorArg,
         /// Euler time step Δt.
-        #[arg(long, default_value_t = 1e-3)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1e-3)]
         dt: f64,
         /// Euler relaxation time t.
-        #[arg(long, default_value_t = 1000.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
         t: f64,
         /// FIRE tolerance on max |force| of any point.
-        #[arg(long, default_value_t = 1e-8)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1e-8)]
         ftol: f64,
         /// FIRE iteration budget.
-        #[arg(long, default_value_t = 1_000_000)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1_000_000)]
         max_steps: u64,
         /// Write the relaxation as a VTK time series into this folder (frame_NNNNNNNN.vtu and
         /// trajectory.pvd; Euler only).
         #[arg(long)]
         trajectory: Option<PathBuf>,
         /// With --trajectory: a frame every this many steps (and the first and last).
-        #[arg(long, default_value_t = 1000)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1000)]
         every: u64,
         /// Print the relaxation's report and the final energies as one JSON object.
         #[arg(long)]
@@ -335,7 +335,7 @@ struct BuildArgs {
     #[arg(short, long)]
     output: Option<PathBuf>,
     /// Parallel runs.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2)]
     jobs: usize,
     /// Only assemble from the cache (after a cluster run); fail, counting them, if runs are
     /// missing.
@@ -346,13 +346,13 @@ struct BuildArgs {
 #[derive(Args, Clone, Copy)]
 struct ParamArgs {
     /// Apical perimeter modulus k_p.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
     kp: f64,
     /// Volume modulus k_V.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100.0)]
     kv: f64,
     /// Apical target shape index q_a0 (target perimeter q_a0 / sqrt(h0)).
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]
     qa0: f64,
     /// Add the small-angle repulsion (k_α = 1, α0 = 0.05); acts in the dynamics, never reported.
     #[arg(long)]
@@ -419,6 +419,7 @@ fn run(cli: Cli) -> Result<()> {
             eprintln!("wrote {} ({} cells, {} columns)", output.display(), t.n_cells(), t.n_columns());
         }
         Command::Disorder { nx, ny, sigma, t, dt, seed, h0, output } => {
+            monolayer::state::check_h0("h0", h0)?;
             let spec = monolayer::protocols::DisorderSpec {
                 sigma,
                 time: t,
@@ -427,7 +428,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let mut bar = Bar::steps(EulerSettings { dt, time: t, guard: StabilityGuard::default() }.steps());
             let (mut tissue, report) = monolayer::protocols::generate_disorder(&spec, &mut bar)?;
-            bar.0.finish_and_clear();
+            bar.bar.finish_and_clear();
             if h0 != spec.h0 {
                 monolayer::protocols::rescale_height(&mut tissue, h0)?;
             }
@@ -446,6 +447,7 @@ fn run(cli: Cli) -> Result<()> {
                 monolayer::plan::Plan::parse(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", plan.display()))?;
             let line = parsed.line(index)?;
             let cache = monolayer::cache::RunCache::new(cache);
+            cache.check_writable()?;
             let start = std::time::Instant::now();
             let computed = line.job.execute(&cache)?;
             println!(
@@ -469,6 +471,7 @@ fn run(cli: Cli) -> Result<()> {
                 };
                 let scene = read_scene(path)?;
                 let cache = monolayer::cache::RunCache::new(cache);
+                cache.check_writable()?;
                 let tissue = cache.tissue(&scene.tissue, false)?;
                 let params = (!scene.model.ape_2d).then(|| scene.model.params());
                 let key = monolayer::cache::RunCache::key(&scene);
@@ -487,11 +490,13 @@ fn run(cli: Cli) -> Result<()> {
                 );
                 return Ok(());
             }
+            let jobs = checked_jobs(jobs)?;
             let parsed = files.iter().map(|p| read_scene(p)).collect::<Result<Vec<_>>>()?;
             let cache = monolayer::cache::RunCache::new(cache);
-            let bar = Bar::runs(parsed.len() as u64).0;
-            let results = cache.run_all(&parsed, checked_jobs(jobs)?, force, &|| bar.inc(1))?;
-            bar.finish_and_clear();
+            cache.check_writable()?;
+            let bar = Bar::runs(parsed.len() as u64);
+            let results = cache.run_all(&parsed, jobs, force, &|scene, s| bar.run_done(scene, s))?;
+            bar.bar.finish_and_clear();
             for ((path, scene), r) in files.iter().zip(&parsed).zip(&results) {
                 if json {
                     let out = json!({
@@ -669,32 +674,40 @@ fn run(cli: Cli) -> Result<()> {
                     let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
                     bail!(monolayer::figures::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
                 }
+            } else {
+                cache.check_writable()?;
             }
             let runs = runs_of(cache_only, jobs, force)?;
             let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
-            let bar = Bar::runs(n as u64).0;
+            let bar = Bar::runs(n as u64);
             for def in defs {
-                bar.set_message(def.id);
+                bar.bar.set_message(def.id);
                 let (svg, tables) =
-                    monolayer::figures::make_figure(def, preset, &cache, runs, &output, &|| bar.inc(1))?;
+                    monolayer::figures::make_figure(def, preset, &cache, runs, &output, &|scene, s| {
+                        bar.run_done(scene, s)
+                    })?;
                 let tables: Vec<String> = tables.iter().map(|p| p.display().to_string()).collect();
                 if json {
                     let line =
                         json!({"figure": def.id, "preset": preset, "svg": svg.display().to_string(), "tables": tables});
-                    bar.suspend(|| println!("{line}"));
+                    bar.bar.suspend(|| println!("{line}"));
                 } else {
-                    bar.suspend(|| println!("wrote {} and {}", svg.display(), tables.join(", ")));
+                    bar.bar.suspend(|| println!("wrote {} and {}", svg.display(), tables.join(", ")));
                 }
             }
-            bar.finish_and_clear();
+            bar.bar.finish_and_clear();
         }
         Command::Claims { build: BuildArgs { preset, cache, output, jobs, cache_only } } => {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             let cache = monolayer::cache::RunCache::new(cache);
+            if !cache_only {
+                cache.check_writable()?;
+            }
             let runs = runs_of(cache_only, jobs, false)?;
-            let bar = Bar::runs(monolayer::claims::scenes(preset).len() as u64).0;
-            let report = monolayer::claims::write_report(preset, &cache, runs, &output, &|| bar.inc(1))?;
-            bar.finish_and_clear();
+            let bar = Bar::runs(monolayer::claims::scenes(preset).len() as u64);
+            let report =
+                monolayer::claims::write_report(preset, &cache, runs, &output, &|scene, s| bar.run_done(scene, s))?;
+            bar.bar.finish_and_clear();
             for c in &report.claims {
                 let n = c.checks.iter().filter(|k| k.holds).count();
                 println!(
@@ -815,7 +828,7 @@ fn run(cli: Cli) -> Result<()> {
                             stepper.report(&model)
                         }
                     };
-                    bar.0.finish_and_clear();
+                    bar.bar.finish_and_clear();
                     (r, json!({"integrator": "euler", "dt": dt, "t": t}))
                 }
                 IntegratorArg::Fire if trajectory.is_some() => {
@@ -826,7 +839,7 @@ fn run(cli: Cli) -> Result<()> {
                     s.validate()?;
                     let mut bar = Bar::spinner();
                     let r = dynamics::fire(&mut tissue, &mut model, &s, &mut bar)?;
-                    bar.0.finish_and_clear();
+                    bar.bar.finish_and_clear();
                     (r, json!({"integrator": "fire", "ftol": ftol, "settings": s}))
                 }
             };
@@ -944,7 +957,11 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> 
 
 /// Progress on stderr: a bar on a terminal; elsewhere (SLURM logs, `2> file`) one plain line at
 /// most every [`LOG_EVERY`].
-struct Bar(ProgressBar);
+struct Bar {
+    bar: ProgressBar,
+    /// Whether stderr is a log (not a terminal): then every computed run gets a line.
+    log: bool,
+}
 
 /// How often progress is written when stderr is not a terminal.
 const LOG_EVERY: std::time::Duration = std::time::Duration::from_secs(30);
@@ -1025,7 +1042,27 @@ impl Bar {
             (false, _) => format!("{{spinner}} {{pos}} {unit}  {{msg}}  [{{elapsed_precise}}]"),
         };
         b.set_style(ProgressStyle::with_template(&template).expect("valid template"));
-        Self(b)
+        if !terminal {
+            // A heartbeat for long runs: the log stand-in writes at most one line per LOG_EVERY.
+            b.enable_steady_tick(LOG_EVERY);
+        }
+        Self { bar: b, log: !terminal }
+    }
+
+    /// Counts a finished run; in a log, a computed run gets a line of its own at once.
+    fn run_done(&self, scene: &monolayer::scene::Scene, served: monolayer::cache::Served) {
+        self.bar.inc(1);
+        if self.log && served == monolayer::cache::Served::Computed {
+            let elapsed = self.bar.elapsed().as_secs();
+            let (h, m, s) = (elapsed / 3600, elapsed / 60 % 60, elapsed % 60);
+            eprintln!(
+                "run {}/{} finished: {} {}  [{h:02}:{m:02}:{s:02}]",
+                self.bar.position(),
+                self.bar.length().unwrap_or(0),
+                &monolayer::cache::RunCache::key(scene)[..12],
+                scene.describe()
+            );
+        }
     }
 
     fn steps(n: u64) -> Self {
@@ -1044,8 +1081,8 @@ impl Bar {
 impl Observer for Bar {
     fn observe(&mut self, step: u64, _t: f64, eval: &Evaluation) {
         if step.is_multiple_of(1000) {
-            self.0.set_position(step);
-            self.0.set_message(format!("w = {:.8}  max|F| = {:.2e}", eval.reported, eval.max_force()));
+            self.bar.set_position(step);
+            self.bar.set_message(format!("w = {:.8}  max|F| = {:.2e}", eval.reported, eval.max_force()));
         }
     }
 }

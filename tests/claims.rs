@@ -11,7 +11,7 @@ fn quick_claims() -> &'static [Claim] {
     CLAIMS.get_or_init(|| {
         let dir = std::env::temp_dir().join(format!("monolayer-claims-quick-{}", std::process::id()));
         let scenes = claims::scenes(Preset::Quick);
-        let results = monolayer::cache::RunCache::new(dir).run_all(&scenes, 2, false, &|| {}).unwrap();
+        let results = monolayer::cache::RunCache::new(dir).run_all(&scenes, 2, false, &|_, _| {}).unwrap();
         claims::evaluate(&claims::Evidence::new(Preset::Quick, &scenes, &results).unwrap()).unwrap()
     })
 }

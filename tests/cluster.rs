@@ -44,9 +44,15 @@ fn data(csv: &Path) -> String {
 fn local_reference(dir: &Path) -> (String, String, Vec<String>) {
     let cache = RunCache::new(dir.join("local-cache"));
     let def = figure(FIG).unwrap();
-    let (svg, tables) =
-        make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("local"), &|| {})
-            .unwrap();
+    let (svg, tables) = make_figure(
+        def,
+        Preset::Smoke,
+        &cache,
+        Runs::Compute { jobs: 2, force: false },
+        &dir.join("local"),
+        &|_, _| {},
+    )
+    .unwrap();
     assert_eq!(tables.len(), 1, "{FIG} has one table");
     (std::fs::read_to_string(svg).unwrap(), data(&tables[0]), results_json(&cache))
 }

@@ -31,7 +31,7 @@ fn smoke_study_trends_are_monotone_and_the_stability_limit_matches_the_hessian()
     let cache = RunCache::new(&dir);
     let def = figure("cost").unwrap();
     let scenes = (def.scenes)(Preset::Smoke);
-    let results = cache.run_all(&scenes, 2, false, &|| {}).unwrap();
+    let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
     let inputs = Inputs { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
     let pts = points(&inputs).unwrap();
     let names: Vec<&str> = knobs(Preset::Smoke).iter().map(|k| k.name).collect();
@@ -103,7 +103,7 @@ fn smoke_mechanics_study_errors_fall_with_relaxation_time_and_fire_tolerance() {
     let cache = RunCache::new(&dir);
     let def = figure("cost_mechanics").unwrap();
     let scenes = (def.scenes)(Preset::Smoke);
-    let results = cache.run_all(&scenes, 2, false, &|| {}).unwrap();
+    let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
     let inputs = Inputs { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
     let (pts, reference) = cm::points(&inputs).unwrap();
     let g = reference.values[0][0][0];

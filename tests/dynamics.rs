@@ -83,3 +83,17 @@ fn same_input_same_bits() {
     let (a, b) = (run(), run());
     assert!(a.iter().flatten().zip(b.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
 }
+
+/// On a 4 × 4 tissue a T1 resolution can need a ring that winds around the periodic box: the
+/// resolution waits (the column stays 4-fold) instead of aborting the run, and the tissue handed
+/// on is valid. With this seed the run meets such resolutions (16 479 attempts wait in all).
+#[test]
+fn tiny_tissues_postpone_resolutions_the_box_cannot_hold() {
+    let spec =
+        monolayer::protocols::DisorderSpec { time: 1000.0, ..monolayer::protocols::DisorderSpec::paper(4, 4, 1) };
+    let (tissue, report) = monolayer::protocols::generate_disorder(&spec, &mut monolayer::dynamics::Silent).unwrap();
+    assert!(report.t1_count > 1000, "{report:?}");
+    let state = monolayer::state::StateFile::from_tissue(&tissue, None);
+    assert!(state.spare_columns.is_empty());
+    state.into_tissue().expect("a valid tissue");
+}

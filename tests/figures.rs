@@ -33,9 +33,15 @@ fn every_figure_at_smoke_matches_its_golden_values() {
     settings.set_snapshot_path("../golden");
     settings.set_prepend_module_to_snapshot(false);
     for def in FIGURES {
-        let (svg, tables) =
-            make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("out"), &|| {})
-                .unwrap();
+        let (svg, tables) = make_figure(
+            def,
+            Preset::Smoke,
+            &cache,
+            Runs::Compute { jobs: 2, force: false },
+            &dir.join("out"),
+            &|_, _| {},
+        )
+        .unwrap();
         let svg = std::fs::read_to_string(svg).unwrap();
         assert!(svg.starts_with("<svg") && svg.len() > 5000, "{}: svg", def.id);
         // The golden body: the one table, or each table under a `[file name]` line.
@@ -80,7 +86,7 @@ fn every_figure_at_smoke_matches_its_golden_values() {
     }
     let before = std::fs::read_dir(dir.join("cache").join("runs")).unwrap().count();
     for def in FIGURES {
-        make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("out"), &|| {})
+        make_figure(def, Preset::Smoke, &cache, Runs::Compute { jobs: 2, force: false }, &dir.join("out"), &|_, _| {})
             .unwrap();
     }
     assert_eq!(std::fs::read_dir(dir.join("cache").join("runs")).unwrap().count(), before, "every run was cached");

@@ -104,11 +104,82 @@ fn the_cache_serves_finished_runs_and_never_a_stale_one() {
     assert!(!hit);
 }
 
+/// Rewrites the entry of a cache file with `edit` and seals it again with a valid digest (what
+/// a buggy writer could leave), or, with `reseal = false`, as a hand edit that keeps valid JSON.
+fn edit_entry(path: &std::path::Path, reseal: bool, edit: impl Fn(&mut serde_json::Value)) {
+    let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let mut entry = file["entry"].clone();
+    edit(&mut entry);
+    let text = entry.to_string();
+    let digest = if reseal {
+        format!("sha256:{}", monolayer::cache::sha256_hex(text.as_bytes()))
+    } else {
+        file["digest"].as_str().unwrap().to_string()
+    };
+    std::fs::write(path, format!("{{\"digest\":\"{digest}\",\"entry\":{text}}}")).unwrap();
+}
+
+fn moved_aside(cache: &RunCache) -> usize {
+    std::fs::read_dir(cache.root().join("invalid")).map_or(0, |d| d.count())
+}
+
+/// The cache serves only what it can verify: an entry edited by hand (valid JSON, stale digest),
+/// one in an older format, and a disorder tissue whose state is no valid tissue (with a valid
+/// digest) are moved aside to `invalid/` and recomputed, bit for bit; the CLI names the file.
+#[test]
+fn the_cache_verifies_what_it_serves() {
+    let cache = RunCache::new(tmpdir("verify"));
+    let s = relax_scene(3.7);
+    let (a, _) = cache.run(&s, false).unwrap();
+    let path = cache.run_path(&s);
+    assert!(std::fs::read_to_string(&path).unwrap().starts_with("{\"digest\":\"sha256:"));
+    // A number changed by hand.
+    edit_entry(&path, false, |e| e["result"]["energy"] = serde_json::json!(1.0));
+    assert!(cache.get(&s).is_none(), "an edited entry was served");
+    assert_eq!(moved_aside(&cache), 1);
+    assert!(!path.exists());
+    let (b, hit) = cache.run(&s, false).unwrap();
+    assert!(!hit && b == a);
+    // An entry without a digest (another format).
+    let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    std::fs::write(&path, file["entry"].to_string()).unwrap();
+    assert!(cache.get(&s).is_none());
+    assert_eq!(moved_aside(&cache), 2);
+    // A disorder tissue whose state is not a valid tissue: refused, moved aside, made again.
+    let src = TissueSource::Disorder(DisorderSpec { time: 0.5, ..DisorderSpec::paper(6, 6, 4) });
+    let t = cache.tissue(&src, false).unwrap();
+    edit_entry(&cache.tissue_path(&src), true, |e| e["result"]["cells"][3].as_array_mut().unwrap().reverse());
+    assert!(!cache.has_tissue(&src));
+    assert_eq!(moved_aside(&cache), 3);
+    let again = cache.tissue(&src, false).unwrap();
+    assert_eq!(again.columns(), t.columns());
+    assert!(cache.has_tissue(&src));
+    // Through the CLI: the file is named and the run computed again.
+    cache.run(&s, false).unwrap();
+    let scene_file = cache.root().join("scene.toml");
+    std::fs::write(&scene_file, s.to_toml()).unwrap();
+    edit_entry(&path, false, |e| e["result"]["t1_count"] = serde_json::json!(7));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_monolayer"))
+        .args(["run", scene_file.to_str().unwrap(), "--cache", cache.root().to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "cache entry {} cannot be served: its content does not match its digest",
+            path.display()
+        )) && stderr.contains("moved to"),
+        "{stderr}"
+    );
+    assert_eq!(cache.get(&s).unwrap(), a);
+}
+
 #[test]
 fn parallel_runs_equal_serial_runs_bit_for_bit() {
     let scenes: Vec<Scene> = [3.0, 3.4, 3.8, 4.0].iter().map(|&q| relax_scene(q)).collect();
-    let serial = RunCache::new(tmpdir("serial")).run_all(&scenes, 1, false, &|| {}).unwrap();
-    let parallel = RunCache::new(tmpdir("parallel")).run_all(&scenes, 2, false, &|| {}).unwrap();
+    let serial = RunCache::new(tmpdir("serial")).run_all(&scenes, 1, false, &|_, _| {}).unwrap();
+    let parallel = RunCache::new(tmpdir("parallel")).run_all(&scenes, 2, false, &|_, _| {}).unwrap();
     assert_eq!(serial, parallel);
     for (r, s) in serial.iter().zip(&scenes) {
         assert!(r.stages[0].max_force <= 1e-9);
@@ -135,7 +206,7 @@ fn disorder_tissues_are_made_once_and_shared() {
             ..relax_scene(q)
         })
         .collect();
-    cache.run_all(&scenes, 2, false, &|| {}).unwrap();
+    cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
     let tissues = std::fs::read_dir(cache.root().join("tissues")).unwrap().count();
     assert_eq!(tissues, 1);
     let direct = src.build().unwrap();
@@ -161,7 +232,7 @@ fn mechanics_scenes_start_from_a_cached_end_state() {
     };
     assert_eq!(Scene::from_toml(&shear.to_toml()).unwrap(), shear, "{}", shear.to_toml());
     let cache = RunCache::new(tmpdir("mechanics"));
-    let r = cache.run_all(std::slice::from_ref(&shear), 1, false, &|| {}).unwrap();
+    let r = cache.run_all(std::slice::from_ref(&shear), 1, false, &|_, _| {}).unwrap();
     // The preparation was run once and stored; the shear started from its final state.
     let p = cache.get(&prep).expect("the preparation is cached");
     assert_eq!(r[0].initial, p.shape);

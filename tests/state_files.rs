@@ -64,13 +64,67 @@ fn junction_with_one_cell() {
 fn clockwise_ring() {
     let mut f = valid();
     f.cells[2].reverse();
+    // The reversed cell is named, not the neighbour whose edge it now runs along.
     let msg = error_of(&f);
-    assert!(msg.contains("counter-clockwise"), "{msg}");
+    assert!(msg.starts_with("cell 2: the ring is clockwise") && msg.contains("counter-clockwise"), "{msg}");
     let mut all = valid();
     for r in &mut all.cells {
         r.reverse();
     }
-    assert!(error_of(&all).starts_with("cell 0: apical ring has signed area"));
+    assert!(error_of(&all).starts_with("cell 0: the ring is clockwise"));
+}
+
+/// A coordinate far outside the box, or an apical point half a box from its basal point, is
+/// refused naming the column and the coordinate (not as some cell's negative area).
+#[test]
+fn columns_far_away_are_named() {
+    let mut f = valid();
+    f.columns[4][2] += 1e6;
+    f.columns[4][0] += 1e6;
+    let msg = error_of(&f);
+    assert!(msg.starts_with("column 4: basal x_b = ") && msg.contains("outside the box"), "{msg}");
+    let mut f = valid();
+    f.columns[7][3] -= 1e6;
+    f.columns[7][1] -= 1e6;
+    assert!(error_of(&f).starts_with("column 7: basal y_b = "));
+    let mut f = valid();
+    f.columns[4][0] += 0.6 * f.bbox[0];
+    let msg = error_of(&f);
+    assert!(msg.starts_with("column 4: the apical point is") && msg.contains("along x"), "{msg}");
+    // A point a box length outside (a long run never wraps) is a valid tissue.
+    let mut f = valid();
+    let lx = f.bbox[0];
+    for c in &mut f.columns {
+        c[0] += 1.5 * lx;
+        c[2] += 1.5 * lx;
+    }
+    f.clone().into_tissue().unwrap();
+}
+
+/// A column no cell uses is refused unless listed as a spare; spares are checked too; a state
+/// saved with a pending 4-fold column lists its spare and loads again.
+#[test]
+fn unused_columns_must_be_listed_spares() {
+    let mut f = valid();
+    f.columns.push([0.1, 0.1, 0.1, 0.1]);
+    let n = f.columns.len() - 1;
+    assert_eq!(error_of(&f), format!("column {n} is used by no cell; remove it, or list it in spare_columns if it is the spare of a pending 4-fold column"));
+    f.spare_columns = vec![n as u32];
+    f.clone().into_tissue().unwrap();
+    f.spare_columns = vec![n as u32, n as u32];
+    assert_eq!(error_of(&f), format!("spare_columns: column {n} is listed twice"));
+    f.spare_columns = vec![n as u32 + 5];
+    assert_eq!(error_of(&f), format!("spare_columns: column {} does not exist", n + 5));
+    f.spare_columns = vec![n as u32, 0];
+    assert_eq!(error_of(&f), "spare_columns: column 0 is used by a cell, so it is not a spare");
+    // A tissue with a pending 4-fold column: its state lists the spare and round-trips.
+    let mut t = valid().into_tissue().unwrap();
+    let j = (0..t.n_junctions()).next().unwrap();
+    t.merge_junction(j, 0.0).unwrap();
+    let saved = StateFile::from_tissue(&t, None);
+    assert_eq!(saved.spare_columns.len(), 1);
+    let back = saved.clone().into_tissue().unwrap();
+    assert_eq!(StateFile::from_tissue(&back, None), saved);
 }
 
 #[test]
@@ -427,7 +481,7 @@ fn cli_json_results_and_exit_status() {
     let r = run(&["run", scene.to_str().unwrap(), "--cache", cache.to_str().unwrap(), "--json"]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
-    assert!(v["key"].as_str().unwrap().len() == 16 && v["shape"]["qa"]["mean"].as_f64().is_some(), "{v}");
+    assert!(v["key"].as_str().unwrap().len() == 64 && v["shape"]["qa"]["mean"].as_f64().is_some(), "{v}");
     // `figure --json`: one object per figure, naming its files.
     let dir = tmp("json-figures");
     let r = run(&[

@@ -64,6 +64,9 @@ impl FireSettings {
         if !(self.ftol.is_finite() && self.ftol > 0.0) {
             return Err(OutOfRange { field: "ftol", value: self.ftol, allowed: "a finite number > 0" });
         }
+        if self.max_steps == 0 {
+            return Err(OutOfRange { field: "max_steps", value: 0.0, allowed: "at least 1 (the iteration budget)" });
+        }
         if !(self.dt_start > 0.0 && self.dt_min > 0.0 && self.dt_min <= self.dt_start && self.dt_start <= self.dt_max) {
             return Err(OutOfRange {
                 field: "dt_start",

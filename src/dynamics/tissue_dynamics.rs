@@ -1,7 +1,7 @@
 //! What happens between integration steps: T1 transitions and line-tension noise (docs/model.md §3–4).
 
 use super::StepHook;
-use crate::error::DynamicsError;
+use crate::error::{DynamicsError, StateError};
 use crate::state::{FourFold, JunctionEdit, Tissue};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -131,7 +131,7 @@ impl TissueDynamics {
         let pending = std::mem::take(&mut self.four_fold);
         let n = pending.len();
         for ff in &pending {
-            self.resolve(tissue, ff);
+            self.resolve(tissue, ff).map_err(|reason| DynamicsError::Unresolvable { column: ff.column, reason })?;
         }
         Ok(n)
     }
@@ -140,13 +140,16 @@ impl TissueDynamics {
         StandardNormal.sample(&mut self.rng)
     }
 
-    fn resolve(&mut self, tissue: &mut Tissue, ff: &FourFold) {
+    /// Resolves one 4-fold column; a resolution the topology refuses (a ring that would wind
+    /// around a small periodic box) changes nothing and draws no noise.
+    fn resolve(&mut self, tissue: &mut Tissue, ff: &FourFold) -> Result<(), StateError> {
         let split = self.t1.map_or(T1Settings::default().split, |s| s.split);
         let sigma = self.noise.map_or(0.0, |n| n.sigma);
         let rng = &mut self.rng;
         let mut fresh = || sigma * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng);
-        let edit = tissue.resolve_four_fold(ff, split, &mut fresh).expect("a recorded 4-fold column resolves");
+        let edit = tissue.resolve_four_fold(ff, split, &mut fresh)?;
         self.follow_edit(tissue, &edit);
+        Ok(())
     }
 
     /// Carries the previous lengths through a topology edit: a new junction's previous length is
@@ -163,9 +166,14 @@ impl TissueDynamics {
         let (due, keep): (Vec<FourFold>, Vec<FourFold>) =
             std::mem::take(&mut self.four_fold).into_iter().partition(|f| t - f.since >= s.t4 - 1e-9 * dt);
         self.four_fold = keep;
-        let resolved = due.len() as u64;
-        for ff in &due {
-            self.resolve(tissue, ff);
+        let mut resolved = 0;
+        for ff in due {
+            // A resolution the box cannot hold waits: the column stays 4-fold and is tried again
+            // at the next step (only tissues of a few cells across come here).
+            match self.resolve(tissue, &ff) {
+                Ok(()) => resolved += 1,
+                Err(_) => self.four_fold.push(ff),
+            }
         }
         // Merge junctions that are short and shrinking.
         let mut candidates = std::mem::take(&mut self.candidates);

@@ -290,7 +290,7 @@ impl Runs {
         self,
         cache: &RunCache,
         scenes: &[Scene],
-        on_done: &(dyn Fn() + Sync),
+        on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
         missing: impl FnOnce(usize) -> anyhow::Error,
     ) -> Result<Vec<RunResult>> {
         match self {
@@ -299,11 +299,15 @@ impl Runs {
         }
     }
 
-    /// The result of one scene, computed or read as [`Runs::results`] does.
-    pub fn result(self, cache: &RunCache, scene: &Scene) -> Result<RunResult> {
+    /// The result of one scene, computed or read as [`Runs::results`] does, and how it was served.
+    pub fn result(self, cache: &RunCache, scene: &Scene) -> Result<(RunResult, crate::cache::Served)> {
+        use crate::cache::Served;
         match self {
-            Runs::Compute { force, .. } => Ok(cache.run(scene, force)?.0),
-            Runs::CacheOnly => cache.get(scene).ok_or_else(|| {
+            Runs::Compute { force, .. } => {
+                let (r, cached) = cache.run(scene, force)?;
+                Ok((r, if cached { Served::Cached } else { Served::Computed }))
+            }
+            Runs::CacheOnly => cache.get(scene).map(|r| (r, Served::Cached)).ok_or_else(|| {
                 anyhow::anyhow!("the run {} ({}) is not in the cache", RunCache::key(scene), scene.describe())
             }),
         }
@@ -354,7 +358,7 @@ pub fn make_figure(
     cache: &RunCache,
     runs: Runs,
     out: &Path,
-    on_done: &(dyn Fn() + Sync),
+    on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
 ) -> Result<(PathBuf, Vec<PathBuf>)> {
     let start = std::time::Instant::now();
     let scenes = (def.scenes)(preset);
@@ -367,7 +371,7 @@ pub fn make_figure(
             if untimed.is_empty() {
                 results
             } else {
-                cache.run_all(&untimed, jobs, true, &|| {})?;
+                cache.run_all(&untimed, jobs, true, &|_, _| {})?;
                 cache.get_all(&scenes).map_err(|n| anyhow::anyhow!("{n} runs vanished from the cache"))?
             }
         }

@@ -2,7 +2,8 @@
 //!
 //! Layout: `{"box": [Lx, Ly], "h0": h, "columns": [[xa, ya, xb, yb], ...], "cells": [[c0, c1, ...], ...]}`
 //! with rings counter-clockwise seen from +z. Optional `"junction_tensions"` holds one γ per junction
-//! in the order the topology lists them. Unknown fields (provenance, notes) are kept out of the
+//! in the order the topology lists them; optional `"spare_columns"` lists the columns no cell uses
+//! (spares of pending 4-fold columns), any other unused column is refused. Unknown fields (provenance, notes) are kept out of the
 //! physics and ignored on load.
 
 use super::{PeriodicBox, Tissue};
@@ -22,6 +23,10 @@ pub struct StateFile {
     pub columns: Vec<[f64; 4]>,
     /// Cell rings, counter-clockwise from +z.
     pub cells: Vec<Vec<u32>>,
+    /// Columns no cell uses: the spares of pending 4-fold columns (a state saved between a T1's
+    /// merge and its resolution). Any other unused column is refused on load.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub spare_columns: Vec<u32>,
     /// Optional per-junction line tensions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub junction_tensions: Option<Vec<f64>>,
@@ -46,17 +51,60 @@ impl StateFile {
             h0: t.h0(),
             columns: t.columns().to_vec(),
             cells: t.cells().to_vec(),
+            spare_columns: unused_columns(t.n_columns(), t.cells()),
             junction_tensions: t.junction_tensions().map(<[f64]>::to_vec),
             provenance,
         }
     }
 
-    /// Validates and builds the tissue.
+    /// Validates and builds the tissue: see [`Tissue::new`], and every column is used by a cell
+    /// or listed in [`StateFile::spare_columns`], not both.
     pub fn into_tissue(self) -> Result<Tissue, crate::error::StateError> {
+        use crate::error::StateError;
+        if self.cells.is_empty() {
+            return Err(StateError::NoCells);
+        }
+        let n = self.columns.len();
+        let mut listed = vec![false; n];
+        for &s in &self.spare_columns {
+            match listed.get_mut(s as usize) {
+                None => return Err(StateError::BadSpare { column: s as usize, reason: "does not exist" }),
+                Some(true) => return Err(StateError::BadSpare { column: s as usize, reason: "is listed twice" }),
+                Some(l) => *l = true,
+            }
+        }
+        // (Out-of-range ring entries are named by Tissue::new.)
+        if self.cells.iter().flatten().all(|&k| (k as usize) < n) {
+            let unused = unused_columns(n, &self.cells);
+            let mut is_unused = vec![false; n];
+            for &k in &unused {
+                is_unused[k as usize] = true;
+            }
+            if let Some(&s) = self.spare_columns.iter().find(|&&s| !is_unused[s as usize]) {
+                return Err(StateError::BadSpare {
+                    column: s as usize,
+                    reason: "is used by a cell, so it is not a spare",
+                });
+            }
+            if let Some(&k) = unused.iter().find(|&&k| !listed[k as usize]) {
+                return Err(StateError::UnusedColumn { column: k as usize });
+            }
+        }
         let mut t = Tissue::new(PeriodicBox::new(self.bbox[0], self.bbox[1]), self.h0, self.columns, self.cells)?;
         t.set_junction_tensions(self.junction_tensions)?;
         Ok(t)
     }
+}
+
+/// The columns no ring uses, in increasing order.
+fn unused_columns(n_columns: usize, cells: &[Vec<u32>]) -> Vec<u32> {
+    let mut used = vec![false; n_columns];
+    for &k in cells.iter().flatten() {
+        if let Some(u) = used.get_mut(k as usize) {
+            *u = true;
+        }
+    }
+    (0..n_columns as u32).filter(|&k| !used[k as usize]).collect()
 }
 
 /// Reads and validates a state file.

@@ -12,7 +12,7 @@ pub use honeycomb::{hexagon_edge, honeycomb, HoneycombSpec};
 pub use io::{load_state, save_state, StateFile};
 pub use periodic_box::PeriodicBox;
 pub use t1::{FourFold, T1Refusal};
-pub use tissue::{check_h0, Tissue, H0_RANGE};
+pub use tissue::{check_h0, Tissue, H0_RANGE, MAX_BOXES_OUTSIDE};
 pub use topology::{CellBlock, Junction, JunctionLanes, Topology, LANES};
 pub use topology_edit::JunctionEdit;
 

@@ -32,7 +32,7 @@ pub struct FourFold {
 }
 
 /// Why a junction was not merged.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum T1Refusal {
     /// An end of the junction is already 4-fold (or otherwise not 3-fold).
     #[error("junction {0}: an end is not a 3-fold column")]
@@ -48,6 +48,14 @@ pub enum T1Refusal {
     /// The cells at the two ends coincide (tiny periodic tissues).
     #[error("junction {0}: the same cell sits at both ends")]
     SameEnds(usize),
+    /// The merged rings would not be a valid tissue (a ring winding around a small periodic box).
+    #[error("junction {junction}: the merge would leave an invalid tissue: {reason}")]
+    Geometry {
+        /// Junction index.
+        junction: usize,
+        /// What the topology compiler refused.
+        reason: crate::error::StateError,
+    },
 }
 
 impl Tissue {
@@ -125,7 +133,11 @@ impl Tissue {
                 k
             }
         };
-        let edit = self.edit_rings(edits, &rename, &[(u, merged)]).expect("a T1 keeps the topology valid");
+        // A refused edit changes nothing (see `edit_rings`); it happens only in tissues so small that
+        // a cell's ring can wind around the box.
+        let edit = self
+            .edit_rings(edits, &rename, &[(u, merged)])
+            .map_err(|reason| T1Refusal::Geometry { junction: j, reason })?;
         let ff = FourFold { column: u, spare: v, separated: [c0, c1], joined: [eu, ev], normal, since: t };
         Ok((ff, edit))
     }

@@ -33,7 +33,9 @@ pub struct Tissue {
 impl Tissue {
     /// Builds and validates a tissue: at least one cell, ring indices in range, rings of at least
     /// three columns, every junction shared by exactly two cells, rings
-    /// counter-clockwise on both sides, and `h0 > 0`, box sides `> 0`, every coordinate finite.
+    /// counter-clockwise on both sides, `h0` in [`H0_RANGE`], box sides `> 0`, every coordinate
+    /// finite, every basal point within [`MAX_BOXES_OUTSIDE`] box lengths of the box and every
+    /// apical point less than half a box from its basal point.
     pub fn new(bx: PeriodicBox, h0: f64, columns: Vec<[f64; 4]>, cells: Vec<Vec<u32>>) -> Result<Self, StateError> {
         check_h0("h0", h0)?;
         positive_finite("box[0] (Lx)", bx.lx)?;
@@ -44,8 +46,10 @@ impl Tissue {
         if cells.is_empty() {
             return Err(StateError::NoCells);
         }
-        // A column no ring uses is allowed: it is the spare of a pending 4-fold column (a state
-        // saved between a T1's merge and its resolution).
+        check_column_positions(&bx, &columns)?;
+        check_ring_orientation(&bx, &columns, &cells)?;
+        // A column no ring uses is allowed here: it is the spare of a pending 4-fold column (a
+        // tissue between a T1's merge and its resolution). State files list such columns.
         let topo = Topology::compile(&bx, &columns, &cells)?;
         let tissue = Self { bx, h0, columns, cells, tensions: None, topo, canonical: true, revision: 0 };
         for c in 0..tissue.n_cells() {
@@ -306,4 +310,57 @@ fn positive_finite(field: &'static str, v: f64) -> Result<(), StateError> {
     } else {
         Err(StateError::OutOfRange { field, value: v, allowed: "a finite number > 0" })
     }
+}
+
+/// How far outside the box, in box lengths, a basal point may lie. Runs never wrap their points
+/// (see [`PeriodicBox`]), so a long run may carry some a box length or so outside it; a point
+/// hundreds of box lengths away is a corrupted coordinate, and would cost the minimum-image
+/// arithmetic its precision.
+pub const MAX_BOXES_OUTSIDE: f64 = 100.0;
+
+/// Refuses basal points far outside the box and apical points half a box or more from their own
+/// basal point (the column's image is its basal point's, so such a column has no meaning).
+fn check_column_positions(bx: &PeriodicBox, columns: &[[f64; 4]]) -> Result<(), StateError> {
+    let l = [bx.lx, bx.ly];
+    for (k, p) in columns.iter().enumerate() {
+        for axis in 0..2 {
+            let basal = p[2 + axis];
+            if basal < -MAX_BOXES_OUTSIDE * l[axis] || basal > (MAX_BOXES_OUTSIDE + 1.0) * l[axis] {
+                return Err(StateError::ColumnOutsideBox { column: k, axis, value: basal, length: l[axis] });
+            }
+            let tilt = p[axis] - basal;
+            if tilt.abs() >= 0.5 * l[axis] {
+                return Err(StateError::TiltedColumn { column: k, axis, offset: tilt, length: l[axis] });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a ring whose basal polygon, unwrapped by minimum images from point to point, is
+/// clockwise or degenerate, naming that cell; without this check a reversed ring shows up as an
+/// edge its neighbour traverses in the same direction, and the neighbour would be blamed.
+fn check_ring_orientation(bx: &PeriodicBox, columns: &[[f64; 4]], cells: &[Vec<u32>]) -> Result<(), StateError> {
+    for (c, ring) in cells.iter().enumerate() {
+        if ring.len() < 3 || ring.iter().any(|&k| k as usize >= columns.len()) {
+            continue; // the compiler names these faults
+        }
+        // Unwrapped basal points relative to the ring's first one.
+        let (mut x, mut y) = (0.0, 0.0);
+        let mut twice_area = 0.0;
+        for k in 1..=ring.len() {
+            let (p, q) = (columns[ring[k - 1] as usize], columns[ring[k % ring.len()] as usize]);
+            let d = bx.min_image([q[2] - p[2], q[3] - p[3]]);
+            let (nx, ny) = (x + d[0], y + d[1]);
+            twice_area += x * ny - nx * y;
+            (x, y) = (nx, ny);
+        }
+        // The unwrapped ring need not close where it began (a winding ring): the compiler names
+        // that fault, and the shoelace sum above is then not an area.
+        let closes = x.abs() < 0.5 * bx.lx && y.abs() < 0.5 * bx.ly;
+        if closes && (twice_area.is_nan() || twice_area <= 0.0) {
+            return Err(StateError::Clockwise { cell: c, area: 0.5 * twice_area });
+        }
+    }
+    Ok(())
 }
