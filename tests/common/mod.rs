@@ -17,7 +17,11 @@ pub fn energy_of(model: &mut Model, t: &Tissue) -> f64 {
 /// Largest relative error between the analytic gradient and central differences over every
 /// coordinate: `max_i |g_i − g_fd,i| / max(max_i |g_i|, floor)`.
 pub fn gradient_error(term: impl EnergyTerm + Clone + 'static, t: &Tissue, h: f64) -> f64 {
-    let mut model = Model::new().with(term);
+    model_gradient_error(Model::new().with(term), t, h)
+}
+
+/// [`gradient_error`] of a whole model (the derivative of its total energy, reported or not).
+pub fn model_gradient_error(mut model: Model, t: &Tissue, h: f64) -> f64 {
     let eval = model.evaluation(t);
     let scale = eval.gradient.iter().flatten().fold(0.0f64, |m, g| m.max(g.abs())).max(1e-8);
     let mut worst: f64 = 0.0;
