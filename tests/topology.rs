@@ -277,3 +277,191 @@ fn rho_of_the_paper_disordered_tissue() {
     assert_invariants(&t, 0.02);
     assert!((report.shape.rho - 0.54).abs() < 0.05, "ρ = {}", report.shape.rho);
 }
+
+/// The geometry of a T1 (docs/model.md §3) on distorted junctions: the merged point at the
+/// midpoints of the old apical and basal edges, the spare unused, the normal a unit vector into
+/// `c0`, tensions following their junctions; at resolution a new junction between `e_u` and
+/// `e_v`, `split` long on both layers, perpendicular to the old one, centred on the 4-fold point,
+/// with a freshly drawn tension; the side counts 6,6,6,6 → 5,5,6,6 → 5,5,7,7.
+#[test]
+fn the_t1_event_geometry_on_distorted_junctions() {
+    let base = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0: 1.5, jitter: 0.1, seed: 5 }).unwrap();
+    for j in [3, 17, 40, 101] {
+        let mut t = base.clone();
+        let n = t.n_junctions();
+        t.set_junction_tensions(Some((0..n).map(|k| k as f64).collect())).unwrap();
+        let jn = t.topology().junctions[j];
+        let [u, v] = jn.cols.map(|c| c as usize);
+        let (pu, pv, s) = (t.columns()[u], t.columns()[v], jn.shift);
+        let mid = [
+            0.5 * (pu[0] + pv[0] + s[0]),
+            0.5 * (pu[1] + pv[1] + s[1]),
+            0.5 * (pu[2] + pv[2] + s[0]),
+            0.5 * (pu[3] + pv[3] + s[1]),
+        ];
+        let old_dir = [pv[2] + s[0] - pu[2], pv[3] + s[1] - pu[3]];
+        let sides0: Vec<usize> = t.cells().iter().map(Vec::len).collect();
+        let (ff, edit) = t.merge_junction(j, 2.5).unwrap();
+        // The merge.
+        assert_eq!((ff.column as usize, ff.spare as usize, ff.since, ff.separated), (u, v, 2.5, jn.cells));
+        assert_eq!(t.columns()[u], mid, "junction {j}: the merged point is the midpoint on both layers");
+        assert_eq!(t.topology().column_degree[u], 4);
+        assert!(t.column_cells()[v].is_empty(), "the spare is unused");
+        assert_eq!((edit.removed.clone(), edit.created, t.n_junctions()), (vec![j as u32], 0, n - 1));
+        let [nx, ny] = ff.normal;
+        assert!(((nx * nx + ny * ny) - 1.0).abs() < 1e-15 && (nx * old_dir[0] + ny * old_dir[1]).abs() < 1e-15);
+        // c0 runs u → v counter-clockwise, so its inside is to the left: the normal is the old
+        // direction turned by +90°.
+        let c0 = &base.cells()[ff.separated[0] as usize];
+        let k = c0.iter().position(|&c| c as usize == u).unwrap();
+        assert_eq!(c0[(k + 1) % c0.len()] as usize, v, "c0 traverses u → v");
+        let l = old_dir[0].hypot(old_dir[1]);
+        assert!(
+            (nx + old_dir[1] / l).abs() < 1e-15 && (ny - old_dir[0] / l).abs() < 1e-15,
+            "the normal points into c0"
+        );
+        let mut g: Vec<f64> = t.junction_tensions().unwrap().to_vec();
+        g.sort_by(f64::total_cmp);
+        let expected: Vec<f64> = (0..n).filter(|&k| k != j).map(|k| k as f64).collect();
+        assert_eq!(g, expected, "tensions follow their junctions; the merged one's is gone");
+        let sides =
+            |t: &Tissue, cs: [u32; 2]| cs.map(|c| t.cells()[c as usize].len() as i64 - sides0[c as usize] as i64);
+        assert_eq!((sides(&t, ff.separated), sides(&t, ff.joined)), ([-1, -1], [0, 0]));
+        // The resolution.
+        let split = 0.004;
+        let edit = t.resolve_four_fold(&ff, split, &mut || 0.77).unwrap();
+        assert_eq!((edit.removed.len(), edit.created, t.n_junctions()), (0, 1, n));
+        let new = t.topology().junctions[n - 1];
+        let mut cells = new.cells;
+        cells.sort_unstable();
+        let mut joined = ff.joined;
+        joined.sort_unstable();
+        assert_eq!(cells, joined, "the new junction joins e_u and e_v");
+        let mut cols = new.cols.map(|c| c as usize);
+        cols.sort_unstable();
+        assert_eq!(cols, {
+            let mut c = [u, v];
+            c.sort_unstable();
+            c
+        });
+        let (a, b) = (t.columns()[new.cols[0] as usize], t.columns()[new.cols[1] as usize]);
+        let b = [b[0] + new.shift[0], b[1] + new.shift[1], b[2] + new.shift[0], b[3] + new.shift[1]];
+        for layer in [0, 2] {
+            let d = [b[layer] - a[layer], b[layer + 1] - a[layer + 1]];
+            assert!((d[0].hypot(d[1]) - split).abs() < 1e-12, "layer {layer}: length {}", d[0].hypot(d[1]));
+            assert!(
+                (d[0] * old_dir[0] + d[1] * old_dir[1]).abs() < 1e-12 * old_dir[0].hypot(old_dir[1]),
+                "perpendicular"
+            );
+            for k in 0..2 {
+                let m = 0.5 * (a[layer + k] + b[layer + k]);
+                assert!((m - mid[layer + k]).abs() < 1e-12, "centred on the 4-fold point");
+            }
+        }
+        assert_eq!(t.junction_tensions().unwrap()[n - 1], 0.77, "the new junction's tension is drawn fresh");
+        assert_eq!((sides(&t, ff.separated), sides(&t, ff.joined)), ([-1, -1], [1, 1]));
+        assert_invariants(&t, f64::INFINITY);
+    }
+}
+
+/// A 4-fold column lives `t4` and no less: resolved by the first step at or after `since + t4`.
+/// A cell merged down to three sides refuses further merges, naming it, and changes nothing.
+#[test]
+fn four_fold_lifetime_and_triangle_refusal() {
+    let mut t = honeycomb(&HoneycombSpec::regular(6, 6, 1.5)).unwrap();
+    let (ff, _) = t.merge_junction(7, 1.0).unwrap();
+    let settings = T1Settings { t4: 0.02, ..T1Settings::default() };
+    let mut d = TissueDynamics::new(Some(settings), None, 0);
+    d.init(&mut t);
+    d.push_four_fold(ff);
+    let dt = 1e-3;
+    for step in 1..=19 {
+        d.after_step(&mut t, 1.0 + step as f64 * dt, dt).unwrap();
+        assert_eq!(d.four_fold().len(), 1, "resolved after {step} steps, before t4");
+    }
+    assert_eq!(d.after_step(&mut t, 1.02, dt).unwrap(), 1);
+    assert!(d.four_fold().is_empty(), "not resolved at since + t4");
+    // Cell 0 merged and resolved three times loses three sides.
+    let mut t = honeycomb(&HoneycombSpec::regular(6, 6, 1.5)).unwrap();
+    for _ in 0..3 {
+        let j = (0..t.n_junctions())
+            .find(|&j| {
+                let jn = t.topology().junctions[j];
+                jn.cells[0] == 0 && jn.cols.iter().all(|&c| t.topology().column_degree[c as usize] == 3)
+            })
+            .unwrap();
+        let (ff, _) = t.merge_junction(j, 0.0).unwrap();
+        t.resolve_four_fold(&ff, 0.001, &mut || 0.0).unwrap();
+    }
+    assert_eq!(t.cells()[0].len(), 3);
+    let before = (t.cells().to_vec(), t.columns().to_vec());
+    let j = (0..t.n_junctions()).find(|&j| t.topology().junctions[j].cells.contains(&0)).unwrap();
+    let err = t.merge_junction(j, 0.0).unwrap_err();
+    assert_eq!(err, monolayer::state::T1Refusal::Triangle { junction: j, cell: 0 }, "{err}");
+    assert_eq!((t.cells().to_vec(), t.columns().to_vec()), before);
+}
+
+/// The line tensions' correlation time is τ: on a frozen tissue the autocorrelation of γ at lags
+/// τ/2, τ and 2τ is e^{-1/2}, e^{-1}, e^{-2} (Euler–Maruyama: (1 − Δt/τ)^{lag/Δt}). 432 junctions
+/// over 200 τ: about 4·10⁴ nearly independent pairs per lag, a standard error of 0.005; allowed
+/// 0.025. τ = 0.5 is not the default, so a τ ignored or taken as 1 fails.
+#[test]
+fn line_tensions_decorrelate_in_tau() {
+    let mut t = honeycomb(&HoneycombSpec::regular(12, 12, 1.5)).unwrap();
+    let (sigma, tau, dt) = (0.35, 0.5, 1e-3);
+    let mut d = TissueDynamics::new(None, Some(LineTensionNoise { sigma, tau }), 13);
+    d.init(&mut t);
+    let every = 50; // a sample every τ/10
+    let mut samples: Vec<Vec<f64>> = Vec::new();
+    for step in 1..=(200.0 * tau / dt) as u64 {
+        d.after_step(&mut t, step as f64 * dt, dt).unwrap();
+        if step % every == 0 {
+            samples.push(t.junction_tensions().unwrap().to_vec());
+        }
+    }
+    let corr = |lag: usize| {
+        let (mut num, mut den) = (0.0, 0.0);
+        for k in 0..samples.len() - lag {
+            for (a, b) in samples[k].iter().zip(&samples[k + lag]) {
+                num += a * b;
+                den += a * a;
+            }
+        }
+        num / den
+    };
+    for (lag, over_tau) in [(5, 0.5), (10, 1.0), (20, 2.0)] {
+        let expected = (1.0 - dt / tau).powf(over_tau * tau / dt);
+        let r = corr(lag);
+        assert!((r - expected).abs() < 0.025, "lag {over_tau} τ: correlation {r:.4}, expected {expected:.4}");
+    }
+}
+
+/// The tension of the junction a T1 creates is a fresh draw from N(0, σ²): over 3000 seeds its
+/// mean and variance match, and it is uncorrelated with the tension of the junction that merged.
+#[test]
+fn t1_created_tensions_are_fresh_draws() {
+    let sigma = 0.35;
+    let base = honeycomb(&HoneycombSpec::regular(6, 6, 1.5)).unwrap();
+    let (mut created, mut merged) = (Vec::new(), Vec::new());
+    for seed in 0..3000u64 {
+        let mut t = base.clone();
+        let n = t.n_junctions();
+        let j = (seed as usize * 7) % n;
+        let mut d = TissueDynamics::new(Some(T1Settings::default()), Some(LineTensionNoise { sigma, tau: 1.0 }), seed);
+        d.init(&mut t); // γ(0) ~ N(0, σ²) on every junction
+        merged.push(t.junction_tensions().unwrap()[j]);
+        let (ff, _) = t.merge_junction(j, 0.0).unwrap();
+        d.init(&mut t);
+        d.push_four_fold(ff);
+        d.resolve_all(&mut t).unwrap();
+        created.push(*t.junction_tensions().unwrap().last().unwrap());
+    }
+    let m = created.len() as f64;
+    let mean = created.iter().sum::<f64>() / m;
+    let var = created.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / m;
+    let cov = created.iter().zip(&merged).map(|(a, b)| a * b).sum::<f64>() / m;
+    // Standard errors: mean σ/√m = 0.0064, variance σ²·√(2/m) = 0.0031, covariance σ²/√m = 0.0022.
+    assert!(mean.abs() < 0.026, "mean {mean}");
+    assert!((var - sigma * sigma).abs() < 0.0125, "variance {var} vs σ² = {}", sigma * sigma);
+    assert!(cov.abs() < 0.009, "covariance with the merged tension {cov}");
+}
