@@ -8,15 +8,24 @@ fn shared_dir(what: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("monolayer-{what}-{}", std::process::id()))
 }
 
-/// Rounds every decimal number of a CSV body to 6 decimals (q, ρ, areas, n0, energies: absolute
-/// 1e-6), leaving integers and text as they are.
+/// Rounds every decimal number of a CSV body to 9 significant digits (relative 5·10⁻⁹: the
+/// per-term energies and standard deviations far below 1 keep their digits too), leaving integers
+/// and text as they are.
 fn rounded_csv(csv: &str) -> String {
     let round = |f: &str| -> String {
         if !(f.contains('.') || f.contains('e')) {
             return f.to_string();
         }
         match f.parse::<f64>() {
-            Ok(v) if v.is_finite() => format!("{:.6}", v + 0.0),
+            Ok(v) if v == 0.0 => "0".to_string(),
+            Ok(v) if v.is_finite() => {
+                let e = v.abs().log10().floor() as i32;
+                if (-4..9).contains(&e) {
+                    format!("{:.*}", (8 - e) as usize, v)
+                } else {
+                    format!("{v:.8e}")
+                }
+            }
             _ => f.to_string(),
         }
     };
@@ -63,7 +72,7 @@ fn every_figure_at_smoke_matches_its_golden_values() {
             })
             .collect();
         settings.set_info(
-            &serde_json::json!({ "preset": "smoke", "tissue_and_scene_seeds": seeds, "precision": "6 decimals" }),
+            &serde_json::json!({ "preset": "smoke", "tissue_and_scene_seeds": seeds, "precision": "9 significant digits" }),
         );
         settings.set_description(def.about);
         settings.bind(|| insta::assert_snapshot!(format!("{}_smoke", def.id), rounded_csv(&body)));
@@ -78,7 +87,7 @@ fn every_figure_at_smoke_matches_its_golden_values() {
         let recorded: String = seeds.iter().map(|(a, b)| format!("    - - {a}\n      - {b}\n")).collect();
         assert!(
             header.contains("  preset: smoke\n")
-                && header.contains("  precision: 6 decimals\n")
+                && header.contains("  precision: 9 significant digits\n")
                 && header.contains(&format!("  tissue_and_scene_seeds:\n{recorded}")),
             "{}: the golden file's header does not record this build's inputs:\n{header}",
             def.id

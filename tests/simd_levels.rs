@@ -15,7 +15,8 @@ fn bits(e: &Evaluation) -> Vec<u64> {
 }
 
 /// The tissues: a full last junction block and a partial one, a tissue with a 4-fold column (its
-/// two former neighbours are 5-sided, so cell blocks of two side counts), and junction tensions.
+/// two former neighbours are 5-sided, so cell blocks of two side counts), junction tensions, and a
+/// disordered tissue with every side count from 4 to 9.
 fn tissues() -> Vec<(&'static str, Tissue)> {
     let mut tense = jittered(7, 8, 1.5, 0.1, 42);
     let g: Vec<f64> = (0..tense.n_junctions()).map(|k| (k as f64 * 1.3).cos() * 0.3).collect();
@@ -25,7 +26,17 @@ fn tissues() -> Vec<(&'static str, Tissue)> {
     let partial = jittered(5, 4, 2.0, 0.1, 3);
     assert_ne!(partial.n_junctions() % monolayer::state::LANES, 0, "the last block must be partial");
     assert_eq!(tense.n_junctions() % monolayer::state::LANES, 0, "the last block must be full");
-    vec![("7x8 with tensions", tense), ("12x12 with a 4-fold column", merged), ("5x4", partial)]
+    // A disorder-protocol tissue: cells of 4 to 9 sides, so every cell-block width, and tensions.
+    let spec =
+        monolayer::protocols::DisorderSpec { time: 50.0, ..monolayer::protocols::DisorderSpec::paper(12, 12, 3) };
+    let disordered = monolayer::protocols::generate_disorder(&spec, &mut monolayer::dynamics::Silent).unwrap().0;
+    assert!((4..=9).all(|s| disordered.cells().iter().any(|r| r.len() == s)));
+    vec![
+        ("7x8 with tensions", tense),
+        ("12x12 with a 4-fold column", merged),
+        ("5x4", partial),
+        ("disordered 12x12, 4 to 9 sides", disordered),
+    ]
 }
 
 #[test]
