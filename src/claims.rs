@@ -145,8 +145,14 @@ pub const STATEMENTS: [(&str, &str); 11] = [
         "Lewis law: below 3.81 apical area grows with n and basal area falls; reversed at 3.95; almost flat at 3.81; apical n0 ≈ 3 at 1.5 and ≈ 2 at 2.1.",
         "Fig. 2, S5",
     ),
-    ("The shear modulus G is finite at every q_a0.", "Fig. 3 b"),
-    ("T1 barriers δw > 0 on every junction at q_a0 = 3.95; the mean barrier stays finite.", "Fig. 3 c, d"),
+    (
+        "Δw(ξ) at 3.95 has a single minimum; G is finite at every q_a0 and nearly constant above 3.81, where its perimeter and volume parts vanish and the lateral part stays finite.",
+        "Fig. 3 a, b, S6",
+    ),
+    (
+        "T1 barriers δw > 0 on every junction at q_a0 = 3.95, roughly quadratic in l; rescaled by l0 and w0 the three heights collapse; the mean barrier stays finite.",
+        "Fig. 3 c, d",
+    ),
     (
         "After the T1 completes, w' − w and l' follow the lateral-tension model: w' − w = Ā (l² − l'²), the same l + l'.",
         "Fig. S7",
@@ -154,7 +160,7 @@ pub const STATEMENTS: [(&str, &str); 11] = [
     ("h0 times the non-constant perimeter parts of G and of δw collapses the three heights.", "Fig. S9"),
     ("The ordered tissue is solid too: finite G, positive barriers.", "Fig. S10"),
     (
-        "The matched 2D APE model has the rigidity transition: its G and T1 barriers vanish above it, while the 3D ones do not.",
+        "The matched 2D APE model has the rigidity transition near 3.81–3.9: its G and T1 barriers vanish above it, while the 3D ones do not.",
         "Fig. 3 b, d",
     ),
 ];
@@ -370,28 +376,83 @@ fn claim_5(ev: &Evidence) -> Result<Vec<Check>> {
     Ok(c)
 }
 
-/// Claim 6: at h0 = 1.5, G of the disordered 3D tissue above 50 w0 and above 5 standard errors
-/// at every q_a0 of the grid.
+/// Claim 6, at h0 = 1.5 on the disordered 3D tissue: Δw(ξ) at 3.95 has a single minimum; G
+/// above 50 w0 and 5 standard errors at every q_a0; above 3.81 G is nearly constant (relative
+/// spread over the grid points above 3.81 below 10 %), its perimeter and volume parts vanish
+/// (each below 5 % of G, where at 3.0 the perimeter part is more than half of G) and the lateral
+/// part stays finite (above 50 w0).
 fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
     let (p, w0) = (ev.preset, crate::protocols::mechanics::w0(1.5));
     let mut c = Vec::new();
+    let shear = |q: f64| shear_of(ev.of(&MechanicsSweep::DISORDERED.shear(p, q))?);
+    let minima = local_minima(shear(3.95)?);
+    c.push(Check::above("local minima of Δw(ξ) at q_a0 = 3.95 (at least one)", minima as f64, 0.5));
+    c.push(Check::below("local minima of Δw(ξ) at q_a0 = 3.95 (at most one)", minima as f64, 1.5));
+    let mut above = Vec::new();
     for q in mech::grid(p) {
-        let f = &shear_of(ev.of(&MechanicsSweep::DISORDERED.shear(p, q))?)?.fit;
+        let sh = shear(q)?;
+        let f = &sh.fit;
         c.push(Check::above(format!("G/w0 at q_a0 = {q}"), f.g / w0, 50.0));
         c.push(Check::above(format!("G / its standard error at q_a0 = {q}"), f.g / f.se_g, 5.0));
+        // A model without the term has no such part: NaN, which fails every check.
+        let part = |term: &str| -> Result<f64> {
+            Ok(sh.terms.iter().position(|t| t == term).map_or(f64::NAN, |k| sh.term_fits[k].g))
+        };
+        if q == 3.0 {
+            c.push(Check::above(
+                "G_p / G at q_a0 = 3 (the part that vanishes above 3.81)",
+                part("perimeter")? / f.g,
+                0.5,
+            ));
+        }
+        if q > 3.81 {
+            c.push(Check::below(format!("|G_p| / G at q_a0 = {q}"), part("perimeter")?.abs() / f.g, 0.05));
+            c.push(Check::below(format!("|G_v| / G at q_a0 = {q}"), part("volume")?.abs() / f.g, 0.05));
+            c.push(Check::above(format!("lateral part G_l/w0 at q_a0 = {q}"), part("lateral")? / w0, 50.0));
+            above.push(f.g);
+        }
+    }
+    if above.len() > 1 {
+        c.push(Check::below("relative spread of G over the q_a0 above 3.81", relative_spread(&above), 0.1));
     }
     Ok(c)
 }
 
-/// Claim 7: at 3.95 (h0 = 1.5), δw > 0 on every junction whose T1 could be carried out, at least
-/// half of the sample carried out, and the mean barrier above 0.1 w0.
+/// The number of interior local minima of Δw(ξ) over the strains, in order of ξ.
+fn local_minima(sh: &crate::protocols::mechanics::ShearResult) -> usize {
+    let mut pts: Vec<(f64, f64)> = sh.points.iter().map(|p| (p.xi, p.dw)).collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts.windows(3).filter(|w| w[1].1 < w[0].1 && w[1].1 < w[2].1).count()
+}
+
+/// `(max − min) / mean`.
+fn relative_spread(v: &[f64]) -> f64 {
+    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
+    (hi - lo) / (v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// A least-squares line `y = a + b x` with the standard error of its slope.
+fn line_fit(pts: &[(f64, f64)]) -> (f64, f64) {
+    let n = pts.len() as f64;
+    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let b = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
+    let rss: f64 = pts.iter().map(|p| (p.1 - my - b * (p.0 - mx)).powi(2)).sum();
+    (b, (rss / (n - 2.0).max(1.0) / sxx).sqrt())
+}
+
+/// Claim 7 at 3.95: δw > 0 on every junction whose T1 could be carried out (at least half of the
+/// sample), the mean barrier above 0.1 w0 (h0 = 1.5); at every height δw is roughly quadratic in
+/// l (the log–log slope of δw/w0 against l/l0 within 3 standard errors plus 0.25 of 2); and the
+/// prefactors `δw/w0 ÷ (l/l0)²` of the three heights agree within 3 combined standard errors,
+/// while the unscaled prefactors `δw ÷ l²` differ by more than 50 %.
 fn claim_7(ev: &Evidence) -> Result<Vec<Check>> {
     let (p, w0) = (ev.preset, crate::protocols::mechanics::w0(1.5));
     let b = barrier_of(ev.of(&MechanicsSweep::DISORDERED.barrier(p, 3.95))?)?;
     let done: Vec<_> = b.junctions.iter().filter(|j| j.refused.is_none()).collect();
     let min = done.iter().map(|j| j.dw4).fold(f64::INFINITY, f64::min);
     let (mean, _) = barrier_stats(b, None);
-    Ok(vec![
+    let mut c = vec![
         Check::above(
             "fraction of sampled junctions carried through the T1",
             done.len() as f64 / b.junctions.len().max(1) as f64,
@@ -399,7 +460,48 @@ fn claim_7(ev: &Evidence) -> Result<Vec<Check>> {
         ),
         Check::above("smallest δw/w0 at q_a0 = 3.95", min / w0, 0.0),
         Check::above("mean δw/w0 at q_a0 = 3.95", mean / w0, 0.1),
-    ])
+    ];
+    let (mut scaled, mut raw) = (Vec::new(), Vec::new());
+    for h0 in HEIGHTS {
+        let (l0, w0) = (crate::protocols::mechanics::l0(h0), crate::protocols::mechanics::w0(h0));
+        let b = barrier_of(ev.of(&MechanicsSweep { h0, ..MechanicsSweep::DISORDERED }.barrier(p, 3.95))?)?;
+        let pts: Vec<(f64, f64)> = b
+            .junctions
+            .iter()
+            .filter(|j| j.refused.is_none() && j.dw4 > 0.0 && j.length > 0.0)
+            .map(|j| (j.length / l0, j.dw4 / w0))
+            .collect();
+        c.push(Check::above(
+            format!("junctions with δw > 0 at h0 = {h0} (3 needed for a slope)"),
+            pts.len() as f64,
+            2.5,
+        ));
+        if pts.len() < 3 {
+            continue;
+        }
+        let (slope, se) = line_fit(&pts.iter().map(|&(l, d)| (l.ln(), d.ln())).collect::<Vec<_>>());
+        c.push(Check::below(
+            format!("|log–log slope of δw on l − 2| at h0 = {h0} (slope {slope:.3}, bound 3 se + 0.25)"),
+            (slope - 2.0).abs(),
+            3.0 * se + 0.25,
+        ));
+        let a: Vec<f64> = pts.iter().map(|&(l, d)| d / (l * l)).collect();
+        let m = crate::observables::MeanSd::of(a.iter().copied());
+        scaled.push((h0, m.mean, m.sd / (a.len() as f64).sqrt()));
+        raw.push(m.mean * w0 / (l0 * l0));
+    }
+    for i in 0..scaled.len() {
+        for j in i + 1..scaled.len() {
+            let ((hi, ai, si), (hj, aj, sj)) = (scaled[i], scaled[j]);
+            c.push(Check::below(
+                format!("|prefactor δw/w0 ÷ (l/l0)², h0 = {hi} − h0 = {hj}| (bound 3 combined se)"),
+                (ai - aj).abs(),
+                3.0 * si.hypot(sj),
+            ));
+        }
+    }
+    c.push(Check::above("relative spread of the unscaled prefactors δw ÷ l² over h0", relative_spread(&raw), 0.5));
+    Ok(c)
 }
 
 /// Claim 8: at 3.95 and every height, the relation `w' − w = Ā (l² − l'²)` holds to 10 % of the
@@ -453,10 +555,7 @@ fn claim_9(ev: &Evidence) -> Result<Vec<Check>> {
             PerimeterCollapse::of(h0, &COLLAPSE_GRID, &sh, &b)
         })
         .collect::<Result<Vec<_>>>()?;
-    let spread = |v: &[f64]| {
-        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
-        (hi - lo) / (v.iter().sum::<f64>() / v.len() as f64)
-    };
+    let spread = relative_spread;
     let mut c = Vec::new();
     for (k, q) in COLLAPSE_GRID[..2].iter().enumerate() {
         let g: Vec<f64> = collapse.iter().map(|x| x.modulus[k]).collect();
@@ -503,23 +602,27 @@ fn claim_10(ev: &Evidence) -> Result<Vec<Check>> {
     Ok(c)
 }
 
-/// Claim 11: the 2D APE model's G below 5 % of the 3D one from 3.95 on, above half of it at 3.0;
-/// its mean barrier at 3.95 below 30 % of the 3D one and below a third of its own at 3.6.
+/// Claim 11: the 2D APE model's G below 5 % of the 3D one from 3.95 on, above half of it at 3.0,
+/// and the first q_a0 of the grid where it falls below 5 % lies above 3.8 (the transition is near
+/// 3.81–3.9, not below); its mean barrier at 3.95 below 30 % of the 3D one and below a third of
+/// its own at 3.6.
 fn claim_11(ev: &Evidence) -> Result<Vec<Check>> {
     let p = ev.preset;
     let (d3, d2) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D);
     let mut c = Vec::new();
+    let mut first_floppy = f64::INFINITY;
     for q in mech::grid(p) {
-        if q < 3.95 && q != 3.0 {
-            continue;
-        }
         let (g3, g2) = (shear_of(ev.of(&d3.shear(p, q))?)?.fit.g, shear_of(ev.of(&d2.shear(p, q))?)?.fit.g);
+        if g2 / g3 < 0.05 {
+            first_floppy = first_floppy.min(q);
+        }
         if q >= 3.95 {
             c.push(Check::below(format!("G_2D / G_3D at q_a0 = {q}"), g2 / g3, 0.05));
-        } else {
+        } else if q == 3.0 {
             c.push(Check::above("G_2D / G_3D at q_a0 = 3", g2 / g3, 0.5));
         }
     }
+    c.push(Check::above("first q_a0 of the grid with G_2D / G_3D < 0.05", first_floppy, 3.8));
     let mean = |s: &MechanicsSweep, q: f64| -> Result<f64> {
         Ok(barrier_stats(barrier_of(ev.of(&s.barrier(p, q))?)?, None).0)
     };

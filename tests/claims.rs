@@ -1,19 +1,42 @@
 //! The paper's claims 1–11 (`monolayer::claims`, one implementation shared with `monolayer
-//! claims`): evaluated at `quick` on runs computed here, and the committed paper-scale report
-//! checked against the committed figures.
+//! claims`): evaluated at `quick` on runs computed here; negative controls that require the
+//! claims to fail on wrong models (the 2D model in place of the 3D one, unrelaxed states, wrong
+//! height scalings), emulated by replacing the runs' results; and the committed paper-scale
+//! report checked against the committed figures.
 
 use monolayer::claims::{self, Claim};
-use monolayer::figures::Preset;
+use monolayer::figures::mech::{self, MechanicsSweep};
+use monolayer::figures::sweep::{self, ShapeSweep};
+use monolayer::figures::{fig1hi, Preset};
+use monolayer::scene::{RunResult, Scene};
 
-/// The claims at `quick`, computed once per test binary (about 6 min on 2 cores).
-fn quick_claims() -> &'static [Claim] {
-    static CLAIMS: std::sync::OnceLock<Vec<Claim>> = std::sync::OnceLock::new();
-    CLAIMS.get_or_init(|| {
+/// The runs of the claims at `quick`, computed once per test binary (about 6 min on 2 cores).
+struct Quick {
+    cache: monolayer::cache::RunCache,
+    scenes: Vec<Scene>,
+    results: Vec<RunResult>,
+    claims: Vec<Claim>,
+}
+
+fn quick() -> &'static Quick {
+    static QUICK: std::sync::OnceLock<Quick> = std::sync::OnceLock::new();
+    QUICK.get_or_init(|| {
         let dir = std::env::temp_dir().join(format!("monolayer-claims-quick-{}", std::process::id()));
+        let cache = monolayer::cache::RunCache::new(dir);
         let scenes = claims::scenes(Preset::Quick);
-        let results = monolayer::cache::RunCache::new(dir).run_all(&scenes, 2, false, &|_, _| {}).unwrap();
-        claims::evaluate(&claims::Evidence::new(Preset::Quick, &scenes, &results).unwrap()).unwrap()
+        let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
+        let claims = evaluate(&scenes, &results);
+        Quick { cache, scenes, results, claims }
     })
+}
+
+fn evaluate(scenes: &[Scene], results: &[RunResult]) -> Vec<Claim> {
+    claims::evaluate(&claims::Evidence::new(Preset::Quick, scenes, results).unwrap()).unwrap()
+}
+
+/// The claims at `quick`.
+fn quick_claims() -> &'static [Claim] {
+    &quick().claims
 }
 
 fn assert_holds(claim: &Claim) {
@@ -111,4 +134,127 @@ fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
         matched += 1;
     }
     assert_eq!(matched, 21, "the claim-1 checks below 3.5 at the paper's grid");
+}
+
+/// The claims evaluated on the runs with some results replaced: `substitute` maps a scene to the
+/// scene whose result stands in for its own (kept if `None` or not among the runs).
+fn with_substitutes(substitute: impl Fn(&Scene) -> Option<Scene>) -> Vec<Claim> {
+    let q = quick();
+    let results: Vec<RunResult> = q
+        .scenes
+        .iter()
+        .zip(&q.results)
+        .map(|(s, r)| {
+            substitute(s)
+                .and_then(|other| q.scenes.iter().position(|x| *x == other))
+                .map_or_else(|| r.clone(), |k| q.results[k].clone())
+        })
+        .collect();
+    evaluate(&q.scenes, &results)
+}
+
+/// Requires each listed claim to fail under a wrong model, and says which of its checks did.
+fn assert_fail(claims: &[Claim], numbers: &[u8], model: &str) {
+    for &n in numbers {
+        let c = &claims[n as usize - 1];
+        assert!(!c.holds(), "claim {n} holds for the wrong model ({model}): it cannot tell");
+        let failed: Vec<&str> = c.failures().map(|k| k.what.as_str()).collect();
+        println!("{model}: claim {n} fails {} of {} checks, e.g. {}", failed.len(), c.checks.len(), failed[0]);
+    }
+}
+
+/// Negative control: the matched 2D APE model in place of the 3D one (every 3D shape, shear and
+/// barrier run of the disordered and the ordered tissue replaced by the 2D run of the same
+/// q_a0, a shape run's energy with the constant C that makes it the 3D energy of right prisms).
+/// Claims 1, 4, 6, 7, 10 and 11 must fail.
+#[test]
+fn the_claims_fail_for_the_2d_model_in_place_of_the_3d_one() {
+    let p = Preset::Quick;
+    let (d3, d2, o) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D, MechanicsSweep::ORDERED);
+    let mut pairs: Vec<(Scene, Scene)> =
+        sweep::grid(p).into_iter().map(|q| (ShapeSweep::DISORDERED.scene(p, q), fig1hi::APE_2D.scene(p, q))).collect();
+    for q in mech::grid(p) {
+        pairs.push((d3.shear(p, q), d2.shear(p, q)));
+        pairs.push((o.shear(p, q), d2.shear(p, q)));
+    }
+    for q in [3.6, 3.95] {
+        pairs.push((d3.barrier(p, q), d2.barrier(p, q)));
+        pairs.push((o.barrier(p, q), d2.barrier(p, q)));
+    }
+    let q = quick();
+    let results: Vec<RunResult> = q
+        .scenes
+        .iter()
+        .zip(&q.results)
+        .map(|(s, r)| {
+            let Some((_, two_d)) = pairs.iter().find(|(a, _)| a == s) else { return r.clone() };
+            let Some(k) = q.scenes.iter().position(|x| x == two_d) else { return r.clone() };
+            let mut r2 = q.results[k].clone();
+            if r2.measurement.is_none() {
+                let n = r2.state.cells.len();
+                r2.energy += monolayer::terms::ApeParams::constant(&two_d.model.params(), r2.state.h0, n);
+            }
+            r2
+        })
+        .collect();
+    assert_fail(&evaluate(&q.scenes, &results), &[1, 4, 6, 7, 10, 11], "2D model for 3D");
+}
+
+/// Negative control: unrelaxed states (every shape run's result replaced by its initial tissue:
+/// shape, state and energy before any relaxation). Claims 1, 2, 4 and 5 must fail.
+#[test]
+fn the_claims_fail_for_unrelaxed_states() {
+    let q = quick();
+    let results: Vec<RunResult> = q
+        .scenes
+        .iter()
+        .zip(&q.results)
+        .map(|(s, r)| {
+            let shape_run = r.measurement.is_none() && matches!(s.tissue, monolayer::scene::TissueSource::Disorder(_));
+            if !shape_run {
+                return r.clone();
+            }
+            let mut t = q.cache.tissue(&s.tissue, false).unwrap();
+            if let Some(h0) = s.rescale_h0 {
+                monolayer::protocols::rescale_height(&mut t, h0).unwrap();
+            }
+            let energy = s.model.build(t.h0()).unwrap().evaluation(&t).reported;
+            let shape = monolayer::observables::ShapeSummary::of(&t);
+            // The run's start (its `initial` summary may differ in the last bits of a standard
+            // deviation: it is summed over the tissue as the run laid it out).
+            assert!(
+                shape.side_histogram == r.initial.side_histogram && (shape.qa.mean - r.initial.qa.mean).abs() < 1e-12
+            );
+            RunResult { shape, energy, state: monolayer::state::StateFile::from_tissue(&t, None), ..r.clone() }
+        })
+        .collect();
+    assert_fail(&evaluate(&q.scenes, &results), &[1, 2, 4, 5], "unrelaxed");
+}
+
+/// Negative control for the height collapses: a target perimeter not rescaled with the height
+/// (P0 = q_a0/√1.5 at every h0). At height h0 that model behaves as the right one at q_a0·√(h0/1.5),
+/// so each height's shape runs are replaced by the h0 = 1.5 run nearest to that index; and a model
+/// blind to the height (every height's mechanics runs replaced by the h0 = 1.5 ones). Claims 3
+/// and 9 must fail.
+#[test]
+fn the_claims_fail_for_wrong_height_scaling() {
+    let p = Preset::Quick;
+    let grid = sweep::grid(p);
+    let nearest = |x: f64| *grid.iter().min_by(|a, b| (*a - x).abs().total_cmp(&(*b - x).abs())).unwrap();
+    let claims = with_substitutes(|s| {
+        let h0 = s.rescale_h0?;
+        let shape_run = ShapeSweep { h0, ..ShapeSweep::DISORDERED }.scene(p, s.model.qa0) == *s;
+        shape_run.then(|| ShapeSweep::DISORDERED.scene(p, nearest(s.model.qa0 * (h0 / 1.5).sqrt())))
+    });
+    assert_fail(&claims, &[3], "perimeter target not rescaled with h0");
+    let mut pairs = Vec::new();
+    for h0 in [1.0, 2.0] {
+        let h = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
+        for q in claims::COLLAPSE_GRID {
+            pairs.push((h.shear(p, q), MechanicsSweep::DISORDERED.shear(p, q)));
+            pairs.push((h.barrier(p, q), MechanicsSweep::DISORDERED.barrier(p, q)));
+        }
+    }
+    let claims = with_substitutes(|s| pairs.iter().find(|(a, _)| a == s).map(|(_, b)| b.clone()));
+    assert_fail(&claims, &[9], "height ignored by the mechanics");
 }

@@ -17,7 +17,7 @@ fn rounded_csv(csv: &str) -> String {
             return f.to_string();
         }
         match f.parse::<f64>() {
-            Ok(v) if v == 0.0 => "0".to_string(),
+            Ok(0.0) => "0".to_string(),
             Ok(v) if v.is_finite() => {
                 let e = v.abs().log10().floor() as i32;
                 if (-4..9).contains(&e) {
