@@ -314,19 +314,26 @@ fn claim_3(ev: &Evidence) -> Result<Vec<Check>> {
 }
 
 /// Claim 4: disordered, the 3D energy per cell below the 2D one (same protocol, constant C
-/// added) by at least 0.5 % at q_a0 = 1.5–3 and 3.95–4; ordered, equal to the exact hexagon to
+/// added) by at least 0.5 % at q_a0 = 1.5–3 and 3.95–4, and below it at every q_a0 between;
+/// ordered, equal to the exact hexagon to
 /// 1e-9 (relative) up to 3.72, lower than the exact 2D value above (by 1e-4 below 3.81, where the
 /// 2D value is still the hexagon's, and by 0.5 % from 3.81 on, where it is C).
 fn claim_4(ev: &Evidence) -> Result<Vec<Check>> {
     let per_cell = |r: &RunResult| r.energy / r.state.cells.len() as f64;
     let (dis, ord) = (ShapeSweep::DISORDERED, ShapeSweep::ORDERED);
     let mut c = Vec::new();
-    for q in [1.5, 2.0, 2.5, 3.0, 3.95, 4.0] {
+    for q in sweep::grid(ev.preset) {
         let (r3, r2) = (ev.shape(dis, q)?, ev.shape(fig1hi::APE_2D, q)?);
         let n = r2.state.cells.len();
         let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: q };
         let w2 = per_cell(r2) + ApeParams::constant(&p, r2.state.h0, n) / n as f64;
-        c.push(Check::above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q}"), (w2 - per_cell(r3)) / w2, 5e-3));
+        let gap = (w2 - per_cell(r3)) / w2;
+        // "Lower at small and large q_a0" by a margin; "never above" everywhere between.
+        if [1.5, 2.0, 2.5, 3.0, 3.95, 4.0].contains(&q) {
+            c.push(Check::above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q}"), gap, 5e-3));
+        } else {
+            c.push(Check::above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q} (never above)"), gap, 0.0));
+        }
     }
     for q in sweep::grid(ev.preset) {
         let s = ord.scene(ev.preset, q);
