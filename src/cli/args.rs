@@ -1,0 +1,393 @@
+//! The arguments of every command, and the checks and look-ups they share.
+
+use anyhow::{bail, Result};
+use clap::{Args, ValueEnum};
+use monolayer::terms::{Model, MonolayerParams};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `monolayer honeycomb`.
+#[derive(Args)]
+pub struct HoneycombArgs {
+    /// Cells along x (>= 3).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 12)]
+    pub nx: usize,
+    /// Rows of cells along y (even, >= 4).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 12)]
+    pub ny: usize,
+    /// Tissue height h0.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.5)]
+    pub h0: f64,
+    /// Perturb every coordinate uniformly in ±J.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub jitter: f64,
+    /// Seed of the perturbation (ChaCha8).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
+    pub seed: u64,
+    /// Output state file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// Arguments of `monolayer disorder`.
+#[derive(Args)]
+pub struct DisorderArgs {
+    /// Cells along x.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 32)]
+    pub nx: usize,
+    /// Rows along y (even).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 32)]
+    pub ny: usize,
+    /// Stationary σ of the line tensions (0.35 disordered, 0.05 ordered).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.35)]
+    pub sigma: f64,
+    /// Run time.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
+    pub t: f64,
+    /// Euler time step.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e-3)]
+    pub dt: f64,
+    /// Seed of the noise (ChaCha8).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    pub seed: u64,
+    /// Rescale the result to this height (generated at h0 = 1.5).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.5)]
+    pub h0: f64,
+    /// Output state file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// Arguments of `monolayer run`.
+#[derive(Args)]
+pub struct RunArgs {
+    /// Scene files.
+    pub scenes: Vec<PathBuf>,
+    /// Scene file (the same as a positional one; may repeat).
+    #[arg(long = "scene")]
+    pub scene: Vec<PathBuf>,
+    /// A plan written by `monolayer plan` or `monolayer slurm`.
+    #[arg(long, requires = "index", conflicts_with_all = ["scenes", "scene"])]
+    pub plan: Option<PathBuf>,
+    /// The plan line to execute (from 0; comment lines do not count).
+    #[arg(long, requires = "plan")]
+    pub index: Option<usize>,
+    /// Cache folder.
+    #[arg(long, default_value = "cache")]
+    pub cache: PathBuf,
+    /// Recompute even if cached.
+    #[arg(long, conflicts_with = "plan")]
+    pub force: bool,
+    /// Parallel runs (results are identical to a serial run).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2)]
+    pub jobs: usize,
+    /// Print one JSON object per scene (file, key and the run's reduced observables).
+    #[arg(long, conflicts_with = "plan")]
+    pub json: bool,
+    /// Run one scene outside the cache and write its stages as a VTK time series into this
+    /// folder (frame_NNNNNN.vtu, trajectory.pvd).
+    #[arg(long, conflicts_with_all = ["plan", "force"])]
+    pub trajectory: Option<PathBuf>,
+    /// With --trajectory: a frame every this many Euler steps (and each stage's end).
+    #[arg(long, default_value_t = 1000, requires = "trajectory")]
+    pub every: u64,
+}
+
+/// Arguments of `monolayer plan`.
+#[derive(Args)]
+pub struct PlanArgs {
+    /// Figure ids or groups (`fig1`, `all`).
+    #[arg(required = true)]
+    pub ids: Vec<String>,
+    /// Fidelity preset.
+    #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
+    pub preset: monolayer::figures::Preset,
+    /// Cache folder.
+    #[arg(long, default_value = "cache")]
+    pub cache: PathBuf,
+    /// List every run, cached or not.
+    #[arg(long)]
+    pub all: bool,
+    /// Only the lines of this dependency level (0 first; run the levels in order).
+    #[arg(long, allow_negative_numbers = true)]
+    pub level: Option<u32>,
+    /// Output file (default: standard output).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// Arguments of `monolayer slurm`.
+#[derive(Args)]
+pub struct SlurmArgs {
+    /// Figure ids or groups (`fig1`, `all`).
+    #[arg(required = true)]
+    pub ids: Vec<String>,
+    /// Fidelity preset.
+    #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
+    pub preset: monolayer::figures::Preset,
+    /// Cache folder (on a filesystem every node shares).
+    #[arg(long, default_value = "cache")]
+    pub cache: PathBuf,
+    /// Folder of the scripts, the plan and the task logs.
+    #[arg(long, default_value = "slurm")]
+    pub dir: PathBuf,
+    /// Folder the assembly writes the figures to (default: as `figure`, per preset).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Plan every run, cached or not.
+    #[arg(long)]
+    pub all: bool,
+    /// Tasks of one array running at once (`--array=…%MAX`).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 32)]
+    pub max_parallel: usize,
+    /// Tasks per array at most (the cluster's MaxArraySize); longer levels are split.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000)]
+    pub max_array: usize,
+    /// Wall time per task (SLURM format), instead of the estimate.
+    #[arg(long)]
+    pub time: Option<String>,
+    /// Memory per task.
+    #[arg(long, default_value = "1G")]
+    pub mem: String,
+    /// Safety factor on the estimated time per task.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]
+    pub safety: f64,
+    /// Seconds per cell-evaluation for the estimate (default: calibrated from the cache's
+    /// recorded wall times, else 1.5e-7).
+    #[arg(long, allow_negative_numbers = true)]
+    pub seconds_per_work: Option<f64>,
+    /// Partition.
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Account.
+    #[arg(long)]
+    pub account: Option<String>,
+    /// Further #SBATCH option, verbatim (may repeat), e.g. `--sbatch=--qos=short`.
+    #[arg(long = "sbatch")]
+    pub extra: Vec<String>,
+    /// The monolayer binary the tasks run (default: this one).
+    #[arg(long)]
+    pub binary: Option<PathBuf>,
+}
+
+/// Arguments of `monolayer figure`.
+#[derive(Args)]
+pub struct FigureArgs {
+    /// Figure ids, groups (`fig1` = Fig. 1 a–i) or `all`.
+    pub ids: Vec<String>,
+    /// List the figures, their runs per preset and last build; with an ID, that figure's
+    /// scenes at the preset.
+    #[arg(long)]
+    pub list: bool,
+    #[command(flatten)]
+    pub build: BuildArgs,
+    /// Recompute cached runs.
+    #[arg(long, conflicts_with = "cache_only")]
+    pub force: bool,
+    /// Print one JSON object per figure (its SVG and tables) instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `monolayer claims`.
+#[derive(Args)]
+pub struct ClaimsArgs {
+    #[command(flatten)]
+    pub build: BuildArgs,
+}
+
+/// Arguments of `monolayer hard-case`.
+#[derive(Args)]
+pub struct HardCaseArgs {
+    /// The case; omit to list them.
+    pub name: Option<String>,
+    /// Seed of the disordered start.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// Arguments of `monolayer energy`.
+#[derive(Args)]
+pub struct EnergyArgs {
+    /// State file.
+    pub state: PathBuf,
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Print JSON, including the forces −∇w (same layout as `columns`).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `monolayer export`.
+#[derive(Args)]
+pub struct ExportArgs {
+    /// State file (or --scene, or --key).
+    pub state: Option<PathBuf>,
+    /// A scene file: export the end state of its run in the cache.
+    #[arg(long, conflicts_with_all = ["state", "key"])]
+    pub scene: Option<PathBuf>,
+    /// A run's cache key (a file name in CACHE/runs without .json).
+    #[arg(long, conflicts_with = "state")]
+    pub key: Option<String>,
+    /// Cache folder (with --scene or --key).
+    #[arg(long, default_value = "cache")]
+    pub cache: PathBuf,
+    /// For a state file: the apical target shape index q_a0, which adds per-cell energies
+    /// (a run's scene supplies its own model).
+    #[arg(long, allow_negative_numbers = true)]
+    pub qa0: Option<f64>,
+    /// For a state file with --qa0: the apical perimeter modulus k_p.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
+    pub kp: f64,
+    /// For a state file with --qa0: the volume modulus k_V.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100.0)]
+    pub kv: f64,
+    /// Output .vtu file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// Arguments of `monolayer relax`.
+#[derive(Args)]
+pub struct RelaxArgs {
+    /// State file.
+    pub state: PathBuf,
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Euler)]
+    pub integrator: IntegratorArg,
+    /// Euler time step Δt.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e-3)]
+    pub dt: f64,
+    /// Euler relaxation time t.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
+    pub t: f64,
+    /// FIRE tolerance on max |force| of any point.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e-8)]
+    pub ftol: f64,
+    /// FIRE iteration budget.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1_000_000)]
+    pub max_steps: u64,
+    /// Write the relaxation as a VTK time series into this folder (frame_NNNNNNNN.vtu and
+    /// trajectory.pvd; Euler only).
+    #[arg(long)]
+    pub trajectory: Option<PathBuf>,
+    /// With --trajectory: a frame every this many steps (and the first and last).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000)]
+    pub every: u64,
+    /// Print the relaxation's report and the final energies as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Output state file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// `relax --integrator`: which integrator the command line picks (the scene and protocol
+/// integrator with its parameters is `monolayer::dynamics::Integrator`).
+#[derive(Clone, Copy, ValueEnum)]
+pub enum IntegratorArg {
+    Euler,
+    Fire,
+}
+
+/// Parallel runs asked for with `--jobs`: refused at 0 or above [`MAX_JOBS`], and clamped, with a
+/// note on stderr, to the cores this machine has.
+pub fn checked_jobs(jobs: usize) -> Result<usize> {
+    if jobs == 0 || jobs > MAX_JOBS {
+        bail!("--jobs = {jobs} is out of range: 1 to {MAX_JOBS}");
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if jobs > cores {
+        eprintln!("--jobs {jobs}: this machine has {cores} cores; running {cores} at a time");
+        return Ok(cores);
+    }
+    Ok(jobs)
+}
+
+/// Where a build's runs come from: only the cache, or computed on `--jobs` threads.
+pub fn runs_of(cache_only: bool, jobs: usize, force: bool) -> Result<monolayer::figures::Runs> {
+    Ok(if cache_only {
+        monolayer::figures::Runs::CacheOnly
+    } else {
+        monolayer::figures::Runs::Compute { jobs: checked_jobs(jobs)?, force }
+    })
+}
+
+/// The most parallel runs `--jobs` accepts.
+pub const MAX_JOBS: usize = 1024;
+
+/// What a build of figures or of the claims report reads and writes.
+#[derive(Args)]
+pub struct BuildArgs {
+    /// Fidelity preset.
+    #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
+    pub preset: monolayer::figures::Preset,
+    /// Cache folder.
+    #[arg(long, default_value = "cache")]
+    pub cache: PathBuf,
+    /// Output folder (default: `figures` for `converged`, `figures/PRESET` for the others, so that
+    /// no preset overwrites another's files).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Parallel runs.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2)]
+    pub jobs: usize,
+    /// Only assemble from the cache (after a cluster run); fail, counting them, if runs are
+    /// missing.
+    #[arg(long)]
+    pub cache_only: bool,
+}
+
+#[derive(Args, Clone, Copy)]
+pub struct ParamArgs {
+    /// Apical perimeter modulus k_p.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
+    pub kp: f64,
+    /// Volume modulus k_V.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100.0)]
+    pub kv: f64,
+    /// Apical target shape index q_a0 (target perimeter q_a0 / sqrt(h0)).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]
+    pub qa0: f64,
+    /// Add the small-angle repulsion (k_α = 1, α0 = 0.05); acts in the dynamics, never reported.
+    #[arg(long)]
+    pub small_angle: bool,
+}
+
+impl ParamArgs {
+    pub fn model(&self, h0: f64) -> Result<(MonolayerParams, Model)> {
+        let spec = monolayer::scene::ModelSpec {
+            kp: self.kp,
+            kv: self.kv,
+            qa0: self.qa0,
+            small_angle: self.small_angle.then(monolayer::scene::AngleSpec::default),
+            ape_2d: false,
+        };
+        Ok((spec.params(), spec.build(h0)?))
+    }
+
+    pub fn json(&self) -> serde_json::Value {
+        json!({"kp": self.kp, "kv": self.kv, "qa0": self.qa0, "small_angle": self.small_angle})
+    }
+}
+
+/// A scene file, parsed and validated; errors name the file.
+pub fn read_scene(path: &std::path::Path) -> Result<monolayer::scene::Scene> {
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
+    monolayer::scene::Scene::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))
+}
+
+/// The figures named by ids and groups, each once, in the order given.
+pub fn figure_defs(ids: &[String]) -> Result<Vec<&'static monolayer::figures::FigureDef>> {
+    let mut defs: Vec<&'static monolayer::figures::FigureDef> = Vec::new();
+    for id in ids {
+        for d in monolayer::figures::figures(id)? {
+            if !defs.iter().any(|e| e.id == d.id) {
+                defs.push(d);
+            }
+        }
+    }
+    Ok(defs)
+}

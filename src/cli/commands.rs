@@ -1,0 +1,573 @@
+//! What each command does: one function per command, called by the dispatcher in `main.rs`.
+
+use super::args::*;
+use super::progress::Bar;
+use anyhow::{bail, Result};
+use monolayer::dynamics::{self, EulerSettings, FireSettings, NoHook, Observer, StabilityGuard};
+use monolayer::observables::ShapeSummary;
+use monolayer::provenance::Provenance;
+use monolayer::state::{load_state, save_state};
+use monolayer::terms::{Evaluation, Model, MonolayerParams};
+use monolayer::{HoneycombSpec, Tissue};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Write a regular (optionally perturbed) honeycomb state file.
+pub fn honeycomb(a: HoneycombArgs) -> Result<()> {
+    let HoneycombArgs { nx, ny, h0, jitter, seed, output } = a;
+    let spec = HoneycombSpec { nx, ny, h0, jitter, seed };
+    let t = monolayer::honeycomb(&spec)?;
+    let prov = Provenance::new("honeycomb", json!({"nx": nx, "ny": ny, "h0": h0, "jitter": jitter, "seed": seed}));
+    save_state(&output, &t, Some(prov.to_json()))?;
+    eprintln!("wrote {} ({} cells, {} columns)", output.display(), t.n_cells(), t.n_columns());
+    Ok(())
+}
+
+/// Generate a disordered (or, at small σ, ordered) initial tissue: line-tension noise with T1s.
+pub fn disorder(a: DisorderArgs) -> Result<()> {
+    let DisorderArgs { nx, ny, sigma, t, dt, seed, h0, output } = a;
+    monolayer::state::check_h0("h0", h0)?;
+    let spec = monolayer::protocols::DisorderSpec {
+        sigma,
+        time: t,
+        dt,
+        ..monolayer::protocols::DisorderSpec::paper(nx, ny, seed)
+    };
+    let mut bar = Bar::steps(EulerSettings { dt, time: t, guard: StabilityGuard::default() }.steps());
+    let (mut tissue, report) = monolayer::protocols::generate_disorder(&spec, &mut bar)?;
+    bar.bar.finish_and_clear();
+    if h0 != spec.h0 {
+        monolayer::protocols::rescale_height(&mut tissue, h0)?;
+    }
+    let mut prov = Provenance::new("disorder", json!({"spec": spec, "rescaled_h0": h0})).to_json();
+    prov["report"] = serde_json::to_value(&report)?;
+    save_state(&output, &tissue, Some(prov))?;
+    println!("t1_count   {}", report.t1_count);
+    println!("rho        {:.4}", report.shape.rho);
+    println!("sides      {:?}", report.shape.side_histogram);
+    eprintln!("wrote {}", output.display());
+    Ok(())
+}
+
+/// Run scenes (TOML files) through the run cache, in parallel, and print their observables;
+/// or, with `--plan FILE --index I`, exactly one line of a plan (a cluster task).
+pub fn run(a: RunArgs) -> Result<()> {
+    match a {
+        RunArgs { plan: Some(plan), index: Some(index), cache, .. } => {
+            let text =
+                std::fs::read_to_string(&plan).map_err(|e| anyhow::anyhow!("reading {}: {e}", plan.display()))?;
+            let parsed =
+                monolayer::plan::Plan::parse(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", plan.display()))?;
+            let line = parsed.line(index)?;
+            let cache = monolayer::cache::RunCache::new(cache);
+            cache.check_writable()?;
+            let start = std::time::Instant::now();
+            let computed = line.job.execute(&cache)?;
+            println!(
+                "{} {} {} ({}): {} in {:.1} s",
+                line.job.kind(),
+                index,
+                line.job.key(),
+                line.job.describe(),
+                if computed { "computed" } else { "already cached" },
+                start.elapsed().as_secs_f64()
+            );
+        }
+        RunArgs { scenes, scene, cache, force, jobs, json, trajectory, every, .. } => {
+            let files: Vec<PathBuf> = scenes.into_iter().chain(scene).collect();
+            if files.is_empty() {
+                bail!("no scene given: pass scene files (or --scene FILE), or --plan FILE --index I");
+            }
+            if let Some(dir) = trajectory {
+                let [path] = files.as_slice() else {
+                    bail!("--trajectory records one scene; {} were given", files.len());
+                };
+                let scene = read_scene(path)?;
+                let cache = monolayer::cache::RunCache::new(cache);
+                cache.check_writable()?;
+                let tissue = cache.tissue(&scene.tissue, false)?;
+                let params = (!scene.model.ape_2d).then(|| scene.model.params());
+                let key = monolayer::cache::RunCache::key(&scene);
+                let prov = Provenance::new("run --trajectory", json!({"scene": scene, "key": key})).to_json();
+                let mut frames = monolayer::vtk::Trajectory::new(&dir, every, params, prov)?;
+                let r = scene.run_from(tissue, &mut frames)?;
+                let n = frames.finish()?;
+                eprintln!("{n} frames; wrote {}", dir.join("trajectory.pvd").display());
+                println!(
+                    "{}  key {key}  q_a {:.6}  q_b {:.6}  w {:.10}  T1s {}",
+                    path.display(),
+                    r.shape.qa.mean,
+                    r.shape.qb.mean,
+                    r.energy,
+                    r.t1_count
+                );
+                return Ok(());
+            }
+            let jobs = checked_jobs(jobs)?;
+            let parsed = files.iter().map(|p| read_scene(p)).collect::<Result<Vec<_>>>()?;
+            let cache = monolayer::cache::RunCache::new(cache);
+            cache.check_writable()?;
+            let bar = Bar::runs(parsed.len() as u64);
+            let results = cache.run_all(&parsed, jobs, force, &|scene, s| bar.run_done(scene, s))?;
+            bar.bar.finish_and_clear();
+            for ((path, scene), r) in files.iter().zip(&parsed).zip(&results) {
+                if json {
+                    let out = json!({
+                        "scene": path.display().to_string(),
+                        "key": monolayer::cache::RunCache::key(scene),
+                        "shape": r.shape,
+                        "energy": r.energy,
+                        "energies": r.energies,
+                        "t1_count": r.t1_count,
+                        "four_fold": r.four_fold,
+                        "self_overlapping": r.self_overlapping,
+                        "stages": r.stages,
+                        "measurement": r.measurement,
+                    });
+                    println!("{}", serde_json::to_string(&out)?);
+                    continue;
+                }
+                println!(
+                    "{}  key {}  q_a {:.6} ± {:.6}  q_b {:.6} ± {:.6}  ρ {:.4}  w {:.10}  T1s {}",
+                    path.display(),
+                    monolayer::cache::RunCache::key(scene),
+                    r.shape.qa.mean,
+                    r.shape.qa.sd,
+                    r.shape.qb.mean,
+                    r.shape.qb.sd,
+                    r.shape.rho,
+                    r.energy,
+                    r.t1_count
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// List the runs figures need that the cache lacks, one self-contained line each, by level.
+pub fn plan(a: PlanArgs) -> Result<()> {
+    let PlanArgs { ids, preset, cache, all, level, output } = a;
+    let defs = figure_defs(&ids)?;
+    let cache = monolayer::cache::RunCache::new(cache);
+    let mut plan = monolayer::plan::Plan::for_figures(&defs, preset, &cache, all);
+    if let Some(l) = level {
+        plan = plan.level(l);
+    }
+    let rate = monolayer::plan::calibrate(&cache).unwrap_or(monolayer::plan::DEFAULT_SECONDS_PER_WORK);
+    let hours = plan.lines.iter().map(|l| l.job.work()).sum::<f64>() * rate / 3600.0 + 0.0;
+    let mut comments = plan_comments(&ids, preset, &cache, all, level);
+    comments.push(format!("estimated {hours:.3} core-hours at {rate:.3e} s per cell-evaluation"));
+    let text = plan.to_text(&comments);
+    match output {
+        Some(path) => {
+            monolayer::io_util::write_atomic(&path, text.as_bytes())?;
+            eprintln!(
+                "wrote {} ({} jobs, {} runs, about {hours:.2} core-hours)",
+                path.display(),
+                plan.len(),
+                plan.runs()
+            );
+        }
+        None => {
+            use std::io::Write;
+            // A closed pipe (`plan … | head`) is not an error.
+            match std::io::stdout().write_all(text.as_bytes()) {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+                r => r?,
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Write a SLURM job array for the runs figures need (plan.txt, array.sbatch, submit.sh).
+pub fn slurm(a: SlurmArgs) -> Result<()> {
+    let SlurmArgs {
+        ids,
+        preset,
+        cache,
+        dir,
+        output,
+        all,
+        max_parallel,
+        max_array,
+        time,
+        mem,
+        safety,
+        seconds_per_work,
+        partition,
+        account,
+        extra,
+        binary,
+    } = a;
+    let defs = figure_defs(&ids)?;
+    let cache = monolayer::cache::RunCache::new(std::path::absolute(&cache)?);
+    let plan = monolayer::plan::Plan::for_figures(&defs, preset, &cache, all);
+    let calibrated = monolayer::plan::calibrate(&cache);
+    let rate = seconds_per_work.or(calibrated).unwrap_or(monolayer::plan::DEFAULT_SECONDS_PER_WORK);
+    let options = monolayer::slurm::SlurmOptions {
+        max_parallel,
+        max_array,
+        time,
+        mem,
+        safety,
+        seconds_per_work: rate,
+        partition,
+        account,
+        extra,
+        binary: match binary {
+            Some(b) => std::path::absolute(b)?,
+            None => std::env::current_exe()?,
+        },
+        cache: cache.root().to_path_buf(),
+        figures_out: std::path::absolute(output.unwrap_or_else(|| monolayer::figures::default_output(preset)))?,
+        workdir: std::env::current_dir()?,
+    };
+    let mut comments = plan_comments(&ids, preset, &cache, all, None);
+    comments.push(format!(
+        "time estimate: {rate:.3e} s per cell-evaluation ({}) x safety {safety} + {} s",
+        if seconds_per_work.is_some() {
+            "given"
+        } else if calibrated.is_some() {
+            "calibrated from the cache"
+        } else {
+            "default"
+        },
+        monolayer::slurm::MARGIN_SECONDS
+    ));
+    let files = monolayer::slurm::write_scripts(&dir, &plan, &comments, &ids, preset.name(), &options)?;
+    println!("wrote {}, {} and {}", files.plan.display(), files.sbatch.display(), files.submit.display());
+    for c in &files.chunks {
+        println!(
+            "  level {}: plan lines {}-{} ({} tasks), {} per task",
+            c.level,
+            c.offset,
+            c.offset + c.tasks - 1,
+            c.tasks,
+            c.time
+        );
+    }
+    if plan.is_empty() {
+        println!("nothing to compute: every run is in the cache");
+    }
+    println!("submit:   bash {}", files.submit.display());
+    println!("assemble: {}", files.assemble);
+    Ok(())
+}
+
+/// Compute and render a figure (`--list` shows them).
+pub fn figure(a: FigureArgs) -> Result<()> {
+    match a {
+        FigureArgs { list: true, ids, build: BuildArgs { preset, .. }, .. } if !ids.is_empty() => {
+            // The scenes of figures (or groups) at a preset: cache key and description.
+            for def in figure_defs(&ids)? {
+                let scenes = (def.scenes)(preset);
+                println!("{} at {preset:?}: {} runs", def.id, scenes.len());
+                for s in scenes {
+                    println!("  {}  {}", monolayer::cache::RunCache::key(&s), s.describe());
+                }
+            }
+        }
+        FigureArgs { ids, build: BuildArgs { output, preset, .. }, .. } if ids.is_empty() => {
+            let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
+            use monolayer::figures::{distinct_runs, last_build, Preset, EXTRA, FIGURES, GROUPS};
+            let presets = [Preset::Smoke, Preset::Quick, Preset::Converged, Preset::Paper];
+            println!("{:<8} {:<28} {:<18} content", "id", "runs smoke/quick/conv./paper", "last build");
+            for f in FIGURES.iter().chain(EXTRA) {
+                let runs: Vec<String> = presets.iter().map(|&p| (f.scenes)(p).len().to_string()).collect();
+                let last = last_build(&output, f.id).map_or("-".into(), |(p, s)| format!("{p}, {s:.0} s"));
+                println!("{:<8} {:<28} {:<18} {}", f.id, runs.join(" / "), last, f.about);
+            }
+            let all: Vec<_> = FIGURES.iter().collect();
+            let distinct: Vec<String> = presets.iter().map(|&p| distinct_runs(&all, p).to_string()).collect();
+            println!(
+                "\nthe paper's figures share runs through the cache: {} distinct runs (smoke/quick/converged/paper)",
+                distinct.join(" / ")
+            );
+            for (g, ids) in GROUPS {
+                println!("group {g}: {}", ids.join(", "));
+            }
+            println!("group all: the paper's figures (not the cost study)");
+            println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
+        }
+        FigureArgs { ids, build: BuildArgs { preset, cache, output, jobs, cache_only }, force, json, .. } => {
+            let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
+            let defs = figure_defs(&ids)?;
+            let cache = monolayer::cache::RunCache::new(cache);
+            if cache_only {
+                // Check every figure first, so that nothing is written unless all can be.
+                let scenes: Vec<_> = defs.iter().flat_map(|d| (d.scenes)(preset)).collect();
+                if let Err(missing) = cache.get_all(&scenes) {
+                    let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
+                    bail!(monolayer::figures::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
+                }
+            } else {
+                cache.check_writable()?;
+            }
+            let runs = runs_of(cache_only, jobs, force)?;
+            let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
+            let bar = Bar::runs(n as u64);
+            for def in defs {
+                bar.bar.set_message(def.id);
+                let (svg, tables) =
+                    monolayer::figures::make_figure(def, preset, &cache, runs, &output, &|scene, s| {
+                        bar.run_done(scene, s)
+                    })?;
+                let tables: Vec<String> = tables.iter().map(|p| p.display().to_string()).collect();
+                if json {
+                    let line =
+                        json!({"figure": def.id, "preset": preset, "svg": svg.display().to_string(), "tables": tables});
+                    bar.bar.suspend(|| println!("{line}"));
+                } else {
+                    bar.bar.suspend(|| println!("wrote {} and {}", svg.display(), tables.join(", ")));
+                }
+            }
+            bar.bar.finish_and_clear();
+        }
+    }
+    Ok(())
+}
+
+/// Check the paper's claims 1–11 on a preset's runs and locate the 2D model's rigidity
+/// transition; writes `claims.md` and `claims.json` beside the preset's figures.
+pub fn claims(a: ClaimsArgs) -> Result<()> {
+    let ClaimsArgs { build: BuildArgs { preset, cache, output, jobs, cache_only } } = a;
+    let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
+    let cache = monolayer::cache::RunCache::new(cache);
+    if !cache_only {
+        cache.check_writable()?;
+    }
+    let runs = runs_of(cache_only, jobs, false)?;
+    let bar = Bar::runs(monolayer::claims::scenes(preset).len() as u64);
+    let report = monolayer::claims::write_report(preset, &cache, runs, &output, &|scene, s| bar.run_done(scene, s))?;
+    bar.bar.finish_and_clear();
+    for c in &report.claims {
+        let n = c.checks.iter().filter(|k| k.holds).count();
+        println!(
+            "claim {:>2}: {} ({n}/{} checks)",
+            c.number,
+            if c.holds() { "holds" } else { "FAILS" },
+            c.checks.len()
+        );
+    }
+    for t in &report.transitions {
+        println!("2D rigidity transition, seed {}: {:.4} ± {:.4}", t.seed, t.estimate(), 0.5 * (t.floppy - t.solid));
+    }
+    println!("wrote {} and {}", report.markdown.display(), report.json.display());
+    Ok(())
+}
+
+/// Run a named hard case (numerical stability scene) and print its JSON report.
+pub fn hard_case(a: HardCaseArgs) -> Result<()> {
+    match a {
+        HardCaseArgs { name: None, .. } => {
+            for c in monolayer::protocols::hard_cases::HARD_CASES {
+                println!("{:<20} {}", c.name, c.about);
+            }
+        }
+        HardCaseArgs { name: Some(name), seed } => {
+            let case = monolayer::protocols::hard_cases::hard_case(&name)?;
+            let report = case.run(seed)?;
+            let prov = Provenance::new("hard-case", json!({"name": name, "seed": seed}));
+            println!("{}", serde_json::to_string_pretty(&json!({"report": report, "provenance": prov}))?);
+        }
+    }
+    Ok(())
+}
+
+/// Print the energy per term, mean shape indices and max |force| of a state.
+pub fn energy(a: EnergyArgs) -> Result<()> {
+    let EnergyArgs { state, params, json } = a;
+    let t = load_state(&state)?;
+    let (_, mut model) = params.model(t.h0())?;
+    let eval = model.evaluation(&t);
+    print_energy(&t, &model, &eval, json)?;
+    Ok(())
+}
+
+/// Write a tissue as VTK XML (.vtu, for ParaView, VisIt, meshio): a state file, or the end
+/// state of a cached run named by its scene file or its key.
+pub fn export(a: ExportArgs) -> Result<()> {
+    let ExportArgs { state, scene, key, cache, qa0, kp, kv, output } = a;
+    let (tissue, params, source) = if let Some(path) = state {
+        let params = qa0.map(|qa0| MonolayerParams { kp, kv, qa0 });
+        if let Some(p) = &params {
+            p.validate()?;
+        }
+        (load_state(&path)?, params, json!({"state": path.display().to_string()}))
+    } else {
+        let cache = monolayer::cache::RunCache::new(&cache);
+        let (scene, result) = match (scene, key) {
+            (Some(path), _) => {
+                let scene = read_scene(&path)?;
+                let result = cache.get(&scene).ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{} has no run in {} (run it first: monolayer run {} --cache {})",
+                        path.display(),
+                        cache.root().display(),
+                        path.display(),
+                        cache.root().display()
+                    )
+                })?;
+                (scene, result)
+            }
+            (None, Some(key)) => cache.get_by_key(&key)?,
+            (None, None) => bail!("export needs a state file, --scene FILE or --key KEY"),
+        };
+        let params = (!scene.model.ape_2d).then(|| scene.model.params());
+        let source = json!({"run": monolayer::cache::RunCache::key(&scene), "scene": scene});
+        (result.state.into_tissue()?, params, source)
+    };
+    if output.extension().is_none_or(|e| e != "vtu") {
+        bail!("--output {}: the file name must end in .vtu", output.display());
+    }
+    let prov = Provenance::new("export", json!({"source": source, "model": params})).to_json();
+    let doc = monolayer::vtk::vtu(&tissue, params.as_ref(), &prov);
+    monolayer::io_util::write_atomic(&output, doc.as_bytes())?;
+    eprintln!("{} cells; wrote {}", tissue.n_cells(), output.display());
+    Ok(())
+}
+
+/// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance).
+pub fn relax(a: RelaxArgs) -> Result<()> {
+    let RelaxArgs { state, params, integrator, dt, t, ftol, max_steps, trajectory, every, json: as_json, output } = a;
+    let mut tissue = load_state(&state)?;
+    let (model_params, mut model) = params.model(tissue.h0())?;
+    if trajectory.is_some() && every == 0 {
+        bail!("--every 0: a frame needs at least one step between frames (allowed: >= 1)");
+    }
+    let (report, settings) = match integrator {
+        IntegratorArg::Euler => {
+            let s = EulerSettings { dt, time: t, guard: StabilityGuard::default() };
+            s.validate()?;
+            let mut bar = Bar::steps(s.steps());
+            let r = match &trajectory {
+                None => dynamics::euler(&mut tissue, &mut model, &s, &mut NoHook, &mut bar)?,
+                Some(dir) => {
+                    let prov = Provenance::new(
+                        "relax --trajectory",
+                        json!({"input": state.display().to_string(), "model": params.json(), "dt": dt, "t": t}),
+                    )
+                    .to_json();
+                    let mut frames = monolayer::vtk::Trajectory::new(dir, every, Some(model_params), prov)?;
+                    let mut stepper = dynamics::EulerStepper::new(&mut tissue, &mut model, &s, &mut NoHook)?;
+                    frames.frame(&tissue, 0, 0.0)?;
+                    for i in 1..=s.steps() {
+                        stepper.step(&mut tissue, &mut model, &mut NoHook)?;
+                        bar.observe(i, stepper.time(), stepper.evaluation());
+                        if i % every == 0 || i == s.steps() {
+                            frames.frame(&tissue, i, stepper.time())?;
+                        }
+                    }
+                    let n = frames.finish()?;
+                    eprintln!("{n} frames; wrote {}", dir.join("trajectory.pvd").display());
+                    stepper.report(&model)
+                }
+            };
+            bar.bar.finish_and_clear();
+            (r, json!({"integrator": "euler", "dt": dt, "t": t}))
+        }
+        IntegratorArg::Fire if trajectory.is_some() => {
+            bail!("--trajectory records Euler steps; use --integrator euler (or export the FIRE result)")
+        }
+        IntegratorArg::Fire => {
+            let s = FireSettings { ftol, max_steps, ..FireSettings::default() };
+            s.validate()?;
+            let mut bar = Bar::spinner();
+            let r = dynamics::fire(&mut tissue, &mut model, &s, &mut bar)?;
+            bar.bar.finish_and_clear();
+            (r, json!({"integrator": "fire", "ftol": ftol, "settings": s}))
+        }
+    };
+    let mut parameters = json!({"input": state.display().to_string(), "model": params.json()});
+    parameters["relaxation"] = settings;
+    let mut prov = Provenance::new("relax", parameters).to_json();
+    prov["report"] = serde_json::to_value(&report)?;
+    save_state(&output, &tissue, Some(prov))?;
+    eprintln!(
+        "{}: {} steps, {} evaluations, max |F| = {:.3e}; wrote {}",
+        report.integrator,
+        report.steps,
+        report.evaluations,
+        report.max_force,
+        output.display()
+    );
+    let eval = model.evaluation(&tissue);
+    if as_json {
+        let shape = ShapeSummary::of(&tissue);
+        let energies: serde_json::Map<String, serde_json::Value> =
+            model.reported_energies(&eval).into_iter().map(|(k, v)| (k, json!(v))).collect();
+        let out = json!({
+            "output": output.display().to_string(),
+            "report": report,
+            "energies": energies,
+            "total": eval.reported,
+            "shape": shape,
+            "max_force": eval.max_force(),
+        });
+        println!("{}", serde_json::to_string(&out)?);
+        if !eval.reported.is_finite() {
+            bail!("the energy is not finite");
+        }
+    } else {
+        print_energy(&tissue, &model, &eval, false)?;
+    }
+    Ok(())
+}
+
+/// The provenance lines of a plan.
+/// The provenance lines of a plan.
+fn plan_comments(
+    ids: &[String],
+    preset: monolayer::figures::Preset,
+    cache: &monolayer::cache::RunCache,
+    all: bool,
+    level: Option<u32>,
+) -> Vec<String> {
+    let (crate_version, git) = monolayer::provenance::code_version();
+    vec![
+        format!(
+            "monolayer plan of {} at preset {}; {}{}",
+            ids.join(" "),
+            preset.name(),
+            if all { "every run" } else { "the runs the cache lacks" },
+            level.map_or(String::new(), |l| format!(", level {l} only"))
+        ),
+        format!(
+            "cache {}; crate {crate_version}, physics {}, git {git}",
+            cache.root().display(),
+            monolayer::cache::PHYSICS_VERSION
+        ),
+    ]
+}
+
+fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> Result<()> {
+    let shape = ShapeSummary::of(t);
+    let terms = ["lateral", "perimeter", "volume"];
+    if as_json {
+        let mut out = serde_json::Map::new();
+        for name in terms {
+            out.insert(name.into(), json!(model.term_energy(eval, name)));
+        }
+        out.insert("total".into(), json!(eval.reported));
+        out.insert("mean_qa".into(), json!(shape.qa.mean));
+        out.insert("mean_qb".into(), json!(shape.qb.mean));
+        out.insert("max_force".into(), json!(eval.max_force()));
+        let forces: Vec<[f64; 4]> = eval.gradient.iter().map(|g| g.map(|x| -x)).collect();
+        out.insert("forces".into(), json!(forces));
+        println!("{}", serde_json::to_string(&out)?);
+    } else {
+        for name in terms {
+            println!("{name:<10} {:.12}", model.term_energy(eval, name));
+        }
+        println!("{:<10} {:.12}", "total", eval.reported);
+        println!("{:<10} {:.6}", "mean_qa", shape.qa.mean);
+        println!("{:<10} {:.6}", "mean_qb", shape.qb.mean);
+        println!("{:<10} {:.3e}", "max_force", eval.max_force());
+    }
+    if !eval.reported.is_finite() {
+        bail!("the energy is not finite");
+    }
+    Ok(())
+}
