@@ -92,28 +92,55 @@ pub fn fire(
 /// fixed while the rest of the tissue relaxes (see
 /// [`crate::protocols::mechanics::relax_fixed`]).
 ///
-/// - `layer` 0: the apical points move as one (a closed apical edge);
-/// - `layer` 1: the basal points move as one (a closed basal edge);
-/// - `layer` 2: the *mid-height* points `(apical + basal)/2` move as one. The two columns then
-///   cross at mid-height: the lateral face is twisted so that its two lateral edges meet at the
-///   face centre, where two of its four triangles have zero area and the lateral energy has a
+/// - [`Layer::Apical`]: the apical points move as one (a closed apical edge);
+/// - [`Layer::Basal`]: the basal points move as one (a closed basal edge);
+/// - [`Layer::Mid`]: the *mid-height* points `(apical + basal)/2` move as one. The two columns
+///   then cross at mid-height: the lateral face is twisted so that its two lateral edges meet at
+///   the face centre, where two of its four triangles have zero area and the lateral energy has a
 ///   cusp (the third kind of closing edge, besides the apical and the basal one).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Tie {
     /// The two columns.
     pub cols: [u32; 2],
-    /// 0: apical points, 1: basal points, 2: mid-height points.
-    pub layer: usize,
+    /// Which of their points are held together.
+    pub layer: Layer,
+}
+
+/// The points of a column pair a [`Tie`] holds together.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layer {
+    /// The apical points.
+    Apical,
+    /// The basal points.
+    Basal,
+    /// The mid-height points `(apical + basal)/2`.
+    Mid,
+}
+
+impl Layer {
+    /// The sides (0 apical, 1 basal) whose points it involves.
+    pub fn sides(self) -> &'static [usize] {
+        match self {
+            Layer::Apical => &[0],
+            Layer::Basal => &[1],
+            Layer::Mid => &[0, 1],
+        }
+    }
+
+    /// The weights `(w_a, w_b)` of the apical and basal points in the held point.
+    pub fn weights(self) -> (f64, f64) {
+        match self {
+            Layer::Apical => (1.0, 0.0),
+            Layer::Basal => (0.0, 1.0),
+            Layer::Mid => (0.5, 0.5),
+        }
+    }
 }
 
 impl Tie {
     /// The sides (0 apical, 1 basal) whose points the tie involves.
     pub fn sides(&self) -> &'static [usize] {
-        match self.layer {
-            0 => &[0],
-            1 => &[1],
-            _ => &[0, 1],
-        }
+        self.layer.sides()
     }
 }
 
@@ -283,12 +310,12 @@ mod tests {
     #[test]
     fn tie_projection_keeps_every_held_offset() {
         let ties = [
-            Tie { cols: [0, 1], layer: 0 },
-            Tie { cols: [1, 2], layer: 0 },
-            Tie { cols: [2, 3], layer: 2 },
-            Tie { cols: [2, 3], layer: 1 },
+            Tie { cols: [0, 1], layer: Layer::Apical },
+            Tie { cols: [1, 2], layer: Layer::Apical },
+            Tie { cols: [2, 3], layer: Layer::Mid },
+            Tie { cols: [2, 3], layer: Layer::Basal },
             // Dependent: apical and basal of (2, 3) follow from mid-height and basal.
-            Tie { cols: [2, 3], layer: 0 },
+            Tie { cols: [2, 3], layer: Layer::Apical },
         ];
         let basis = tie_basis(&ties);
         assert_eq!(basis.len(), 4, "the dependent tie adds nothing");

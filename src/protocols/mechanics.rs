@@ -9,7 +9,8 @@
 
 use crate::dynamics::Integrator;
 use crate::dynamics::{
-    euler, fire_watched, with_halvings, EulerSettings, FireSettings, NoHook, Prismatic, Silent, StabilityGuard, Tie,
+    euler, fire_watched, with_halvings, EulerSettings, FireSettings, Layer, NoHook, Prismatic, Silent, StabilityGuard,
+    Tie,
 };
 use crate::error::DynamicsError;
 use crate::state::Tissue;
@@ -217,7 +218,8 @@ impl ClosingWatch {
 
 /// `out` with the counts of held edges and junctions of `ties`.
 fn held(out: FixedRelaxation, ties: &[Tie]) -> FixedRelaxation {
-    let collapsed = ties.iter().filter(|t| t.layer == 0 && ties.contains(&Tie { layer: 1, ..**t })).count();
+    let collapsed =
+        ties.iter().filter(|t| t.layer == Layer::Apical && ties.contains(&Tie { layer: Layer::Basal, ..**t })).count();
     FixedRelaxation { tied: ties.len(), collapsed, ..out }
 }
 
@@ -236,13 +238,9 @@ fn junction_shift(tissue: &Tissue, cols: [u32; 2]) -> Option<[f64; 2]> {
 
 /// The offset that a tie holds, from its first column to its second (unwrapped): apical,
 /// basal or mid-height points.
-fn tie_offset(cols: &[[f64; 4]], pair: [u32; 2], s: [f64; 2], layer: usize) -> [f64; 2] {
+fn tie_offset(cols: &[[f64; 4]], pair: [u32; 2], s: [f64; 2], layer: Layer) -> [f64; 2] {
     let (p, q) = (cols[pair[0] as usize], cols[pair[1] as usize]);
-    let (wa, wb) = match layer {
-        0 => (1.0, 0.0),
-        1 => (0.0, 1.0),
-        _ => (0.5, 0.5),
-    };
+    let (wa, wb) = layer.weights();
     [wa * (q[0] - p[0]) + wb * (q[2] - p[2]) + s[0], wa * (q[1] - p[1]) + wb * (q[3] - p[3]) + s[1]]
 }
 
@@ -262,9 +260,9 @@ fn opening_ties(tissue: &Tissue, model: &mut Model, ties: &[Tie], ftol: f64) -> 
             let l = (u[0] * u[0] + u[1] * u[1]).sqrt().max(f64::MIN_POSITIVE);
             // Gradient of b's held points minus a's: the mid-height point moves by half of each.
             let rel_grad = |k: usize| match t.layer {
-                0 => g[b][k] - g[a][k],
-                1 => g[b][k + 2] - g[a][k + 2],
-                _ => 0.5 * (g[b][k] + g[b][k + 2] - g[a][k] - g[a][k + 2]),
+                Layer::Apical => g[b][k] - g[a][k],
+                Layer::Basal => g[b][k + 2] - g[a][k + 2],
+                Layer::Mid => 0.5 * (g[b][k] + g[b][k + 2] - g[a][k] - g[a][k + 2]),
             };
             // Forces are −∇w: opening lowers the energy when the relative force points along u.
             let rel = -(rel_grad(0) * u[0] + rel_grad(1) * u[1]) / l;
@@ -287,7 +285,7 @@ fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool, 
         }
         // Closing the apical or basal edge of a junction earlier in this loop settles its
         // mid-height one.
-        if tie.layer == 2 && layer_held(ties, tie.cols) {
+        if tie.layer == Layer::Mid && layer_held(ties, tie.cols) {
             continue;
         }
         let (pair, layer) = (tie.cols, tie.layer);
@@ -324,18 +322,18 @@ fn short_edges(tissue: &Tissue, ties: &[Tie], prismatic: bool) -> Vec<(Tie, [f64
     for (j, [la, lb]) in tissue.topology().junctions.iter().zip(lengths) {
         let (pair, s) = (j.cols, j.shift);
         let mid = {
-            let m = tie_offset(tissue.columns(), pair, s, 2);
+            let m = tie_offset(tissue.columns(), pair, s, Layer::Mid);
             m[0].hypot(m[1])
         };
-        for (layer, l) in [(0, la), (1, lb), (2, mid)] {
-            if prismatic && layer > 0 {
+        for (layer, l) in [(Layer::Apical, la), (Layer::Basal, lb), (Layer::Mid, mid)] {
+            if prismatic && layer != Layer::Apical {
                 continue; // the basal layer of the 2D model is a copy
             }
             let tie = Tie { cols: pair, layer };
             if l >= CLOSING || ties.contains(&tie) {
                 continue;
             }
-            if layer == 2 && layer_held(ties, pair) {
+            if layer == Layer::Mid && layer_held(ties, pair) {
                 continue;
             }
             out.push((tie, s, l));
@@ -346,7 +344,7 @@ fn short_edges(tissue: &Tissue, ties: &[Tie], prismatic: bool) -> Vec<(Tie, [f64
 
 /// Whether the apical or the basal edge of junction `pair` is held.
 fn layer_held(ties: &[Tie], pair: [u32; 2]) -> bool {
-    ties.contains(&Tie { cols: pair, layer: 0 }) || ties.contains(&Tie { cols: pair, layer: 1 })
+    ties.contains(&Tie { cols: pair, layer: Layer::Apical }) || ties.contains(&Tie { cols: pair, layer: Layer::Basal })
 }
 
 /// Reported energy of every term, in the model's order (auxiliary terms excluded).
