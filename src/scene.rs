@@ -517,7 +517,15 @@ impl Scene {
                     let eval = model.evaluation(&tissue);
                     let events = (r.collapsed + r.tied) as u64;
                     // The force that counts is the projected one (see FixedRelaxation::max_force).
-                    let report = crate::dynamics::report("fire", &model, &eval, r.steps, r.steps + 1, 0.0, events);
+                    let report = crate::dynamics::report(
+                        crate::dynamics::IntegratorKind::Fire,
+                        &model,
+                        &eval,
+                        r.steps,
+                        r.steps + 1,
+                        0.0,
+                        events,
+                    );
                     RelaxReport { max_force: r.max_force, ..report }
                 }
             };

@@ -195,7 +195,8 @@ impl EulerStepper {
 
     /// What the run did so far.
     pub fn report(&self, model: &Model) -> RelaxReport {
-        let mut r = report("euler", model, &self.eval, self.step, self.step + 1, self.time(), self.events);
+        let mut r =
+            report(super::IntegratorKind::Euler, model, &self.eval, self.step, self.step + 1, self.time(), self.events);
         r.dt = Some(self.settings.dt);
         r
     }

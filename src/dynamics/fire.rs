@@ -294,7 +294,7 @@ pub fn fire_watched(
             return Err(DynamicsError::NotConverged { steps, max_force: fmax, ftol: s.ftol });
         }
     }
-    Ok(report("fire", model, &eval, steps, evaluations, time, 0))
+    Ok(report(super::IntegratorKind::Fire, model, &eval, steps, evaluations, time, 0))
 }
 
 fn dot(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {

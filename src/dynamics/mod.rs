@@ -19,11 +19,37 @@ use crate::error::DynamicsError;
 use crate::state::Tissue;
 use crate::terms::Evaluation;
 
+/// Which integrator a relaxation ran (written `"euler"` or `"fire"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorKind {
+    /// Explicit Euler.
+    Euler,
+    /// FIRE.
+    Fire,
+}
+
+impl IntegratorKind {
+    /// `"euler"` or `"fire"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorKind::Euler => "euler",
+            IntegratorKind::Fire => "fire",
+        }
+    }
+}
+
+impl std::fmt::Display for IntegratorKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// What a relaxation did.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RelaxReport {
-    /// `"euler"` or `"fire"`.
-    pub integrator: String,
+    /// The integrator.
+    pub integrator: IntegratorKind,
     /// Steps taken.
     pub steps: u64,
     /// Energy-and-force evaluations done.
@@ -159,7 +185,7 @@ pub(crate) fn check_finite(
 }
 
 pub(crate) fn report(
-    integrator: &str,
+    integrator: IntegratorKind,
     model: &crate::terms::Model,
     eval: &Evaluation,
     steps: u64,
@@ -168,7 +194,7 @@ pub(crate) fn report(
     events: u64,
 ) -> RelaxReport {
     RelaxReport {
-        integrator: integrator.to_string(),
+        integrator,
         steps,
         evaluations,
         time,
