@@ -136,21 +136,19 @@ fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
     assert_eq!(matched, 21, "the claim-1 checks below 3.5 at the paper's grid");
 }
 
+/// The claims evaluated on the runs with every result passed through `replace` (scene, its
+/// result, and a look-up of any scene's result among the runs).
+fn with_results(replace: impl Fn(&Scene, &RunResult, &dyn Fn(&Scene) -> Option<RunResult>) -> RunResult) -> Vec<Claim> {
+    let q = quick();
+    let result_of = |s: &Scene| q.scenes.iter().position(|x| x == s).map(|k| q.results[k].clone());
+    let results: Vec<RunResult> = q.scenes.iter().zip(&q.results).map(|(s, r)| replace(s, r, &result_of)).collect();
+    evaluate(&q.scenes, &results)
+}
+
 /// The claims evaluated on the runs with some results replaced: `substitute` maps a scene to the
 /// scene whose result stands in for its own (kept if `None` or not among the runs).
 fn with_substitutes(substitute: impl Fn(&Scene) -> Option<Scene>) -> Vec<Claim> {
-    let q = quick();
-    let results: Vec<RunResult> = q
-        .scenes
-        .iter()
-        .zip(&q.results)
-        .map(|(s, r)| {
-            substitute(s)
-                .and_then(|other| q.scenes.iter().position(|x| *x == other))
-                .map_or_else(|| r.clone(), |k| q.results[k].clone())
-        })
-        .collect();
-    evaluate(&q.scenes, &results)
+    with_results(|s, r, result_of| substitute(s).and_then(|other| result_of(&other)).unwrap_or_else(|| r.clone()))
 }
 
 /// Requires each listed claim to fail under a wrong model, and says which of its checks did.
@@ -181,54 +179,40 @@ fn the_claims_fail_for_the_2d_model_in_place_of_the_3d_one() {
         pairs.push((d3.barrier(p, q), d2.barrier(p, q)));
         pairs.push((o.barrier(p, q), d2.barrier(p, q)));
     }
-    let q = quick();
-    let results: Vec<RunResult> = q
-        .scenes
-        .iter()
-        .zip(&q.results)
-        .map(|(s, r)| {
-            let Some((_, two_d)) = pairs.iter().find(|(a, _)| a == s) else { return r.clone() };
-            let Some(k) = q.scenes.iter().position(|x| x == two_d) else { return r.clone() };
-            let mut r2 = q.results[k].clone();
-            if r2.measurement.is_none() {
-                let n = r2.state.cells.len();
-                r2.energy += monolayer::terms::ApeParams::constant(&two_d.model.params(), r2.state.h0, n);
-            }
-            r2
-        })
-        .collect();
-    assert_fail(&evaluate(&q.scenes, &results), &[1, 4, 6, 7, 10, 11], "2D model for 3D");
+    let claims = with_results(|s, r, result_of| {
+        let Some((_, two_d)) = pairs.iter().find(|(a, _)| a == s) else { return r.clone() };
+        let Some(mut r2) = result_of(two_d) else { return r.clone() };
+        if r2.measurement.is_none() {
+            let n = r2.state.cells.len();
+            r2.energy += monolayer::terms::ApeParams::constant(&two_d.model.params(), r2.state.h0, n);
+        }
+        r2
+    });
+    assert_fail(&claims, &[1, 4, 6, 7, 10, 11], "2D model for 3D");
 }
 
 /// Negative control: unrelaxed states (every shape run's result replaced by its initial tissue:
 /// shape, state and energy before any relaxation). Claims 1, 2, 4 and 5 must fail.
 #[test]
 fn the_claims_fail_for_unrelaxed_states() {
-    let q = quick();
-    let results: Vec<RunResult> = q
-        .scenes
-        .iter()
-        .zip(&q.results)
-        .map(|(s, r)| {
-            let shape_run = r.measurement.is_none() && matches!(s.tissue, monolayer::scene::TissueSource::Disorder(_));
-            if !shape_run {
-                return r.clone();
-            }
-            let mut t = q.cache.tissue(&s.tissue, false).unwrap();
-            if let Some(h0) = s.rescale_h0 {
-                monolayer::protocols::rescale_height(&mut t, h0).unwrap();
-            }
-            let energy = s.model.build(t.h0()).unwrap().evaluation(&t).reported;
-            let shape = monolayer::observables::ShapeSummary::of(&t);
-            // The run's start (its `initial` summary may differ in the last bits of a standard
-            // deviation: it is summed over the tissue as the run laid it out).
-            assert!(
-                shape.side_histogram == r.initial.side_histogram && (shape.qa.mean - r.initial.qa.mean).abs() < 1e-12
-            );
-            RunResult { shape, energy, state: monolayer::state::StateFile::from_tissue(&t, None), ..r.clone() }
-        })
-        .collect();
-    assert_fail(&evaluate(&q.scenes, &results), &[1, 2, 4, 5], "unrelaxed");
+    let cache = &quick().cache;
+    let claims = with_results(|s, r, _| {
+        let shape_run = r.measurement.is_none() && matches!(s.tissue, monolayer::scene::TissueSource::Disorder(_));
+        if !shape_run {
+            return r.clone();
+        }
+        let mut t = cache.tissue(&s.tissue, false).unwrap();
+        if let Some(h0) = s.rescale_h0 {
+            monolayer::protocols::rescale_height(&mut t, h0).unwrap();
+        }
+        let energy = s.model.build(t.h0()).unwrap().evaluation(&t).reported;
+        let shape = monolayer::observables::ShapeSummary::of(&t);
+        // The run's start (its `initial` summary may differ in the last bits of a standard
+        // deviation: it is summed over the tissue as the run laid it out).
+        assert!(shape.side_histogram == r.initial.side_histogram && (shape.qa.mean - r.initial.qa.mean).abs() < 1e-12);
+        RunResult { shape, energy, state: monolayer::state::StateFile::from_tissue(&t, None), ..r.clone() }
+    });
+    assert_fail(&claims, &[1, 2, 4, 5], "unrelaxed");
 }
 
 /// Negative control for the height collapses: a target perimeter not rescaled with the height

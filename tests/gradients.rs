@@ -108,22 +108,8 @@ fn fused_kernel_gradient() {
 #[test]
 fn full_model_gradient() {
     for (name, t) in tissues() {
-        let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.9 }, t.h0());
-        let eval = model.evaluation(&t);
-        let mut worst: f64 = 0.0;
-        let scale = eval.max_force();
-        let mut probe = t.clone();
-        for i in 0..t.n_columns() {
-            for d in 0..4 {
-                let x0 = probe.columns()[i][d];
-                probe.columns_mut()[i][d] = x0 + 1e-6;
-                let ep = model.evaluation(&probe).total;
-                probe.columns_mut()[i][d] = x0 - 1e-6;
-                let em = model.evaluation(&probe).total;
-                probe.columns_mut()[i][d] = x0;
-                worst = worst.max(((ep - em) / 2e-6 - eval.gradient[i][d]).abs() / scale);
-            }
-        }
+        let model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.9 }, t.h0());
+        let worst = common::model_gradient_error(model, &t, 1e-6);
         assert!(worst <= TOL, "full model: {name}: {worst:.3e}");
     }
 }
