@@ -132,11 +132,8 @@ impl RunCache {
         self.root.join("runs").join(format!("{}.json", Self::key(scene)))
     }
 
-    /// Reads and verifies the entry at `path` for `request`.
-    fn lookup<S: PartialEq + for<'de> Deserialize<'de>, R: for<'de> Deserialize<'de>>(
-        path: &Path,
-        request: &S,
-    ) -> Lookup<Entry<S, R>> {
+    /// Reads the entry at `path` and verifies its digest and versions (not yet its request).
+    fn read_entry<S: for<'de> Deserialize<'de>, R: for<'de> Deserialize<'de>>(path: &Path) -> Lookup<Entry<S, R>> {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Missing,
@@ -161,9 +158,6 @@ impl RunCache {
                 e.physics_version,
                 env!("CARGO_PKG_VERSION")
             ));
-        }
-        if e.request != *request {
-            return Lookup::Invalid("it holds another request than the one its name is the key of".into());
         }
         Lookup::Found(e)
     }
@@ -193,14 +187,14 @@ impl RunCache {
         path: &Path,
         request: &S,
     ) -> Option<R> {
-        match Self::lookup::<S, R>(path, request) {
-            Lookup::Found(e) => Some(e.result),
-            Lookup::Missing => None,
-            Lookup::Invalid(reason) => {
-                self.move_aside(path, &reason);
-                None
-            }
-        }
+        let reason = match Self::read_entry::<S, R>(path) {
+            Lookup::Found(e) if e.request == *request => return Some(e.result),
+            Lookup::Found(_) => "it holds another request than the one its name is the key of".to_string(),
+            Lookup::Missing => return None,
+            Lookup::Invalid(reason) => reason,
+        };
+        self.move_aside(path, &reason);
+        None
     }
 
     fn store<S: Serialize, R: Serialize>(
@@ -237,20 +231,15 @@ impl RunCache {
         }
         let path = self.root.join("runs").join(format!("{key}.json"));
         // The request is read from the entry itself, and then checked against the name.
-        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-        let scene: Scene = serde_json::from_str::<Sealed>(&text)
-            .ok()
-            .and_then(|s| serde_json::from_str::<Entry<Scene, serde::de::IgnoredAny>>(s.entry.get()).ok())
-            .map(|e| e.request)
-            .with_context(|| format!("{} is not a run entry of this build", path.display()))?;
-        if Self::key(&scene) != key {
-            anyhow::bail!("{} holds a scene whose key is {}, not its name", path.display(), Self::key(&scene));
-        }
-        match Self::lookup::<Scene, RunResult>(&path, &scene) {
-            Lookup::Found(e) => Ok((e.request, e.result)),
-            Lookup::Missing => anyhow::bail!("{} is missing", path.display()),
+        let e: Entry<Scene, RunResult> = match Self::read_entry(&path) {
+            Lookup::Found(e) => e,
+            Lookup::Missing => anyhow::bail!("reading {}: no such file", path.display()),
             Lookup::Invalid(reason) => anyhow::bail!("{} cannot be served: {reason}", path.display()),
+        };
+        if Self::key(&e.request) != key {
+            anyhow::bail!("{} holds a scene whose key is {}, not its name", path.display(), Self::key(&e.request));
         }
+        Ok((e.request, e.result))
     }
 
     /// The key of a tissue source (the cache entry of a disorder tissue).

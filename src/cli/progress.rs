@@ -106,14 +106,13 @@ impl Bar {
     pub fn run_done(&self, scene: &monolayer::scene::Scene, served: monolayer::cache::Served) {
         self.bar.inc(1);
         if self.log && served == monolayer::cache::Served::Computed {
-            let elapsed = self.bar.elapsed().as_secs();
-            let (h, m, s) = (elapsed / 3600, elapsed / 60 % 60, elapsed % 60);
             eprintln!(
-                "run {}/{} finished: {} {}  [{h:02}:{m:02}:{s:02}]",
+                "run {}/{} finished: {} {}  [{}]",
                 self.bar.position(),
                 self.bar.length().unwrap_or(0),
                 &monolayer::cache::RunCache::key(scene)[..12],
-                scene.describe()
+                scene.describe(),
+                indicatif::FormattedDuration(self.bar.elapsed())
             );
         }
     }

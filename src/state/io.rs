@@ -51,7 +51,7 @@ impl StateFile {
             h0: t.h0(),
             columns: t.columns().to_vec(),
             cells: t.cells().to_vec(),
-            spare_columns: unused_columns(t.n_columns(), t.cells()),
+            spare_columns: (0..t.n_columns() as u32).filter(|&k| t.topology().column_degree[k as usize] == 0).collect(),
             junction_tensions: t.junction_tensions().map(<[f64]>::to_vec),
             provenance,
         }
@@ -61,50 +61,30 @@ impl StateFile {
     /// or listed in [`StateFile::spare_columns`], not both.
     pub fn into_tissue(self) -> Result<Tissue, crate::error::StateError> {
         use crate::error::StateError;
-        if self.cells.is_empty() {
-            return Err(StateError::NoCells);
-        }
-        let n = self.columns.len();
-        let mut listed = vec![false; n];
-        for &s in &self.spare_columns {
-            match listed.get_mut(s as usize) {
-                None => return Err(StateError::BadSpare { column: s as usize, reason: "does not exist" }),
-                Some(true) => return Err(StateError::BadSpare { column: s as usize, reason: "is listed twice" }),
-                Some(l) => *l = true,
-            }
-        }
-        // (Out-of-range ring entries are named by Tissue::new.)
-        if self.cells.iter().flatten().all(|&k| (k as usize) < n) {
-            let unused = unused_columns(n, &self.cells);
-            let mut is_unused = vec![false; n];
-            for &k in &unused {
-                is_unused[k as usize] = true;
-            }
-            if let Some(&s) = self.spare_columns.iter().find(|&&s| !is_unused[s as usize]) {
-                return Err(StateError::BadSpare {
-                    column: s as usize,
-                    reason: "is used by a cell, so it is not a spare",
-                });
-            }
-            if let Some(&k) = unused.iter().find(|&&k| !listed[k as usize]) {
-                return Err(StateError::UnusedColumn { column: k as usize });
-            }
-        }
+        let spares = self.spare_columns;
         let mut t = Tissue::new(PeriodicBox::new(self.bbox[0], self.bbox[1]), self.h0, self.columns, self.cells)?;
+        // A column's degree is the number of cells using it.
+        let degree = &t.topology().column_degree;
+        let mut listed = vec![false; degree.len()];
+        for &s in &spares {
+            let k = s as usize;
+            let fault = match degree.get(k) {
+                None => Some("does not exist"),
+                Some(_) if listed[k] => Some("is listed twice"),
+                Some(&d) if d > 0 => Some("is used by a cell, so it is not a spare"),
+                Some(_) => None,
+            };
+            if let Some(reason) = fault {
+                return Err(StateError::BadSpare { column: k, reason });
+            }
+            listed[k] = true;
+        }
+        if let Some(k) = (0..degree.len()).find(|&k| degree[k] == 0 && !listed[k]) {
+            return Err(StateError::UnusedColumn { column: k });
+        }
         t.set_junction_tensions(self.junction_tensions)?;
         Ok(t)
     }
-}
-
-/// The columns no ring uses, in increasing order.
-fn unused_columns(n_columns: usize, cells: &[Vec<u32>]) -> Vec<u32> {
-    let mut used = vec![false; n_columns];
-    for &k in cells.iter().flatten() {
-        if let Some(u) = used.get_mut(k as usize) {
-            *u = true;
-        }
-    }
-    (0..n_columns as u32).filter(|&k| !used[k as usize]).collect()
 }
 
 /// Reads and validates a state file.
