@@ -3,8 +3,24 @@
 //! One implementation of every criterion, used by the claims tests (at `quick`, in CI) and by
 //! `monolayer claims` (the report `claims.md` / `claims.json` beside a preset's figures). A claim
 //! is a list of [`Check`]s: a measured number, the bound it must respect, and whether it does.
-//! The margins are stated with each check; they are fixed by what the paper says (e.g. "equal
-//! near 3.81" as a difference below 0.03 in q), not tuned to a preset.
+//!
+//! **Margins.** A disordered tissue is one draw: its mean shape index, shear modulus or Lewis
+//! slope moves from seed to seed by more than any longer run changes it. Every claim about a
+//! disordered tissue's shapes (1, 3, 4, 5), its shear modulus (6) and the height collapse of the
+//! mechanics (9), and the ordered tissue's (2, 4, 10), is therefore evaluated on the seed ensemble
+//! [`SEEDS`] (the figures' tissue and two more, prepared identically), with margins from that
+//! ensemble's noise ([`crate::statistics`]):
+//!
+//! - *A differs from B* (q_b > q_a, W_3D < W_2D, a Lewis slope's sign, G finite): the seed mean
+//!   of the seed-paired difference exceeds [`Z`] = 3 of its standard errors;
+//! - *A equals B across heights* (claims 3 and 9): the heights move the seed mean by less than
+//!   one seed-to-seed standard deviation at h0 = 1.5, i.e. less than the choice of tissue does;
+//! - *never* (claim 4's "never above") holds on every seed.
+//!
+//! Exactness checks (the honeycomb and the prism's energy) keep their numerical tolerances, and
+//! the few effect sizes the paper states in words keep a stated scale (half the paper's q_a0 step
+//! for "near 3.81", half a side for Lewis's n0). The barrier claims (7, 8, 11) use the standard
+//! errors of their junction samples. No margin is tuned to a preset.
 //!
 //! Besides the claims, [`rigidity_transition_2d`] locates the matched 2D APE model's rigidity
 //! transition on the disordered tissue by bisection on its shear modulus.
@@ -14,9 +30,11 @@ use crate::figures::mech::{self, barrier_of, barrier_stats, shear_of, MechanicsS
 use crate::figures::sweep::{self, ShapeSweep};
 use crate::figures::{fig1hi, Preset};
 use crate::observables::lewis_laws;
+use crate::protocols::mechanics::{BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene, TissueSource};
+use crate::statistics::{first_upward_crossing, line_fit, relative_spread, sign_changes, SeedStats};
 use crate::terms::{ApeParams, MonolayerParams};
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, Context, Result};
 use serde::Serialize;
 
 /// The heights of Fig. 1 f, g and Fig. 3 (claims 3, 8, 9).
@@ -24,6 +42,13 @@ pub const HEIGHTS: [f64; 3] = [1.0, 1.5, 2.0];
 
 /// The q_a0 values of the claim-9 collapse; the last is the reference subtracted from the others.
 pub const COLLAPSE_GRID: [f64; 3] = [3.0, 3.4, 4.0];
+
+/// The tissues (seeds of the disorder protocol and of the runs) of every seed ensemble: the
+/// figures' tissue (1) and the next two. The 2D rigidity transition is located on the same ones.
+pub const SEEDS: [u64; 3] = [1, 2, 3];
+
+/// How many standard errors of the seed ensemble a difference must exceed to count as resolved.
+pub const Z: f64 = 3.0;
 
 /// The apical index of the regular hexagon, `√(8√3)` = 3.7224.
 pub fn hexagon_index() -> f64 {
@@ -43,17 +68,38 @@ pub struct Check {
     pub bound: f64,
     /// Whether the measured value respects the bound.
     pub holds: bool,
+    /// The value on each seed of the ensemble the check is evaluated on (seed order), when it is
+    /// evaluated on one ([`SEEDS`]); `measured` is their mean, or their extreme for checks that
+    /// must hold on every seed.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub per_seed: Vec<f64>,
 }
 
 impl Check {
     /// `measured > bound`.
     pub fn above(what: impl Into<String>, measured: f64, bound: f64) -> Self {
-        Self { what: what.into(), measured, relation: ">", bound, holds: measured > bound }
+        Self { what: what.into(), measured, relation: ">", bound, holds: measured > bound, per_seed: Vec::new() }
     }
 
     /// `measured < bound`.
     pub fn below(what: impl Into<String>, measured: f64, bound: f64) -> Self {
-        Self { what: what.into(), measured, relation: "<", bound, holds: measured < bound }
+        Self { what: what.into(), measured, relation: "<", bound, holds: measured < bound, per_seed: Vec::new() }
+    }
+
+    /// The seed mean of `x` above [`Z`] of its standard errors.
+    pub fn resolved_above(what: impl Into<String>, x: &SeedStats) -> Self {
+        Self::above(format!("{} (seed mean; bound {Z} se)", what.into()), x.mean, Z * x.se).seeds(x)
+    }
+
+    /// The seed mean of `x` below −[`Z`] of its standard errors.
+    pub fn resolved_below(what: impl Into<String>, x: &SeedStats) -> Self {
+        Self::below(format!("{} (seed mean; bound −{Z} se)", what.into()), x.mean, -Z * x.se).seeds(x)
+    }
+
+    /// Records the per-seed values the check was computed from.
+    pub fn seeds(mut self, x: &SeedStats) -> Self {
+        self.per_seed = x.values.clone();
+        self
     }
 
     /// The bound as text, e.g. `> 0.02`, `< 1e-9`.
@@ -182,7 +228,42 @@ pub fn scenes(preset: Preset) -> Vec<Scene> {
     for s in mechanics_scenes(preset) {
         add(s);
     }
+    for s in ensemble_scenes(preset) {
+        add(s);
+    }
     all
+}
+
+/// The shape sweeps evaluated on the seed ensemble: the disordered tissue at every height, the
+/// ordered one, and the matched 2D model (claim 4's seed-paired comparison).
+fn ensemble_shape_sweeps() -> Vec<ShapeSweep> {
+    let mut v: Vec<ShapeSweep> = HEIGHTS.iter().map(|&h0| ShapeSweep { h0, ..ShapeSweep::DISORDERED }).collect();
+    v.extend([ShapeSweep::ORDERED, fig1hi::APE_2D]);
+    v
+}
+
+/// The runs of the seed ensembles beyond the figures' seed: the shape sweeps on the full grid; the
+/// disordered and ordered shear runs on the mechanics grid, the ordered barrier at 3.95, and
+/// claim 9's shear and barrier runs at every height.
+fn ensemble_scenes(p: Preset) -> Vec<Scene> {
+    let mut v = Vec::new();
+    for &seed in &SEEDS[1..] {
+        for sw in ensemble_shape_sweeps() {
+            v.extend(ShapeSweep { seed, ..sw }.scenes(p, &sweep::grid(p)));
+        }
+        for m in [MechanicsSweep::DISORDERED, MechanicsSweep::ORDERED] {
+            v.extend(mech::grid(p).iter().map(|&q| m.shear_with(&m.seeded(p, seed), q)));
+        }
+        let o = MechanicsSweep::ORDERED;
+        v.push(o.barrier_with(&o.seeded(p, seed), 3.95));
+        for h0 in HEIGHTS {
+            let h = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
+            for q in COLLAPSE_GRID {
+                v.extend([h.shear_with(&h.seeded(p, seed), q), h.barrier_with(&h.seeded(p, seed), q)]);
+            }
+        }
+    }
+    v
 }
 
 /// The mechanics scenes of claims 6–11.
@@ -227,6 +308,26 @@ impl<'a> Evidence<'a> {
     fn shape(&self, s: ShapeSweep, qa0: f64) -> Result<&'a RunResult> {
         self.of(&s.scene(self.preset, qa0))
     }
+
+    /// A shape sweep's runs at `qa0` on every tissue of [`SEEDS`].
+    fn shapes(&self, s: ShapeSweep, qa0: f64) -> Result<Vec<&'a RunResult>> {
+        SEEDS.iter().map(|&seed| self.shape(ShapeSweep { seed, ..s }, qa0)).collect()
+    }
+
+    /// A mechanics sweep's shear runs at `qa0` on every tissue of [`SEEDS`].
+    fn shears(&self, m: MechanicsSweep, qa0: f64) -> Result<Vec<&'a ShearResult>> {
+        SEEDS.iter().map(|&seed| shear_of(self.of(&m.shear_with(&m.seeded(self.preset, seed), qa0))?)).collect()
+    }
+
+    /// A mechanics sweep's barrier runs at `qa0` on every tissue of [`SEEDS`].
+    fn barriers(&self, m: MechanicsSweep, qa0: f64) -> Result<Vec<&'a BarrierResult>> {
+        SEEDS.iter().map(|&seed| barrier_of(self.of(&m.barrier_with(&m.seeded(self.preset, seed), qa0))?)).collect()
+    }
+}
+
+/// `f` of every run, as a seed ensemble.
+fn stats<T>(runs: &[T], f: impl Fn(&T) -> f64) -> SeedStats {
+    SeedStats::of(runs.iter().map(f).collect())
 }
 
 /// Evaluates claims 1–11 on the runs of [`scenes`] at the evidence's preset.
@@ -252,200 +353,275 @@ pub fn evaluate(ev: &Evidence) -> Result<Vec<Claim>> {
         .collect())
 }
 
-/// Claim 1: below 3.5 q_b − q_a > 0.02; at 3.81 |q_a − q_b| < 0.03; from 3.95 on q_a − q_b > 0.05
-/// and |q_a − q_a0| < 0.02.
+/// Claim 1, on the seed ensemble: q_b − q_a resolved above 0 at every q_a0 up to 3.5 and q_a − q_b
+/// from 3.95 on ([`Z`] se of the per-seed differences); the seed-mean q_a − q_b changes sign once
+/// over the grid, where it crosses zero (per seed, by linear interpolation) lies within
+/// 0.05 (half the paper's q_a0 step) plus [`Z`] se of 3.81; from 3.95 on |q_a − q_a0| < 0.02
+/// ("q_a follows q_a0": apical shapes at their target to a fifth of the grid step).
 fn claim_1(ev: &Evidence) -> Result<Vec<Check>> {
     let dis = ShapeSweep::DISORDERED;
+    let grid = sweep::grid(ev.preset);
     let mut c = Vec::new();
-    for q in sweep::grid(ev.preset) {
-        let r = ev.shape(dis, q)?;
-        let (qa, qb) = (r.shape.qa.mean, r.shape.qb.mean);
+    let mut curves = vec![Vec::new(); SEEDS.len()];
+    let mut mean_curve = Vec::new();
+    for &q in &grid {
+        let runs = ev.shapes(dis, q)?;
+        let (qa, qb): (Vec<f64>, Vec<f64>) = runs.iter().map(|r| (r.shape.qa.mean, r.shape.qb.mean)).unzip();
+        let d = SeedStats::paired(&qa, &qb);
+        for (curve, x) in curves.iter_mut().zip(&d.values) {
+            curve.push((q, *x));
+        }
+        mean_curve.push(d.mean);
         if q <= 3.5 {
-            c.push(Check::above(format!("q_b − q_a at q_a0 = {q}"), qb - qa, 0.02));
-        } else if q == 3.81 {
-            c.push(Check::below("|q_a − q_b| at q_a0 = 3.81", (qa - qb).abs(), 0.03));
+            c.push(Check::resolved_above(format!("q_b − q_a at q_a0 = {q}"), &SeedStats::paired(&qb, &qa)));
         } else if q >= 3.95 {
-            c.push(Check::above(format!("q_a − q_b at q_a0 = {q}"), qa - qb, 0.05));
-            c.push(Check::below(format!("|q_a − q_a0| at q_a0 = {q}"), (qa - q).abs(), 0.02));
+            c.push(Check::resolved_above(format!("q_a − q_b at q_a0 = {q}"), &d));
+            let off = stats(&qa, |x| (x - q).abs());
+            c.push(Check::below(format!("|q_a − q_a0| at q_a0 = {q} (seed mean)"), off.mean, 0.02).seeds(&off));
         }
     }
+    let changes = sign_changes(&mean_curve) as f64;
+    c.push(Check::above("sign changes of the seed-mean q_a − q_b over the grid (at least one)", changes, 0.5));
+    c.push(Check::below("sign changes of the seed-mean q_a − q_b over the grid (at most one)", changes, 1.5));
+    let crossing = SeedStats::of(curves.iter().map(|k| first_upward_crossing(k).unwrap_or(f64::NAN)).collect());
+    c.push(
+        Check::below(
+            format!(
+                "|q× − 3.81|, q× where q_a − q_b turns positive (seed mean {:.4}; bound 0.05 + {Z} se)",
+                crossing.mean
+            ),
+            (crossing.mean - 3.81).abs(),
+            0.05 + Z * crossing.se,
+        )
+        .seeds(&crossing),
+    );
     Ok(c)
 }
 
-/// Claim 2: up to 3.72 both indices within 1e-4 of the hexagon's; from 3.81 on q_a − q_b > 0.05.
+/// Claim 2, on the seed ensemble of the ordered tissue: up to 3.72 both indices within 10⁻⁴ of
+/// the hexagon's on every seed (the regular honeycomb, to the relaxation's accuracy); from 3.81
+/// on q_a − q_b resolved above 0.
 fn claim_2(ev: &Evidence) -> Result<Vec<Check>> {
     let (ord, hex) = (ShapeSweep::ORDERED, hexagon_index());
     let mut c = Vec::new();
     for q in sweep::grid(ev.preset) {
-        let r = ev.shape(ord, q)?;
-        let (qa, qb) = (r.shape.qa.mean, r.shape.qb.mean);
+        let runs = ev.shapes(ord, q)?;
         if q <= 3.72 {
-            let off = (qa - hex).abs().max((qb - hex).abs());
-            c.push(Check::below(format!("max |q − 3.7224| at q_a0 = {q}"), off, 1e-4));
+            let off = stats(&runs, |r| (r.shape.qa.mean - hex).abs().max((r.shape.qb.mean - hex).abs()));
+            let worst = off.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            c.push(Check::below(format!("max |q − 3.7224| at q_a0 = {q} (every seed)"), worst, 1e-4).seeds(&off));
         } else if q >= 3.81 {
-            c.push(Check::above(format!("q_a − q_b at q_a0 = {q}"), qa - qb, 0.05));
+            let (qa, qb): (Vec<f64>, Vec<f64>) = runs.iter().map(|r| (r.shape.qa.mean, r.shape.qb.mean)).unzip();
+            c.push(Check::resolved_above(format!("q_a − q_b at q_a0 = {q}"), &SeedStats::paired(&qa, &qb)));
         }
     }
     Ok(c)
 }
 
-/// Claim 3: at every q_a0, the spread of the mean index over the three heights is below the
-/// smallest cell-to-cell standard deviation (the scale on which Fig. 1 f, g tell curves apart),
-/// and below 0.1.
+/// Claim 3: at every q_a0, h0 = 1 and h0 = 2 move the seed mean of q_a and of q_b (seed-paired
+/// against h0 = 1.5, each height relaxed from the same initial tissue) by less than the
+/// seed-to-seed standard deviation at h0 = 1.5: the heights collapse to within what the choice of
+/// tissue changes.
 fn claim_3(ev: &Evidence) -> Result<Vec<Check>> {
     let mut c = Vec::new();
     for q in sweep::grid(ev.preset) {
-        let runs = HEIGHTS
-            .iter()
-            .map(|&h0| ev.shape(ShapeSweep { h0, ..ShapeSweep::DISORDERED }, q))
-            .collect::<Result<Vec<_>>>()?;
-        for (side, name) in [(0, "q_a"), (1, "q_b")] {
-            let (m, sd): (Vec<f64>, Vec<f64>) = runs
-                .iter()
-                .map(|r| if side == 0 { (r.shape.qa.mean, r.shape.qa.sd) } else { (r.shape.qb.mean, r.shape.qb.sd) })
-                .unzip();
-            let spread =
-                m.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - m.iter().cloned().fold(f64::INFINITY, f64::min);
-            let scale = sd.iter().cloned().fold(f64::INFINITY, f64::min).min(0.1);
-            c.push(Check::below(format!("spread of mean {name} over h0 at q_a0 = {q} (bound: min sd)"), spread, scale));
+        let at = |h0: f64| ev.shapes(ShapeSweep { h0, ..ShapeSweep::DISORDERED }, q);
+        let reference = at(1.5)?;
+        for h0 in [1.0, 2.0] {
+            let runs = at(h0)?;
+            for (name, index) in [("q_a", 0), ("q_b", 1)] {
+                let of = |r: &&RunResult| if index == 0 { r.shape.qa.mean } else { r.shape.qb.mean };
+                let (x, x_ref) = (stats(&runs, of), stats(&reference, of));
+                let d = SeedStats::paired(&x.values, &x_ref.values);
+                c.push(
+                    Check::below(
+                        format!(
+                            "|mean {name}(h0 = {h0}) − {name}(h0 = 1.5)| at q_a0 = {q} (bound: seed sd at h0 = 1.5)"
+                        ),
+                        d.mean.abs(),
+                        x_ref.sd,
+                    )
+                    .seeds(&d),
+                );
+            }
         }
     }
     Ok(c)
 }
 
-/// Claim 4: disordered, the 3D energy per cell below the 2D one (same protocol, constant C
-/// added) by at least 0.5 % at q_a0 = 1.5–3 and 3.95–4, and below it at every q_a0 between;
-/// ordered, equal to the exact hexagon to
-/// 1e-9 (relative) up to 3.72, lower than the exact 2D value above (by 1e-4 below 3.81, where the
-/// 2D value is still the hexagon's, and by 0.5 % from 3.81 on, where it is C).
+/// Claim 4, seed-paired (the 2D and 3D runs of a seed relax the same initial tissue):
+/// disordered, the 3D energy per cell below the 2D one (same protocol, constant C added),
+/// resolved ([`Z`] se of the per-seed relative gaps) at q_a0 = 1.5–3 and 3.95–4, and below it on
+/// every seed at every q_a0 between; ordered, equal to the exact hexagon to 10⁻⁹ (relative) on
+/// every seed up to 3.72, resolved below the exact 2D value above.
 fn claim_4(ev: &Evidence) -> Result<Vec<Check>> {
     let per_cell = |r: &RunResult| r.energy / r.state.cells.len() as f64;
     let (dis, ord) = (ShapeSweep::DISORDERED, ShapeSweep::ORDERED);
     let mut c = Vec::new();
     for q in sweep::grid(ev.preset) {
-        let (r3, r2) = (ev.shape(dis, q)?, ev.shape(fig1hi::APE_2D, q)?);
-        let n = r2.state.cells.len();
+        let (r3, r2) = (ev.shapes(dis, q)?, ev.shapes(fig1hi::APE_2D, q)?);
         let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: q };
-        let w2 = per_cell(r2) + ApeParams::constant(&p, r2.state.h0, n) / n as f64;
-        let gap = (w2 - per_cell(r3)) / w2;
-        // "Lower at small and large q_a0" by a margin; "never above" everywhere between.
+        let gap = SeedStats::of(
+            r3.iter()
+                .zip(&r2)
+                .map(|(r3, r2)| {
+                    let n = r2.state.cells.len();
+                    let w2 = per_cell(r2) + ApeParams::constant(&p, r2.state.h0, n) / n as f64;
+                    (w2 - per_cell(r3)) / w2
+                })
+                .collect(),
+        );
+        // "Lower at small and large q_a0" resolved from the noise; "never above" everywhere between.
         if [1.5, 2.0, 2.5, 3.0, 3.95, 4.0].contains(&q) {
-            c.push(Check::above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q}"), gap, 5e-3));
+            c.push(Check::resolved_above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q}"), &gap));
         } else {
-            c.push(Check::above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q} (never above)"), gap, 0.0));
+            let least = gap.values.iter().cloned().fold(f64::INFINITY, f64::min);
+            c.push(
+                Check::above(
+                    format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q} (never above: every seed)"),
+                    least,
+                    0.0,
+                )
+                .seeds(&gap),
+            );
         }
     }
     for q in sweep::grid(ev.preset) {
-        let s = ord.scene(ev.preset, q);
-        let r3 = ev.of(&s)?;
-        let TissueSource::Disorder(d) = &s.tissue else {
-            return Err(anyhow!("the ordered sweep starts from a disorder-protocol tissue"));
-        };
-        let w2 = fig1hi::ordered_ape_energy_per_cell(&s.model, d.nx, d.ny, r3.state.h0)?;
-        let gap = (w2 - per_cell(r3)) / w2;
+        let mut gaps = Vec::new();
+        for &seed in &SEEDS {
+            let s = ShapeSweep { seed, ..ord }.scene(ev.preset, q);
+            let r3 = ev.of(&s)?;
+            let TissueSource::Disorder(d) = &s.tissue else {
+                return Err(anyhow!("the ordered sweep starts from a disorder-protocol tissue"));
+            };
+            let w2 = fig1hi::ordered_ape_energy_per_cell(&s.model, d.nx, d.ny, r3.state.h0)?;
+            gaps.push((w2 - per_cell(r3)) / w2);
+        }
+        let gap = SeedStats::of(gaps);
         if q <= 3.72 {
-            c.push(Check::below(format!("|W_2D − W_3D|/W_2D, ordered, q_a0 = {q}"), gap.abs(), 1e-9));
+            let worst = gap.values.iter().map(|g| g.abs()).fold(f64::NEG_INFINITY, f64::max);
+            c.push(
+                Check::below(format!("|W_2D − W_3D|/W_2D, ordered, q_a0 = {q} (every seed)"), worst, 1e-9).seeds(&gap),
+            );
         } else {
-            let margin = if q < 3.81 { 1e-4 } else { 5e-3 };
-            c.push(Check::above(format!("(W_2D − W_3D)/W_2D, ordered, q_a0 = {q}"), gap, margin));
+            c.push(Check::resolved_above(format!("(W_2D − W_3D)/W_2D, ordered, q_a0 = {q}"), &gap));
         }
     }
     Ok(c)
 }
 
-/// Claim 5: the Lewis-law slopes of the disordered tissue: apical > 0 and basal < 0 at 3.0;
-/// apical < 0 and basal > 0 at 3.95; at 3.81 both below a quarter of their size at 3.0; apical n0
-/// within 0.5 of 3 at 1.5 and, interpolated linearly between the grid points around 2.1, within
-/// 0.5 of 2 there.
+/// Claim 5, on the seed ensemble: the Lewis-law slopes resolved apical > 0 and basal < 0 at 3.0,
+/// apical < 0 and basal > 0 at 3.95; at 3.81 the seed-mean slopes below a quarter of their size
+/// at 3.0 ("almost flat"); the seed-mean apical n0 within half a side of 3 at 1.5 and,
+/// interpolated linearly between the grid points around 2.1, of 2 there.
 fn claim_5(ev: &Evidence) -> Result<Vec<Check>> {
     let dis = ShapeSweep::DISORDERED;
-    let law = |q: f64| -> Result<_> { Ok(lewis_laws(&ev.shape(dis, q)?.state.clone().into_tissue()?)) };
-    let (a3, b3) = law(3.0)?;
-    let (a95, b95) = law(3.95)?;
-    let (a81, b81) = law(3.81)?;
+    let law = |q: f64| -> Result<(SeedStats, SeedStats, SeedStats)> {
+        let laws = ev
+            .shapes(dis, q)?
+            .iter()
+            .map(|r| Ok(lewis_laws(&r.state.clone().into_tissue()?)))
+            .collect::<Result<Vec<_>>>()?;
+        Ok((stats(&laws, |l| l.0.slope), stats(&laws, |l| l.1.slope), stats(&laws, |l| l.0.n0)))
+    };
+    let (a3, b3, _) = law(3.0)?;
+    let (a95, b95, _) = law(3.95)?;
+    let (a81, b81, _) = law(3.81)?;
+    let n15 = law(1.5)?.2;
     let mut c = vec![
-        Check::above("apical slope at q_a0 = 3", a3.slope, 0.0),
-        Check::below("basal slope at q_a0 = 3", b3.slope, 0.0),
-        Check::below("apical slope at q_a0 = 3.95", a95.slope, 0.0),
-        Check::above("basal slope at q_a0 = 3.95", b95.slope, 0.0),
-        Check::below("|apical slope at 3.81| / |apical slope at 3|", (a81.slope / a3.slope).abs(), 0.25),
-        Check::below("|basal slope at 3.81| / |basal slope at 3|", (b81.slope / b3.slope).abs(), 0.25),
-        Check::below("|apical n0 − 3| at q_a0 = 1.5", (law(1.5)?.0.n0 - 3.0).abs(), 0.5),
+        Check::resolved_above("apical slope at q_a0 = 3", &a3),
+        Check::resolved_below("basal slope at q_a0 = 3", &b3),
+        Check::resolved_below("apical slope at q_a0 = 3.95", &a95),
+        Check::resolved_above("basal slope at q_a0 = 3.95", &b95),
+        Check::below("|apical slope at 3.81| / |apical slope at 3| (seed means)", (a81.mean / a3.mean).abs(), 0.25)
+            .seeds(&a81),
+        Check::below("|basal slope at 3.81| / |basal slope at 3| (seed means)", (b81.mean / b3.mean).abs(), 0.25)
+            .seeds(&b81),
+        Check::below("|apical n0 − 3| at q_a0 = 1.5 (seed mean)", (n15.mean - 3.0).abs(), 0.5).seeds(&n15),
     ];
     let grid = sweep::grid(ev.preset);
     let lo = grid.iter().cloned().filter(|&q| q <= 2.1).fold(f64::NAN, f64::max);
     let hi = grid.iter().cloned().filter(|&q| q >= 2.1).fold(f64::NAN, f64::min);
     if lo.is_finite() && hi.is_finite() {
-        let (n_lo, n_hi) = (law(lo)?.0.n0, law(hi)?.0.n0);
-        let n = if hi > lo { n_lo + (n_hi - n_lo) * (2.1 - lo) / (hi - lo) } else { n_lo };
-        c.push(Check::below(format!("|apical n0 − 2| at q_a0 = 2.1 (from {lo} and {hi})"), (n - 2.0).abs(), 0.5));
+        let (n_lo, n_hi) = (law(lo)?.2, law(hi)?.2);
+        let n = if hi > lo { n_lo.mean + (n_hi.mean - n_lo.mean) * (2.1 - lo) / (hi - lo) } else { n_lo.mean };
+        c.push(Check::below(
+            format!("|apical n0 − 2| at q_a0 = 2.1 (seed means at {lo} and {hi})"),
+            (n - 2.0).abs(),
+            0.5,
+        ));
     }
     Ok(c)
 }
 
-/// Claim 6, at h0 = 1.5 on the disordered 3D tissue: Δw(ξ) at 3.95 has a single minimum; G
-/// above 50 w0 and 5 standard errors at every q_a0; above 3.81 G is nearly constant (relative
+/// Claim 6, at h0 = 1.5 on the disordered 3D tissue's seed ensemble: Δw(ξ) at 3.95 has a single
+/// minimum on every seed; at every q_a0 the seed-mean G is finite (above the solid threshold
+/// [`RIGIDITY_THRESHOLD`] w0 and resolved above [`Z`] se) and every seed's fit resolves it
+/// (G above 5 fit standard errors); above 3.81 the seed-mean G is nearly constant (relative
 /// spread over the grid points above 3.81 below 10 %), its perimeter and volume parts vanish
 /// (each below 5 % of G, where at 3.0 the perimeter part is more than half of G) and the lateral
-/// part stays finite (above 50 w0).
+/// part stays finite (resolved above 0).
 fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
-    let (p, w0) = (ev.preset, crate::protocols::mechanics::w0(1.5));
+    let (p, w0, d3) = (ev.preset, crate::protocols::mechanics::w0(1.5), MechanicsSweep::DISORDERED);
     let mut c = Vec::new();
-    let shear = |q: f64| shear_of(ev.of(&MechanicsSweep::DISORDERED.shear(p, q))?);
-    let minima = local_minima(shear(3.95)?);
-    c.push(Check::above("local minima of Δw(ξ) at q_a0 = 3.95 (at least one)", minima as f64, 0.5));
-    c.push(Check::below("local minima of Δw(ξ) at q_a0 = 3.95 (at most one)", minima as f64, 1.5));
+    let minima = stats(&ev.shears(d3, 3.95)?, |sh| local_minima(sh) as f64);
+    let (fewest, most) =
+        minima.values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
+    c.push(Check::above("local minima of Δw(ξ) at q_a0 = 3.95 (at least one, every seed)", fewest, 0.5).seeds(&minima));
+    c.push(Check::below("local minima of Δw(ξ) at q_a0 = 3.95 (at most one, every seed)", most, 1.5).seeds(&minima));
     let mut above = Vec::new();
     for q in mech::grid(p) {
-        let sh = shear(q)?;
-        let f = &sh.fit;
-        c.push(Check::above(format!("G/w0 at q_a0 = {q}"), f.g / w0, 50.0));
-        c.push(Check::above(format!("G / its standard error at q_a0 = {q}"), f.g / f.se_g, 5.0));
+        let sh = ev.shears(d3, q)?;
+        let g = stats(&sh, |s| s.fit.g / w0);
+        c.push(
+            Check::above(format!("G/w0 at q_a0 = {q} (seed mean; solid threshold)"), g.mean, RIGIDITY_THRESHOLD)
+                .seeds(&g),
+        );
+        c.push(Check::resolved_above(format!("G/w0 at q_a0 = {q}"), &g));
+        let resolved = stats(&sh, |s| s.fit.g / s.fit.se_g);
+        let least = resolved.values.iter().cloned().fold(f64::INFINITY, f64::min);
+        c.push(
+            Check::above(format!("G / its fit's standard error at q_a0 = {q} (every seed)"), least, 5.0)
+                .seeds(&resolved),
+        );
         // A model without the term has no such part: NaN, which fails every check.
-        let part = |term: &str| -> Result<f64> {
-            Ok(sh.terms.iter().position(|t| t == term).map_or(f64::NAN, |k| sh.term_fits[k].g))
+        let part = |term: &str| {
+            stats(&sh, |s| s.terms.iter().position(|t| t == term).map_or(f64::NAN, |k| s.term_fits[k].g) / w0)
         };
         if q == 3.0 {
             c.push(Check::above(
-                "G_p / G at q_a0 = 3 (the part that vanishes above 3.81)",
-                part("perimeter")? / f.g,
+                "G_p / G at q_a0 = 3 (seed means; the part that vanishes above 3.81)",
+                part("perimeter").mean / g.mean,
                 0.5,
             ));
         }
         if q > 3.81 {
-            c.push(Check::below(format!("|G_p| / G at q_a0 = {q}"), part("perimeter")?.abs() / f.g, 0.05));
-            c.push(Check::below(format!("|G_v| / G at q_a0 = {q}"), part("volume")?.abs() / f.g, 0.05));
-            c.push(Check::above(format!("lateral part G_l/w0 at q_a0 = {q}"), part("lateral")? / w0, 50.0));
-            above.push(f.g);
+            let (gp, gv) = (part("perimeter"), part("volume"));
+            c.push(
+                Check::below(format!("|G_p| / G at q_a0 = {q} (seed means)"), gp.mean.abs() / g.mean, 0.05).seeds(&gp),
+            );
+            c.push(
+                Check::below(format!("|G_v| / G at q_a0 = {q} (seed means)"), gv.mean.abs() / g.mean, 0.05).seeds(&gv),
+            );
+            c.push(Check::resolved_above(format!("lateral part G_l/w0 at q_a0 = {q}"), &part("lateral")));
+            above.push(g.mean);
         }
     }
     if above.len() > 1 {
-        c.push(Check::below("relative spread of G over the q_a0 above 3.81", relative_spread(&above), 0.1));
+        c.push(Check::below(
+            "relative spread of the seed-mean G over the q_a0 above 3.81",
+            relative_spread(&above),
+            0.1,
+        ));
     }
     Ok(c)
 }
 
 /// The number of interior local minima of Δw(ξ) over the strains, in order of ξ.
-fn local_minima(sh: &crate::protocols::mechanics::ShearResult) -> usize {
+fn local_minima(sh: &ShearResult) -> usize {
     let mut pts: Vec<(f64, f64)> = sh.points.iter().map(|p| (p.xi, p.dw)).collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     pts.windows(3).filter(|w| w[1].1 < w[0].1 && w[1].1 < w[2].1).count()
-}
-
-/// `(max − min) / mean`.
-fn relative_spread(v: &[f64]) -> f64 {
-    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
-    (hi - lo) / (v.iter().sum::<f64>() / v.len() as f64)
-}
-
-/// A least-squares line `y = a + b x` with the standard error of its slope.
-fn line_fit(pts: &[(f64, f64)]) -> (f64, f64) {
-    let n = pts.len() as f64;
-    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let b = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
-    let rss: f64 = pts.iter().map(|p| (p.1 - my - b * (p.0 - mx)).powi(2)).sum();
-    (b, (rss / (n - 2.0).max(1.0) / sxx).sqrt())
 }
 
 /// Claim 7 at 3.95: δw > 0 on every junction whose T1 could be carried out (at least half of the
@@ -548,64 +724,104 @@ fn claim_8(ev: &Evidence) -> Result<Vec<Check>> {
     Ok(c)
 }
 
-/// Claim 9: h0 times the perimeter parts of G and of the mean barrier, less their values at 4.0,
-/// agree between the heights to 1 % (relative spread) at 3.0 and 3.4, while the parts themselves
-/// differ (relative spread above 0.5).
+/// Claim 9, on the seed ensemble (each height prepared from the same initial tissue): h0 times the
+/// perimeter parts of G and of the mean barrier, less their values at 4.0, are positive (seed
+/// means) at 3.0 and 3.4; h0 = 1 and h0 = 2 move their seed means by less than the seed-to-seed
+/// standard deviation at h0 = 1.5 (the rule of claim 3), while the parts themselves (not
+/// multiplied by h0) differ between h0 = 1 and 2, resolved by [`Z`] se of the paired differences.
 fn claim_9(ev: &Evidence) -> Result<Vec<Check>> {
-    let p = ev.preset;
+    // collapse[height][seed]
     let collapse = HEIGHTS
         .iter()
         .map(|&h0| {
-            let s = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
-            let sh = COLLAPSE_GRID.iter().map(|&q| shear_of(ev.of(&s.shear(p, q))?)).collect::<Result<Vec<_>>>()?;
-            let b = COLLAPSE_GRID.iter().map(|&q| barrier_of(ev.of(&s.barrier(p, q))?)).collect::<Result<Vec<_>>>()?;
-            PerimeterCollapse::of(h0, &COLLAPSE_GRID, &sh, &b)
+            let m = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
+            let sh = COLLAPSE_GRID.iter().map(|&q| ev.shears(m, q)).collect::<Result<Vec<_>>>()?;
+            let b = COLLAPSE_GRID.iter().map(|&q| ev.barriers(m, q)).collect::<Result<Vec<_>>>()?;
+            (0..SEEDS.len())
+                .map(|k| {
+                    let sh: Vec<_> = sh.iter().map(|v| v[k]).collect();
+                    let b: Vec<_> = b.iter().map(|v| v[k]).collect();
+                    PerimeterCollapse::of(h0, &COLLAPSE_GRID, &sh, &b)
+                })
+                .collect::<Result<Vec<_>>>()
         })
         .collect::<Result<Vec<_>>>()?;
-    let spread = relative_spread;
+    let reference = HEIGHTS.iter().position(|&h| h == 1.5).context("h0 = 1.5 among the heights")?;
     let mut c = Vec::new();
     for (k, q) in COLLAPSE_GRID[..2].iter().enumerate() {
-        let g: Vec<f64> = collapse.iter().map(|x| x.modulus[k]).collect();
-        let b: Vec<f64> = collapse.iter().map(|x| x.barrier[k]).collect();
-        let raw: Vec<f64> = g.iter().zip(HEIGHTS).map(|(x, h0)| x / h0).collect();
-        c.push(Check::above(
-            format!("smallest h0 ΔG_p and h0 Δ⟨δw_p⟩ at q_a0 = {q}"),
-            g.iter().chain(&b).cloned().fold(f64::INFINITY, f64::min),
-            0.0,
+        for (name, part) in [("h0 ΔG_p", 0), ("h0 Δ⟨δw_p⟩", 1)] {
+            let at = |h: usize| stats(&collapse[h], |x| if part == 0 { x.modulus[k] } else { x.barrier[k] });
+            let least = (0..HEIGHTS.len()).map(|h| at(h).mean).fold(f64::INFINITY, f64::min);
+            c.push(Check::above(format!("smallest seed-mean {name} over h0 at q_a0 = {q}"), least, 0.0));
+            let x_ref = at(reference);
+            for (h, h0) in HEIGHTS.iter().enumerate().filter(|&(h, _)| h != reference) {
+                let d = SeedStats::paired(&at(h).values, &x_ref.values);
+                c.push(
+                    Check::below(
+                        format!(
+                            "|mean {name}(h0 = {h0}) − {name}(h0 = 1.5)| at q_a0 = {q} (bound: seed sd at h0 = 1.5)"
+                        ),
+                        d.mean.abs(),
+                        x_ref.sd,
+                    )
+                    .seeds(&d),
+                );
+            }
+        }
+        let raw = |h: usize| stats(&collapse[h], |x| x.modulus[k] / HEIGHTS[h]);
+        c.push(Check::resolved_above(
+            format!("ΔG_p(h0 = 1) − ΔG_p(h0 = 2), not rescaled, at q_a0 = {q}"),
+            &SeedStats::paired(&raw(0).values, &raw(HEIGHTS.len() - 1).values),
         ));
-        c.push(Check::above(
-            format!("relative spread of ΔG_p over h0 (not rescaled) at q_a0 = {q}"),
-            spread(&raw),
-            0.5,
-        ));
-        c.push(Check::below(format!("relative spread of h0 ΔG_p over h0 at q_a0 = {q}"), spread(&g), 0.01));
-        c.push(Check::below(format!("relative spread of h0 Δ⟨δw_p⟩ over h0 at q_a0 = {q}"), spread(&b), 0.01));
     }
     Ok(c)
 }
 
-/// Claim 10: the ordered tissue's G above 50 w0 and 5 standard errors at every q_a0 of the grid,
-/// and δw > 0 on every junction carried through the T1 at 3.95 (at least half of the sample).
+/// Claim 10, on the ordered tissue's seed ensemble: at every q_a0 of the grid the seed-mean G is
+/// finite (above the solid threshold and resolved above [`Z`] se) and every seed's fit resolves
+/// it (G above 5 fit standard errors); at 3.95 δw > 0 on every junction carried through the T1
+/// on every seed, and at least half of each seed's sample is carried through.
 fn claim_10(ev: &Evidence) -> Result<Vec<Check>> {
     let (p, w0, o) = (ev.preset, crate::protocols::mechanics::w0(1.5), MechanicsSweep::ORDERED);
     let mut c = Vec::new();
     for q in mech::grid(p) {
-        let f = &shear_of(ev.of(&o.shear(p, q))?)?.fit;
-        c.push(Check::above(format!("G/w0 at q_a0 = {q}"), f.g / w0, 50.0));
-        c.push(Check::above(format!("G / its standard error at q_a0 = {q}"), f.g / f.se_g, 5.0));
+        let sh = ev.shears(o, q)?;
+        let g = stats(&sh, |s| s.fit.g / w0);
+        c.push(
+            Check::above(format!("G/w0 at q_a0 = {q} (seed mean; solid threshold)"), g.mean, RIGIDITY_THRESHOLD)
+                .seeds(&g),
+        );
+        c.push(Check::resolved_above(format!("G/w0 at q_a0 = {q}"), &g));
+        let resolved = stats(&sh, |s| s.fit.g / s.fit.se_g);
+        let least = resolved.values.iter().cloned().fold(f64::INFINITY, f64::min);
+        c.push(
+            Check::above(format!("G / its fit's standard error at q_a0 = {q} (every seed)"), least, 5.0)
+                .seeds(&resolved),
+        );
     }
-    let b = barrier_of(ev.of(&o.barrier(p, 3.95))?)?;
-    let done: Vec<_> = b.junctions.iter().filter(|j| j.refused.is_none()).collect();
-    c.push(Check::above(
-        "fraction of sampled junctions carried through the T1",
-        done.len() as f64 / b.junctions.len().max(1) as f64,
-        0.5,
-    ));
-    c.push(Check::above(
-        "smallest δw/w0 at q_a0 = 3.95",
-        done.iter().map(|j| j.dw4).fold(f64::INFINITY, f64::min) / w0,
-        0.0,
-    ));
+    let barriers = ev.barriers(o, 3.95)?;
+    let done = stats(&barriers, |b| {
+        b.junctions.iter().filter(|j| j.refused.is_none()).count() as f64 / b.junctions.len().max(1) as f64
+    });
+    let smallest = stats(&barriers, |b| {
+        b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| j.dw4).fold(f64::INFINITY, f64::min) / w0
+    });
+    c.push(
+        Check::above(
+            "fraction of sampled junctions carried through the T1 (every seed)",
+            done.values.iter().cloned().fold(f64::INFINITY, f64::min),
+            0.5,
+        )
+        .seeds(&done),
+    );
+    c.push(
+        Check::above(
+            "smallest δw/w0 at q_a0 = 3.95 (every seed)",
+            smallest.values.iter().cloned().fold(f64::INFINITY, f64::min),
+            0.0,
+        )
+        .seeds(&smallest),
+    );
     Ok(c)
 }
 
@@ -802,9 +1018,6 @@ pub const RIGIDITY_TOLERANCE: f64 = 0.01;
 /// model's G/w0 is 775 at 3.8 and 10⁻⁸ at 4.0 on the `quick` and `converged` tissues).
 pub const RIGIDITY_BRACKET: (f64, f64) = (3.8, 4.0);
 
-/// Tissues the transition is located on: the mechanics figures' seed and the next ones.
-pub const RIGIDITY_SEEDS: u64 = 3;
-
 /// What `monolayer claims` produced.
 pub struct Report {
     /// Claims 1–11.
@@ -818,7 +1031,7 @@ pub struct Report {
 }
 
 /// Evaluates the claims at `preset` on the runs of [`scenes`] (computed through `cache`, or only
-/// read from it), locates the 2D rigidity transition on [`RIGIDITY_SEEDS`] tissues, and writes `claims.md` and `claims.json` into `out`. `on_done` is called
+/// read from it), locates the 2D rigidity transition on the tissues of [`SEEDS`], and writes `claims.md` and `claims.json` into `out`. `on_done` is called
 /// as runs finish.
 pub fn write_report(
     preset: Preset,
@@ -833,9 +1046,8 @@ pub fn write_report(
     })?;
     let ev = Evidence::new(preset, &scenes, &results)?;
     let claims = evaluate(&ev)?;
-    let base = MechanicsSweep::APE_2D.protocol(preset).seed;
     let mut transitions = Vec::new();
-    for seed in base..base + RIGIDITY_SEEDS {
+    for &seed in &SEEDS {
         let (lo, hi) = RIGIDITY_BRACKET;
         transitions.push(rigidity_transition_2d(
             preset,

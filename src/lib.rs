@@ -10,7 +10,7 @@
 //! - [`terms`]: the energy terms, one type each, and the [`terms::Model`] that sums those a scene
 //!   enables;
 //! - [`dynamics`]: explicit Euler and FIRE, with blow-up detection;
-//! - [`observables`]: the reduced numbers the figures plot;
+//! - [`observables`]: the reduced numbers the figures plot; [`statistics`]: seed ensembles and fits;
 //! - [`scene`], [`cache`], [`figures`]: seeded scenes, the run cache and the figure registry;
 //! - [`plan`], [`slurm`]: the runs figures need as plan lines, and SLURM job arrays over them;
 //! - [`claims`]: the paper's eleven claims as checks on a preset's runs, and the 2D rigidity
@@ -44,6 +44,7 @@ pub mod scene;
 pub mod simd;
 pub mod slurm;
 pub mod state;
+pub mod statistics;
 pub mod terms;
 pub mod vtk;
 

@@ -213,10 +213,11 @@ pub struct Stage {
     #[serde(default)]
     pub resolve_four_fold: bool,
     /// How often an Euler stage that the stability guard stops is restarted from its initial
-    /// state with Δt halved (default 2). The paper's Δt = 10⁻³ is beyond the local stability
-    /// limit when the small-angle term acts on a sharp corner with short edges (measured at
-    /// q_a0 = 3.81 on the disordered 144-cell tissue); the Δt used is in the stage's report.
-    #[serde(default = "two")]
+    /// state with Δt halved (default [`crate::dynamics::HALVINGS`]). The paper's Δt = 10⁻³ is
+    /// beyond the local stability limit when the small-angle term acts on a sharp corner with
+    /// short edges (measured at q_a0 = 3.81 on the disordered 144-cell tissue); the Δt used is
+    /// in the stage's report.
+    #[serde(default = "default_halvings")]
     pub halvings: u32,
     /// A FIRE stage that stalls short of its tolerance ends with the state it reached instead of
     /// failing the run; its report's `max_force` says how far it got. For studies that measure
@@ -225,8 +226,8 @@ pub struct Stage {
     pub allow_unconverged: bool,
 }
 
-fn two() -> u32 {
-    2
+fn default_halvings() -> u32 {
+    crate::dynamics::HALVINGS
 }
 
 /// A measurement on the scene's final state (docs/model.md §5 mechanics); at fixed topology.

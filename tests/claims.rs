@@ -10,7 +10,7 @@ use monolayer::figures::sweep::{self, ShapeSweep};
 use monolayer::figures::{fig1hi, Preset};
 use monolayer::scene::{RunResult, Scene};
 
-/// The runs of the claims at `quick`, computed once per test binary (about 6 min on 2 cores).
+/// The runs of the claims at `quick`, computed once per test binary.
 struct Quick {
     cache: monolayer::cache::RunCache,
     scenes: Vec<Scene>,
@@ -45,29 +45,54 @@ fn assert_holds(claim: &Claim) {
     assert!(failures.is_empty(), "claim {} fails at quick:\n{}", claim.number, failures.join("\n"));
 }
 
-/// Claims 1–7 and 9–11 hold at `quick` (144 cells for the shape figures, the mechanics tissue
-/// 12 × 12, 8 junctions per barrier sample), each check with the margin stated in
-/// `monolayer::claims`.
+/// The claims that hold at `quick`; 3, 6, 8 and 9 fail some checks there (`figures/quick/claims.md`).
+const HOLD_AT_QUICK: [u8; 7] = [1, 2, 4, 5, 7, 10, 11];
+
+/// A check's name without its parenthesised remarks (which may quote measured numbers).
+fn name(what: &str) -> &str {
+    what.split(" (").next().unwrap_or(what)
+}
+
+/// Claims 1, 2, 4, 5, 7, 10 and 11 hold at `quick` (144 cells for the shape figures, the
+/// mechanics tissue 12 × 12, 8 junctions per barrier sample, seed ensembles of 3 tissues), each
+/// check with the margin stated in `monolayer::claims`; and every check of every claim measures
+/// what the committed `figures/quick/claims.json` records (to 10⁻⁹, relative) with the same
+/// verdict, so that a change in the physics or in a criterion shows here, also in the claims
+/// that fail. Measured at `quick`: claim 3 fails at q_a0 = 3.95 and 4, where h0 = 1 and 2 move
+/// the mean q_a by 0.003–0.008 against a seed-to-seed sd of 0.002; claim 6 because Δw(ξ) at 3.95
+/// has no interior minimum on the seed-3 tissue; claim 8 on the lateral-tension relation; claim
+/// 9 at 3.0, where h0 = 1 moves h0 ΔG_p by 26 w0 against a seed sd of 23 w0.
 #[test]
 fn paper_claims_at_quick() {
     let all = quick_claims();
     assert_eq!(all.len(), 11);
-    for c in all.iter().filter(|c| c.number != 8) {
+    for c in all {
         assert!(!c.checks.is_empty(), "claim {} has no checks", c.number);
-        assert_holds(c);
+        if HOLD_AT_QUICK.contains(&c.number) {
+            assert_holds(c);
+        }
     }
-}
-
-/// Claim 8 at `quick`: the relation `w' − w = Ā (l² − l'²)` of the lateral-tension model.
-///
-/// Measured at `quick`: 6 of 21 checks hold; with 8 junctions per sample the rank correlations of
-/// l' with l are −0.05 to −0.69 (bound −0.8), the lateral-tension model's residual is 0.12–0.29 of
-/// the span (bound 0.1). At `converged` (44 junctions) the rank correlations hold and the
-/// residuals still fail (0.14–0.25 lateral, 0.33–0.38 full): see `figures/claims.md`.
-#[test]
-#[ignore = "claim 8 fails at quick (6/21 checks) and at converged (16/21): residuals of the lateral-tension relation above 0.1 of the span; run with --ignored"]
-fn paper_claim_eight_at_quick() {
-    assert_holds(&quick_claims()[7]);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("figures/quick/claims.json")).unwrap()).unwrap();
+    let committed = report["claims"].as_array().unwrap();
+    for (c, r) in all.iter().zip(committed) {
+        let checks = r["checks"].as_array().unwrap();
+        assert_eq!(c.checks.len(), checks.len(), "claim {}: number of checks", c.number);
+        for (k, r) in c.checks.iter().zip(checks) {
+            assert_eq!(k.what, r["what"].as_str().unwrap(), "claim {}", c.number);
+            // A measurement that is not a number is written as null.
+            let m = r["measured"].as_f64().unwrap_or(f64::NAN);
+            assert!(
+                (k.measured - m).abs() <= 1e-9 * m.abs() || k.measured == m || (k.measured.is_nan() && m.is_nan()),
+                "claim {}: {} measures {} against the committed {m}",
+                c.number,
+                k.what,
+                k.measured
+            );
+            assert_eq!(k.holds, r["holds"].as_bool().unwrap(), "claim {}: {}", c.number, k.what);
+        }
+    }
 }
 
 /// The bisection brackets a step in G to the tolerance, evaluates only inside the bracket, and
@@ -88,8 +113,8 @@ fn the_rigidity_bisection_brackets_the_step() {
 }
 
 /// The committed report `figures/claims.json` is the paper's scale, has all eleven claims with
-/// verdicts that follow from their checks, and its claim-1 values are those of the committed
-/// `figures/fig1de.csv` (the report and the figures come from the same runs).
+/// verdicts that follow from their checks, and its claim-1 values on the first seed are those of
+/// the committed `figures/fig1de.csv` (the report and the figures come from the same runs).
 #[test]
 fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
@@ -128,9 +153,14 @@ fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
         if q > 3.5 {
             continue;
         }
-        let what = format!("q_b − q_a at q_a0 = {q}");
+        let what = format!("q_b − q_a at q_a0 = {q} (seed mean; bound 3 se)");
         let check = claims[0]["checks"].as_array().unwrap().iter().find(|c| c["what"] == what.as_str()).unwrap();
-        assert!((check["measured"].as_f64().unwrap() - (qb - qa)).abs() < 1e-12, "{what}: {check} vs {qa} {qb}");
+        // The first seed of the ensemble is the figures' tissue.
+        let seeds: Vec<f64> = check["per_seed"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert_eq!(seeds.len(), claims::SEEDS.len());
+        assert!((seeds[0] - (qb - qa)).abs() < 1e-12, "{what}: {check} vs {qa} {qb}");
+        let mean = seeds.iter().sum::<f64>() / seeds.len() as f64;
+        assert!((check["measured"].as_f64().unwrap() - mean).abs() < 1e-12, "{what}: {check}");
         matched += 1;
     }
     assert_eq!(matched, 21, "the claim-1 checks below 3.5 at the paper's grid");
@@ -151,37 +181,59 @@ fn with_substitutes(substitute: impl Fn(&Scene) -> Option<Scene>) -> Vec<Claim> 
     with_results(|s, r, result_of| substitute(s).and_then(|other| result_of(&other)).unwrap_or_else(|| r.clone()))
 }
 
-/// Requires each listed claim to fail under a wrong model, and says which of its checks did.
+/// Requires each listed claim to fail under a wrong model in a check that holds for the model
+/// itself (so that a claim the model already fails in some checks still has to tell), and says
+/// which of its checks did.
 fn assert_fail(claims: &[Claim], numbers: &[u8], model: &str) {
+    let truth = quick_claims();
     for &n in numbers {
-        let c = &claims[n as usize - 1];
-        assert!(!c.holds(), "claim {n} holds for the wrong model ({model}): it cannot tell");
-        let failed: Vec<&str> = c.failures().map(|k| k.what.as_str()).collect();
-        println!("{model}: claim {n} fails {} of {} checks, e.g. {}", failed.len(), c.checks.len(), failed[0]);
+        let (c, t) = (&claims[n as usize - 1], &truth[n as usize - 1]);
+        let holds_for_the_model = |what: &str| t.checks.iter().any(|k| k.holds && name(&k.what) == name(what));
+        let failed: Vec<&str> = c.failures().map(|k| k.what.as_str()).filter(|w| holds_for_the_model(w)).collect();
+        assert!(
+            !failed.is_empty(),
+            "claim {n} fails no check the model passes, for the wrong model ({model}): it cannot tell"
+        );
+        println!(
+            "{model}: claim {n} fails {} of {} checks the model passes, e.g. {}",
+            failed.len(),
+            c.checks.len(),
+            failed[0]
+        );
     }
 }
 
 /// Negative control: the matched 2D APE model in place of the 3D one (every 3D shape, shear and
-/// barrier run of the disordered and the ordered tissue replaced by the 2D run of the same
-/// q_a0, a shape run's energy with the constant C that makes it the 3D energy of right prisms).
-/// Claims 1, 4, 6, 7, 10 and 11 must fail.
+/// barrier run of the disordered and the ordered tissue, on every seed, replaced by the 2D run
+/// of the same seed and q_a0, a shape run's energy with the constant C that makes it the 3D
+/// energy of right prisms; the 2D runs the claims do not need are computed here). Claims 1, 4,
+/// 6, 7, 10 and 11 must fail.
 #[test]
 fn the_claims_fail_for_the_2d_model_in_place_of_the_3d_one() {
     let p = Preset::Quick;
     let (d3, d2, o) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D, MechanicsSweep::ORDERED);
-    let mut pairs: Vec<(Scene, Scene)> =
-        sweep::grid(p).into_iter().map(|q| (ShapeSweep::DISORDERED.scene(p, q), fig1hi::APE_2D.scene(p, q))).collect();
-    for q in mech::grid(p) {
-        pairs.push((d3.shear(p, q), d2.shear(p, q)));
-        pairs.push((o.shear(p, q), d2.shear(p, q)));
+    let mut pairs: Vec<(Scene, Scene)> = Vec::new();
+    for seed in claims::SEEDS {
+        let (s3, s2) = (ShapeSweep { seed, ..ShapeSweep::DISORDERED }, ShapeSweep { seed, ..fig1hi::APE_2D });
+        pairs.extend(sweep::grid(p).into_iter().map(|q| (s3.scene(p, q), s2.scene(p, q))));
+        let (p3, p2, po) = (d3.seeded(p, seed), d2.seeded(p, seed), o.seeded(p, seed));
+        for q in mech::grid(p) {
+            pairs.push((d3.shear_with(&p3, q), d2.shear_with(&p2, q)));
+            pairs.push((o.shear_with(&po, q), d2.shear_with(&p2, q)));
+        }
+        for q in [3.6, 3.95] {
+            pairs.push((d3.barrier_with(&p3, q), d2.barrier_with(&p2, q)));
+            pairs.push((o.barrier_with(&po, q), d2.barrier_with(&p2, q)));
+        }
     }
-    for q in [3.6, 3.95] {
-        pairs.push((d3.barrier(p, q), d2.barrier(p, q)));
-        pairs.push((o.barrier(p, q), d2.barrier(p, q)));
-    }
+    let q = quick();
+    let needed: Vec<Scene> = pairs.iter().filter(|(a, _)| q.scenes.contains(a)).map(|(_, b)| b.clone()).collect();
+    let extra: Vec<Scene> = needed.iter().filter(|b| !q.scenes.contains(b)).cloned().collect();
+    let extra_results = q.cache.run_all(&extra, 2, false, &|_, _| {}).unwrap();
     let claims = with_results(|s, r, result_of| {
         let Some((_, two_d)) = pairs.iter().find(|(a, _)| a == s) else { return r.clone() };
-        let Some(mut r2) = result_of(two_d) else { return r.clone() };
+        let computed = extra.iter().position(|x| x == two_d).map(|k| extra_results[k].clone());
+        let Some(mut r2) = result_of(two_d).or(computed) else { return r.clone() };
         if r2.measurement.is_none() {
             let n = r2.state.cells.len();
             r2.energy += monolayer::terms::ApeParams::constant(&two_d.model.params(), r2.state.h0, n);
@@ -227,18 +279,58 @@ fn the_claims_fail_for_wrong_height_scaling() {
     let nearest = |x: f64| *grid.iter().min_by(|a, b| (*a - x).abs().total_cmp(&(*b - x).abs())).unwrap();
     let claims = with_substitutes(|s| {
         let h0 = s.rescale_h0?;
-        let shape_run = ShapeSweep { h0, ..ShapeSweep::DISORDERED }.scene(p, s.model.qa0) == *s;
-        shape_run.then(|| ShapeSweep::DISORDERED.scene(p, nearest(s.model.qa0 * (h0 / 1.5).sqrt())))
+        let seed = s.seed;
+        let shape_run = ShapeSweep { h0, seed, ..ShapeSweep::DISORDERED }.scene(p, s.model.qa0) == *s;
+        shape_run
+            .then(|| ShapeSweep { seed, ..ShapeSweep::DISORDERED }.scene(p, nearest(s.model.qa0 * (h0 / 1.5).sqrt())))
     });
     assert_fail(&claims, &[3], "perimeter target not rescaled with h0");
     let mut pairs = Vec::new();
-    for h0 in [1.0, 2.0] {
-        let h = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
-        for q in claims::COLLAPSE_GRID {
-            pairs.push((h.shear(p, q), MechanicsSweep::DISORDERED.shear(p, q)));
-            pairs.push((h.barrier(p, q), MechanicsSweep::DISORDERED.barrier(p, q)));
+    for seed in claims::SEEDS {
+        let d = MechanicsSweep::DISORDERED;
+        for h0 in [1.0, 2.0] {
+            let h = MechanicsSweep { h0, ..d };
+            let (ph, pd) = (h.seeded(p, seed), d.seeded(p, seed));
+            for q in claims::COLLAPSE_GRID {
+                pairs.push((h.shear_with(&ph, q), d.shear_with(&pd, q)));
+                pairs.push((h.barrier_with(&ph, q), d.barrier_with(&pd, q)));
+            }
         }
     }
     let claims = with_substitutes(|s| pairs.iter().find(|(a, _)| a == s).map(|(_, b)| b.clone()));
     assert_fail(&claims, &[9], "height ignored by the mechanics");
+}
+
+/// The README's claims table states what the committed reports say: for every claim, the verdict
+/// and the number of checks that hold at `quick` (`figures/quick/claims.json`) and at
+/// `converged` (`figures/claims.json`).
+#[test]
+fn the_readme_states_the_committed_verdicts() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let verdicts = |path: &str| -> Vec<String> {
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(root.join(path)).unwrap()).unwrap();
+        report["claims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                let checks = c["checks"].as_array().unwrap();
+                let held = checks.iter().filter(|k| k["holds"].as_bool().unwrap()).count();
+                let verdict = if held == checks.len() { "holds" } else { "**fails**" };
+                format!("{verdict} ({held}/{})", checks.len())
+            })
+            .collect()
+    };
+    let (quick, converged) = (verdicts("figures/quick/claims.json"), verdicts("figures/claims.json"));
+    for n in 1..=11 {
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&format!("| {n} | ")))
+            .unwrap_or_else(|| panic!("the README's claims table has no row for claim {n}"));
+        let cells: Vec<&str> = row.split(" | ").collect();
+        assert_eq!(cells[2], quick[n - 1], "README claim {n} at quick: {row}");
+        assert_eq!(cells[3], converged[n - 1], "README claim {n} at converged: {row}");
+    }
 }

@@ -37,6 +37,16 @@ pub struct EulerSettings {
     pub guard: StabilityGuard,
 }
 
+/// The suite's Δt-halving allowance: an Euler integration the stability guard stops restarts at
+/// Δt/2 up to this many times (down to Δt/64). The default of scene stages, and the allowance of
+/// disorder generation and of fixed-topology relaxations. A run the guard never stops is the same
+/// whatever the allowance, and a completed run is the same under any allowance that lets it
+/// complete, so the allowance decides only whether a run completes. Six are needed by a σ = 0.4
+/// shape run at `quick` (an apical edge that chatters through zero length, `figures::sweep`) and
+/// by the seed-2 mechanics tissue at h0 = 1, q_a0 = 3.4 at `quick` (unstable at Δt = 2.5·10⁻⁴
+/// in the T1 stage).
+pub const HALVINGS: u32 = 6;
+
 /// Runs `attempt` at `dt`; each time the stability guard stops it ([`DynamicsError::Unstable`]),
 /// runs it again at half the previous step, at most `halvings` more times, and returns its result
 /// with the step it completed at. `attempt` starts from its own initial state each time: the

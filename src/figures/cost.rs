@@ -74,13 +74,11 @@ impl Protocol {
 
     /// The scene of one study scene (sweep and q_a0) and seed under this protocol.
     pub fn scene(&self, sweep: &ShapeSweep, qa0: f64, seed: u64) -> Scene {
-        let mut s = sweep.scene(Preset::Paper, qa0);
-        s.seed = seed;
+        let mut s = ShapeSweep { seed, ..*sweep }.scene(Preset::Paper, qa0);
         if let crate::scene::TissueSource::Disorder(d) = &mut s.tissue {
             d.nx = self.cells;
             d.ny = self.cells;
             d.time = self.disorder_time;
-            d.seed = seed;
         }
         let stage = &mut s.stages[0];
         stage.integrator = Integrator::Euler { dt: self.dt, time: self.relax_time };

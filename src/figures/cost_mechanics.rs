@@ -72,6 +72,12 @@ fn exact() -> Integrator {
     fire(1e-10)
 }
 
+/// The Δt-halving allowance of the study's preparations: 2, the allowance its committed tables
+/// were computed with. Every run of the study completes within it, and a completed run is the
+/// same under any allowance that lets it complete ([`crate::dynamics::HALVINGS`]), so its
+/// results are those of the presets' protocols.
+pub const STUDY_HALVINGS: u32 = 2;
+
 /// The reference protocol of a study preset with seed 1 (see the module table).
 pub fn reference(preset: Preset) -> MechanicsProtocol {
     match preset {
@@ -83,6 +89,7 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
             relax: exact(),
             strains: super::mech::strains(Preset::Smoke),
             junctions: 2,
+            halvings: STUDY_HALVINGS,
         },
         Preset::Quick | Preset::Converged | Preset::Paper => MechanicsProtocol {
             seed: 1,
@@ -92,6 +99,7 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
             relax: exact(),
             strains: super::mech::strains(Preset::Quick),
             junctions: 8,
+            halvings: STUDY_HALVINGS,
         },
     }
 }
@@ -135,7 +143,8 @@ pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, MechanicsProtocol)
         Preset::Smoke => vec![],
         Preset::Quick | Preset::Converged | Preset::Paper => {
             let d = MechanicsSweep::DISORDERED;
-            vec![("smoke", d.protocol(Preset::Smoke)), ("quick", d.protocol(Preset::Quick))]
+            let at = |p| MechanicsProtocol { halvings: STUDY_HALVINGS, ..d.protocol(p) };
+            vec![("smoke", at(Preset::Smoke)), ("quick", at(Preset::Quick))]
         }
     }
 }

@@ -72,6 +72,12 @@ impl MechanicsSweep {
         p
     }
 
+    /// This sweep's protocol at a preset on the tissue of another seed (the disorder protocol's,
+    /// the runs' and the junction sample's): the seed ensembles of the claims.
+    pub fn seeded(&self, preset: Preset, seed: u64) -> MechanicsProtocol {
+        MechanicsProtocol { seed, ..self.protocol(preset) }
+    }
+
     /// The preparation scene at one q_a0 under any protocol.
     pub fn preparation_with(&self, p: &MechanicsProtocol, qa0: f64) -> Scene {
         Scene {
@@ -84,14 +90,14 @@ impl MechanicsSweep {
                     integrator: p.t1_stage,
                     t1: Some(T1Settings::default()),
                     resolve_four_fold: true,
-                    halvings: 2,
+                    halvings: p.halvings,
                     allow_unconverged: false,
                 },
                 Stage {
                     integrator: p.preparation_relax,
                     t1: None,
                     resolve_four_fold: false,
-                    halvings: 2,
+                    halvings: p.halvings,
                     allow_unconverged: false,
                 },
             ],
@@ -153,6 +159,9 @@ pub struct MechanicsProtocol {
     pub strains: Vec<f64>,
     /// Junctions sampled for T1 barriers.
     pub junctions: usize,
+    /// Δt halvings the preparation's Euler stages may take ([`crate::dynamics::HALVINGS`] for
+    /// the presets).
+    pub halvings: u32,
 }
 
 impl MechanicsProtocol {
@@ -172,6 +181,7 @@ impl MechanicsProtocol {
             relax: relaxation(preset),
             strains: strains(preset),
             junctions,
+            halvings: crate::dynamics::HALVINGS,
         }
     }
 }

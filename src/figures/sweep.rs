@@ -10,15 +10,15 @@
 //! | `quick` | 12 × 12 | 100 | 100 | 1.5–4.0 step 0.25, 3.72, 3.81, 3.95 (14) | 1.5–4.0 step 0.5, 3.72, 3.81, 3.95 (9) |
 //! | `smoke` | 12 × 12 | 10 | 5 | 3.0, 3.5, 3.72, 3.81, 3.95 | 3.0, 3.81, 3.95 |
 //!
-//! Every relaxation is Euler at Δt = 10⁻³ with T1s on (restarted at Δt/2, up to 6 times, if the
-//! stability guard trips, see [`crate::scene::Stage::halvings`]; a run the guard never stops is
-//! the same whatever the allowance); k_p = 10, k_V = 100, h0 = 1.5 unless a sweep says otherwise.
-//! Two halvings sufficed until `PHYSICS_VERSION` 4. Its last-bit changes sent the σ = 0.4,
-//! q_a0 = 3.5 run of Fig. S4 at `quick` into an apical edge that closes while its junction is
-//! too long to merge: the edge then chatters through zero length, where the perimeter force
-//! flips, and each flip raises the energy by about Δt·|F|² (|F| ≈ 7–37 there). That is bounded,
-//! not an instability (the energy keeps falling between flips), but at Δt ≥ 6.25·10⁻⁵ it exceeds
-//! the guard's allowance of 10⁻⁴ of the energy; the run completes at Δt = 3.125·10⁻⁵.
+//! Every relaxation is Euler at Δt = 10⁻³ with T1s on (restarted at Δt/2, up to
+//! [`crate::dynamics::HALVINGS`] times, if the stability guard trips; a completed run is the same
+//! whatever the allowance); k_p = 10, k_V = 100, h0 = 1.5 unless a sweep says otherwise. The
+//! σ = 0.4, q_a0 = 3.5 run of Fig. S4 at `quick` needs five halvings: an apical edge closes
+//! while its junction is too long to merge, and then chatters through zero length, where the
+//! perimeter force flips; each flip raises the energy by about Δt·|F|² (|F| ≈ 7–37 there). That
+//! is bounded, not an instability (the energy keeps falling between flips), but at
+//! Δt ≥ 6.25·10⁻⁵ it exceeds the guard's allowance of 10⁻⁴ of the energy; the run completes at
+//! Δt = 3.125·10⁻⁵.
 
 //! What `quick` trades, as measured by the cost study ([`super::cost`], `figures/quick/cost.csv`
 //! and `docs/cost-study.md`: four study scenes × 3 seeds, errors of ensemble means, ± the standard
@@ -58,11 +58,15 @@ pub struct ShapeSweep {
     pub small_angle: bool,
     /// The matched 2D APE model instead of the 3D one (Fig. 1 h).
     pub ape_2d: bool,
+    /// Seed of the initial tissue's disorder protocol and of the relaxation (the figures use 1;
+    /// the claims' seed ensembles, [`crate::claims::SEEDS`], the next ones too).
+    pub seed: u64,
 }
 
 impl ShapeSweep {
     /// The paper's disordered sweep (Fig. 1 d).
-    pub const DISORDERED: Self = Self { sigma: SIGMA_DISORDERED, h0: 1.5, kp: 10.0, small_angle: true, ape_2d: false };
+    pub const DISORDERED: Self =
+        Self { sigma: SIGMA_DISORDERED, h0: 1.5, kp: 10.0, small_angle: true, ape_2d: false, seed: 1 };
     /// The paper's ordered sweep (Fig. 1 e), without the angle term.
     pub const ORDERED: Self = Self { sigma: SIGMA_ORDERED, small_angle: false, ..Self::DISORDERED };
 
@@ -78,13 +82,13 @@ impl ShapeSweep {
             Preset::Quick => (12, 100.0),
             Preset::Smoke => (12, 10.0),
         };
-        DisorderSpec { time: t, sigma: self.sigma, ..DisorderSpec::paper(n, n, 1) }
+        DisorderSpec { time: t, sigma: self.sigma, ..DisorderSpec::paper(n, n, self.seed) }
     }
 
     /// The scene at one q_a0.
     pub fn scene(&self, preset: Preset, qa0: f64) -> Scene {
         Scene {
-            seed: 1,
+            seed: self.seed,
             tissue: TissueSource::Disorder(self.disorder(preset)),
             rescale_h0: (self.h0 != 1.5).then_some(self.h0),
             model: ModelSpec {
@@ -98,7 +102,7 @@ impl ShapeSweep {
                 integrator: Integrator::Euler { dt: 1e-3, time: relaxation_time(preset) },
                 t1: Some(T1Settings::default()),
                 resolve_four_fold: false,
-                halvings: 6,
+                halvings: crate::dynamics::HALVINGS,
                 allow_unconverged: false,
             }],
             protocol: None,

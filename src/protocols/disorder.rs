@@ -2,6 +2,7 @@
 
 use crate::dynamics::{
     euler, with_halvings, EulerSettings, LineTensionNoise, Observer, StabilityGuard, T1Settings, TissueDynamics,
+    HALVINGS,
 };
 use crate::error::StateError;
 use crate::observables::ShapeSummary;
@@ -85,16 +86,13 @@ pub struct DisorderReport {
     /// Shape summary of the final tissue (ρ, side histogram, …).
     pub shape: ShapeSummary,
     /// The Euler step the run completed with (`dt`, or a halving of it, see
-    /// [`DISORDER_HALVINGS`]).
+    /// [`HALVINGS`]).
     #[serde(default)]
     pub dt: f64,
 }
 
-/// How often disorder generation restarts at Δt/2 when the Euler stability guard trips.
-pub const DISORDER_HALVINGS: u32 = 3;
-
 /// Runs the disorder protocol; if the Euler stability guard trips, it starts again at Δt/2, up to
-/// [`DISORDER_HALVINGS`] times (the Δt used is in the report). Pending 4-fold columns at the end are resolved, so the returned
+/// [`HALVINGS`] times (the Δt used is in the report). Pending 4-fold columns at the end are resolved, so the returned
 /// tissue has 3-fold columns only; its junction tensions are kept in the state. The returned
 /// tissue is canonical ([`Tissue::canonicalize`]).
 pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> anyhow::Result<(Tissue, DisorderReport)> {
@@ -105,7 +103,7 @@ pub fn generate_disorder(spec: &DisorderSpec, observer: &mut dyn Observer) -> an
     // As scene stages do: restart from the start at Δt/2 (measured: σ = 0.2–0.4 on 1024 cells
     // tripped the step guard once at Δt = 10⁻³, max|F| = 213 at t = 288).
     let start = honeycomb(&HoneycombSpec::regular(spec.nx, spec.ny, spec.h0))?;
-    let ((mut tissue, mut dynamics), dt) = with_halvings(spec.dt, DISORDER_HALVINGS, |dt| {
+    let ((mut tissue, mut dynamics), dt) = with_halvings(spec.dt, HALVINGS, |dt| {
         let mut tissue = start.clone();
         let mut dynamics = TissueDynamics::new(Some(spec.t1), noise, spec.seed);
         dynamics.init(&mut tissue);

@@ -10,7 +10,7 @@
 use crate::dynamics::Integrator;
 use crate::dynamics::{
     euler, fire_watched, with_halvings, EulerSettings, FireSettings, Layer, NoHook, Prismatic, Silent, StabilityGuard,
-    Tie,
+    Tie, HALVINGS,
 };
 use crate::error::DynamicsError;
 use crate::state::Tissue;
@@ -60,9 +60,6 @@ pub struct FixedRelaxation {
     pub opening: f64,
 }
 
-/// How often a fixed-topology Euler relaxation restarts at Δt/2 when a step is too large.
-pub const FIXED_TOPOLOGY_HALVINGS: u32 = 3;
-
 /// A fixed-topology relaxation. `prismatic` keeps the basal layer a copy of the apical one
 /// (2D APE model).
 ///
@@ -98,9 +95,9 @@ pub fn relax_fixed(
             // chatters there with rises of order F²Δt: measured after a 2D T1 resolution whose
             // new junction closes again), which is not an instability: the energy-rise check is
             // off, the step-size and finiteness checks stay. A step that is too large restarts
-            // with Δt halved (up to FIXED_TOPOLOGY_HALVINGS times), as in scene stages.
+            // with Δt halved (up to [`HALVINGS`] times), as in scene stages.
             let start = tissue.clone();
-            let (r, dt_used) = with_halvings(dt, FIXED_TOPOLOGY_HALVINGS, |dt| {
+            let (r, dt_used) = with_halvings(dt, HALVINGS, |dt| {
                 *tissue = start.clone();
                 let guard = StabilityGuard { max_rise: 0.0, ..StabilityGuard::default() };
                 let s = EulerSettings { dt, time, guard };
