@@ -13,10 +13,10 @@
 //! `cargo run --release --example fire_stall [QA0]`
 
 use monolayer::cache::RunCache;
-use monolayer::figures::mech::MechanicsSweep;
-use monolayer::figures::Preset;
 use monolayer::protocols::mechanics::relax_fixed;
 use monolayer::scene::Integrator;
+use monolayer::studies::mech::MechanicsSweep;
+use monolayer::studies::Preset;
 
 fn main() -> anyhow::Result<()> {
     let qa0: f64 = std::env::args().nth(1).map_or(Ok(3.95), |s| s.parse())?;

@@ -403,3 +403,48 @@ impl RunCache {
         })
     }
 }
+
+/// Where the runs of a figure or report come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Runs {
+    /// Run what the cache lacks on `jobs` threads; `force` recomputes every run.
+    Compute {
+        /// Parallel runs.
+        jobs: usize,
+        /// Recompute cached runs.
+        force: bool,
+    },
+    /// Only read the cache (after a cluster filled it); a missing run is an error that counts them
+    /// and names the `monolayer plan` command that lists them.
+    CacheOnly,
+}
+
+impl Runs {
+    /// The results of `scenes`, in order: computed where the cache lacks them, or only read from
+    /// it; `missing` makes the error for the number of runs the cache lacks.
+    pub fn results(
+        self,
+        cache: &RunCache,
+        scenes: &[Scene],
+        on_done: &(dyn Fn(&Scene, Served) + Sync),
+        missing: impl FnOnce(usize) -> anyhow::Error,
+    ) -> Result<Vec<RunResult>> {
+        match self {
+            Runs::Compute { jobs, force } => cache.run_all(scenes, jobs, force, on_done),
+            Runs::CacheOnly => cache.get_all(scenes).map_err(missing),
+        }
+    }
+
+    /// The result of one scene, computed or read as [`Runs::results`] does, and how it was served.
+    pub fn result(self, cache: &RunCache, scene: &Scene) -> Result<(RunResult, Served)> {
+        match self {
+            Runs::Compute { force, .. } => {
+                let (r, cached) = cache.run(scene, force)?;
+                Ok((r, if cached { Served::Cached } else { Served::Computed }))
+            }
+            Runs::CacheOnly => cache.get(scene).map(|r| (r, Served::Cached)).ok_or_else(|| {
+                anyhow::anyhow!("the run {} ({}) is not in the cache", RunCache::key(scene), scene.describe())
+            }),
+        }
+    }
+}

@@ -25,14 +25,13 @@
 //! Besides the claims, [`rigidity_transition_2d`] locates the matched 2D APE model's rigidity
 //! transition on the disordered tissue by bisection on its shear modulus.
 
-use crate::figures::figs_mech::PerimeterCollapse;
-use crate::figures::mech::{self, barrier_of, barrier_stats, shear_of, MechanicsSweep, T1Relation};
-use crate::figures::sweep::{self, ShapeSweep};
-use crate::figures::{fig1hi, Preset};
 use crate::observables::lewis_laws;
 use crate::protocols::mechanics::{BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene, TissueSource};
 use crate::statistics::{first_upward_crossing, line_fit, relative_spread, sign_changes, SeedStats};
+use crate::studies::mech::{self, barrier_of, barrier_stats, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
+use crate::studies::sweep::{self, ShapeSweep};
+use crate::studies::Preset;
 use crate::terms::{ApeParams, MonolayerParams};
 use anyhow::{anyhow, Context, Result};
 use serde::Serialize;
@@ -211,7 +210,9 @@ pub const STATEMENTS: [(&str, &str); 11] = [
     ),
 ];
 
-/// The scenes the claims need at a preset (all of them runs of the paper's figures).
+/// The scenes the claims need at a preset: the shape sweeps of Fig. 1 d–i on every seed of
+/// [`SEEDS`], the mechanics runs of Fig. 3, S7, S9 and S10, and their seed ensembles (seed 1's
+/// runs are the figures' runs).
 pub fn scenes(preset: Preset) -> Vec<Scene> {
     let mut all: Vec<Scene> = Vec::new();
     let mut add = |s: Scene| {
@@ -219,10 +220,11 @@ pub fn scenes(preset: Preset) -> Vec<Scene> {
             all.push(s);
         }
     };
-    for id in ["fig1de", "fig1fg", "fig1hi"] {
-        let def = crate::figures::figure(id).expect("a registered figure");
-        for s in (def.scenes)(preset) {
-            add(s);
+    for seed in SEEDS {
+        for sw in ensemble_shape_sweeps() {
+            for s in (ShapeSweep { seed, ..sw }).scenes(preset, &sweep::grid(preset)) {
+                add(s);
+            }
         }
     }
     for s in mechanics_scenes(preset) {
@@ -238,19 +240,16 @@ pub fn scenes(preset: Preset) -> Vec<Scene> {
 /// ordered one, and the matched 2D model (claim 4's seed-paired comparison).
 fn ensemble_shape_sweeps() -> Vec<ShapeSweep> {
     let mut v: Vec<ShapeSweep> = HEIGHTS.iter().map(|&h0| ShapeSweep { h0, ..ShapeSweep::DISORDERED }).collect();
-    v.extend([ShapeSweep::ORDERED, fig1hi::APE_2D]);
+    v.extend([ShapeSweep::ORDERED, ShapeSweep::APE_2D]);
     v
 }
 
-/// The runs of the seed ensembles beyond the figures' seed: the shape sweeps on the full grid; the
-/// disordered and ordered shear runs on the mechanics grid, the ordered barrier at 3.95, and
-/// claim 9's shear and barrier runs at every height.
+/// The mechanics runs of the seed ensembles beyond the figures' seed: the disordered and ordered
+/// shear runs on the mechanics grid, the ordered barrier at 3.95, and claim 9's shear and barrier
+/// runs at every height.
 fn ensemble_scenes(p: Preset) -> Vec<Scene> {
     let mut v = Vec::new();
     for &seed in &SEEDS[1..] {
-        for sw in ensemble_shape_sweeps() {
-            v.extend(ShapeSweep { seed, ..sw }.scenes(p, &sweep::grid(p)));
-        }
         for m in [MechanicsSweep::DISORDERED, MechanicsSweep::ORDERED] {
             v.extend(mech::grid(p).iter().map(|&q| m.shear_with(&m.seeded(p, seed), q)));
         }
@@ -459,7 +458,7 @@ fn claim_4(ev: &Evidence) -> Result<Vec<Check>> {
     let (dis, ord) = (ShapeSweep::DISORDERED, ShapeSweep::ORDERED);
     let mut c = Vec::new();
     for q in sweep::grid(ev.preset) {
-        let (r3, r2) = (ev.shapes(dis, q)?, ev.shapes(fig1hi::APE_2D, q)?);
+        let (r3, r2) = (ev.shapes(dis, q)?, ev.shapes(ShapeSweep::APE_2D, q)?);
         let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: q };
         let gap = SeedStats::of(
             r3.iter()
@@ -494,7 +493,7 @@ fn claim_4(ev: &Evidence) -> Result<Vec<Check>> {
             let TissueSource::Disorder(d) = &s.tissue else {
                 return Err(anyhow!("the ordered sweep starts from a disorder-protocol tissue"));
             };
-            let w2 = fig1hi::ordered_ape_energy_per_cell(&s.model, d.nx, d.ny, r3.state.h0)?;
+            let w2 = sweep::ordered_ape_energy_per_cell(&s.model, d.nx, d.ny, r3.state.h0)?;
             gaps.push((w2 - per_cell(r3)) / w2);
         }
         let gap = SeedStats::of(gaps);
@@ -1036,7 +1035,7 @@ pub struct Report {
 pub fn write_report(
     preset: Preset,
     cache: &crate::cache::RunCache,
-    runs: crate::figures::Runs,
+    runs: crate::cache::Runs,
     out: &std::path::Path,
     on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
 ) -> Result<Report> {

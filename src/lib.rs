@@ -11,7 +11,9 @@
 //!   enables;
 //! - [`dynamics`]: explicit Euler and FIRE, with blow-up detection;
 //! - [`observables`]: the reduced numbers the figures plot; [`statistics`]: seed ensembles and fits;
-//! - [`scene`], [`cache`], [`figures`]: seeded scenes, the run cache and the figure registry;
+//! - [`scene`], [`cache`]: seeded scenes and the run cache;
+//! - [`studies`]: the presets and the paper's sweeps as scenes; [`figures`]: the figure registry,
+//!   each figure rendering its sweeps' results;
 //! - [`plan`], [`slurm`]: the runs figures need as plan lines, and SLURM job arrays over them;
 //! - [`claims`]: the paper's eleven claims as checks on a preset's runs, and the 2D rigidity
 //!   transition located by bisection.
@@ -45,6 +47,7 @@ pub mod simd;
 pub mod slurm;
 pub mod state;
 pub mod statistics;
+pub mod studies;
 pub mod terms;
 pub mod vtk;
 

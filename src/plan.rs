@@ -22,8 +22,9 @@
 //! (only slower).
 
 use crate::cache::RunCache;
-use crate::figures::{FigureDef, Preset};
+use crate::figures::FigureDef;
 use crate::scene::{Integrator, Protocol, Scene, TissueSource};
+use crate::studies::Preset;
 use anyhow::{bail, Context, Result};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;

@@ -5,10 +5,10 @@
 //! report checked against the committed figures.
 
 use monolayer::claims::{self, Claim};
-use monolayer::figures::mech::{self, MechanicsSweep};
-use monolayer::figures::sweep::{self, ShapeSweep};
-use monolayer::figures::{fig1hi, Preset};
 use monolayer::scene::{RunResult, Scene};
+use monolayer::studies::mech::{self, MechanicsSweep};
+use monolayer::studies::sweep::{self, ShapeSweep};
+use monolayer::studies::Preset;
 
 /// The runs of the claims at `quick`, computed once per test binary.
 struct Quick {
@@ -214,7 +214,7 @@ fn the_claims_fail_for_the_2d_model_in_place_of_the_3d_one() {
     let (d3, d2, o) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D, MechanicsSweep::ORDERED);
     let mut pairs: Vec<(Scene, Scene)> = Vec::new();
     for seed in claims::SEEDS {
-        let (s3, s2) = (ShapeSweep { seed, ..ShapeSweep::DISORDERED }, ShapeSweep { seed, ..fig1hi::APE_2D });
+        let (s3, s2) = (ShapeSweep { seed, ..ShapeSweep::DISORDERED }, ShapeSweep { seed, ..ShapeSweep::APE_2D });
         pairs.extend(sweep::grid(p).into_iter().map(|q| (s3.scene(p, q), s2.scene(p, q))));
         let (p3, p2, po) = (d3.seeded(p, seed), d2.seeded(p, seed), o.seeded(p, seed));
         for q in mech::grid(p) {
@@ -333,4 +333,31 @@ fn the_readme_states_the_committed_verdicts() {
         assert_eq!(cells[2], quick[n - 1], "README claim {n} at quick: {row}");
         assert_eq!(cells[3], converged[n - 1], "README claim {n} at converged: {row}");
     }
+}
+
+/// The claims' runs include every run of the shape figures they rest on (Fig. 1 d–i), so that the
+/// report and the figures come from the same runs, and the seed ensembles add the same sweeps on
+/// the other seeds.
+#[test]
+fn the_claims_share_the_figures_runs() {
+    for preset in [Preset::Smoke, Preset::Quick, Preset::Converged] {
+        let scenes = claims::scenes(preset);
+        for id in ["fig1de", "fig1fg", "fig1hi"] {
+            let def = monolayer::figures::figure(id).unwrap();
+            for s in (def.scenes)(preset) {
+                assert!(
+                    scenes.contains(&s),
+                    "{id} at {}: {} is not among the claims' runs",
+                    preset.name(),
+                    s.describe()
+                );
+            }
+        }
+        let seeds: std::collections::BTreeSet<u64> = scenes.iter().map(|s| s.seed).collect();
+        assert_eq!(seeds.into_iter().collect::<Vec<_>>(), claims::SEEDS.to_vec());
+        let distinct: std::collections::BTreeSet<String> = scenes.iter().map(monolayer::cache::RunCache::key).collect();
+        assert_eq!(distinct.len(), scenes.len(), "a run listed twice at {}", preset.name());
+    }
+    assert_eq!(claims::scenes(Preset::Quick).len(), 309);
+    assert_eq!(claims::scenes(Preset::Converged).len(), 576);
 }

@@ -4,8 +4,10 @@
 //! The same path under a real SLURM is `.ci/slurm-test`.
 
 use monolayer::cache::RunCache;
-use monolayer::figures::{figure, make_figure, Preset, Runs};
+use monolayer::cache::Runs;
+use monolayer::figures::{figure, make_figure};
 use monolayer::plan::{Job, Plan};
+use monolayer::studies::Preset;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

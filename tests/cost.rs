@@ -4,8 +4,9 @@
 
 use monolayer::cache::RunCache;
 use monolayer::figures::cost::{knobs, pareto_front, points, stability_limits, Point};
-use monolayer::figures::{figure, Inputs, Preset};
+use monolayer::figures::{figure, Inputs};
 use monolayer::scene::Integrator;
+use monolayer::studies::Preset;
 
 fn by_knob<'a>(points: &'a [Point], name: &str) -> Vec<&'a Point> {
     points.iter().filter(|p| p.knob == name).collect()

@@ -2,7 +2,9 @@
 //! values), the presets' scales and output folders, and the committed set's provenance.
 
 use monolayer::cache::RunCache;
-use monolayer::figures::{make_figure, sweep, Preset, Runs, FIGURES};
+use monolayer::cache::Runs;
+use monolayer::figures::{make_figure, FIGURES};
+use monolayer::studies::{sweep, Preset};
 
 fn shared_dir(what: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("monolayer-{what}-{}", std::process::id()))
@@ -107,8 +109,8 @@ fn every_figure_at_smoke_matches_its_golden_values() {
 /// FIRE to 10⁻⁶ with held cusps.
 #[test]
 fn the_converged_preset_is_the_papers_scale_relaxed_to_convergence() {
-    use monolayer::figures::mech::{self, MechanicsSweep};
     use monolayer::scene::{Integrator, Protocol, TissueSource};
+    use monolayer::studies::mech::{self, MechanicsSweep};
     let (c, p) = (Preset::Converged, Preset::Paper);
     assert_eq!(sweep::grid(c), sweep::grid(p));
     assert_eq!(sweep::coarse_grid(c), sweep::grid(p));

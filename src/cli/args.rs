@@ -100,8 +100,8 @@ pub struct PlanArgs {
     #[arg(required = true)]
     pub ids: Vec<String>,
     /// Fidelity preset.
-    #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
-    pub preset: monolayer::figures::Preset,
+    #[arg(long, value_enum, default_value_t = monolayer::studies::Preset::Quick)]
+    pub preset: monolayer::studies::Preset,
     /// Cache folder.
     #[arg(long, default_value = "cache")]
     pub cache: PathBuf,
@@ -123,8 +123,8 @@ pub struct SlurmArgs {
     #[arg(required = true)]
     pub ids: Vec<String>,
     /// Fidelity preset.
-    #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
-    pub preset: monolayer::figures::Preset,
+    #[arg(long, value_enum, default_value_t = monolayer::studies::Preset::Quick)]
+    pub preset: monolayer::studies::Preset,
     /// Cache folder (on a filesystem every node shares).
     #[arg(long, default_value = "cache")]
     pub cache: PathBuf,
@@ -307,11 +307,11 @@ pub fn checked_jobs(jobs: usize) -> Result<usize> {
 }
 
 /// Where a build's runs come from: only the cache, or computed on `--jobs` threads.
-pub fn runs_of(cache_only: bool, jobs: usize, force: bool) -> Result<monolayer::figures::Runs> {
+pub fn runs_of(cache_only: bool, jobs: usize, force: bool) -> Result<monolayer::cache::Runs> {
     Ok(if cache_only {
-        monolayer::figures::Runs::CacheOnly
+        monolayer::cache::Runs::CacheOnly
     } else {
-        monolayer::figures::Runs::Compute { jobs: checked_jobs(jobs)?, force }
+        monolayer::cache::Runs::Compute { jobs: checked_jobs(jobs)?, force }
     })
 }
 
@@ -322,8 +322,8 @@ pub const MAX_JOBS: usize = 1024;
 #[derive(Args)]
 pub struct BuildArgs {
     /// Fidelity preset.
-    #[arg(long, value_enum, default_value_t = monolayer::figures::Preset::Quick)]
-    pub preset: monolayer::figures::Preset,
+    #[arg(long, value_enum, default_value_t = monolayer::studies::Preset::Quick)]
+    pub preset: monolayer::studies::Preset,
     /// Cache folder.
     #[arg(long, default_value = "cache")]
     pub cache: PathBuf,

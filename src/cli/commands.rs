@@ -271,7 +271,8 @@ pub fn figure(a: FigureArgs) -> Result<()> {
         }
         FigureArgs { ids, build: BuildArgs { output, preset, .. }, .. } if ids.is_empty() => {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
-            use monolayer::figures::{distinct_runs, last_build, Preset, EXTRA, FIGURES, GROUPS};
+            use monolayer::figures::{distinct_runs, last_build, EXTRA, FIGURES, GROUPS};
+            use monolayer::studies::Preset;
             let presets = [Preset::Smoke, Preset::Quick, Preset::Converged, Preset::Paper];
             println!("{:<8} {:<28} {:<18} content", "id", "runs smoke/quick/conv./paper", "last build");
             for f in FIGURES.iter().chain(EXTRA) {
@@ -520,7 +521,7 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
 /// The provenance lines of a plan.
 fn plan_comments(
     ids: &[String],
-    preset: monolayer::figures::Preset,
+    preset: monolayer::studies::Preset,
     cache: &monolayer::cache::RunCache,
     all: bool,
     level: Option<u32>,

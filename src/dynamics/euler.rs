@@ -42,7 +42,7 @@ pub struct EulerSettings {
 /// disorder generation and of fixed-topology relaxations. A run the guard never stops is the same
 /// whatever the allowance, and a completed run is the same under any allowance that lets it
 /// complete, so the allowance decides only whether a run completes. Six are needed by a σ = 0.4
-/// shape run at `quick` (an apical edge that chatters through zero length, `figures::sweep`) and
+/// shape run at `quick` (an apical edge that chatters through zero length, `studies::sweep`) and
 /// by the seed-2 mechanics tissue at h0 = 1, q_a0 = 3.4 at `quick` (unstable at Δt = 2.5·10⁻⁴
 /// in the T1 stage).
 pub const HALVINGS: u32 = 6;

@@ -28,9 +28,9 @@
 use super::plot::{xy_panel, Axes, Curve, Style};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::dynamics::{euler, EulerSettings, NoHook, Silent, StabilityGuard};
-use crate::figures::sweep::ShapeSweep;
 use crate::scene::{Integrator, RunResult, Scene, Stage};
 use crate::state::Tissue;
+use crate::studies::sweep::ShapeSweep;
 use crate::terms::Model;
 use anyhow::{Context, Result};
 use plotters::prelude::*;

@@ -35,11 +35,11 @@
 //! | `paper` | as `quick` | as `quick` | 3 |
 
 use super::cost::{front_curve, log_span, preset_curve};
-use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
 use super::plot::{xy_panel, Axes, Curve, Style};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::protocols::mechanics::{w0, ShearResult};
 use crate::scene::{Integrator, RunResult, Scene};
+use crate::studies::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 
@@ -87,7 +87,7 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
             t1_stage: euler(1e-3, 5.0),
             preparation_relax: euler(1e-3, 20.0),
             relax: exact(),
-            strains: super::mech::strains(Preset::Smoke),
+            strains: crate::studies::mech::strains(Preset::Smoke),
             junctions: 2,
             halvings: STUDY_HALVINGS,
         },
@@ -97,7 +97,7 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
             t1_stage: euler(1e-3, 1000.0),
             preparation_relax: euler(1e-3, 1000.0),
             relax: exact(),
-            strains: super::mech::strains(Preset::Quick),
+            strains: crate::studies::mech::strains(Preset::Quick),
             junctions: 8,
             halvings: STUDY_HALVINGS,
         },

@@ -11,10 +11,10 @@
 //! model splits them.
 
 use super::plot::side_color;
-use super::sweep::{at, ShapeSweep};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
 use crate::state::Tissue;
+use crate::studies::sweep::{at, ShapeSweep};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::fmt::Write;

@@ -4,10 +4,10 @@
 //!
 //! Runs: two scenes of [`ShapeSweep::DISORDERED`] (shared with Fig. 1 d).
 
-use super::sweep::{at, ShapeSweep};
 use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::{at, ShapeSweep};
 use anyhow::{Context, Result};
 
 /// The registry entry.

@@ -3,12 +3,12 @@
 //! cells; dashed at 3.72, dotted at 3.81; thick black q = q_a0 (docs/model.md §6).
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] over the shape grid (presets in
-//! [`super::sweep`]); the small-angle term is on for the disordered tissue only, as in the paper.
+//! [`crate::studies::sweep`]); the small-angle term is on for the disordered tissue only, as in the paper.
 
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
-use super::sweep::{chunks, grid, ShapeSweep};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::{RunResult, Scene};
+use crate::studies::sweep::{chunks, grid, ShapeSweep};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;

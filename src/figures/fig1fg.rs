@@ -5,9 +5,9 @@
 //! h0 = 1.5 one rescaled in plane by `sqrt(1.5/h0)` (docs/model.md §4), and h0 = 1.5 is Fig. 1 d's sweep.
 
 use super::plot::{xy_panel, Axes, Curve, Style};
-use super::sweep::{chunks, grid, ShapeSweep};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::{chunks, grid, ShapeSweep};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;

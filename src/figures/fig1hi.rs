@@ -16,11 +16,10 @@
 //! disordered sweep in the 2D model.
 
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
-use super::sweep::{chunks, grid, ShapeSweep};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
-use crate::state::{honeycomb, HoneycombSpec};
-use crate::terms::{ApeParams, Model};
+use crate::studies::sweep::{chunks, grid, ordered_ape_energy_per_cell, ShapeSweep};
+use crate::terms::ApeParams;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -34,24 +33,12 @@ pub const FIGURE: FigureDef = FigureDef {
     timed: false,
 };
 
-/// The 2D APE sweep on the disordered tissue.
-pub const APE_2D: ShapeSweep = ShapeSweep { ape_2d: true, small_angle: false, ..ShapeSweep::DISORDERED };
-
 fn scenes(preset: Preset) -> Vec<Scene> {
     let g = grid(preset);
-    [ShapeSweep::DISORDERED, APE_2D, ShapeSweep::ORDERED].iter().flat_map(|s| s.scenes(preset, &g)).collect()
-}
-
-/// The 2D APE energy per cell (constant C included) of the ordered tissue: the regular
-/// hexagonal lattice while its perimeter exceeds the target, else the lower bound C.
-pub fn ordered_ape_energy_per_cell(model: &crate::scene::ModelSpec, nx: usize, ny: usize, h0: f64) -> Result<f64> {
-    let p = model.params();
-    let ape = ApeParams::matched(&p, h0);
-    let tissue = honeycomb(&HoneycombSpec { nx, ny, h0, jitter: 0.0, seed: 0 })?;
-    let n = tissue.n_cells() as f64;
-    let c = ApeParams::constant(&p, h0, tissue.n_cells()) / n;
-    let p_hex = (8.0 * 3f64.sqrt() / h0).sqrt();
-    Ok(if ape.p0 <= p_hex { Model::ape_2d(&ape).evaluation(&tissue).reported / n + c } else { c })
+    [ShapeSweep::DISORDERED, ShapeSweep::APE_2D, ShapeSweep::ORDERED]
+        .iter()
+        .flat_map(|s| s.scenes(preset, &g))
+        .collect()
 }
 
 /// `(q_a0, w_3D, w_2D)` per cell.

@@ -6,9 +6,9 @@
 //! Runs: two scenes of [`ShapeSweep::DISORDERED`] (shared with Fig. 1 d).
 
 use super::plot::lewis_panel;
-use super::sweep::{at, ShapeSweep};
 use super::{lewis, plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::{at, ShapeSweep};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 

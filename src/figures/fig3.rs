@@ -3,15 +3,15 @@
 //! the 2D APE model (h0 = 1.5, dashed); (c) T1 barriers δw/w0 vs l/l0 at 3.95 for the three
 //! heights; (d) mean ± sd of δw/w0 vs q_a0 (h0 = 1.5) and the 2D model's mean.
 //!
-//! Runs: [`super::mech`] shear and barrier sweeps at three heights, and both in 2D. Lengths over
+//! Runs: [`crate::studies::mech`] shear and barrier sweeps at three heights, and both in 2D. Lengths over
 //! `l0 = sqrt(2/(3√3 h0))`, energies over `w0 = l0 h0`, per height.
 
-use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
-use super::sweep::chunks;
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::protocols::mechanics::{l0, w0};
 use crate::scene::Scene;
+use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
+use crate::studies::sweep::chunks;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;

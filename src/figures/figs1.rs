@@ -4,10 +4,10 @@
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] at 3.95 (shared with Fig. 1) and the same without the term.
 
-use super::sweep::ShapeSweep;
 use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::ShapeSweep;
 use anyhow::Result;
 
 /// The registry entry.

@@ -4,10 +4,10 @@
 //!
 //! Runs: shared with Fig. 1 d, e.
 
-use super::sweep::ShapeSweep;
 use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::ShapeSweep;
 use anyhow::Result;
 
 /// The registry entry.

@@ -2,13 +2,13 @@
 //! disordered (a–d) and the ordered (e–h) tissue; shaded: standard deviation over cells.
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] with each k_p over the coarse
-//! grid ([`super::sweep::coarse_grid`]: every 0.5 plus 3.72, 3.81, 3.95 at `quick`).
+//! grid ([`crate::studies::sweep::coarse_grid`]: every 0.5 plus 3.72, 3.81, 3.95 at `quick`).
 
 use super::fig1de::{band_range, bands};
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
-use super::sweep::{chunks, coarse_grid, ShapeSweep};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::{chunks, coarse_grid, ShapeSweep};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;

@@ -16,9 +16,9 @@
 
 use super::fig1de::{band_range, bands};
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
-use super::sweep::{chunks, coarse_grid, ShapeSweep};
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::{chunks, coarse_grid, ShapeSweep};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;

@@ -6,9 +6,9 @@
 //! Runs: [`ShapeSweep::DISORDERED`] over the shape grid (Fig. 1 d's sweep).
 
 use super::plot::{lewis_panel, xy_panel, Axes, Curve, Style, APICAL, BASAL};
-use super::sweep::{grid, ShapeSweep};
 use super::{lewis, plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::scene::Scene;
+use crate::studies::sweep::{grid, ShapeSweep};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 

@@ -14,12 +14,12 @@
 //! - S10: the ordered tissue's G (a) and mean δw (b) vs q_a0 (claim 10).
 
 use super::fig3::{sweeps, HEIGHTS};
-use super::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, T1Relation};
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
-use super::sweep::chunks;
 use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
+use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
+use crate::studies::sweep::chunks;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -338,34 +338,6 @@ fn render_s8(inputs: &Inputs) -> Result<Rendered> {
     }
     let svg = draw((1500, 1200), 3, 3, preset, panels)?;
     Ok(Rendered::tables(svg, [("barrier", csv_b), ("mean", csv_m)]))
-}
-
-/// The perimeter parts of one height's mechanics in the model's energy unit, multiplied by h0
-/// (Fig. S9, docs/model.md §8 claim 9): the perimeter term `k_p (p_a − p0)²` is `(k_p/h0)(q̃_a − q_a0)²`
-/// with `q̃_a = p_a √h0` (cells of volume 1 have `h0 a_a ≈ 1`), so `h0 ×` its energies is the same
-/// function of the shape indices at every height. Energies are *not* divided by w0 here: w0 ∝ √h0
-/// would leave a factor √h0 between the heights.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PerimeterCollapse {
-    /// `h0 (G_p(q_a0) − G_p(q_ref))` on the grid, q_ref its largest q_a0 (4; 3.95 at `smoke`).
-    pub modulus: Vec<f64>,
-    /// `h0 (⟨δw_p⟩(q_a0) − ⟨δw_p⟩(q_ref))`, the mean over the sampled junctions.
-    pub barrier: Vec<f64>,
-}
-
-impl PerimeterCollapse {
-    /// From one height's shear and barrier results on the grid `qa0`.
-    pub fn of(h0: f64, qa0: &[f64], shear: &[&ShearResult], barrier: &[&BarrierResult]) -> Result<Self> {
-        anyhow::ensure!(!qa0.is_empty() && shear.len() == qa0.len() && barrier.len() == qa0.len(), "one run per q_a0");
-        let p = shear[0].terms.iter().position(|t| t == "perimeter").context("perimeter term")?;
-        let g: Vec<f64> = shear.iter().map(|r| r.term_fits[p].g).collect();
-        let b: Vec<f64> = barrier.iter().map(|r| barrier_stats(r, Some(p)).0).collect();
-        let (g4, b4) = (g[g.len() - 1], b[b.len() - 1]);
-        Ok(Self {
-            modulus: g.iter().map(|x| h0 * (x - g4)).collect(),
-            barrier: b.iter().map(|x| h0 * (x - b4)).collect(),
-        })
-    }
 }
 
 fn render_s9(inputs: &Inputs) -> Result<Rendered> {

@@ -1,7 +1,7 @@
 //! Figures: each a module that names the seeded scenes it needs at a preset and renders SVG from
 //! their results. Runs go through the [`RunCache`], so a figure reuses every run another figure
 //! (or an interrupted attempt) already finished: the shape sweeps are built in one place
-//! ([`sweep`]), and Fig. 1 b, c, 2, S2 and S5 only read runs of Fig. 1 d, e.
+//! ([`crate::studies::sweep`]), and Fig. 1 b, c, 2, S2 and S5 only read runs of Fig. 1 d, e.
 //!
 //! | id | content | module |
 //! | --- | --- | --- |
@@ -37,44 +37,15 @@ pub mod figs4;
 pub mod figs5;
 pub mod figs_mech;
 mod lewis;
-pub mod mech;
 mod plot;
-pub mod sweep;
 mod tilings;
 
-use crate::cache::RunCache;
+use crate::cache::{RunCache, Runs};
 use crate::provenance::Provenance;
 use crate::scene::{RunResult, Scene};
+use crate::studies::Preset;
 use anyhow::{bail, Context, Result};
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-
-/// Fidelity preset (docs/model.md §7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "snake_case")]
-pub enum Preset {
-    /// Seconds: for tests.
-    Smoke,
-    /// Minutes on a 2-core laptop: smaller tissue, coarser grid, shorter runs.
-    Quick,
-    /// The paper's scale (its tissues, q_a0 grids, junction samples and disorder time), each
-    /// relaxation run to measured convergence instead of for the paper's fixed times.
-    Converged,
-    /// The paper's protocol exactly (for a cluster: `plan`, `slurm`).
-    Paper,
-}
-
-impl Preset {
-    /// The preset's name on the command line (`smoke`, `quick`, `paper`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Preset::Smoke => "smoke",
-            Preset::Quick => "quick",
-            Preset::Converged => "converged",
-            Preset::Paper => "paper",
-        }
-    }
-}
 
 /// Where a preset's figures go by default: `figures` for `converged` (the committed set at the
 /// paper's scale), `figures/PRESET` for every other preset, so that building one preset never
@@ -266,52 +237,6 @@ pub fn last_build(out: &Path, id: &str) -> Option<(String, f64)> {
     let v: serde_json::Value = serde_json::from_str(&json).ok()?;
     let p = v.get("parameters")?;
     Some((p.get("preset")?.as_str()?.to_string(), p.get("wall_seconds")?.as_f64()?))
-}
-
-/// Where a figure's runs come from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Runs {
-    /// Run what the cache lacks on `jobs` threads; `force` recomputes every run.
-    Compute {
-        /// Parallel runs.
-        jobs: usize,
-        /// Recompute cached runs.
-        force: bool,
-    },
-    /// Only read the cache (after a cluster filled it); a missing run is an error that counts them
-    /// and names the `monolayer plan` command that lists them.
-    CacheOnly,
-}
-
-impl Runs {
-    /// The results of `scenes`, in order: computed where the cache lacks them, or only read from
-    /// it; `missing` makes the error for the number of runs the cache lacks.
-    pub fn results(
-        self,
-        cache: &RunCache,
-        scenes: &[Scene],
-        on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
-        missing: impl FnOnce(usize) -> anyhow::Error,
-    ) -> Result<Vec<RunResult>> {
-        match self {
-            Runs::Compute { jobs, force } => cache.run_all(scenes, jobs, force, on_done),
-            Runs::CacheOnly => cache.get_all(scenes).map_err(missing),
-        }
-    }
-
-    /// The result of one scene, computed or read as [`Runs::results`] does, and how it was served.
-    pub fn result(self, cache: &RunCache, scene: &Scene) -> Result<(RunResult, crate::cache::Served)> {
-        use crate::cache::Served;
-        match self {
-            Runs::Compute { force, .. } => {
-                let (r, cached) = cache.run(scene, force)?;
-                Ok((r, if cached { Served::Cached } else { Served::Computed }))
-            }
-            Runs::CacheOnly => cache.get(scene).map(|r| (r, Served::Cached)).ok_or_else(|| {
-                anyhow::anyhow!("the run {} ({}) is not in the cache", RunCache::key(scene), scene.describe())
-            }),
-        }
-    }
 }
 
 /// The distinct integrators a figure's scenes relax with (every stage and protocol relaxation,

@@ -20,7 +20,7 @@
 //! Δt ≥ 6.25·10⁻⁵ it exceeds the guard's allowance of 10⁻⁴ of the energy; the run completes at
 //! Δt = 3.125·10⁻⁵.
 
-//! What `quick` trades, as measured by the cost study ([`super::cost`], `figures/quick/cost.csv`
+//! What `quick` trades, as measured by the cost study ([`crate::figures::cost`], `figures/quick/cost.csv`
 //! and `docs/cost-study.md`: four study scenes × 3 seeds, errors of ensemble means, ± the standard
 //! error of the seed-paired differences):
 //!
@@ -38,6 +38,9 @@ use super::Preset;
 use crate::dynamics::T1Settings;
 use crate::protocols::DisorderSpec;
 use crate::scene::{AngleSpec, Integrator, ModelSpec, RunResult, Scene, Stage, TissueSource};
+use crate::state::{honeycomb, HoneycombSpec};
+use crate::terms::{ApeParams, Model};
+use anyhow::Result;
 
 /// σ of the disordered initial tissue (ρ ≈ 0.54 on 1024 cells).
 pub const SIGMA_DISORDERED: f64 = 0.35;
@@ -69,6 +72,8 @@ impl ShapeSweep {
         Self { sigma: SIGMA_DISORDERED, h0: 1.5, kp: 10.0, small_angle: true, ape_2d: false, seed: 1 };
     /// The paper's ordered sweep (Fig. 1 e), without the angle term.
     pub const ORDERED: Self = Self { sigma: SIGMA_ORDERED, small_angle: false, ..Self::DISORDERED };
+    /// The matched 2D APE model on the disordered tissue (Fig. 1 h), without the angle term.
+    pub const APE_2D: Self = Self { ape_2d: true, small_angle: false, ..Self::DISORDERED };
 
     /// Whether the initial tissue is the ordered one.
     pub fn is_ordered(&self) -> bool {
@@ -168,4 +173,16 @@ pub fn at<'a>(scenes: &[Scene], results: &'a [RunResult], qa0: f64) -> Option<&'
 /// Splits a figure's results into consecutive sweeps of `n` runs each.
 pub fn chunks<'a>(scenes: &'a [Scene], results: &'a [RunResult], n: usize) -> Vec<(&'a [Scene], &'a [RunResult])> {
     scenes.chunks(n).zip(results.chunks(n)).collect()
+}
+
+/// The 2D APE energy per cell (constant C included) of the ordered tissue: the regular
+/// hexagonal lattice while its perimeter exceeds the target, else the lower bound C.
+pub fn ordered_ape_energy_per_cell(model: &crate::scene::ModelSpec, nx: usize, ny: usize, h0: f64) -> Result<f64> {
+    let p = model.params();
+    let ape = ApeParams::matched(&p, h0);
+    let tissue = honeycomb(&HoneycombSpec { nx, ny, h0, jitter: 0.0, seed: 0 })?;
+    let n = tissue.n_cells() as f64;
+    let c = ApeParams::constant(&p, h0, tissue.n_cells()) / n;
+    let p_hex = (8.0 * 3f64.sqrt() / h0).sqrt();
+    Ok(if ape.p0 <= p_hex { Model::ape_2d(&ape).evaluation(&tissue).reported / n + c } else { c })
 }

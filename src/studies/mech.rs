@@ -16,8 +16,10 @@
 
 use super::Preset;
 use crate::dynamics::T1Settings;
+use crate::protocols::mechanics::{BarrierResult, ShearResult};
 use crate::protocols::DisorderSpec;
 use crate::scene::{Integrator, ModelSpec, Protocol, RunResult, Scene, Stage, TissueSource};
+use anyhow::{Context, Result};
 
 /// σ of the disordered mechanics tissue.
 pub const SIGMA_MECHANICS: f64 = 0.3;
@@ -187,7 +189,7 @@ impl MechanicsProtocol {
 }
 
 /// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: the relaxation of the 3D mechanics tissues at
-/// `quick` and `converged`. Measured by the mechanics cost study ([`super::cost_mechanics`], on
+/// `quick` and `converged`. Measured by the mechanics cost study ([`crate::figures::cost_mechanics`], on
 /// the reference tissue at q_a0 = 3.6 and 3.95, `docs/cost-study.md`): errors ΔG = 0.018 w0,
 /// ΔG_p = 0.025 w0, ΔG_v = 0.006 w0, Δ mean δw = 10⁻¹⁰ w0 against FIRE 10⁻¹⁰ (the G errors are
 /// another held-edge set at some strains, the same at 10⁻⁸), at the cost of Euler t = 10, whose
@@ -344,4 +346,32 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
     let vx: f64 = rx.iter().map(|a| (a - mx) * (a - mx)).sum();
     let vy: f64 = ry.iter().map(|b| (b - my) * (b - my)).sum();
     cov / (vx * vy).sqrt()
+}
+
+/// The perimeter parts of one height's mechanics in the model's energy unit, multiplied by h0
+/// (Fig. S9, docs/model.md §8 claim 9): the perimeter term `k_p (p_a − p0)²` is `(k_p/h0)(q̃_a − q_a0)²`
+/// with `q̃_a = p_a √h0` (cells of volume 1 have `h0 a_a ≈ 1`), so `h0 ×` its energies is the same
+/// function of the shape indices at every height. Energies are *not* divided by w0 here: w0 ∝ √h0
+/// would leave a factor √h0 between the heights.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PerimeterCollapse {
+    /// `h0 (G_p(q_a0) − G_p(q_ref))` on the grid, q_ref its largest q_a0 (4; 3.95 at `smoke`).
+    pub modulus: Vec<f64>,
+    /// `h0 (⟨δw_p⟩(q_a0) − ⟨δw_p⟩(q_ref))`, the mean over the sampled junctions.
+    pub barrier: Vec<f64>,
+}
+
+impl PerimeterCollapse {
+    /// From one height's shear and barrier results on the grid `qa0`.
+    pub fn of(h0: f64, qa0: &[f64], shear: &[&ShearResult], barrier: &[&BarrierResult]) -> Result<Self> {
+        anyhow::ensure!(!qa0.is_empty() && shear.len() == qa0.len() && barrier.len() == qa0.len(), "one run per q_a0");
+        let p = shear[0].terms.iter().position(|t| t == "perimeter").context("perimeter term")?;
+        let g: Vec<f64> = shear.iter().map(|r| r.term_fits[p].g).collect();
+        let b: Vec<f64> = barrier.iter().map(|r| barrier_stats(r, Some(p)).0).collect();
+        let (g4, b4) = (g[g.len() - 1], b[b.len() - 1]);
+        Ok(Self {
+            modulus: g.iter().map(|x| h0 * (x - g4)).collect(),
+            barrier: b.iter().map(|x| h0 * (x - b4)).collect(),
+        })
+    }
 }
