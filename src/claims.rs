@@ -32,7 +32,7 @@ use crate::statistics::{first_upward_crossing, line_fit, relative_spread, sign_c
 use crate::studies::mech::{self, barrier_of, barrier_stats, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
 use crate::studies::sweep::{self, ShapeSweep};
 use crate::studies::Preset;
-use crate::terms::{ApeParams, MonolayerParams};
+use crate::terms::{ApeParams, Component, MonolayerParams};
 use anyhow::{anyhow, Context, Result};
 use serde::Serialize;
 
@@ -584,25 +584,23 @@ fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
                 .seeds(&resolved),
         );
         // A model without the term has no such part: NaN, which fails every check.
-        let part = |term: &str| {
-            stats(&sh, |s| s.terms.iter().position(|t| t == term).map_or(f64::NAN, |k| s.term_fits[k].g) / w0)
-        };
+        let part = |c: Component| stats(&sh, |s| s.term_fit(c).map_or(f64::NAN, |f| f.g) / w0);
         if q == 3.0 {
             c.push(Check::above(
                 "G_p / G at q_a0 = 3 (seed means; the part that vanishes above 3.81)",
-                part("perimeter").mean / g.mean,
+                part(Component::Perimeter).mean / g.mean,
                 0.5,
             ));
         }
         if q > 3.81 {
-            let (gp, gv) = (part("perimeter"), part("volume"));
+            let (gp, gv) = (part(Component::Perimeter), part(Component::Volume));
             c.push(
                 Check::below(format!("|G_p| / G at q_a0 = {q} (seed means)"), gp.mean.abs() / g.mean, 0.05).seeds(&gp),
             );
             c.push(
                 Check::below(format!("|G_v| / G at q_a0 = {q} (seed means)"), gv.mean.abs() / g.mean, 0.05).seeds(&gv),
             );
-            c.push(Check::resolved_above(format!("lateral part G_l/w0 at q_a0 = {q}"), &part("lateral")));
+            c.push(Check::resolved_above(format!("lateral part G_l/w0 at q_a0 = {q}"), &part(Component::Lateral)));
             above.push(g.mean);
         }
     }

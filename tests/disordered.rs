@@ -115,7 +115,7 @@ const H: f64 = 1e-7;
 fn check(term: impl EnergyTerm + Clone + 'static) {
     for (name, t) in tissues() {
         let err = gradient_error(term.clone(), &t, H);
-        assert!(err <= TOL, "{}: {name}: relative gradient error {err:.3e} > {TOL:.0e}", term.components()[0]);
+        assert!(err <= TOL, "{}: {name}: relative gradient error {err:.3e} > {TOL:.0e}", term.components()[0].name());
     }
 }
 

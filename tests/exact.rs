@@ -27,12 +27,12 @@ fn regular_honeycomb_shape_volume_energy_and_force() {
         for qa0 in [3.0, 3.72, 3.95] {
             let mut model = Model::monolayer(&params(qa0), h0);
             let e = model.evaluation(&t);
-            let lateral = model.term_energy(&e, "lateral");
+            let lateral = model.term_energy(&e, Component::Lateral);
             assert!((lateral / t.n_cells() as f64 - 3.0 * l0 * h0).abs() < 1e-12);
             assert!(e.max_force() < 1e-11, "h0 {h0} qa0 {qa0}: max force {}", e.max_force());
             let p = 6.0 * l0 - qa0 / h0.sqrt();
-            assert!((model.term_energy(&e, "perimeter") - 48.0 * 10.0 * p * p).abs() < 1e-9);
-            assert!(model.term_energy(&e, "volume").abs() < 1e-20);
+            assert!((model.term_energy(&e, Component::Perimeter) - 48.0 * 10.0 * p * p).abs() < 1e-9);
+            assert!(model.term_energy(&e, Component::Volume).abs() < 1e-20);
         }
     }
 }

@@ -20,7 +20,7 @@ const TOL: f64 = 1e-6;
 fn check(term: impl EnergyTerm + Clone + 'static) {
     for (name, t) in tissues() {
         let err = gradient_error(term.clone(), &t, 1e-6);
-        assert!(err <= TOL, "{}: {name}: relative gradient error {err:.3e} > {TOL:.0e}", term.components()[0]);
+        assert!(err <= TOL, "{}: {name}: relative gradient error {err:.3e} > {TOL:.0e}", term.components()[0].name());
     }
 }
 

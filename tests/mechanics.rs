@@ -52,7 +52,7 @@ fn regular_hexagonal_ape_lattice_has_the_analytic_shear_modulus() {
         let r_small = pure_shear(&t, &mut model, &small, &how, true).unwrap();
         assert!((r_small.fit.g - g).abs() <= 1e-5 * g, "q0 {qa0}: G {} vs analytic {g}", r_small.fit.g);
         // The area term does not act: pure shear keeps every cell's area.
-        let area = r.terms.iter().position(|t| t == "area").unwrap();
+        let area = r.term_index(monolayer::terms::Component::Area).unwrap();
         assert!(r.term_fits[area].g.abs() < 1e-6 * g, "{:?}", r.term_fits[area]);
     }
 }

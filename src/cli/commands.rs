@@ -545,11 +545,12 @@ fn plan_comments(
 
 fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> Result<()> {
     let shape = ShapeSummary::of(t);
-    let terms = ["lateral", "perimeter", "volume"];
+    use monolayer::terms::Component;
+    let terms = [Component::Lateral, Component::Perimeter, Component::Volume];
     if as_json {
         let mut out = serde_json::Map::new();
-        for name in terms {
-            out.insert(name.into(), json!(model.term_energy(eval, name)));
+        for c in terms {
+            out.insert(c.name().into(), json!(model.term_energy(eval, c)));
         }
         out.insert("total".into(), json!(eval.reported));
         out.insert("mean_qa".into(), json!(shape.qa.mean));
@@ -559,8 +560,8 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> 
         out.insert("forces".into(), json!(forces));
         println!("{}", serde_json::to_string(&out)?);
     } else {
-        for name in terms {
-            println!("{name:<10} {:.12}", model.term_energy(eval, name));
+        for c in terms {
+            println!("{:<10} {:.12}", c.name(), model.term_energy(eval, c));
         }
         println!("{:<10} {:.12}", "total", eval.reported);
         println!("{:<10} {:.6}", "mean_qa", shape.qa.mean);

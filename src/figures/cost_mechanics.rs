@@ -40,6 +40,7 @@ use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
 use crate::protocols::mechanics::{w0, ShearResult};
 use crate::scene::{Integrator, RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
+use crate::terms::Component;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 
@@ -205,14 +206,14 @@ pub const FIGURE: FigureDef = FigureDef {
 pub const OBSERVABLES: [(&str, &str); 4] =
     [("G", "G/w₀"), ("G_p", "perimeter part G_p/w₀"), ("G_v", "volume part G_v/w₀"), ("dw", "mean δw/w₀")];
 
-fn term(sh: &ShearResult, name: &str) -> Result<usize> {
-    sh.terms.iter().position(|t| t == name).with_context(|| format!("no {name} term"))
+fn term(sh: &ShearResult, c: Component) -> Result<usize> {
+    sh.term_index(c).with_context(|| format!("no {} term", c.name()))
 }
 
 fn observe(shear: &RunResult, barrier: &RunResult) -> Result<[f64; 4]> {
     let u = w0(1.5);
     let sh = shear_of(shear)?;
-    let (p, v) = (term(sh, "perimeter")?, term(sh, "volume")?);
+    let (p, v) = (term(sh, Component::Perimeter)?, term(sh, Component::Volume)?);
     let (dw, _) = barrier_stats(barrier_of(barrier)?, None);
     Ok([sh.fit.g / u, sh.term_fits[p].g / u, sh.term_fits[v].g / u, dw / u])
 }
@@ -387,8 +388,8 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
     for (label, relax, color) in &shown {
         let scene = MechanicsSweep::DISORDERED.shear_with(&with_relax(&r, *relax), q);
         let sh = shear_of(result(inputs, &scene)?)?;
-        for (slot, name) in ["perimeter", "volume"].iter().enumerate() {
-            let t = term(sh, name)?;
+        for (slot, c) in [Component::Perimeter, Component::Volume].into_iter().enumerate() {
+            let (t, name) = (term(sh, c)?, c.name());
             let pts: Vec<(f64, f64)> = sh.points.iter().map(|p| (p.xi, p.dw_terms[t] / u)).collect();
             for (x, y) in &pts {
                 writeln!(terms, "{qname},{},{name},{x},{y}", relax_label(relax))?;
@@ -470,7 +471,7 @@ fn render(inputs: &Inputs) -> Result<Rendered> {
             };
             xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
         }
-        for (slot, name) in ["perimeter", "volume"].iter().enumerate() {
+        for (slot, name) in [Component::Perimeter, Component::Volume].map(Component::name).iter().enumerate() {
             let curves = &term_curves[slot];
             let ys: Vec<f64> = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).collect();
             let (lo, hi) = (

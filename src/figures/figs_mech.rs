@@ -20,6 +20,7 @@ use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
 use crate::studies::sweep::chunks;
+use crate::terms::Component;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -333,7 +334,11 @@ fn render_s8(inputs: &Inputs) -> Result<Rendered> {
         }
         let title = format!("{}   mean δw of the {term} term", letter.next().expect("9 panels"));
         // The lateral and volume means peak at the transition, under an upper-right legend.
-        let legend = if term == "perimeter" { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::LowerLeft };
+        let legend = if term == Component::Perimeter.name() {
+            SeriesLabelPosition::UpperRight
+        } else {
+            SeriesLabelPosition::LowerLeft
+        };
         panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true).legend(legend).log());
     }
     let svg = draw((1500, 1200), 3, 3, preset, panels)?;
@@ -351,7 +356,7 @@ fn render_s9(inputs: &Inputs) -> Result<Rendered> {
     let (mut dw, mut g_curves, mut dj, mut b_curves) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for ((s, sh), b) in m.sweeps.iter().zip(&m.shear).zip(&m.barrier).filter(|((s, _), _)| !s.ape_2d) {
         let (label, color, h0) = (name_of(s), color_of(s), s.h0);
-        let p = sh[i].terms.iter().position(|t| t == "perimeter").context("perimeter term")?;
+        let p = sh[i].term_index(Component::Perimeter).context("perimeter term")?;
         let a: Vec<(f64, f64)> = sh[i].points.iter().map(|pt| (pt.xi, h0 * pt.dw_terms[p])).collect();
         let l = l0(h0);
         let c: Vec<(f64, f64)> = b[i]

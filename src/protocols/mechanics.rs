@@ -488,6 +488,18 @@ pub struct ShearResult {
     pub term_fits: Vec<HarmonicFit>,
 }
 
+impl ShearResult {
+    /// The position of a component among [`Self::terms`] (and of its values in every per-term list).
+    pub fn term_index(&self, c: crate::terms::Component) -> Option<usize> {
+        self.terms.iter().position(|t| t == c.name())
+    }
+
+    /// The fit of one component's Δw (its part of G), if the model has it.
+    pub fn term_fit(&self, c: crate::terms::Component) -> Option<&HarmonicFit> {
+        self.term_index(c).map(|k| &self.term_fits[k])
+    }
+}
+
 /// Pure shear (docs/model.md §5): for every ξ, map box and points `x → ξx, y → y/ξ` from the reference,
 /// relax at fixed topology, record Δw per term; then fit.
 pub fn pure_shear(
@@ -556,6 +568,13 @@ pub struct BarrierResult {
     pub n_junctions: usize,
     /// One entry per sampled junction, in sampling order.
     pub junctions: Vec<JunctionBarrier>,
+}
+
+impl BarrierResult {
+    /// The position of a component among [`Self::terms`] (and in every junction's per-term lists).
+    pub fn term_index(&self, c: crate::terms::Component) -> Option<usize> {
+        self.terms.iter().position(|t| t == c.name())
+    }
 }
 
 /// The junctions the barrier protocol samples: `count` distinct indices of `0..n`, drawn with

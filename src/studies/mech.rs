@@ -365,7 +365,7 @@ impl PerimeterCollapse {
     /// From one height's shear and barrier results on the grid `qa0`.
     pub fn of(h0: f64, qa0: &[f64], shear: &[&ShearResult], barrier: &[&BarrierResult]) -> Result<Self> {
         anyhow::ensure!(!qa0.is_empty() && shear.len() == qa0.len() && barrier.len() == qa0.len(), "one run per q_a0");
-        let p = shear[0].terms.iter().position(|t| t == "perimeter").context("perimeter term")?;
+        let p = shear[0].term_index(crate::terms::Component::Perimeter).context("perimeter term")?;
         let g: Vec<f64> = shear.iter().map(|r| r.term_fits[p].g).collect();
         let b: Vec<f64> = barrier.iter().map(|r| barrier_stats(r, Some(p)).0).collect();
         let (g4, b4) = (g[g.len() - 1], b[b.len() - 1]);

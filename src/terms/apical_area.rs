@@ -1,6 +1,6 @@
 //! Apical area elasticity: `w_a = Σ_cells k_a (a_a − a0)²` (the 2D APE model's area term).
 
-use super::{CellRows, Element, EnergyTerm, Lane};
+use super::{CellRows, Component, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
@@ -25,8 +25,8 @@ pub struct ApicalAreaElasticity {
 }
 
 impl EnergyTerm for ApicalAreaElasticity {
-    fn components(&self) -> &'static [&'static str] {
-        &["area"]
+    fn components(&self) -> &'static [Component] {
+        &[Component::Area]
     }
 
     fn element(&self) -> Element {

@@ -1,6 +1,6 @@
 //! Apical perimeter elasticity: `w_p = Σ_cells k_p (p_a − p_a0)²`.
 
-use super::{CellRows, Element, EnergyTerm, Lane};
+use super::{CellRows, Component, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
@@ -30,8 +30,8 @@ pub struct ApicalPerimeterElasticity {
 }
 
 impl EnergyTerm for ApicalPerimeterElasticity {
-    fn components(&self) -> &'static [&'static str] {
-        &["perimeter"]
+    fn components(&self) -> &'static [Component] {
+        &[Component::Perimeter]
     }
 
     fn element(&self) -> Element {

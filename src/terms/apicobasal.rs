@@ -2,7 +2,9 @@
 
 use super::jslot::*;
 use super::lateral::{face_lanes, fma, fms};
-use super::{ApicalPerimeterElasticity, Element, EnergyTerm, Lane, LateralTension, VolumeElasticity, Workspace};
+use super::{
+    ApicalPerimeterElasticity, Component, Element, EnergyTerm, Lane, LateralTension, VolumeElasticity, Workspace,
+};
 use crate::simd_kernel;
 use crate::state::{Junction, Tissue, Topology, LANES};
 
@@ -56,8 +58,8 @@ pub(crate) struct FusedBuffers {
 }
 
 impl EnergyTerm for ApicobasalKernel {
-    fn components(&self) -> &'static [&'static str] {
-        &["lateral", "perimeter", "volume"]
+    fn components(&self) -> &'static [Component] {
+        &[Component::Lateral, Component::Perimeter, Component::Volume]
     }
 
     fn element(&self) -> Element {

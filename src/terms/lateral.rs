@@ -1,7 +1,7 @@
 //! Lateral surface tension: `w_lat = Σ_cells ½·a_l = Σ_junctions A_face`.
 
 use super::jslot::*;
-use super::{Element, EnergyTerm, JunctionBlock, Lane};
+use super::{Component, Element, EnergyTerm, JunctionBlock, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
@@ -40,8 +40,8 @@ impl Default for LateralTension {
 }
 
 impl EnergyTerm for LateralTension {
-    fn components(&self) -> &'static [&'static str] {
-        &["lateral"]
+    fn components(&self) -> &'static [Component] {
+        &[Component::Lateral]
     }
 
     fn element(&self) -> Element {

@@ -1,7 +1,7 @@
 //! Fluctuating line tension: `w_l = Σ_junctions γ_k (l_a + l_b)`.
 
 use super::jslot::*;
-use super::{Element, EnergyTerm, JunctionBlock, Lane};
+use super::{Component, Element, EnergyTerm, JunctionBlock, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
@@ -18,8 +18,8 @@ use crate::state::LANES;
 pub struct LineTension;
 
 impl EnergyTerm for LineTension {
-    fn components(&self) -> &'static [&'static str] {
-        &["line_tension"]
+    fn components(&self) -> &'static [Component] {
+        &[Component::LineTension]
     }
 
     fn element(&self) -> Element {

@@ -32,11 +32,43 @@ use crate::simd_kernel;
 use crate::state::{Tissue, LANES};
 use std::fmt::Debug;
 
+/// One component of the energy, as the paper names it; its [`Component::name`] is the key under
+/// which outputs report it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Component {
+    /// Lateral surface tension `Σ γ_l A_l` (the basal side's tension included, docs/model.md §2).
+    Lateral,
+    /// Apical perimeter elasticity `Σ k_p (p_a − p0)²`.
+    Perimeter,
+    /// Volume elasticity `Σ k_V (V − 1)²`.
+    Volume,
+    /// The auxiliary small-angle repulsion at sharp apical corners.
+    SmallAngle,
+    /// Apical area elasticity of the matched 2D APE model.
+    Area,
+    /// Junction line tension of the disorder protocol.
+    LineTension,
+}
+
+impl Component {
+    /// The key in outputs: `lateral`, `perimeter`, `volume`, `small_angle`, `area`, `line_tension`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Component::Lateral => "lateral",
+            Component::Perimeter => "perimeter",
+            Component::Volume => "volume",
+            Component::SmallAngle => "small_angle",
+            Component::Area => "area",
+            Component::LineTension => "line_tension",
+        }
+    }
+}
+
 /// One additive term of the energy `w`.
 pub trait EnergyTerm: Debug + Send + Sync {
-    /// The names under which the term's energy is reported (`lateral`, `perimeter`, `volume`, …):
-    /// one per component; a fused term reports several.
-    fn components(&self) -> &'static [&'static str];
+    /// The components the term's energy is reported as: one per component; a fused term
+    /// reports several.
+    fn components(&self) -> &'static [Component];
 
     /// Whether the term counts in the reported (physical) energy. Auxiliary terms that only guard
     /// the dynamics (the small-angle repulsion) return `false`.
@@ -210,7 +242,7 @@ pub struct Model {
     terms: Vec<Box<dyn EnergyTerm>>,
     /// Index of each term's first component in the energy list.
     offsets: Vec<usize>,
-    components: Vec<&'static str>,
+    components: Vec<Component>,
     junction_terms: Vec<usize>,
     cell_terms: Vec<usize>,
     /// Whether every cell term screens blocks ([`EnergyTerm::screens_blocks`]).
@@ -293,7 +325,12 @@ impl Model {
 
     /// Names of the energy components, in the order of [`Evaluation::term_energies`].
     pub fn term_names(&self) -> Vec<&'static str> {
-        self.components.clone()
+        self.components.iter().map(|c| c.name()).collect()
+    }
+
+    /// The energy components, in the order of [`Evaluation::term_energies`].
+    pub fn components(&self) -> &[Component] {
+        &self.components
     }
 
     /// Energy of every component of the reported terms (auxiliary terms such as the small-angle
@@ -302,16 +339,16 @@ impl Model {
         let mut out = Vec::new();
         for (ti, term) in self.terms.iter().enumerate().filter(|(_, t)| t.reported()) {
             let o = self.offsets[ti];
-            for (k, name) in term.components().iter().enumerate() {
-                out.push((name.to_string(), eval.term_energies[o + k]));
+            for (k, c) in term.components().iter().enumerate() {
+                out.push((c.name().to_string(), eval.term_energies[o + k]));
             }
         }
         out
     }
 
-    /// Energy of the named component in an evaluation, or 0 if the model does not contain it.
-    pub fn term_energy(&self, eval: &Evaluation, name: &str) -> f64 {
-        self.components.iter().zip(&eval.term_energies).filter(|(c, _)| **c == name).map(|(_, e)| e).sum()
+    /// Energy of a component in an evaluation, or 0 if the model does not contain it.
+    pub fn term_energy(&self, eval: &Evaluation, component: Component) -> f64 {
+        self.components.iter().zip(&eval.term_energies).filter(|(c, _)| **c == component).map(|(_, e)| e).sum()
     }
 
     /// Evaluates energy and gradient into `out` (buffers are reused).

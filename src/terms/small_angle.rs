@@ -1,6 +1,6 @@
 //! Small-angle repulsion on apical corners, the self-overlap guard of the Supplement (Eq. S5).
 
-use super::{CellRows, Element, EnergyTerm, Lane};
+use super::{CellRows, Component, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
@@ -66,8 +66,8 @@ impl Default for SmallAngleRepulsion {
 }
 
 impl EnergyTerm for SmallAngleRepulsion {
-    fn components(&self) -> &'static [&'static str] {
-        &["small_angle"]
+    fn components(&self) -> &'static [Component] {
+        &[Component::SmallAngle]
     }
 
     fn reported(&self) -> bool {

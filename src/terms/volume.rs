@@ -1,6 +1,6 @@
 //! Volume elasticity: `w_v = Σ_cells k_V (v − v0)²`.
 
-use super::{CellRows, Element, EnergyTerm, Lane};
+use super::{CellRows, Component, Element, EnergyTerm, Lane};
 use crate::simd_kernel;
 use crate::state::LANES;
 
@@ -31,8 +31,8 @@ pub struct VolumeElasticity {
 }
 
 impl EnergyTerm for VolumeElasticity {
-    fn components(&self) -> &'static [&'static str] {
-        &["volume"]
+    fn components(&self) -> &'static [Component] {
+        &[Component::Volume]
     }
 
     fn element(&self) -> Element {
