@@ -572,17 +572,7 @@ fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
     for q in mech::grid(p) {
         let sh = ev.shears(d3, q)?;
         let g = stats(&sh, |s| s.fit.g / w0);
-        c.push(
-            Check::above(format!("G/w0 at q_a0 = {q} (seed mean; solid threshold)"), g.mean, RIGIDITY_THRESHOLD)
-                .seeds(&g),
-        );
-        c.push(Check::resolved_above(format!("G/w0 at q_a0 = {q}"), &g));
-        let resolved = stats(&sh, |s| s.fit.g / s.fit.se_g);
-        let least = resolved.values.iter().cloned().fold(f64::INFINITY, f64::min);
-        c.push(
-            Check::above(format!("G / its fit's standard error at q_a0 = {q} (every seed)"), least, 5.0)
-                .seeds(&resolved),
-        );
+        c.extend(finite_modulus(q, &g, &sh));
         // A model without the term has no such part: NaN, which fails every check.
         let part = |c: Component| stats(&sh, |s| s.term_fit(c).map_or(f64::NAN, |f| f.g) / w0);
         if q == 3.0 {
@@ -612,6 +602,19 @@ fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
         ));
     }
     Ok(c)
+}
+
+/// "G is finite" at one q_a0, from the seed ensemble's G/w0 and shear results: the seed mean
+/// above the solid threshold [`RIGIDITY_THRESHOLD`] and resolved above [`Z`] se, and every
+/// seed's fit resolving G (above 5 fit standard errors).
+fn finite_modulus(q: f64, g: &SeedStats, sh: &[&ShearResult]) -> [Check; 3] {
+    let resolved = stats(sh, |s| s.fit.g / s.fit.se_g);
+    let least = resolved.values.iter().cloned().fold(f64::INFINITY, f64::min);
+    [
+        Check::above(format!("G/w0 at q_a0 = {q} (seed mean; solid threshold)"), g.mean, RIGIDITY_THRESHOLD).seeds(g),
+        Check::resolved_above(format!("G/w0 at q_a0 = {q}"), g),
+        Check::above(format!("G / its fit's standard error at q_a0 = {q} (every seed)"), least, 5.0).seeds(&resolved),
+    ]
 }
 
 /// The number of interior local minima of Δw(ξ) over the strains, in order of ξ.
@@ -784,17 +787,7 @@ fn claim_10(ev: &Evidence) -> Result<Vec<Check>> {
     for q in mech::grid(p) {
         let sh = ev.shears(o, q)?;
         let g = stats(&sh, |s| s.fit.g / w0);
-        c.push(
-            Check::above(format!("G/w0 at q_a0 = {q} (seed mean; solid threshold)"), g.mean, RIGIDITY_THRESHOLD)
-                .seeds(&g),
-        );
-        c.push(Check::resolved_above(format!("G/w0 at q_a0 = {q}"), &g));
-        let resolved = stats(&sh, |s| s.fit.g / s.fit.se_g);
-        let least = resolved.values.iter().cloned().fold(f64::INFINITY, f64::min);
-        c.push(
-            Check::above(format!("G / its fit's standard error at q_a0 = {q} (every seed)"), least, 5.0)
-                .seeds(&resolved),
-        );
+        c.extend(finite_modulus(q, &g, &sh));
     }
     let barriers = ev.barriers(o, 3.95)?;
     let done = stats(&barriers, |b| {

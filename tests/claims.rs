@@ -153,14 +153,23 @@ fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
         if q > 3.5 {
             continue;
         }
-        let what = format!("q_b − q_a at q_a0 = {q} (seed mean; bound 3 se)");
-        let check = claims[0]["checks"].as_array().unwrap().iter().find(|c| c["what"] == what.as_str()).unwrap();
-        // The first seed of the ensemble is the figures' tissue.
-        let seeds: Vec<f64> = check["per_seed"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-        assert_eq!(seeds.len(), claims::SEEDS.len());
-        assert!((seeds[0] - (qb - qa)).abs() < 1e-12, "{what}: {check} vs {qa} {qb}");
-        let mean = seeds.iter().sum::<f64>() / seeds.len() as f64;
-        assert!((check["measured"].as_f64().unwrap() - mean).abs() < 1e-12, "{what}: {check}");
+        let what = format!("q_b − q_a at q_a0 = {q}");
+        let check =
+            claims[0]["checks"].as_array().unwrap().iter().find(|c| name(c["what"].as_str().unwrap()) == what).unwrap();
+        // The first seed of an ensemble is the figures' tissue; a report evaluated on that tissue
+        // alone has no per-seed values.
+        let measured = check["measured"].as_f64().unwrap();
+        let first = match check["per_seed"].as_array() {
+            Some(seeds) => {
+                let seeds: Vec<f64> = seeds.iter().map(|x| x.as_f64().unwrap()).collect();
+                assert_eq!(seeds.len(), claims::SEEDS.len());
+                let mean = seeds.iter().sum::<f64>() / seeds.len() as f64;
+                assert!((measured - mean).abs() < 1e-12, "{what}: {check}");
+                seeds[0]
+            }
+            None => measured,
+        };
+        assert!((first - (qb - qa)).abs() < 1e-12, "{what}: {check} vs {qa} {qb}");
         matched += 1;
     }
     assert_eq!(matched, 21, "the claim-1 checks below 3.5 at the paper's grid");

@@ -40,7 +40,7 @@ impl HoneycombSpec {
 pub const MAX_CELLS: usize = 1 << 20;
 
 impl HoneycombSpec {
-    /// Checks every field: nx ≥ 3, ny even ≥ 4, nx·ny ≤ [`MAX_CELLS`], h0 in [`super::H0_RANGE`],
+    /// Checks every field: nx ≥ 3, ny even ≥ 4, nx·ny ≤ `MAX_CELLS` (2²⁰), h0 in [`super::H0_RANGE`],
     /// 0 ≤ jitter < l0/4. Nothing is allocated before this passes.
     pub fn validate(&self) -> Result<(), StateError> {
         let HoneycombSpec { nx, ny, h0, jitter, .. } = *self;
