@@ -220,18 +220,20 @@ pub fn scenes(preset: Preset) -> Vec<Scene> {
             all.push(s);
         }
     };
+    // The mechanics runs first: the barrier runs are the longest, and the shape runs fill the
+    // threads around them.
+    for s in mechanics_scenes(preset) {
+        add(s);
+    }
+    for s in ensemble_scenes(preset) {
+        add(s);
+    }
     for seed in SEEDS {
         for sw in ensemble_shape_sweeps() {
             for s in (ShapeSweep { seed, ..sw }).scenes(preset, &sweep::grid(preset)) {
                 add(s);
             }
         }
-    }
-    for s in mechanics_scenes(preset) {
-        add(s);
-    }
-    for s in ensemble_scenes(preset) {
-        add(s);
     }
     all
 }
