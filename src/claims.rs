@@ -432,22 +432,23 @@ fn claim_3(ev: &Evidence) -> Result<Vec<Check>> {
             let runs = at(h0)?;
             for (name, index) in [("q_a", 0), ("q_b", 1)] {
                 let of = |r: &&RunResult| if index == 0 { r.shape.qa.mean } else { r.shape.qb.mean };
-                let (x, x_ref) = (stats(&runs, of), stats(&reference, of));
-                let d = SeedStats::paired(&x.values, &x_ref.values);
-                c.push(
-                    Check::below(
-                        format!(
-                            "|mean {name}(h0 = {h0}) − {name}(h0 = 1.5)| at q_a0 = {q} (bound: seed sd at h0 = 1.5)"
-                        ),
-                        d.mean.abs(),
-                        x_ref.sd,
-                    )
-                    .seeds(&d),
-                );
+                c.push(height_collapse(name, h0, q, &stats(&runs, of), &stats(&reference, of)));
             }
         }
     }
     Ok(c)
+}
+
+/// A height collapse at one q_a0 (claims 3 and 9): the seed-paired difference of `x` at height
+/// `h0` from `x_ref` at h0 = 1.5 below the seed-to-seed sd of `x_ref`.
+fn height_collapse(name: &str, h0: f64, q: f64, x: &SeedStats, x_ref: &SeedStats) -> Check {
+    let d = SeedStats::paired(&x.values, &x_ref.values);
+    Check::below(
+        format!("|mean {name}(h0 = {h0}) − {name}(h0 = 1.5)| at q_a0 = {q} (bound: seed sd at h0 = 1.5)"),
+        d.mean.abs(),
+        x_ref.sd,
+    )
+    .seeds(&d)
 }
 
 /// Claim 4, seed-paired (the 2D and 3D runs of a seed relax the same initial tissue):
@@ -757,17 +758,7 @@ fn claim_9(ev: &Evidence) -> Result<Vec<Check>> {
             c.push(Check::above(format!("smallest seed-mean {name} over h0 at q_a0 = {q}"), least, 0.0));
             let x_ref = at(reference);
             for (h, h0) in HEIGHTS.iter().enumerate().filter(|&(h, _)| h != reference) {
-                let d = SeedStats::paired(&at(h).values, &x_ref.values);
-                c.push(
-                    Check::below(
-                        format!(
-                            "|mean {name}(h0 = {h0}) − {name}(h0 = 1.5)| at q_a0 = {q} (bound: seed sd at h0 = 1.5)"
-                        ),
-                        d.mean.abs(),
-                        x_ref.sd,
-                    )
-                    .seeds(&d),
-                );
+                c.push(height_collapse(name, *h0, *q, &at(h), &x_ref));
             }
         }
         let raw = |h: usize| stats(&collapse[h], |x| x.modulus[k] / HEIGHTS[h]);
