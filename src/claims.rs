@@ -409,7 +409,7 @@ fn claim_2(ev: &Evidence) -> Result<Vec<Check>> {
         let runs = ev.shapes(ord, q)?;
         if q <= 3.72 {
             let off = stats(&runs, |r| (r.shape.qa.mean - hex).abs().max((r.shape.qb.mean - hex).abs()));
-            let worst = off.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let worst = off.max();
             c.push(Check::below(format!("max |q − 3.7224| at q_a0 = {q} (every seed)"), worst, 1e-4).seeds(&off));
         } else if q >= 3.81 {
             let (qa, qb): (Vec<f64>, Vec<f64>) = runs.iter().map(|r| (r.shape.qa.mean, r.shape.qb.mean)).unzip();
@@ -477,7 +477,7 @@ fn claim_4(ev: &Evidence) -> Result<Vec<Check>> {
         if [1.5, 2.0, 2.5, 3.0, 3.95, 4.0].contains(&q) {
             c.push(Check::resolved_above(format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q}"), &gap));
         } else {
-            let least = gap.values.iter().cloned().fold(f64::INFINITY, f64::min);
+            let least = gap.min();
             c.push(
                 Check::above(
                     format!("(W_2D − W_3D)/W_2D, disordered, q_a0 = {q} (never above: every seed)"),
@@ -567,8 +567,7 @@ fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
     let (p, w0, d3) = (ev.preset, crate::protocols::mechanics::w0(1.5), MechanicsSweep::DISORDERED);
     let mut c = Vec::new();
     let minima = stats(&ev.shears(d3, 3.95)?, |sh| local_minima(sh) as f64);
-    let (fewest, most) =
-        minima.values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
+    let (fewest, most) = (minima.min(), minima.max());
     c.push(Check::above("local minima of Δw(ξ) at q_a0 = 3.95 (at least one, every seed)", fewest, 0.5).seeds(&minima));
     c.push(Check::below("local minima of Δw(ξ) at q_a0 = 3.95 (at most one, every seed)", most, 1.5).seeds(&minima));
     let mut above = Vec::new();
@@ -612,7 +611,7 @@ fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
 /// seed's fit resolving G (above 5 fit standard errors).
 fn finite_modulus(q: f64, g: &SeedStats, sh: &[&ShearResult]) -> [Check; 3] {
     let resolved = stats(sh, |s| s.fit.g / s.fit.se_g);
-    let least = resolved.values.iter().cloned().fold(f64::INFINITY, f64::min);
+    let least = resolved.min();
     [
         Check::above(format!("G/w0 at q_a0 = {q} (seed mean; solid threshold)"), g.mean, RIGIDITY_THRESHOLD).seeds(g),
         Check::resolved_above(format!("G/w0 at q_a0 = {q}"), g),
@@ -790,21 +789,9 @@ fn claim_10(ev: &Evidence) -> Result<Vec<Check>> {
         b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| j.dw4).fold(f64::INFINITY, f64::min) / w0
     });
     c.push(
-        Check::above(
-            "fraction of sampled junctions carried through the T1 (every seed)",
-            done.values.iter().cloned().fold(f64::INFINITY, f64::min),
-            0.5,
-        )
-        .seeds(&done),
+        Check::above("fraction of sampled junctions carried through the T1 (every seed)", done.min(), 0.5).seeds(&done),
     );
-    c.push(
-        Check::above(
-            "smallest δw/w0 at q_a0 = 3.95 (every seed)",
-            smallest.values.iter().cloned().fold(f64::INFINITY, f64::min),
-            0.0,
-        )
-        .seeds(&smallest),
-    );
+    c.push(Check::above("smallest δw/w0 at q_a0 = 3.95 (every seed)", smallest.min(), 0.0).seeds(&smallest));
     Ok(c)
 }
 

@@ -33,6 +33,16 @@ impl SeedStats {
         Self { mean, sd, se: sd / n.sqrt(), values }
     }
 
+    /// The smallest value (+∞ for none).
+    pub fn min(&self) -> f64 {
+        self.values.iter().cloned().fold(f64::INFINITY, f64::min)
+    }
+
+    /// The largest value (−∞ for none).
+    pub fn max(&self) -> f64 {
+        self.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// The seed-paired differences `a − b` (the same seeds in the same order).
     pub fn paired(a: &[f64], b: &[f64]) -> Self {
         assert_eq!(a.len(), b.len(), "paired statistics need the same seeds");
