@@ -6,8 +6,6 @@ use monolayer::dynamics::Observer;
 use monolayer::terms::Evaluation;
 
 /// Progress on stderr: a bar on a terminal; elsewhere (SLURM logs, `2> file`) one plain line at
-/// most every [`LOG_EVERY`].
-/// Progress on stderr: a bar on a terminal; elsewhere (SLURM logs, `2> file`) one plain line at
 /// most every [`LOG_EVERY`], and a line per computed run.
 pub struct Bar {
     /// The bar (drawn, or written as log lines).
@@ -72,6 +70,18 @@ impl indicatif::TermLike for LogLines {
     }
 }
 
+/// The estimated time left, or `?` while there is no estimate: after a stretch without progress
+/// (a long run, or cached runs counted at once) the rate estimate can be zero, and the ETA would
+/// print as some 10¹⁴ days.
+fn eta(state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write) {
+    let left = state.eta();
+    if state.pos() == 0 || left > std::time::Duration::from_secs(100 * 86_400) {
+        let _ = w.write_str("?");
+    } else {
+        let _ = write!(w, "{}", indicatif::FormattedDuration(left));
+    }
+}
+
 impl Bar {
     /// A bar over `n` items of `unit`, drawn for a terminal or logged as lines.
     pub fn new(n: Option<u64>, unit: &str) -> Self {
@@ -89,12 +99,12 @@ impl Bar {
         }
         let template = match (n.is_some(), terminal) {
             (true, true) => {
-                format!("{{bar:40}} {{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed_precise}} < {{eta_precise}}]")
+                format!("{{bar:40}} {{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed_precise}} < {{eta_or_unknown}}]")
             }
-            (true, false) => format!("{{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed_precise}} < {{eta_precise}}]"),
+            (true, false) => format!("{{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed_precise}} < {{eta_or_unknown}}]"),
             (false, _) => format!("{{spinner}} {{pos}} {unit}  {{msg}}  [{{elapsed_precise}}]"),
         };
-        b.set_style(ProgressStyle::with_template(&template).expect("valid template"));
+        b.set_style(ProgressStyle::with_template(&template).expect("valid template").with_key("eta_or_unknown", eta));
         if !terminal {
             // A heartbeat for long runs: the log stand-in writes at most one line per LOG_EVERY.
             b.enable_steady_tick(LOG_EVERY);
@@ -117,14 +127,17 @@ impl Bar {
         }
     }
 
+    /// A bar over `n` integration steps.
     pub fn steps(n: u64) -> Self {
         Self::new(Some(n), "steps")
     }
 
+    /// A bar over `n` runs.
     pub fn runs(n: u64) -> Self {
         Self::new(Some(n), "runs")
     }
 
+    /// A spinner over steps of unknown number (a relaxation to a force tolerance).
     pub fn spinner() -> Self {
         Self::new(None, "steps")
     }
