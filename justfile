@@ -55,7 +55,7 @@ slurm-test FIGURE="figS10":
 
 # Slow: σ = 0.35 on 1024 cells gives ρ ≈ 0.54 (docs/model.md §4); prints the value.
 rho-check:
-    cargo test --release --test topology rho_of_the_paper_disordered_tissue -- --ignored --nocapture
+    cargo test --release --test suite topology::rho_of_the_paper_disordered_tissue -- --ignored --nocapture
 
 # Every figure of the paper at the paper's scale, relaxed to convergence (preset converged), into figures/ (the committed set), then its claims report.
 paper-scale:

@@ -9,7 +9,7 @@
 //! disordered tissue's shapes (1, 3, 4, 5), its shear modulus (6) and the height collapse of the
 //! mechanics (9), and the ordered tissue's (2, 4, 10), is therefore evaluated on the seed ensemble
 //! [`SEEDS`] (the figures' tissue and two more, prepared identically), with margins from that
-//! ensemble's noise ([`crate::statistics`]):
+//! ensemble's noise ([`crate::analysis::statistics`]):
 //!
 //! - *A differs from B* (q_b > q_a, W_3D < W_2D, a Lewis slope's sign, G finite): the seed mean
 //!   of the seed-paired difference exceeds [`Z`] = 3 of its standard errors;
@@ -25,10 +25,10 @@
 //! Besides the claims, [`rigidity_transition_2d`] locates the matched 2D APE model's rigidity
 //! transition on the disordered tissue by bisection on its shear modulus.
 
+use crate::analysis::statistics::{first_upward_crossing, line_fit, relative_spread, sign_changes, SeedStats};
 use crate::observables::lewis_laws;
 use crate::protocols::mechanics::{BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene, TissueSource};
-use crate::statistics::{first_upward_crossing, line_fit, relative_spread, sign_changes, SeedStats};
 use crate::studies::mech::{self, barrier_of, barrier_stats, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
 use crate::studies::sweep::{self, ShapeSweep};
 use crate::studies::Preset;

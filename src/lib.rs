@@ -10,7 +10,8 @@
 //! - [`terms`]: the energy terms, one type each, and the [`terms::Model`] that sums those a scene
 //!   enables;
 //! - [`dynamics`]: explicit Euler and FIRE, with blow-up detection;
-//! - [`observables`]: the reduced numbers the figures plot; [`statistics`]: seed ensembles and fits;
+//! - [`observables`]: the reduced numbers the figures plot; [`analysis`]: seed statistics, the
+//!   harmonic fit, the Pareto front and the Euler stability limit;
 //! - [`scene`], [`cache`]: seeded scenes and the run cache;
 //! - [`studies`]: the presets and the paper's sweeps as scenes; [`figures`]: the figure registry,
 //!   each figure rendering its sweeps' results;
@@ -31,6 +32,7 @@
 // the form the vectoriser turns into packed instructions.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod cache;
 pub mod claims;
 pub mod dynamics;
@@ -46,7 +48,6 @@ pub mod scene;
 pub mod simd;
 pub mod slurm;
 pub mod state;
-pub mod statistics;
 pub mod studies;
 pub mod terms;
 pub mod vtk;

@@ -11,10 +11,11 @@
 //! model splits them.
 
 use super::plot::side_color;
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::state::Tissue;
 use crate::studies::sweep::{at, ShapeSweep};
+use crate::studies::RunSet;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -146,7 +147,7 @@ impl Mix for RGBColor {
     }
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let mut csv = String::from("panel,qa0,cells_shown,qa_mean_shown,qb_mean_shown\n");
     let mut svg = String::new();

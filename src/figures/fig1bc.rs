@@ -5,9 +5,10 @@
 //! Runs: two scenes of [`ShapeSweep::DISORDERED`] (shared with Fig. 1 d).
 
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Inputs, Preset, Rendered};
+use super::{FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{at, ShapeSweep};
+use crate::studies::RunSet;
 use anyhow::{Context, Result};
 
 /// The registry entry.
@@ -25,7 +26,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &QA0)
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let panels = QA0
         .iter()

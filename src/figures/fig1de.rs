@@ -6,9 +6,10 @@
 //! [`crate::studies::sweep`]); the small-angle term is on for the disordered tissue only, as in the paper.
 
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::{RunResult, Scene};
 use crate::studies::sweep::{chunks, grid, ShapeSweep};
+use crate::studies::RunSet;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -48,7 +49,7 @@ pub(super) fn band_range<'a>(bands: impl Iterator<Item = &'a (f64, f64, f64)>) -
     ((lo - 0.05).min(3.6), (hi + 0.05).max(4.0))
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,energy,t1s,self_overlapping,inverted\n");

@@ -5,9 +5,10 @@
 //! h0 = 1.5 one rescaled in plane by `sqrt(1.5/h0)` (docs/model.md §4), and h0 = 1.5 is Fig. 1 d's sweep.
 
 use super::plot::{xy_panel, Axes, Curve, Style};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{chunks, grid, ShapeSweep};
+use crate::studies::RunSet;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -33,7 +34,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     HEIGHTS.iter().flat_map(|&(h0, _)| sweep(h0).scenes(preset, &grid(preset))).collect()
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("h0,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,inverted\n");

@@ -16,9 +16,10 @@
 //! disordered sweep in the 2D model.
 
 use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{chunks, grid, ordered_ape_energy_per_cell, ShapeSweep};
+use crate::studies::RunSet;
 use crate::terms::ApeParams;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -44,7 +45,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 /// `(q_a0, w_3D, w_2D)` per cell.
 type EnergyPoints = Vec<(f64, f64, f64)>;
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,w3d_per_cell,w2d_per_cell,c_per_cell,w2d_source\n");

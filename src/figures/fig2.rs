@@ -6,9 +6,10 @@
 //! Runs: two scenes of [`ShapeSweep::DISORDERED`] (shared with Fig. 1 d).
 
 use super::plot::lewis_panel;
-use super::{lewis, plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{lewis, plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{at, ShapeSweep};
+use crate::studies::RunSet;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 
@@ -27,7 +28,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &QA0)
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let mut csv = String::from(lewis::HEADER);
     let mut panels = Vec::new();

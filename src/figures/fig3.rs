@@ -7,11 +7,12 @@
 //! `l0 = sqrt(2/(3√3 h0))`, energies over `w0 = l0 h0`, per height.
 
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::protocols::mechanics::{l0, w0};
 use crate::scene::Scene;
 use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
 use crate::studies::sweep::chunks;
+use crate::studies::RunSet;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -74,7 +75,7 @@ fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
 /// Title, x label, y label, x range (`(0, 0)`: from the data), curves, reference lines, legend.
 type Panel<'a> = (&'a str, &'a str, &'a str, (f64, f64), &'a [Curve], bool, SeriesLabelPosition);
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
     let sw = sweeps();

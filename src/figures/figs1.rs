@@ -5,9 +5,10 @@
 //! Runs: [`ShapeSweep::DISORDERED`] at 3.95 (shared with Fig. 1) and the same without the term.
 
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Inputs, Preset, Rendered};
+use super::{FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::ShapeSweep;
+use crate::studies::RunSet;
 use anyhow::Result;
 
 /// The registry entry.
@@ -24,7 +25,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     vec![without.scene(preset, 3.95), ShapeSweep::DISORDERED.scene(preset, 3.95)]
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, results) = (inputs.preset, inputs.results);
     let panels: Vec<TilingPanel> = results
         .iter()

@@ -5,9 +5,10 @@
 //! Runs: shared with Fig. 1 d, e.
 
 use super::tilings::{render as render_tilings, TilingPanel};
-use super::{FigureDef, Inputs, Preset, Rendered};
+use super::{FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::ShapeSweep;
+use crate::studies::RunSet;
 use anyhow::Result;
 
 /// The registry entry.
@@ -32,7 +33,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
         .collect()
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, results) = (inputs.preset, inputs.results);
     let panels: Vec<TilingPanel> = PANELS
         .iter()

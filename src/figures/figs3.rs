@@ -6,9 +6,10 @@
 
 use super::fig1de::{band_range, bands};
 use super::plot::{shape_index_panel, Band, APICAL, BASAL};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{chunks, coarse_grid, ShapeSweep};
+use crate::studies::RunSet;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -37,7 +38,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     sweeps().iter().flat_map(|(_, s)| s.scenes(preset, &coarse_grid(preset))).collect()
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = coarse_grid(preset);
     let mut csv = String::from("tissue,kp,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");

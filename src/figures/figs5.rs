@@ -6,9 +6,10 @@
 //! Runs: [`ShapeSweep::DISORDERED`] over the shape grid (Fig. 1 d's sweep).
 
 use super::plot::{lewis_panel, xy_panel, Axes, Curve, Style, APICAL, BASAL};
-use super::{lewis, plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{lewis, plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{grid, ShapeSweep};
+use crate::studies::RunSet;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 
@@ -25,7 +26,7 @@ fn scenes(preset: Preset) -> Vec<Scene> {
     ShapeSweep::DISORDERED.scenes(preset, &grid(preset))
 }
 
-fn render(inputs: &Inputs) -> Result<Rendered> {
+fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let mut csv = String::from(lewis::HEADER);
     let mut panel_a = None;

@@ -15,11 +15,12 @@
 
 use super::fig3::{sweeps, HEIGHTS};
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
-use super::{plot_error, FigureDef, Inputs, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
 use crate::studies::sweep::chunks;
+use crate::studies::RunSet;
 use crate::terms::Component;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
@@ -178,7 +179,7 @@ fn draw(size: (u32, u32), rows: usize, cols: usize, preset: Preset, panels: Vec<
 
 const LETTERS: [&str; 9] = ["a", "b", "c", "d", "e", "f", "g", "h", "i"];
 
-fn render_s6(inputs: &Inputs) -> Result<Rendered> {
+fn render_s6(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
@@ -237,7 +238,7 @@ fn lateral_sweeps() -> impl Iterator<Item = MechanicsSweep> {
     sweeps().into_iter().filter(|s| !s.ape_2d)
 }
 
-fn render_s7(inputs: &Inputs) -> Result<Rendered> {
+fn render_s7(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let split = scenes.len() - lateral_sweeps().count();
     let m = Mech::of(preset, &scenes[..split], &results[..split], sweeps())?;
@@ -286,7 +287,7 @@ fn render_s7(inputs: &Inputs) -> Result<Rendered> {
     Ok(Rendered::one(draw((1800, 600), 1, 3, preset, panels)?, csv))
 }
 
-fn render_s8(inputs: &Inputs) -> Result<Rendered> {
+fn render_s8(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
@@ -345,7 +346,7 @@ fn render_s8(inputs: &Inputs) -> Result<Rendered> {
     Ok(Rendered::tables(svg, [("barrier", csv_b), ("mean", csv_m)]))
 }
 
-fn render_s9(inputs: &Inputs) -> Result<Rendered> {
+fn render_s9(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, sweeps())?;
     let i = m.at(3.6)?;
@@ -403,7 +404,7 @@ fn s10_scenes(preset: Preset) -> Vec<Scene> {
     g.iter().map(|&q| o.shear(preset, q)).chain(g.iter().map(|&q| o.barrier(preset, q))).collect()
 }
 
-fn render_s10(inputs: &Inputs) -> Result<Rendered> {
+fn render_s10(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let m = Mech::of(preset, scenes, results, vec![MechanicsSweep::ORDERED])?;
     let u = w0(1.5);

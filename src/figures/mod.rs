@@ -43,7 +43,7 @@ mod tilings;
 use crate::cache::{RunCache, Runs};
 use crate::provenance::Provenance;
 use crate::scene::{RunResult, Scene};
-use crate::studies::Preset;
+use crate::studies::{Preset, RunSet};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -55,19 +55,6 @@ pub fn default_output(preset: Preset) -> PathBuf {
         Preset::Converged => PathBuf::from("figures"),
         p => Path::new("figures").join(p.name()),
     }
-}
-
-/// What a renderer gets: the preset, the figure's scenes and their results (in the same order),
-/// and the cache they came from (for the wall times a timed figure plots).
-pub struct Inputs<'a> {
-    /// The preset.
-    pub preset: Preset,
-    /// The scenes, as [`FigureDef::scenes`] named them.
-    pub scenes: &'a [Scene],
-    /// Their results.
-    pub results: &'a [RunResult],
-    /// The cache.
-    pub cache: &'a RunCache,
 }
 
 /// One table of a figure's data, written as `ID.csv` when `name` is empty and as `ID_NAME.csv`
@@ -113,7 +100,7 @@ impl Table {
 }
 
 /// A figure's renderer.
-pub type Render = fn(&Inputs) -> Result<Rendered>;
+pub type Render = fn(&RunSet) -> Result<Rendered>;
 
 /// One figure of the suite.
 pub struct FigureDef {
@@ -302,7 +289,7 @@ pub fn make_figure(
         }
         _ => results,
     };
-    let rendered = (def.render)(&Inputs { preset, scenes: &scenes, results: &results, cache })?;
+    let rendered = (def.render)(&RunSet { preset, scenes: &scenes, results: &results, cache })?;
     let prov = Provenance::new(
         def.id,
         serde_json::json!({

@@ -1,7 +1,7 @@
 //! Hard cases that must stay numerically stable (issue: "hard cases stay numerically stable").
 //!
 //! Each is a named scene with a fixed protocol, runnable as `monolayer hard-case NAME`, and
-//! asserted in `tests/hard_cases.rs`. Reports are JSON so that the CLI and the tests read the same
+//! asserted in `tests/suite/hard_cases.rs`. Reports are JSON so that the CLI and the tests read the same
 //! numbers.
 
 use super::{generate_disorder, DisorderSpec};

@@ -189,7 +189,7 @@ impl MechanicsProtocol {
 }
 
 /// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: the relaxation of the 3D mechanics tissues at
-/// `quick` and `converged`. Measured by the mechanics cost study ([`crate::figures::cost_mechanics`], on
+/// `quick` and `converged`. Measured by the mechanics cost study ([`super::cost_mechanics`], on
 /// the reference tissue at q_a0 = 3.6 and 3.95, `docs/cost-study.md`): errors ΔG = 0.018 w0,
 /// ΔG_p = 0.025 w0, ΔG_v = 0.006 w0, Δ mean δw = 10⁻¹⁰ w0 against FIRE 10⁻¹⁰ (the G errors are
 /// another held-edge set at some strains, the same at 10⁻⁸), at the cost of Euler t = 10, whose

@@ -3,10 +3,36 @@
 //! the claims evaluate them, `plan` and `slurm` list them), so that the run cache serves one run
 //! to all of them.
 
+pub mod cost;
+pub mod cost_mechanics;
 pub mod mech;
 pub mod sweep;
 
+use crate::cache::RunCache;
+use crate::scene::{RunResult, Scene};
+use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
+
+/// A preset's scenes with their results (in the same order) and the cache they came from (for
+/// the wall times a cost study reads): what a figure renders and a study measures.
+pub struct RunSet<'a> {
+    /// The preset.
+    pub preset: Preset,
+    /// The scenes (a figure's, as its `scenes` function listed them).
+    pub scenes: &'a [Scene],
+    /// Their results.
+    pub results: &'a [RunResult],
+    /// The cache.
+    pub cache: &'a RunCache,
+}
+
+impl<'a> RunSet<'a> {
+    /// The result of one of the scenes.
+    pub fn result(&self, s: &Scene) -> Result<&'a RunResult> {
+        let i = self.scenes.iter().position(|x| x == s).with_context(|| format!("no run of {}", s.describe()))?;
+        Ok(&self.results[i])
+    }
+}
 
 /// Fidelity preset (docs/model.md §7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]

@@ -20,7 +20,7 @@
 //! Δt ≥ 6.25·10⁻⁵ it exceeds the guard's allowance of 10⁻⁴ of the energy; the run completes at
 //! Δt = 3.125·10⁻⁵.
 
-//! What `quick` trades, as measured by the cost study ([`crate::figures::cost`], `figures/quick/cost.csv`
+//! What `quick` trades, as measured by the cost study ([`super::cost`], `figures/quick/cost.csv`
 //! and `docs/cost-study.md`: four study scenes × 3 seeds, errors of ensemble means, ± the standard
 //! error of the seed-paired differences):
 //!

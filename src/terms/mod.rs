@@ -6,7 +6,7 @@
 //! still acting in the dynamics.
 //!
 //! Gradients are exact and analytic; each term is checked against central finite differences in
-//! `tests/gradients.rs`.
+//! `tests/suite/gradients.rs`.
 
 mod apical_area;
 mod apical_perimeter;

@@ -2,11 +2,13 @@
 //! rests on are monotone, the Euler stability limit agrees with 2/λ_max where the model is smooth,
 //! and the Pareto front is the set of undominated points.
 
+use monolayer::analysis::pareto::pareto_front;
 use monolayer::cache::RunCache;
-use monolayer::figures::cost::{knobs, pareto_front, points, stability_limits, Point};
-use monolayer::figures::{figure, Inputs};
+use monolayer::figures::figure;
 use monolayer::scene::Integrator;
+use monolayer::studies::cost::{knobs, points, stability_limits, Point};
 use monolayer::studies::Preset;
+use monolayer::studies::RunSet;
 
 fn by_knob<'a>(points: &'a [Point], name: &str) -> Vec<&'a Point> {
     points.iter().filter(|p| p.knob == name).collect()
@@ -33,7 +35,7 @@ fn smoke_study_trends_are_monotone_and_the_stability_limit_matches_the_hessian()
     let def = figure("cost").unwrap();
     let scenes = (def.scenes)(Preset::Smoke);
     let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
-    let inputs = Inputs { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
+    let inputs = RunSet { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
     let pts = points(&inputs).unwrap();
     let names: Vec<&str> = knobs(Preset::Smoke).iter().map(|k| k.name).collect();
     assert_eq!(names, ["Euler Δt (t = 20)", "relaxation time", "FIRE tolerance"]);
@@ -99,13 +101,13 @@ fn the_pareto_front_keeps_exactly_the_undominated_points() {
 /// tolerance (closing edges held), and every point is timed and finite.
 #[test]
 fn smoke_mechanics_study_errors_fall_with_relaxation_time_and_fire_tolerance() {
-    use monolayer::figures::cost_mechanics as cm;
+    use monolayer::studies::cost_mechanics as cm;
     let dir = std::env::temp_dir().join(format!("monolayer-cost-mech-{}", std::process::id()));
     let cache = RunCache::new(&dir);
     let def = figure("cost_mechanics").unwrap();
     let scenes = (def.scenes)(Preset::Smoke);
     let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
-    let inputs = Inputs { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
+    let inputs = RunSet { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
     let (pts, reference) = cm::points(&inputs).unwrap();
     let g = reference.values[0][0][0];
     assert!(g > 100.0, "G/w0 at 3.95 is of order 300 (Fig. 3b): {g}");

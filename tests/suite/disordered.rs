@@ -6,7 +6,7 @@
 //! across both of its switches (the threshold angle α0 and the shortest active edge) against an
 //! independent evaluation from the cells' corners.
 
-mod common;
+use crate::common;
 use common::gradient_error;
 use monolayer::geometry::{measure_all, prismatoid_volume};
 use monolayer::protocols::{generate_disorder, DisorderSpec};

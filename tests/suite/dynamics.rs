@@ -1,6 +1,6 @@
 //! Euler and FIRE: same minimum, FIRE far cheaper, blow-up reported as an error naming Δt.
 
-mod common;
+use crate::common;
 use common::jittered;
 use monolayer::dynamics::*;
 use monolayer::error::DynamicsError;

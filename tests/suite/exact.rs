@@ -1,7 +1,7 @@
 //! Known exact results and symmetries: the regular honeycomb, the prism–APE equivalence, the
 //! kernel against the reference geometry, translations, relabelling and periodic images.
 
-mod common;
+use crate::common;
 use common::jittered;
 use monolayer::geometry::{measure_all, prismatoid_volume};
 use monolayer::terms::*;

@@ -41,7 +41,7 @@ fn every_figure_at_smoke_matches_its_golden_values() {
     let dir = shared_dir("smoke");
     let cache = RunCache::new(dir.join("cache"));
     let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path("../golden");
+    settings.set_snapshot_path("../../golden");
     settings.set_prepend_module_to_snapshot(false);
     for def in FIGURES {
         let (svg, tables) = make_figure(

@@ -1,6 +1,6 @@
 //! Every energy term's analytic gradient against central finite differences.
 
-mod common;
+use crate::common;
 use common::{gradient_error, jittered};
 use monolayer::terms::*;
 use monolayer::Tissue;

@@ -1,6 +1,6 @@
 //! Hard cases stay numerically stable (each is also `monolayer hard-case NAME`).
 
-mod common;
+use crate::common;
 use monolayer::dynamics::*;
 use monolayer::error::DynamicsError;
 use monolayer::protocols::hard_cases::{hard_case, HARD_CASES};

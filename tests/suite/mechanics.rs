@@ -1,6 +1,7 @@
 //! Mechanics protocols (docs/model.md §5): exact results for the regular hexagonal lattice.
 
-use monolayer::protocols::mechanics::{l0, pure_shear, t1_barriers, HarmonicFit};
+use monolayer::analysis::fit::HarmonicFit;
+use monolayer::protocols::mechanics::{l0, pure_shear, t1_barriers};
 use monolayer::scene::Integrator;
 use monolayer::state::{honeycomb, HoneycombSpec};
 use monolayer::terms::{ApeParams, Model, MonolayerParams};

@@ -1,6 +1,6 @@
 //! State files: round trip, and every kind of bad input rejected with the specific message.
 
-mod common;
+use crate::common;
 use common::jittered;
 use monolayer::state::{load_state, save_state, StateFile};
 use monolayer::terms::{Model, MonolayerParams};

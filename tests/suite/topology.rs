@@ -1,6 +1,5 @@
 //! T1 transitions, disorder generation and the invariants that must survive thousands of T1s.
 
-mod common;
 use monolayer::dynamics::*;
 use monolayer::geometry::measure_all;
 use monolayer::observables::ShapeSummary;
