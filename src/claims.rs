@@ -564,7 +564,7 @@ fn claim_5(ev: &Evidence) -> Result<Vec<Check>> {
 /// (each below 5 % of G, where at 3.0 the perimeter part is more than half of G) and the lateral
 /// part stays finite (resolved above 0).
 fn claim_6(ev: &Evidence) -> Result<Vec<Check>> {
-    let (p, w0, d3) = (ev.preset, crate::protocols::mechanics::w0(1.5), MechanicsSweep::DISORDERED);
+    let (p, w0, d3) = (ev.preset, crate::units::w0(1.5), MechanicsSweep::DISORDERED);
     let mut c = Vec::new();
     let minima = stats(&ev.shears(d3, 3.95)?, |sh| local_minima(sh) as f64);
     let (fewest, most) = (minima.min(), minima.max());
@@ -632,7 +632,7 @@ fn local_minima(sh: &ShearResult) -> usize {
 /// prefactors `δw/w0 ÷ (l/l0)²` of the three heights agree within 3 combined standard errors,
 /// while the unscaled prefactors `δw ÷ l²` differ by more than 50 %.
 fn claim_7(ev: &Evidence) -> Result<Vec<Check>> {
-    let (p, w0) = (ev.preset, crate::protocols::mechanics::w0(1.5));
+    let (p, w0) = (ev.preset, crate::units::w0(1.5));
     let b = barrier_of(ev.of(&MechanicsSweep::DISORDERED.barrier(p, 3.95))?)?;
     let done: Vec<_> = b.junctions.iter().filter(|j| j.refused.is_none()).collect();
     let min = done.iter().map(|j| j.dw4).fold(f64::INFINITY, f64::min);
@@ -648,7 +648,7 @@ fn claim_7(ev: &Evidence) -> Result<Vec<Check>> {
     ];
     let (mut scaled, mut raw) = (Vec::new(), Vec::new());
     for h0 in HEIGHTS {
-        let (l0, w0) = (crate::protocols::mechanics::l0(h0), crate::protocols::mechanics::w0(h0));
+        let (l0, w0) = (crate::units::l0(h0), crate::units::w0(h0));
         let b = barrier_of(ev.of(&MechanicsSweep { h0, ..MechanicsSweep::DISORDERED }.barrier(p, 3.95))?)?;
         let pts: Vec<(f64, f64)> = b
             .junctions
@@ -774,7 +774,7 @@ fn claim_9(ev: &Evidence) -> Result<Vec<Check>> {
 /// it (G above 5 fit standard errors); at 3.95 δw > 0 on every junction carried through the T1
 /// on every seed, and at least half of each seed's sample is carried through.
 fn claim_10(ev: &Evidence) -> Result<Vec<Check>> {
-    let (p, w0, o) = (ev.preset, crate::protocols::mechanics::w0(1.5), MechanicsSweep::ORDERED);
+    let (p, w0, o) = (ev.preset, crate::units::w0(1.5), MechanicsSweep::ORDERED);
     let mut c = Vec::new();
     for q in mech::grid(p) {
         let sh = ev.shears(o, q)?;
@@ -870,7 +870,7 @@ pub fn rigidity_transition_2d(
             "the bisection needs lo < hi ({lo}, {hi}), tol > 0 ({tol}) and threshold > 0 ({threshold})"
         ));
     }
-    let w0 = crate::protocols::mechanics::w0(MechanicsSweep::APE_2D.h0);
+    let w0 = crate::units::w0(MechanicsSweep::APE_2D.h0);
     let mut protocol = MechanicsSweep::APE_2D.protocol(preset);
     protocol.seed = seed.unwrap_or(protocol.seed);
     let seed = protocol.seed;

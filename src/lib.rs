@@ -50,6 +50,7 @@ pub mod slurm;
 pub mod state;
 pub mod studies;
 pub mod terms;
+pub mod units;
 pub mod vtk;
 
 pub use state::{hexagon_edge, honeycomb, HoneycombSpec, PeriodicBox, Tissue};

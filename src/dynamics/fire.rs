@@ -209,12 +209,47 @@ pub fn fire_tied(
     observer: &mut dyn Observer,
     ties: &[Tie],
 ) -> Result<RelaxReport, DynamicsError> {
-    fire_watched(tissue, model, s, observer, ties, &mut |_, _| false)
+    fire_watched(tissue, model, s, observer, ties, &mut |_, _| false)?.converged(s.ftol)
+}
+
+/// Why a FIRE minimisation ended. Only `Converged` reached the force tolerance; the others end
+/// with the state and force reached, for the caller to judge (a stall can be a result).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Termination {
+    /// max |F| ≤ the force tolerance.
+    Converged,
+    /// The step budget `max_steps` ran out.
+    StepLimit,
+    /// `n_negative_max` uphill steps in a row: FIRE stalls.
+    Stalled,
+    /// The caller's watch asked to stop ([`fire_watched`]).
+    Stopped,
+}
+
+/// A FIRE minimisation's end: its report (steps, energies, max |F| reached) and why it ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FireRun {
+    /// The report at the end.
+    pub report: RelaxReport,
+    /// Why it ended.
+    pub termination: Termination,
+}
+
+impl FireRun {
+    /// The report if the run converged; otherwise [`DynamicsError::NotConverged`] with the steps
+    /// and force reached (the error the CLI exits with, status 3).
+    pub fn converged(self, ftol: f64) -> Result<RelaxReport, DynamicsError> {
+        match self.termination {
+            Termination::Converged => Ok(self.report),
+            _ => Err(DynamicsError::NotConverged { steps: self.report.steps, max_force: self.report.max_force, ftol }),
+        }
+    }
 }
 
 /// [`fire_tied`] that also asks `stop(step, tissue)` after every step and ends, as
-/// [`DynamicsError::NotConverged`], when it says so (with the step count and force reached):
-/// the caller changes the problem (e.g. holds an edge that is closing) and starts again.
+/// [`Termination::Stopped`], when it says so: the caller changes the problem (e.g. holds an edge
+/// that is closing) and starts again. It returns every end as a [`FireRun`]; errors are failures
+/// only (a non-finite energy or force).
 pub fn fire_watched(
     tissue: &mut Tissue,
     model: &mut Model,
@@ -222,7 +257,7 @@ pub fn fire_watched(
     observer: &mut dyn Observer,
     ties: &[Tie],
     stop: &mut dyn FnMut(u64, &Tissue) -> bool,
-) -> Result<RelaxReport, DynamicsError> {
+) -> Result<FireRun, DynamicsError> {
     let n = tissue.n_columns();
     let mut v = vec![[0.0f64; 4]; n];
     let clusters = tie_basis(ties);
@@ -237,7 +272,7 @@ pub fn fire_watched(
     let mut evaluations = 1u64;
     while fmax > s.ftol {
         if steps >= s.max_steps {
-            return Err(DynamicsError::NotConverged { steps, max_force: fmax, ftol: s.ftol });
+            return Ok(end(Termination::StepLimit, model, &eval, steps, evaluations, time));
         }
         steps += 1;
         // Power P = F·v with F = −∇w.
@@ -253,7 +288,7 @@ pub fn fire_watched(
             n_pos = 0;
             n_neg += 1;
             if n_neg > s.n_negative_max {
-                return Err(DynamicsError::NotConverged { steps, max_force: fmax, ftol: s.ftol });
+                return Ok(end(Termination::Stalled, model, &eval, steps, evaluations, time));
             }
             if steps >= u64::from(s.n_delay) {
                 if dt * s.f_dec >= s.dt_min {
@@ -291,10 +326,15 @@ pub fn fire_watched(
         fmax = check_finite("fire", &eval, steps, time, dt)?;
         observer.observe(steps, time, &eval);
         if fmax > s.ftol && stop(steps, tissue) {
-            return Err(DynamicsError::NotConverged { steps, max_force: fmax, ftol: s.ftol });
+            return Ok(end(Termination::Stopped, model, &eval, steps, evaluations, time));
         }
     }
-    Ok(report(super::IntegratorKind::Fire, model, &eval, steps, evaluations, time, 0))
+    Ok(end(Termination::Converged, model, &eval, steps, evaluations, time))
+}
+
+/// The end of a FIRE run at the last evaluation.
+fn end(termination: Termination, model: &Model, eval: &Evaluation, steps: u64, evaluations: u64, time: f64) -> FireRun {
+    FireRun { report: report(super::IntegratorKind::Fire, model, eval, steps, evaluations, time, 0), termination }
 }
 
 fn dot(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {

@@ -11,7 +11,7 @@ mod integrator;
 mod tissue_dynamics;
 
 pub use euler::{euler, with_halvings, EulerSettings, EulerStepper, StabilityGuard, HALVINGS, MAX_EULER_STEPS};
-pub use fire::{fire, fire_tied, fire_watched, FireSettings, Layer, Tie};
+pub use fire::{fire, fire_tied, fire_watched, FireRun, FireSettings, Layer, Termination, Tie};
 pub use integrator::Integrator;
 pub use tissue_dynamics::{junction_edge_lengths, junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
 

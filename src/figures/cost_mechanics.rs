@@ -5,12 +5,12 @@
 use super::cost::{front_curve, log_span, preset_curve};
 use super::plot::{xy_panel, Axes, Curve, Style};
 use super::{plot_error, FigureDef, Rendered};
-use crate::protocols::mechanics::w0;
 use crate::scene::Integrator;
 use crate::studies::cost_mechanics::*;
 use crate::studies::mech::{shear_of, MechanicsSweep};
 use crate::studies::RunSet;
 use crate::terms::Component;
+use crate::units::w0;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 

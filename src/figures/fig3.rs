@@ -8,11 +8,11 @@
 
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
 use super::{plot_error, FigureDef, Preset, Rendered};
-use crate::protocols::mechanics::{l0, w0};
 use crate::scene::Scene;
 use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
 use crate::studies::sweep::chunks;
 use crate::studies::RunSet;
+use crate::units::{l0, w0};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;

@@ -16,12 +16,13 @@
 use super::fig3::{sweeps, HEIGHTS};
 use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
 use super::{plot_error, FigureDef, Preset, Rendered};
-use crate::protocols::mechanics::{l0, w0, BarrierResult, ShearResult};
+use crate::protocols::mechanics::{BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
 use crate::studies::sweep::chunks;
 use crate::studies::RunSet;
 use crate::terms::Component;
+use crate::units::{l0, w0};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::fmt::Write;

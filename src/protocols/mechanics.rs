@@ -11,7 +11,7 @@ use crate::analysis::fit::HarmonicFit;
 use crate::dynamics::Integrator;
 use crate::dynamics::{
     euler, fire_watched, with_halvings, EulerSettings, FireSettings, Layer, NoHook, Prismatic, Silent, StabilityGuard,
-    Tie, HALVINGS,
+    Termination, Tie, HALVINGS,
 };
 use crate::error::DynamicsError;
 use crate::state::Tissue;
@@ -20,17 +20,6 @@ use rand::seq::index::sample;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-
-/// Length unit of the mechanics plots: the edge of the regular hexagon of unit volume at height
-/// h0, `l0 = sqrt(2/(3√3 h0))`.
-pub fn l0(h0: f64) -> f64 {
-    (2.0 / (3.0 * 3f64.sqrt() * h0)).sqrt()
-}
-
-/// Energy unit of the mechanics plots: the lateral energy of that junction, `w0 = l0 h0`.
-pub fn w0(h0: f64) -> f64 {
-    l0(h0) * h0
-}
 
 /// Edges shorter than this, left by a FIRE relaxation that stalls, are taken to be closing
 /// (see [`relax_fixed`]); the T1 threshold.
@@ -131,8 +120,10 @@ pub fn relax_fixed(
         if prismatic {
             tissue.make_prismatic();
         }
-        match run {
-            Ok(report) => {
+        let run = run?;
+        let (report, termination) = (run.report, run.termination);
+        match termination {
+            Termination::Converged => {
                 rounds += 1;
                 out.steps += report.steps;
                 out.max_force = report.max_force;
@@ -146,23 +137,24 @@ pub fn relax_fixed(
                 ties.retain(|t| !opening.contains(t));
                 released.extend(opening);
             }
-            Err(DynamicsError::NotConverged { steps, .. }) if !watch.closing.is_empty() => {
+            // Stopped by the watch, or out of steps or stalled with an edge the watch saw closing.
+            _ if !watch.closing.is_empty() => {
                 // Not a round: every such stop holds at least one more edge, and released
                 // edges are not watched, so this happens a bounded number of times.
-                out.steps += steps;
+                out.steps += report.steps;
                 close_short_edges(tissue, &mut ties, prismatic, Some(&watch.closing));
             }
-            Err(DynamicsError::NotConverged { steps, max_force, .. }) => {
+            Termination::StepLimit | Termination::Stalled | Termination::Stopped => {
                 rounds += 1;
-                out.steps += steps;
+                out.steps += report.steps;
                 if close_short_edges(tissue, &mut ties, prismatic, None) == 0 {
                     if allow_unconverged {
-                        return Ok(FixedRelaxation { max_force, ..held(out, &ties) });
+                        return Ok(FixedRelaxation { max_force: report.max_force, ..held(out, &ties) });
                     }
-                    return Err(run.unwrap_err().into());
+                    let (steps, max_force) = (report.steps, report.max_force);
+                    return Err(DynamicsError::NotConverged { steps, max_force, ftol }.into());
                 }
             }
-            Err(e) => return Err(e.into()),
         }
     }
     if allow_unconverged {
@@ -570,14 +562,5 @@ mod tests {
         assert!(a.windows(2).all(|w| w[0] < w[1]) && a[43] < 432);
         assert_eq!(a, sample_junctions(432, 44, 7));
         assert_ne!(a, sample_junctions(432, 44, 8));
-    }
-
-    #[test]
-    fn units() {
-        // The regular hexagon of area 1/h0 has edge l0.
-        let h0 = 1.5;
-        let l = l0(h0);
-        assert!((1.5 * 3f64.sqrt() * l * l - 1.0 / h0).abs() < 1e-15);
-        assert!((w0(h0) - l * h0).abs() < 1e-15);
     }
 }

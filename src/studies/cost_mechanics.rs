@@ -37,9 +37,10 @@
 
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
 use super::{Preset, RunSet};
-use crate::protocols::mechanics::{w0, ShearResult};
+use crate::protocols::mechanics::ShearResult;
 use crate::scene::{Integrator, RunResult, Scene};
 use crate::terms::Component;
+use crate::units::w0;
 use anyhow::{Context, Result};
 
 /// The study's scenes: (name, q_a0); the disordered 3D sweep at h0 = 1.5.

@@ -292,7 +292,7 @@ pub struct T1Relation {
 impl T1Relation {
     /// The relation of the junctions of `b` (refused ones left out) at height `h0`.
     pub fn of(b: &crate::protocols::mechanics::BarrierResult, h0: f64) -> anyhow::Result<Self> {
-        use crate::protocols::mechanics::{l0, w0};
+        use crate::units::{l0, w0};
         let (u, l) = (w0(h0), l0(h0));
         let js: Vec<[f64; 4]> = b
             .junctions

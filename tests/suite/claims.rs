@@ -99,7 +99,7 @@ fn paper_claims_at_quick() {
 /// refuses a bracket that does not contain a transition.
 #[test]
 fn the_rigidity_bisection_brackets_the_step() {
-    let w0 = monolayer::protocols::mechanics::w0(1.5);
+    let w0 = monolayer::units::w0(1.5);
     let step = 3.9137;
     let mut g = |s: &monolayer::scene::Scene| Ok(if s.model.qa0 < step { 100.0 * w0 } else { 1e-8 * w0 });
     let t = claims::rigidity_transition_2d(Preset::Smoke, None, 3.8, 3.95, 0.01, 1e-3, &mut g).unwrap();

@@ -73,6 +73,35 @@ fn fire_out_of_budget_is_an_error() {
     assert!(err.to_string().contains("above the tolerance 1.0e-12"));
 }
 
+/// A FIRE run says why it ended, with the state and force it reached: the step budget, the
+/// caller's watch, or convergence; the same run through `fire` is the not-converged error.
+#[test]
+fn fire_reports_why_it_ended() {
+    let start = jittered(6, 6, 1.5, 0.05, 6);
+    let (mut a, mut b, mut c) = (start.clone(), start.clone(), start.clone());
+    let budget = FireSettings { max_steps: 10, ..FireSettings::with_ftol(1e-12) };
+    let r = fire_watched(&mut a, &mut model(3.0), &budget, &mut Silent, &[], &mut |_, _| false).unwrap();
+    assert_eq!((r.termination, r.report.steps), (Termination::StepLimit, 10));
+    assert!(r.report.max_force > 1e-12 && r.report.max_force.is_finite());
+    let plain = fire(&mut b, &mut model(3.0), &budget, &mut Silent).unwrap_err();
+    assert!(
+        matches!(plain, DynamicsError::NotConverged { steps: 10, max_force, .. } if max_force == r.report.max_force)
+    );
+    assert_eq!(a.columns(), b.columns(), "both end in the same state");
+    let stopped =
+        fire_watched(&mut c, &mut model(3.0), &FireSettings::with_ftol(1e-9), &mut Silent, &[], &mut |step, _| {
+            step == 7
+        })
+        .unwrap();
+    assert_eq!((stopped.termination, stopped.report.steps), (Termination::Stopped, 7));
+    let mut d = start.clone();
+    let done =
+        fire_watched(&mut d, &mut model(3.0), &FireSettings::with_ftol(1e-6), &mut Silent, &[], &mut |_, _| false)
+            .unwrap();
+    assert_eq!(done.termination, Termination::Converged);
+    assert!(done.report.max_force <= 1e-6);
+}
+
 #[test]
 fn same_input_same_bits() {
     let run = || {

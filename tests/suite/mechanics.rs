@@ -1,10 +1,11 @@
 //! Mechanics protocols (docs/model.md §5): exact results for the regular hexagonal lattice.
 
 use monolayer::analysis::fit::HarmonicFit;
-use monolayer::protocols::mechanics::{l0, pure_shear, t1_barriers};
+use monolayer::protocols::mechanics::{pure_shear, t1_barriers};
 use monolayer::scene::Integrator;
 use monolayer::state::{honeycomb, HoneycombSpec};
 use monolayer::terms::{ApeParams, Model, MonolayerParams};
+use monolayer::units::l0;
 
 fn strains() -> Vec<f64> {
     (0..13).map(|k| 0.97 + 0.005 * k as f64).collect()

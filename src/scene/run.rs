@@ -1,0 +1,136 @@
+//! Running a scene: its stages in order from the initial tissue, then its protocol.
+
+use super::*;
+use crate::dynamics::{
+    euler, with_halvings, EulerSettings, NoHook, Observer, Prismatic, StabilityGuard, StepHook, TissueDynamics,
+};
+
+impl Scene {
+    /// Runs the scene from a given initial tissue (see [`crate::cache::RunCache`] for the cached,
+    /// shared initial tissues).
+    pub fn run_from(&self, mut tissue: Tissue, observer: &mut dyn Observer) -> Result<RunResult> {
+        self.validate()?;
+        if let Some(h0) = self.rescale_h0 {
+            rescale_height(&mut tissue, h0)?;
+        }
+        // The 2D APE model acts on the apical layer; its basal layer is kept a copy (prisms).
+        let prism = self.model.ape_2d;
+        if prism {
+            tissue.make_prismatic();
+        }
+        let initial = ShapeSummary::of(&tissue);
+        let mut model = self.model.build(tissue.h0())?;
+        let mut reports = Vec::new();
+        let (mut t1_count, mut four_fold) = (0, 0);
+        for (k, st) in self.stages.iter().enumerate() {
+            let report = match st.integrator {
+                Integrator::Euler { dt, time } => {
+                    let start = tissue.clone();
+                    let mut attempt = 0;
+                    let ((r, dynamics), _) = with_halvings(dt, st.halvings, |dt| {
+                        observer.stage_started(k, attempt);
+                        attempt += 1;
+                        tissue = start.clone();
+                        let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
+                        let mut dynamics = st.t1.map(|t1| TissueDynamics::new(Some(t1), None, self.seed));
+                        let mut frozen = NoHook;
+                        let hook: &mut dyn StepHook = match dynamics.as_mut() {
+                            Some(d) => d,
+                            None => &mut frozen,
+                        };
+                        let r = if prism {
+                            euler(&mut tissue, &mut model, &s, &mut Prismatic(hook), observer)
+                        } else {
+                            euler(&mut tissue, &mut model, &s, hook, observer)
+                        }?;
+                        Ok((r, dynamics))
+                    })?;
+                    if let Some(mut d) = dynamics {
+                        t1_count += d.t1_count();
+                        if st.resolve_four_fold {
+                            d.resolve_all(&mut tissue)?;
+                        } else {
+                            four_fold = d.four_fold().len();
+                        }
+                    }
+                    // The next stage starts from what a state file would reload.
+                    tissue.canonicalize();
+                    r
+                }
+                Integrator::Fire { .. } => {
+                    observer.stage_started(k, 0);
+                    // Fixed-topology minimisation that handles closing edges (see relax_fixed).
+                    let r = match crate::protocols::mechanics::relax_fixed(
+                        &mut tissue,
+                        &mut model,
+                        &st.integrator,
+                        prism,
+                    ) {
+                        Ok(r) => r,
+                        // A relaxation that ended unconverged is this stage's result; a failure
+                        // (a non-finite energy or force) stays an error.
+                        Err(e) if st.allow_unconverged && !is_dynamics_failure(&e) => {
+                            let max_force = model.evaluation(&tissue).max_force();
+                            let steps = match st.integrator {
+                                Integrator::Fire { max_steps, .. } => max_steps,
+                                Integrator::Euler { .. } => 0,
+                            };
+                            crate::protocols::mechanics::FixedRelaxation { max_force, steps, ..Default::default() }
+                        }
+                        Err(e) => return Err(e),
+                    };
+                    let eval = model.evaluation(&tissue);
+                    let events = (r.collapsed + r.tied) as u64;
+                    // The force that counts is the projected one (see FixedRelaxation::max_force).
+                    let report = crate::dynamics::report(
+                        crate::dynamics::IntegratorKind::Fire,
+                        &model,
+                        &eval,
+                        r.steps,
+                        r.steps + 1,
+                        0.0,
+                        events,
+                    );
+                    RelaxReport { max_force: r.max_force, ..report }
+                }
+            };
+            if prism {
+                tissue.make_prismatic();
+            }
+            observer.stage_ended(k, &tissue);
+            reports.push(report);
+        }
+        let measurement = match &self.protocol {
+            None => None,
+            Some(Protocol::PureShear { strains, relax }) => Some(Measurement::PureShear(
+                crate::protocols::mechanics::pure_shear(&tissue, &mut model, strains, relax, prism)?,
+            )),
+            Some(Protocol::T1Barrier { junctions, seed, relax }) => Some(Measurement::T1Barrier(
+                crate::protocols::mechanics::t1_barriers(&tissue, &mut model, *junctions, *seed, relax, prism)?,
+            )),
+        };
+        let eval = model.evaluation(&tissue);
+        let energies = model.reported_energies(&eval);
+        Ok(RunResult {
+            initial,
+            shape: ShapeSummary::of(&tissue),
+            energies,
+            energy: eval.reported,
+            stages: reports,
+            t1_count,
+            four_fold,
+            self_overlapping: self_overlapping_cells(&tissue),
+            state: StateFile::from_tissue(&tissue, None),
+            measurement,
+        })
+    }
+}
+
+/// Whether an error is a failure of the dynamics (non-finite values, an unstable step), as
+/// opposed to a relaxation that ended without reaching its tolerance.
+fn is_dynamics_failure(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<crate::error::DynamicsError>()
+            .is_some_and(|d| !matches!(d, crate::error::DynamicsError::NotConverged { .. }))
+    })
+}

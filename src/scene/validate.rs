@@ -1,0 +1,84 @@
+//! A scene's ranges that serde cannot check, each error naming its field.
+
+use super::*;
+use crate::dynamics::{EulerSettings, StabilityGuard};
+
+impl Scene {
+    /// Checks ranges that serde cannot, naming the field.
+    pub fn validate(&self) -> Result<(), StateError> {
+        if self.stages.is_empty() && self.protocol.is_none() {
+            return Err(StateError::OutOfRange {
+                field: "stages",
+                value: 0.0,
+                allowed: "at least one stage (or a protocol)",
+            });
+        }
+        let relax = match &self.protocol {
+            Some(Protocol::PureShear { strains, relax }) => {
+                if strains.len() < 3 || strains.iter().any(|x| !(x.is_finite() && *x > 0.5 && *x < 2.0)) {
+                    return Err(StateError::OutOfRange {
+                        field: "protocol.strains",
+                        value: strains.len() as f64,
+                        allowed: "at least 3 strains, each in (0.5, 2)",
+                    });
+                }
+                Some(relax)
+            }
+            Some(Protocol::T1Barrier { junctions, relax, .. }) => {
+                if *junctions == 0 {
+                    return Err(StateError::OutOfRange { field: "protocol.junctions", value: 0.0, allowed: ">= 1" });
+                }
+                Some(relax)
+            }
+            None => None,
+        };
+        if let Some(relax) = relax {
+            match *relax {
+                Integrator::Euler { dt, time } => {
+                    EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
+                }
+                Integrator::Fire { ftol, max_steps, .. } => {
+                    FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?
+                }
+            }
+        }
+        if let Some(a) = &self.model.small_angle {
+            a.validate()?;
+        }
+        for st in &self.stages {
+            if let Some(t1) = &st.t1 {
+                t1.validate()?;
+            }
+            if st.halvings > MAX_HALVINGS {
+                return Err(StateError::OutOfRange {
+                    field: "stages.halvings",
+                    value: st.halvings as f64,
+                    allowed: "0 to 20 (Δt / 2^20 is below any useful step)",
+                });
+            }
+            match st.integrator {
+                Integrator::Euler { dt, time } => {
+                    EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
+                }
+                Integrator::Fire { ftol, max_steps, .. } => {
+                    FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?;
+                    if st.t1.is_some() {
+                        return Err(StateError::OutOfRange {
+                            field: "stages.t1",
+                            value: 1.0,
+                            allowed: "absent for FIRE stages (a minimiser has no trajectory for T1s)",
+                        });
+                    }
+                }
+            }
+        }
+        match &self.tissue {
+            TissueSource::Honeycomb { nx, ny, h0, jitter, seed } => {
+                HoneycombSpec { nx: *nx, ny: *ny, h0: *h0, jitter: *jitter, seed: *seed }.validate()?
+            }
+            TissueSource::Disorder(spec) => spec.validate()?,
+            TissueSource::Relaxed { scene } => scene.validate()?,
+        }
+        self.model.params().validate()
+    }
+}
