@@ -52,8 +52,7 @@ impl SeedStats {
 
 /// `(max − min) / mean` of `v`.
 pub fn relative_spread(v: &[f64]) -> f64 {
-    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
-    (hi - lo) / (v.iter().sum::<f64>() / v.len() as f64)
+    spread(v) / (v.iter().sum::<f64>() / v.len() as f64)
 }
 
 /// `max − min` of `v`.

@@ -13,7 +13,6 @@ use crate::dynamics::{
     euler, fire_watched, with_halvings, EulerSettings, FireSettings, Layer, NoHook, Prismatic, Silent, StabilityGuard,
     Termination, Tie, HALVINGS,
 };
-use crate::error::DynamicsError;
 use crate::state::Tissue;
 use crate::terms::Model;
 use rand::seq::index::sample;
@@ -121,8 +120,8 @@ pub fn relax_fixed(
             tissue.make_prismatic();
         }
         let run = run?;
-        let (report, termination) = (run.report, run.termination);
-        match termination {
+        let report = &run.report;
+        match run.termination {
             Termination::Converged => {
                 rounds += 1;
                 out.steps += report.steps;
@@ -151,8 +150,7 @@ pub fn relax_fixed(
                     if allow_unconverged {
                         return Ok(FixedRelaxation { max_force: report.max_force, ..held(out, &ties) });
                     }
-                    let (steps, max_force) = (report.steps, report.max_force);
-                    return Err(DynamicsError::NotConverged { steps, max_force, ftol }.into());
+                    return Err(run.not_converged(ftol).into());
                 }
             }
         }
