@@ -1,5 +1,7 @@
 //! The paper's claims 1–11 (`monolayer::claims`, one implementation shared with `monolayer
-//! claims`): evaluated at `quick` on runs computed here; negative controls that require the
+//! claims`): evaluated at `quick` on the committed evidence (`golden/claims-quick/`, the runs as
+//! the cache stores them), of which one run of every kind is recomputed here and must be equal
+//! bit for bit (all of it: `just claims-evidence-check`); negative controls that require the
 //! claims to fail on wrong models (the 2D model in place of the 3D one, unrelaxed states, wrong
 //! height scalings), emulated by replacing the runs' results; and the committed paper-scale
 //! report checked against the committed figures.
@@ -10,7 +12,35 @@ use monolayer::studies::mech::{self, MechanicsSweep};
 use monolayer::studies::sweep::{self, ShapeSweep};
 use monolayer::studies::Preset;
 
-/// The runs of the claims at `quick`, computed once per test binary.
+/// The committed evidence of the claims at `quick` (`golden/claims-quick/`): a run cache holding
+/// every run these tests evaluate (the claims' 309 runs and the 2D runs of the 2D-model control)
+/// and everything they start from (disorder tissues, relaxed end states), as `monolayer` stores
+/// them (each entry with its SHA-256 digest, crate and physics version, and wall time).
+const EVIDENCE: &str = "golden/claims-quick";
+
+/// What the tests do with the committed evidence, from `MONOLAYER_CLAIMS_EVIDENCE`:
+/// unset, the claims are evaluated on it and
+/// `the_committed_evidence_is_what_the_model_computes` recomputes one run of each kind;
+/// `recompute` computes every run from scratch and requires it to equal the committed entry bit
+/// for bit (`just claims-evidence-check`); `write` computes every run from scratch and replaces
+/// the committed evidence (`just claims-evidence`, after a physics change).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum EvidenceMode {
+    Serve,
+    Recompute,
+    Write,
+}
+
+fn evidence_mode() -> EvidenceMode {
+    match std::env::var("MONOLAYER_CLAIMS_EVIDENCE").as_deref() {
+        Err(_) | Ok("") => EvidenceMode::Serve,
+        Ok("recompute") => EvidenceMode::Recompute,
+        Ok("write") => EvidenceMode::Write,
+        Ok(other) => panic!("MONOLAYER_CLAIMS_EVIDENCE is {other:?}: allowed are unset, \"recompute\" or \"write\""),
+    }
+}
+
+/// The runs of the claims at `quick` and of their negative controls.
 struct Quick {
     cache: monolayer::cache::RunCache,
     scenes: Vec<Scene>,
@@ -18,16 +48,211 @@ struct Quick {
     claims: Vec<Claim>,
 }
 
+fn repo() -> &'static std::path::Path {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Copies the files of a cache folder (`runs/`, `tissues/`) into another.
+fn copy_cache(from: &std::path::Path, to: &std::path::Path) {
+    for sub in ["runs", "tissues"] {
+        let (src, dst) = (from.join(sub), to.join(sub));
+        std::fs::create_dir_all(&dst).unwrap();
+        for entry in std::fs::read_dir(&src).unwrap_or_else(|e| panic!("{}: {e}", src.display())) {
+            let entry = entry.unwrap();
+            std::fs::copy(entry.path(), dst.join(entry.file_name())).unwrap();
+        }
+    }
+}
+
+/// Every run of the evidence: the claims' runs, then the 2D runs only the 2D-model control needs.
+fn evidence_scenes() -> Vec<Scene> {
+    let mut scenes = claims::scenes(Preset::Quick);
+    let n = scenes.len();
+    for (three_d, two_d) in two_d_pairs() {
+        if scenes[..n].contains(&three_d) && !scenes.contains(&two_d) {
+            scenes.push(two_d);
+        }
+    }
+    scenes
+}
+
+/// The cache files of `scenes` and of everything they start from.
+fn needed_files(
+    cache: &monolayer::cache::RunCache,
+    scenes: &[Scene],
+) -> std::collections::BTreeSet<std::path::PathBuf> {
+    let mut files = std::collections::BTreeSet::new();
+    for s in scenes {
+        files.insert(cache.run_path(s));
+        let mut src = &s.tissue;
+        loop {
+            match src {
+                monolayer::scene::TissueSource::Relaxed { scene } => {
+                    files.insert(cache.run_path(scene));
+                    src = &scene.tissue;
+                }
+                monolayer::scene::TissueSource::Disorder(_) => {
+                    files.insert(cache.tissue_path(src));
+                    break;
+                }
+                _ => break,
+            }
+        }
+    }
+    files
+}
+
+/// The runs, computed once per test binary: served from a copy of the committed evidence (a
+/// test never writes into the repository), or computed from scratch (see [`EvidenceMode`]).
 fn quick() -> &'static Quick {
     static QUICK: std::sync::OnceLock<Quick> = std::sync::OnceLock::new();
     QUICK.get_or_init(|| {
         let dir = std::env::temp_dir().join(format!("monolayer-claims-quick-{}", std::process::id()));
-        let cache = monolayer::cache::RunCache::new(dir);
-        let scenes = claims::scenes(Preset::Quick);
-        let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        let cache = monolayer::cache::RunCache::new(&dir);
+        let all = evidence_scenes();
+        let committed = repo().join(EVIDENCE);
+        let results = match evidence_mode() {
+            EvidenceMode::Serve => {
+                copy_cache(&committed, &dir);
+                cache.get_all(&all).unwrap_or_else(|missing| {
+                    panic!(
+                        "{missing} of the {} runs are not in the committed evidence {EVIDENCE} (made at another crate \
+                         or physics version?): recompute it with `just claims-evidence`",
+                        all.len()
+                    )
+                })
+            }
+            EvidenceMode::Recompute => {
+                let results = cache.run_all(&all, 2, false, &|_, _| {}).unwrap();
+                let reference = monolayer::cache::RunCache::new(&committed);
+                for (s, r) in all.iter().zip(&results) {
+                    let c = reference.get(s).unwrap_or_else(|| panic!("{} is not in {EVIDENCE}", s.describe()));
+                    assert_same(&json(r), &json(&c), &s.describe());
+                }
+                results
+            }
+            EvidenceMode::Write => {
+                // `MONOLAYER_CLAIMS_CACHE` may name a cache that already holds some of the runs
+                // (e.g. filled by `monolayer claims --preset quick`); only the entries the
+                // evidence needs are copied from it.
+                let source = std::env::var_os("MONOLAYER_CLAIMS_CACHE")
+                    .filter(|c| !c.is_empty())
+                    .map(|c| monolayer::cache::RunCache::new(std::path::PathBuf::from(c)));
+                let source = source.as_ref().unwrap_or(&cache);
+                let results = source.run_all(&all, 2, false, &|_, _| {}).unwrap();
+                // Replaced as a whole: the new evidence is complete before the old one goes.
+                let staged = committed.with_extension("new");
+                let _ = std::fs::remove_dir_all(&staged);
+                for file in needed_files(source, &all) {
+                    let to = staged.join(file.strip_prefix(source.root()).unwrap());
+                    std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+                    std::fs::copy(&file, to).unwrap();
+                }
+                let _ = std::fs::remove_dir_all(&committed);
+                std::fs::rename(&staged, &committed).unwrap();
+                copy_cache(&committed, &dir);
+                results
+            }
+        };
+        let n = claims::scenes(Preset::Quick).len();
+        let (scenes, results) = (all[..n].to_vec(), results[..n].to_vec());
         let claims = evaluate(&scenes, &results);
         Quick { cache, scenes, results, claims }
     })
+}
+
+/// A result as the cache writes it (bit-exact: floats are written in their shortest round-trip form).
+fn json(r: &impl serde::Serialize) -> String {
+    serde_json::to_string(r).unwrap()
+}
+
+/// Requires two serialised values to be equal, else fails naming `what` and showing where the
+/// texts first differ (not the whole state).
+fn assert_same(computed: &str, committed: &str, what: &str) {
+    if computed == committed {
+        return;
+    }
+    let at = computed.bytes().zip(committed.bytes()).take_while(|(a, b)| a == b).count();
+    let around = |t: &str| {
+        let lo = t.char_indices().map(|(i, _)| i).take_while(|&i| i + 60 <= at).last().unwrap_or(0);
+        t[lo..].chars().take(120).collect::<String>()
+    };
+    panic!(
+        "{what} differs from the committed evidence {EVIDENCE} at byte {at}:\n  computed:  …{}\n  committed: …{}\n\
+         the physics changed: bump PHYSICS_VERSION and recompute the evidence with `just claims-evidence`",
+        around(computed),
+        around(committed)
+    );
+}
+
+/// The kind of a run, for choosing which runs to recompute: its description without the target
+/// shape index (protocol, tissue, height, moduli and model stay).
+fn kind(s: &Scene) -> String {
+    s.describe().split(", ").filter(|p| !p.starts_with("qa0 ")).collect::<Vec<_>>().join(", ")
+}
+
+/// The committed evidence is what this build computes: for each kind of run (protocol, tissue,
+/// height, moduli, 3D or 2D model, angle term) its cheapest run, and each kind of disorder
+/// tissue, recomputed from the committed inputs, equal bit for bit. A change in the physics
+/// fails here and says to recompute the evidence. `just claims-evidence-check` recomputes all
+/// of it.
+#[test]
+fn the_committed_evidence_is_what_the_model_computes() {
+    use rayon::prelude::*;
+    let cache = &quick().cache;
+    let mut cheapest: std::collections::BTreeMap<String, (f64, Scene)> = Default::default();
+    for s in evidence_scenes() {
+        let wall = cache.wall_seconds(&s).unwrap_or(f64::INFINITY);
+        let e = cheapest.entry(kind(&s)).or_insert((wall, s.clone()));
+        if wall < e.0 {
+            *e = (wall, s);
+        }
+    }
+    let mut tissues: std::collections::BTreeMap<String, (f64, monolayer::scene::TissueSource)> = Default::default();
+    for s in evidence_scenes() {
+        let mut src = &s.tissue;
+        while let monolayer::scene::TissueSource::Relaxed { scene } = src {
+            src = &scene.tissue;
+        }
+        if let monolayer::scene::TissueSource::Disorder(d) = src {
+            let wall = cache.tissue_wall_seconds(src).unwrap_or(f64::INFINITY);
+            let e = tissues.entry(format!("sigma {} t {}", d.sigma, d.time)).or_insert((wall, src.clone()));
+            if wall < e.0 {
+                *e = (wall, src.clone());
+            }
+        }
+    }
+    let samples: Vec<&Scene> = cheapest.values().map(|(_, s)| s).collect();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    pool.install(|| {
+        samples.par_iter().for_each(|s| {
+            let committed = cache.get(s).unwrap();
+            let start = cache.tissue(&s.tissue, false).unwrap();
+            let r = s.run_from(start, &mut monolayer::dynamics::Silent).unwrap();
+            assert_same(&json(&r), &json(&committed), &s.describe());
+        });
+        tissues.values().collect::<Vec<_>>().par_iter().for_each(|(_, src)| {
+            let committed = cache.tissue(src, false).unwrap();
+            let monolayer::scene::TissueSource::Disorder(spec) = src else { unreachable!() };
+            let (t, _) = monolayer::protocols::generate_disorder(spec, &mut monolayer::dynamics::Silent).unwrap();
+            let state = |t: &monolayer::Tissue| json(&monolayer::state::StateFile::from_tissue(t, None));
+            assert_same(
+                &state(&t),
+                &state(&committed),
+                &format!(
+                    "the disorder tissue {} × {}, σ {}, t {}, seed {}",
+                    spec.nx, spec.ny, spec.sigma, spec.time, spec.seed
+                ),
+            );
+        });
+    });
+    println!(
+        "evidence: {} kinds of run and {} kinds of tissue recomputed, equal to {EVIDENCE}",
+        samples.len(),
+        tissues.len()
+    );
+    assert!(samples.len() >= 10 && tissues.len() >= 3, "{} kinds of run, {} of tissue", samples.len(), tissues.len());
 }
 
 fn evaluate(scenes: &[Scene], results: &[RunResult]) -> Vec<Claim> {
@@ -212,13 +437,10 @@ fn assert_fail(claims: &[Claim], numbers: &[u8], model: &str) {
     }
 }
 
-/// Negative control: the matched 2D APE model in place of the 3D one (every 3D shape, shear and
-/// barrier run of the disordered and the ordered tissue, on every seed, replaced by the 2D run
-/// of the same seed and q_a0, a shape run's energy with the constant C that makes it the 3D
-/// energy of right prisms; the 2D runs the claims do not need are computed here). Claims 1, 4,
-/// 6, 7, 10 and 11 must fail.
-#[test]
-fn the_claims_fail_for_the_2d_model_in_place_of_the_3d_one() {
+/// The 2D-model control's substitutions: every 3D shape, shear and barrier run of the
+/// disordered and the ordered tissue, on every seed, paired with the 2D run of the same seed and
+/// q_a0.
+fn two_d_pairs() -> Vec<(Scene, Scene)> {
     let p = Preset::Quick;
     let (d3, d2, o) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D, MechanicsSweep::ORDERED);
     let mut pairs: Vec<(Scene, Scene)> = Vec::new();
@@ -235,10 +457,21 @@ fn the_claims_fail_for_the_2d_model_in_place_of_the_3d_one() {
             pairs.push((o.barrier_with(&po, q), d2.barrier_with(&p2, q)));
         }
     }
+    pairs
+}
+
+/// Negative control: the matched 2D APE model in place of the 3D one (every 3D shape, shear and
+/// barrier run of the disordered and the ordered tissue, on every seed, replaced by the 2D run
+/// of the same seed and q_a0, a shape run's energy with the constant C that makes it the 3D
+/// energy of right prisms; the 2D runs the claims do not need are part of the evidence). Claims 1, 4,
+/// 6, 7, 10 and 11 must fail.
+#[test]
+fn the_claims_fail_for_the_2d_model_in_place_of_the_3d_one() {
+    let pairs = two_d_pairs();
     let q = quick();
     let needed: Vec<Scene> = pairs.iter().filter(|(a, _)| q.scenes.contains(a)).map(|(_, b)| b.clone()).collect();
     let extra: Vec<Scene> = needed.iter().filter(|b| !q.scenes.contains(b)).cloned().collect();
-    let extra_results = q.cache.run_all(&extra, 2, false, &|_, _| {}).unwrap();
+    let extra_results = q.cache.get_all(&extra).expect("the 2D runs are part of the evidence");
     let claims = with_results(|s, r, result_of| {
         let Some((_, two_d)) = pairs.iter().find(|(a, _)| a == s) else { return r.clone() };
         let computed = extra.iter().position(|x| x == two_d).map(|k| extra_results[k].clone());

@@ -265,7 +265,8 @@ fn rescaling_height_keeps_volumes() {
 }
 
 /// docs/model.md §4: σ = 0.35 gives ρ ≈ 0.54 on the paper's 1024-cell tissue. Slow: 305 s on the
-/// 2-core host, so it is ignored by `cargo test` and by CI (`just rho-check`).
+/// 2-core host, so `cargo test` ignores it; CI runs it on its own beside the later steps
+/// (`.ci/run`), and `just rho-check` by hand.
 #[test]
 #[ignore]
 fn rho_of_the_paper_disordered_tissue() {
