@@ -2,8 +2,8 @@
 //! claims`): evaluated at `quick` on the committed evidence (`golden/claims-quick/`, the runs as
 //! the cache stores them), of which one run of every kind is recomputed here and must be equal
 //! bit for bit (all of it: `just claims-evidence-check`); negative controls that require the
-//! claims to fail on wrong models (the 2D model in place of the 3D one, unrelaxed states, wrong
-//! height scalings), emulated by replacing the runs' results; and the committed paper-scale
+//! claims to fail on wrong models (the 2D model in place of the 3D one, unrelaxed states, T1s
+//! off, wrong height scalings), emulated by replacing the runs' results; and the committed paper-scale
 //! report checked against the committed figures.
 
 use monolayer::claims::{self, Claim};
@@ -64,7 +64,8 @@ fn copy_cache(from: &std::path::Path, to: &std::path::Path) {
     }
 }
 
-/// Every run of the evidence: the claims' runs, then the 2D runs only the 2D-model control needs.
+/// Every run of the evidence: the claims' runs, then the 2D runs only the 2D-model control needs,
+/// then the T1-free runs of the T1 control.
 fn evidence_scenes() -> Vec<Scene> {
     let mut scenes = claims::scenes(Preset::Quick);
     let n = scenes.len();
@@ -73,7 +74,24 @@ fn evidence_scenes() -> Vec<Scene> {
             scenes.push(two_d);
         }
     }
+    let free: Vec<Scene> = scenes[..n].iter().filter_map(without_t1s).collect();
+    scenes.extend(free);
     scenes
+}
+
+/// A 3D shape run on a disordered tissue at the generated height h0 = 1.5 with its T1s switched
+/// off (the stage keeps its integrator and time; the topology stays that of the initial
+/// tissue), or `None` for any other run.
+fn without_t1s(s: &Scene) -> Option<Scene> {
+    let disordered =
+        matches!(&s.tissue, monolayer::scene::TissueSource::Disorder(d) if d.sigma == sweep::SIGMA_DISORDERED);
+    (disordered && s.protocol.is_none() && !s.model.ape_2d && s.rescale_h0.is_none()).then(|| {
+        let mut free = s.clone();
+        for stage in &mut free.stages {
+            stage.t1 = None;
+        }
+        free
+    })
 }
 
 /// The cache files of `scenes` and of everything they start from.
@@ -187,13 +205,16 @@ fn assert_same(computed: &str, committed: &str, what: &str) {
 }
 
 /// The kind of a run, for choosing which runs to recompute: its description without the target
-/// shape index (protocol, tissue, height, moduli and model stay).
+/// shape index (protocol, tissue, height, moduli and model stay) and which stages have T1s.
 fn kind(s: &Scene) -> String {
-    s.describe().split(", ").filter(|p| !p.starts_with("qa0 ")).collect::<Vec<_>>().join(", ")
+    let t1s: Vec<bool> = s.stages.iter().map(|stage| stage.t1.is_some()).collect();
+    let described = s.describe();
+    let parts: Vec<&str> = described.split(", ").filter(|p| !p.starts_with("qa0 ")).collect();
+    format!("{}, T1s per stage {t1s:?}", parts.join(", "))
 }
 
 /// The committed evidence is what this build computes: for each kind of run (protocol, tissue,
-/// height, moduli, 3D or 2D model, angle term) its cheapest run, and each kind of disorder
+/// height, moduli, 3D or 2D model, angle term, T1s) its cheapest run, and each kind of disorder
 /// tissue, recomputed from the committed inputs, equal bit for bit. A change in the physics
 /// fails here and says to recompute the evidence. `just claims-evidence-check` recomputes all
 /// of it.
@@ -507,6 +528,22 @@ fn the_claims_fail_for_unrelaxed_states() {
         RunResult { shape, energy, state: monolayer::state::StateFile::from_tissue(&t, None), ..r.clone() }
     });
     assert_fail(&claims, &[1, 2, 4, 5], "unrelaxed");
+}
+
+/// Negative control: no T1s (every 3D shape run on the disordered tissues at h0 = 1.5, on every
+/// seed, replaced by the same run with T1s switched off, so that the cells keep their initial
+/// neighbours). Claim 4 must fail: without rearrangements the 3D tissue stays above the 2D APE
+/// energy at q_a0 = 3.25–3.72 (measured at `quick`). Claims 1 and 5, on the same runs, do not
+/// tell: the T1-free runs pass them. Claim 3 fails too, but only because the other heights keep
+/// their T1s.
+#[test]
+fn the_claims_fail_without_t1s() {
+    let q = quick();
+    let claims = with_results(|s, r, _| {
+        without_t1s(s)
+            .map_or_else(|| r.clone(), |free| q.cache.get(&free).expect("the T1-free runs are part of the evidence"))
+    });
+    assert_fail(&claims, &[4], "T1s off");
 }
 
 /// Negative control for the height collapses: a target perimeter not rescaled with the height
