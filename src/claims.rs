@@ -522,7 +522,7 @@ fn claim_5(ev: &Evidence) -> Result<Vec<Check>> {
         let laws = ev
             .shapes(dis, q)?
             .iter()
-            .map(|r| Ok(lewis_laws(&r.state.clone().into_tissue()?)))
+            .map(|r| Ok(lewis_laws(&r.state.clone().into_computed_tissue()?)))
             .collect::<Result<Vec<_>>>()?;
         Ok((stats(&laws, |l| l.0.slope), stats(&laws, |l| l.1.slope), stats(&laws, |l| l.0.n0)))
     };

@@ -418,7 +418,7 @@ pub fn export(a: ExportArgs) -> Result<()> {
         };
         let params = (!scene.model.ape_2d).then(|| scene.model.params());
         let source = json!({"run": monolayer::cache::RunCache::key(&scene), "scene": scene});
-        (result.state.into_tissue()?, params, source)
+        (result.state.into_computed_tissue()?, params, source)
     };
     if output.extension().is_none_or(|e| e != "vtu") {
         bail!("--output {}: the file name must end in .vtu", output.display());

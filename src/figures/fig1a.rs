@@ -159,7 +159,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         for (area, &q) in body.split_evenly((1, 2)).iter().zip(&QA0) {
             let letter = "a";
             let r = at(scenes, results, q).context("missing run")?;
-            let tissue = r.state.clone().into_tissue()?;
+            let tissue = r.state.clone().into_computed_tissue()?;
             let (aw, ah) = area.dim_in_pixel();
             let view = View::new(0.14 * aw as f64, (aw as f64 / 2.0, ah as f64 * 0.58));
             let (faces, cells) = patch_faces(&tissue, &view);

@@ -11,7 +11,7 @@ pub const HEADER: &str = "qa0,side,n,count,area_mean,area_sd,n0,slope\n";
 
 /// The apical and basal Lewis laws of a run's end state.
 pub fn laws(r: &RunResult) -> Result<(LewisLaw, LewisLaw)> {
-    Ok(lewis_laws(&r.state.clone().into_tissue()?))
+    Ok(lewis_laws(&r.state.clone().into_computed_tissue()?))
 }
 
 /// Appends the CSV rows of one run and returns the two plotted series.

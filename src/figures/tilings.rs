@@ -54,7 +54,7 @@ pub fn render(panels: &[TilingPanel]) -> Result<Rendered> {
             h(10),
             r.energy
         )?;
-        tissues.push(r.state.clone().into_tissue()?);
+        tissues.push(r.state.clone().into_computed_tissue()?);
     }
     let (w, h) = tiling_window(&tissues[0]);
     let col_w = 420u32;

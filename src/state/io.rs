@@ -60,9 +60,22 @@ impl StateFile {
     /// Validates and builds the tissue: see [`Tissue::new`], and every column is used by a cell
     /// or listed in [`StateFile::spare_columns`], not both.
     pub fn into_tissue(self) -> Result<Tissue, crate::error::StateError> {
+        self.build(Tissue::new)
+    }
+
+    /// [`StateFile::into_tissue`] for a state the engine computed (a run's end state from the
+    /// cache), which may hold cells squeezed through zero area: see [`Tissue::from_computed`].
+    pub fn into_computed_tissue(self) -> Result<Tissue, crate::error::StateError> {
+        self.build(Tissue::from_computed)
+    }
+
+    fn build(
+        self,
+        tissue: impl FnOnce(PeriodicBox, f64, Vec<[f64; 4]>, Vec<Vec<u32>>) -> Result<Tissue, crate::error::StateError>,
+    ) -> Result<Tissue, crate::error::StateError> {
         use crate::error::StateError;
         let spares = self.spare_columns;
-        let mut t = Tissue::new(PeriodicBox::new(self.bbox[0], self.bbox[1]), self.h0, self.columns, self.cells)?;
+        let mut t = tissue(PeriodicBox::new(self.bbox[0], self.bbox[1]), self.h0, self.columns, self.cells)?;
         // A column's degree is the number of cells using it.
         let degree = &t.topology().column_degree;
         let mut listed = vec![false; degree.len()];

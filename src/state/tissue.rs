@@ -37,6 +37,32 @@ impl Tissue {
     /// finite, every basal point within [`MAX_BOXES_OUTSIDE`] box lengths of the box and every
     /// apical point less than half a box from its basal point.
     pub fn new(bx: PeriodicBox, h0: f64, columns: Vec<[f64; 4]>, cells: Vec<Vec<u32>>) -> Result<Self, StateError> {
+        Self::build(bx, h0, columns, cells, true)
+    }
+
+    /// Builds a tissue the engine itself computed (a run's end state, read back from a cache entry
+    /// whose digest it verified) with every check of [`Tissue::new`] except the orientation of the
+    /// polygons: the dynamics can squeeze a cell's polygon through zero area (measured: the
+    /// 1024-cell tissue of seed 3 relaxed at q_a0 = 1.5 ends with one inverted cell), and such a
+    /// cell is a result to measure ([`crate::observables::ShapeSummary::inverted`]), not a bad
+    /// input. The rings' combinatorics (junctions shared by two cells in opposite directions)
+    /// are checked as always.
+    pub fn from_computed(
+        bx: PeriodicBox,
+        h0: f64,
+        columns: Vec<[f64; 4]>,
+        cells: Vec<Vec<u32>>,
+    ) -> Result<Self, StateError> {
+        Self::build(bx, h0, columns, cells, false)
+    }
+
+    fn build(
+        bx: PeriodicBox,
+        h0: f64,
+        columns: Vec<[f64; 4]>,
+        cells: Vec<Vec<u32>>,
+        oriented: bool,
+    ) -> Result<Self, StateError> {
         check_h0("h0", h0)?;
         positive_finite("box[0] (Lx)", bx.lx)?;
         positive_finite("box[1] (Ly)", bx.ly)?;
@@ -47,12 +73,14 @@ impl Tissue {
             return Err(StateError::NoCells);
         }
         check_column_positions(&bx, &columns)?;
-        check_ring_orientation(&bx, &columns, &cells)?;
+        if oriented {
+            check_ring_orientation(&bx, &columns, &cells)?;
+        }
         // A column no ring uses is allowed here: it is the spare of a pending 4-fold column (a
         // tissue between a T1's merge and its resolution). State files list such columns.
         let topo = Topology::compile(&bx, &columns, &cells)?;
         let tissue = Self { bx, h0, columns, cells, tensions: None, topo, canonical: true, revision: 0 };
-        for c in 0..tissue.n_cells() {
+        for c in (0..tissue.n_cells()).filter(|_| oriented) {
             let area = tissue.apical_area(c);
             if area.is_nan() || area <= 0.0 {
                 return Err(StateError::Clockwise { cell: c, area });

@@ -276,7 +276,7 @@ pub const OBSERVABLES: [(&str, &str); N_OBSERVABLES] = [
 /// The observables of a run; a Lewis slope is NaN on a tissue of hexagons only (no law).
 fn observe(r: &RunResult) -> Result<[f64; N_OBSERVABLES]> {
     let n = r.state.cells.len().max(1) as f64;
-    let (apical, basal) = crate::observables::lewis_laws(&r.state.clone().into_tissue()?);
+    let (apical, basal) = crate::observables::lewis_laws(&r.state.clone().into_computed_tissue()?);
     Ok([r.shape.qa.mean, r.shape.qb.mean, r.shape.rho, r.energy / n, apical.slope, basal.slope])
 }
 
@@ -436,7 +436,7 @@ pub fn stability_limits(inputs: &RunSet) -> Result<Vec<(&'static str, StabilityL
     let mut out = Vec::new();
     for (name, sweep, q) in study_scenes(preset) {
         let scene = first.reference.scene(&sweep, q, 1);
-        let tissue = inputs.result(&scene)?.state.clone().into_tissue()?;
+        let tissue = inputs.result(&scene)?.state.clone().into_computed_tissue()?;
         let mut model = scene.model.build(tissue.h0())?;
         let mut limit = stability_limit(&tissue, &mut model)?;
         if scene.model.small_angle.is_some() {

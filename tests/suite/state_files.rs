@@ -74,6 +74,35 @@ fn clockwise_ring() {
     assert!(error_of(&all).starts_with("cell 0: the ring is clockwise"));
 }
 
+/// A run's end state may hold a cell squeezed through zero area: a state file with one is refused
+/// (as an input), while `into_computed_tissue` (for the engine's own end states, which claim 5 and
+/// the figures measure) builds it and the shape summary counts the cell as inverted. A reversed
+/// ring is refused by both: its junctions no longer pair up.
+#[test]
+fn computed_states_may_hold_inverted_cells() {
+    let mut f = valid();
+    let bx = monolayer::PeriodicBox::new(f.bbox[0], f.bbox[1]);
+    let ring: Vec<usize> = f.cells[5].iter().map(|&k| k as usize).collect();
+    let p0 = [f.columns[ring[0]][2], f.columns[ring[0]][3]];
+    let d: Vec<[f64; 2]> =
+        ring.iter().map(|&k| bx.min_image([f.columns[k][2] - p0[0], f.columns[k][3] - p0[1]])).collect();
+    let c =
+        [d.iter().map(|v| v[0]).sum::<f64>() / d.len() as f64, d.iter().map(|v| v[1]).sum::<f64>() / d.len() as f64];
+    // Mirrored in x about the centroid (and halved): the basal polygon turns clockwise.
+    for (&k, v) in ring.iter().zip(&d) {
+        f.columns[k][2] = p0[0] + c[0] - 0.5 * (v[0] - c[0]);
+        f.columns[k][3] = p0[1] + c[1] + 0.5 * (v[1] - c[1]);
+    }
+    assert!(error_of(&f).contains("the ring is clockwise or degenerate"), "{}", error_of(&f));
+    let t = f.clone().into_computed_tissue().unwrap();
+    let shape = monolayer::observables::ShapeSummary::of(&t);
+    assert!(shape.inverted >= 1, "{shape:?}");
+    assert!(shape.qa.mean.is_finite() && shape.qb.mean.is_finite());
+    let mut reversed = valid();
+    reversed.cells[2].reverse();
+    assert!(reversed.into_computed_tissue().is_err());
+}
+
 /// A coordinate far outside the box, or an apical point half a box from its basal point, is
 /// refused naming the column and the coordinate (not as some cell's negative area).
 #[test]
