@@ -358,9 +358,10 @@ fn the_rigidity_bisection_brackets_the_step() {
     assert!(claims::rigidity_transition_2d(Preset::Smoke, None, 3.95, 3.8, 0.01, 1e-3, &mut g).is_err());
 }
 
-/// The committed report `figures/claims.json` is the paper's scale, has all eleven claims with
-/// verdicts that follow from their checks, and its claim-1 values on the first seed are those of
-/// the committed `figures/fig1de.csv` (the report and the figures come from the same runs).
+/// The committed report `figures/claims.json` is the paper's scale on the seed ensembles, has all
+/// eleven claims with verdicts that follow from their checks, and its claim-1 values on the
+/// first seed are those of the committed `figures/fig1de.csv` (the report and the figures come
+/// from the same runs).
 #[test]
 fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
@@ -402,19 +403,13 @@ fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
         let what = format!("q_b − q_a at q_a0 = {q}");
         let check =
             claims[0]["checks"].as_array().unwrap().iter().find(|c| name(c["what"].as_str().unwrap()) == what).unwrap();
-        // The first seed of an ensemble is the figures' tissue; a report evaluated on that tissue
-        // alone has no per-seed values.
+        // The first seed of the ensemble is the figures' tissue.
         let measured = check["measured"].as_f64().unwrap();
-        let first = match check["per_seed"].as_array() {
-            Some(seeds) => {
-                let seeds: Vec<f64> = seeds.iter().map(|x| x.as_f64().unwrap()).collect();
-                assert_eq!(seeds.len(), claims::SEEDS.len());
-                let mean = seeds.iter().sum::<f64>() / seeds.len() as f64;
-                assert!((measured - mean).abs() < 1e-12, "{what}: {check}");
-                seeds[0]
-            }
-            None => measured,
-        };
+        let seeds: Vec<f64> = check["per_seed"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert_eq!(seeds.len(), claims::SEEDS.len(), "{what}: {check}");
+        let mean = seeds.iter().sum::<f64>() / seeds.len() as f64;
+        assert!((measured - mean).abs() < 1e-12, "{what}: {check}");
+        let first = seeds[0];
         assert!((first - (qb - qa)).abs() < 1e-12, "{what}: {check} vs {qa} {qb}");
         matched += 1;
     }
