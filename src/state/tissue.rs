@@ -80,10 +80,12 @@ impl Tissue {
         // tissue between a T1's merge and its resolution). State files list such columns.
         let topo = Topology::compile(&bx, &columns, &cells)?;
         let tissue = Self { bx, h0, columns, cells, tensions: None, topo, canonical: true, revision: 0 };
-        for c in (0..tissue.n_cells()).filter(|_| oriented) {
-            let area = tissue.apical_area(c);
-            if area.is_nan() || area <= 0.0 {
-                return Err(StateError::Clockwise { cell: c, area });
+        if oriented {
+            for c in 0..tissue.n_cells() {
+                let area = tissue.apical_area(c);
+                if area.is_nan() || area <= 0.0 {
+                    return Err(StateError::Clockwise { cell: c, area });
+                }
             }
         }
         Ok(tissue)

@@ -94,6 +94,16 @@ fn without_t1s(s: &Scene) -> Option<Scene> {
     })
 }
 
+/// What a scene starts from, outermost first: the relaxed end states it is nested in, down to
+/// its disorder tissue (or honeycomb).
+fn sources(s: &Scene) -> Vec<&monolayer::scene::TissueSource> {
+    let mut chain = vec![&s.tissue];
+    while let monolayer::scene::TissueSource::Relaxed { scene } = chain[chain.len() - 1] {
+        chain.push(&scene.tissue);
+    }
+    chain
+}
+
 /// The cache files of `scenes` and of everything they start from.
 fn needed_files(
     cache: &monolayer::cache::RunCache,
@@ -102,19 +112,12 @@ fn needed_files(
     let mut files = std::collections::BTreeSet::new();
     for s in scenes {
         files.insert(cache.run_path(s));
-        let mut src = &s.tissue;
-        loop {
+        for src in sources(s) {
             match src {
-                monolayer::scene::TissueSource::Relaxed { scene } => {
-                    files.insert(cache.run_path(scene));
-                    src = &scene.tissue;
-                }
-                monolayer::scene::TissueSource::Disorder(_) => {
-                    files.insert(cache.tissue_path(src));
-                    break;
-                }
-                _ => break,
-            }
+                monolayer::scene::TissueSource::Relaxed { scene } => files.insert(cache.run_path(scene)),
+                monolayer::scene::TissueSource::Disorder(_) => files.insert(cache.tissue_path(src)),
+                _ => false,
+            };
         }
     }
     files
@@ -222,29 +225,36 @@ fn kind(s: &Scene) -> String {
 fn the_committed_evidence_is_what_the_model_computes() {
     use rayon::prelude::*;
     let cache = &quick().cache;
-    let mut cheapest: std::collections::BTreeMap<String, (f64, Scene)> = Default::default();
-    for s in evidence_scenes() {
-        let wall = cache.wall_seconds(&s).unwrap_or(f64::INFINITY);
-        let e = cheapest.entry(kind(&s)).or_insert((wall, s.clone()));
-        if wall < e.0 {
-            *e = (wall, s);
-        }
-    }
-    let mut tissues: std::collections::BTreeMap<String, (f64, monolayer::scene::TissueSource)> = Default::default();
-    for s in evidence_scenes() {
-        let mut src = &s.tissue;
-        while let monolayer::scene::TissueSource::Relaxed { scene } = src {
-            src = &scene.tissue;
-        }
-        if let monolayer::scene::TissueSource::Disorder(d) = src {
-            let wall = cache.tissue_wall_seconds(src).unwrap_or(f64::INFINITY);
-            let e = tissues.entry(format!("sigma {} t {}", d.sigma, d.time)).or_insert((wall, src.clone()));
-            if wall < e.0 {
-                *e = (wall, src.clone());
+    /// Keeps, per key, the item of the least recorded wall time (unrecorded counts as endless).
+    fn keep_cheapest<T>(
+        map: &mut std::collections::BTreeMap<String, (f64, T)>,
+        key: String,
+        wall: Option<f64>,
+        item: T,
+    ) {
+        let wall = wall.unwrap_or(f64::INFINITY);
+        match map.get(&key) {
+            Some((w, _)) if *w <= wall => {}
+            _ => {
+                map.insert(key, (wall, item));
             }
         }
     }
-    let samples: Vec<&Scene> = cheapest.values().map(|(_, s)| s).collect();
+    let (mut cheapest, mut tissues) = (std::collections::BTreeMap::new(), std::collections::BTreeMap::new());
+    let all = evidence_scenes();
+    for s in &all {
+        keep_cheapest(&mut cheapest, kind(s), cache.wall_seconds(s), s);
+        let root = *sources(s).last().unwrap();
+        if let monolayer::scene::TissueSource::Disorder(d) = root {
+            keep_cheapest(
+                &mut tissues,
+                format!("sigma {} t {}", d.sigma, d.time),
+                cache.tissue_wall_seconds(root),
+                root,
+            );
+        }
+    }
+    let samples: Vec<&Scene> = cheapest.values().map(|&(_, s)| s).collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     pool.install(|| {
         samples.par_iter().for_each(|s| {
@@ -253,7 +263,7 @@ fn the_committed_evidence_is_what_the_model_computes() {
             let r = s.run_from(start, &mut monolayer::dynamics::Silent).unwrap();
             assert_same(&json(&r), &json(&committed), &s.describe());
         });
-        tissues.values().collect::<Vec<_>>().par_iter().for_each(|(_, src)| {
+        tissues.values().collect::<Vec<_>>().par_iter().for_each(|&&(_, src)| {
             let committed = cache.tissue(src, false).unwrap();
             let monolayer::scene::TissueSource::Disorder(spec) = src else { unreachable!() };
             let (t, _) = monolayer::protocols::generate_disorder(spec, &mut monolayer::dynamics::Silent).unwrap();
