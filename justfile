@@ -62,11 +62,11 @@ paper-scale:
     cargo run --release -- figure all --preset converged
     cargo run --release -- claims --preset converged
 
-# Slow (about 22 min on 2 cores): every run of the claims tests' evidence (golden/claims-quick) recomputed from scratch and compared bit for bit, then the claims tests on it.
+# Slow (about 30 min on 2 cores): every run of the claims tests' evidence (golden/claims-quick, golden/wrong-models-quick) recomputed from scratch and compared bit for bit, then the claims tests on it.
 claims-evidence-check:
     MONOLAYER_CLAIMS_EVIDENCE=recompute cargo test --release --test suite claims::
 
-# After a physics change: recompute the claims tests' evidence (golden/claims-quick) from scratch (about 22 min on 2 cores) and replace it; CACHE reuses the runs a cache already holds.
+# After a physics change: recompute the claims tests' evidence (golden/claims-quick, golden/wrong-models-quick) from scratch (about 30 min on 2 cores) and replace it; CACHE reuses the runs a cache already holds.
 claims-evidence CACHE="":
     MONOLAYER_CLAIMS_EVIDENCE=write MONOLAYER_CLAIMS_CACHE={{CACHE}} cargo test --release --test suite claims::
 

@@ -8,7 +8,20 @@ use crate::dynamics::{
 impl Scene {
     /// Runs the scene from a given initial tissue (see [`crate::cache::RunCache`] for the cached,
     /// shared initial tissues).
-    pub fn run_from(&self, mut tissue: Tissue, observer: &mut dyn Observer) -> Result<RunResult> {
+    pub fn run_from(&self, tissue: Tissue, observer: &mut dyn Observer) -> Result<RunResult> {
+        self.run_with_model(tissue, |h0| Ok(self.model.build(h0)?), observer)
+    }
+
+    /// Runs the scene's stages and protocol from a given initial tissue with another energy than
+    /// its [`ModelSpec`] builds: `model` makes it for the tissue's height (after any
+    /// `rescale_h0`). The scene's `model.ape_2d` still decides whether the basal layer is kept a
+    /// copy of the apical one. For energies of one's own, and for the claims tests' wrong models.
+    pub fn run_with_model(
+        &self,
+        mut tissue: Tissue,
+        model: impl FnOnce(f64) -> Result<Model>,
+        observer: &mut dyn Observer,
+    ) -> Result<RunResult> {
         self.validate()?;
         if let Some(h0) = self.rescale_h0 {
             rescale_height(&mut tissue, h0)?;
@@ -19,7 +32,7 @@ impl Scene {
             tissue.make_prismatic();
         }
         let initial = ShapeSummary::of(&tissue);
-        let mut model = self.model.build(tissue.h0())?;
+        let mut model = model(tissue.h0())?;
         let mut reports = Vec::new();
         let (mut t1_count, mut four_fold) = (0, 0);
         for (k, st) in self.stages.iter().enumerate() {

@@ -3,14 +3,17 @@
 //! the cache stores them), of which one run of every kind is recomputed here and must be equal
 //! bit for bit (all of it: `just claims-evidence-check`); negative controls that require the
 //! claims to fail on wrong models (the 2D model in place of the 3D one, unrelaxed states, T1s
-//! off, wrong height scalings), emulated by replacing the runs' results; and the committed paper-scale
-//! report checked against the committed figures.
+//! off, wrong height scalings), emulated by replacing the runs' results, and on wrong energies run
+//! through the same dynamics (`wrong_models`: a flipped perimeter sign, a trapezoid volume); and
+//! the committed paper-scale report checked against the committed figures.
 
 use monolayer::claims::{self, Claim};
 use monolayer::scene::{RunResult, Scene};
 use monolayer::studies::mech::{self, MechanicsSweep};
 use monolayer::studies::sweep::{self, ShapeSweep};
 use monolayer::studies::Preset;
+
+mod wrong_models;
 
 /// The committed evidence of the claims at `quick` (`golden/claims-quick/`): a run cache holding
 /// every run these tests evaluate (the claims' 309 runs and the 2D runs of the 2D-model control)
@@ -441,15 +444,30 @@ fn with_substitutes(substitute: impl Fn(&Scene) -> Option<Scene>) -> Vec<Claim> 
     with_results(|s, r, result_of| substitute(s).and_then(|other| result_of(&other)).unwrap_or_else(|| r.clone()))
 }
 
+/// The checks of a claim evaluated under a wrong model that fail there and hold for the model
+/// itself at `quick`. A claim's checks are listed in the same order whatever the runs, so each
+/// is compared with the model's check at its place (and must carry the same name).
+fn failed_checks(c: &Claim) -> Vec<String> {
+    let truth = &quick_claims()[c.number as usize - 1];
+    assert_eq!(c.checks.len(), truth.checks.len(), "claim {}: the number of checks", c.number);
+    c.checks
+        .iter()
+        .zip(&truth.checks)
+        .filter(|(k, t)| !k.holds && t.holds)
+        .map(|(k, t)| {
+            assert_eq!(name(&k.what), name(&t.what), "claim {}: the checks' order", c.number);
+            format!("{} ({} against the bound {})", k.what, k.measured, k.criterion())
+        })
+        .collect()
+}
+
 /// Requires each listed claim to fail under a wrong model in a check that holds for the model
 /// itself (so that a claim the model already fails in some checks still has to tell), and says
 /// which of its checks did.
 fn assert_fail(claims: &[Claim], numbers: &[u8], model: &str) {
-    let truth = quick_claims();
     for &n in numbers {
-        let (c, t) = (&claims[n as usize - 1], &truth[n as usize - 1]);
-        let holds_for_the_model = |what: &str| t.checks.iter().any(|k| k.holds && name(&k.what) == name(what));
-        let failed: Vec<&str> = c.failures().map(|k| k.what.as_str()).filter(|w| holds_for_the_model(w)).collect();
+        let c = &claims[n as usize - 1];
+        let failed = failed_checks(c);
         assert!(
             !failed.is_empty(),
             "claim {n} fails no check the model passes, for the wrong model ({model}): it cannot tell"
