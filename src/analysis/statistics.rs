@@ -1,4 +1,5 @@
-//! Statistics over independent replicates (seeds) and the small fits the claims use.
+//! Statistics over independent replicates (seeds), the small fits the claims use, and the
+//! seed-paired errors of the cost studies.
 //!
 //! A single disordered tissue is one draw: its mean shape index, shear modulus or Lewis-law
 //! slope differs from another seed's tissue by an amount that no longer run removes. Statements
@@ -84,6 +85,42 @@ pub fn first_upward_crossing(pts: &[(f64, f64)]) -> Option<f64> {
 pub fn sign_changes(ys: &[f64]) -> usize {
     let signs: Vec<bool> = ys.iter().map(|&y| y >= 0.0).collect();
     signs.windows(2).filter(|w| w[0] != w[1]).count()
+}
+
+/// Error and noise of one observable against a reference, from `(point, reference)` values per
+/// scene, paired by seed: per scene the mean of the paired differences and its standard error;
+/// then the RMS of each over the scenes where every value is defined (NaN if there is none).
+pub fn paired_error<'a>(scenes: impl Iterator<Item = (&'a [f64], &'a [f64])>) -> (f64, f64) {
+    let (mut e2, mut n2, mut defined) = (0.0, 0.0, 0usize);
+    for (a, b) in scenes {
+        if !a.iter().chain(b).all(|x| x.is_finite()) {
+            continue;
+        }
+        defined += 1;
+        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        let n = d.len() as f64;
+        let mean = d.iter().sum::<f64>() / n;
+        let se =
+            if d.len() > 1 { (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt() } else { 0.0 };
+        e2 += mean * mean;
+        n2 += se * se;
+    }
+    if defined == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let n = defined as f64;
+    ((e2 / n).sqrt(), (n2 / n).sqrt())
+}
+
+/// [`paired_error`] of every observable: `values` and `reference` are `[scene][observable][seed]`
+/// (the same scenes and seeds in the same order); returns the error and the noise per observable.
+pub fn paired_errors<const N: usize>(values: &[[Vec<f64>; N]], reference: &[[Vec<f64>; N]]) -> ([f64; N], [f64; N]) {
+    let (mut error, mut noise) = ([0.0; N], [0.0; N]);
+    for k in 0..N {
+        (error[k], noise[k]) =
+            paired_error(values.iter().zip(reference).map(|(a, b)| (a[k].as_slice(), b[k].as_slice())));
+    }
+    (error, noise)
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use super::{plot_error, FigureDef, Rendered};
 use crate::scene::Integrator;
 use crate::studies::cost_mechanics::*;
 use crate::studies::mech::{shear_of, MechanicsSweep};
-use crate::studies::RunSet;
+use crate::studies::{study_seeds, RunSet};
 use crate::terms::Component;
 use crate::units::w0;
 use anyhow::{Context, Result};
@@ -55,7 +55,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
     references.push('\n');
     for ((name, _), v) in study_scenes(preset).iter().zip(&refm.values) {
-        for (i, s) in seeds(preset).iter().enumerate() {
+        for (i, s) in study_seeds(preset).iter().enumerate() {
             write!(references, "{name},{s}")?;
             for x in v {
                 write!(references, ",{}", x[i])?;

@@ -26,8 +26,9 @@
 //! protocol (a 144-cell reference cannot measure finite-size error).
 
 use super::sweep::ShapeSweep;
-use super::{Preset, RunSet};
+use super::{study_seeds, Preset, RunSet};
 use crate::analysis::stability::{lambda_max, stability_limit, StabilityLimit};
+use crate::analysis::statistics::paired_errors;
 use crate::scene::{Integrator, RunResult, Scene, Stage};
 use anyhow::{Context, Result};
 
@@ -110,14 +111,6 @@ pub fn study_scenes(preset: Preset) -> Vec<(&'static str, ShapeSweep, f64)> {
             ("disordered 3.95", d, 3.95),
             ("ordered 3.95", o, 3.95),
         ],
-    }
-}
-
-/// Seeds of the ensembles.
-pub fn seeds(preset: Preset) -> Vec<u64> {
-    match preset {
-        Preset::Smoke => vec![1],
-        _ => vec![1, 2, 3],
     }
 }
 
@@ -245,7 +238,7 @@ pub fn protocols(preset: Preset) -> Vec<Protocol> {
 pub fn protocol_scenes(preset: Preset, p: &Protocol) -> Vec<Scene> {
     let mut out = Vec::new();
     for (_, sweep, q) in study_scenes(preset) {
-        for seed in seeds(preset) {
+        for seed in study_seeds(preset) {
             out.push(p.scene(&sweep, q, seed));
         }
     }
@@ -332,7 +325,7 @@ impl Point {
 pub fn measure(inputs: &RunSet, p: &Protocol) -> Result<Measured> {
     let preset = inputs.preset;
     let scenes = protocol_scenes(preset, p);
-    let n_seeds = seeds(preset).len();
+    let n_seeds = study_seeds(preset).len();
     let mut results = Vec::new();
     for s in &scenes {
         results.push(inputs.result(s)?);
@@ -362,12 +355,7 @@ fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Po
     // Differences are paired by seed (the same seed gives the same initial tissue wherever the
     // protocols share its generation), so the noise is the standard error of the paired
     // differences: what is left of the chaos of T1 sequences once the start is common.
-    let mut error = [0.0; N_OBSERVABLES];
-    let mut noise = [0.0; N_OBSERVABLES];
-    for k in 0..N_OBSERVABLES {
-        (error[k], noise[k]) =
-            paired_error(m.values.iter().zip(&reference.values).map(|(a, b)| (a[k].as_slice(), b[k].as_slice())));
-    }
+    let (error, noise) = paired_errors(&m.values, &reference.values);
     Point {
         knob: knob.into(),
         against_study_reference: reference.protocol == *study,
@@ -378,31 +366,6 @@ fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Po
         halved: m.halved,
         fire_residual: m.fire_residual,
     }
-}
-
-/// Error and noise of one observable against a reference, from `(point, reference)` values per
-/// scene, paired by seed: per scene the mean of the paired differences and its standard error;
-/// then the RMS of each over the scenes where every value is defined (NaN if there is none).
-pub fn paired_error<'a>(scenes: impl Iterator<Item = (&'a [f64], &'a [f64])>) -> (f64, f64) {
-    let (mut e2, mut n2, mut defined) = (0.0, 0.0, 0usize);
-    for (a, b) in scenes {
-        if !a.iter().chain(b).all(|x| x.is_finite()) {
-            continue;
-        }
-        defined += 1;
-        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-        let n = d.len() as f64;
-        let mean = d.iter().sum::<f64>() / n;
-        let se =
-            if d.len() > 1 { (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt() } else { 0.0 };
-        e2 += mean * mean;
-        n2 += se * se;
-    }
-    if defined == 0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let n = defined as f64;
-    ((e2 / n).sqrt(), (n2 / n).sqrt())
 }
 
 /// Every point of the study at a preset: knob points against their references, then the presets

@@ -36,7 +36,8 @@
 //! | `paper` | as `quick` | as `quick` | 3 |
 
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
-use super::{Preset, RunSet};
+use super::{study_seeds, Preset, RunSet};
+use crate::analysis::statistics::paired_errors;
 use crate::protocols::mechanics::ShearResult;
 use crate::scene::{Integrator, RunResult, Scene};
 use crate::terms::Component;
@@ -48,14 +49,6 @@ pub fn study_scenes(preset: Preset) -> Vec<(&'static str, f64)> {
     match preset {
         Preset::Smoke => vec![("disordered 3.95", 3.95)],
         _ => vec![("disordered 3.6", 3.6), ("disordered 3.95", 3.95)],
-    }
-}
-
-/// Seeds of the reference and preset ensembles (knob points use the first).
-pub fn seeds(preset: Preset) -> Vec<u64> {
-    match preset {
-        Preset::Smoke => vec![1],
-        _ => vec![1, 2, 3],
     }
 }
 
@@ -179,14 +172,14 @@ pub fn protocol_scenes(preset: Preset, p: &MechanicsProtocol, seeds: &[u64]) -> 
 /// knob points, the presets.
 pub fn protocols(preset: Preset) -> Vec<(MechanicsProtocol, Vec<u64>)> {
     let r = reference(preset);
-    let mut out = vec![(r.clone(), seeds(preset))];
+    let mut out = vec![(r.clone(), study_seeds(preset))];
     for k in knobs(preset) {
         for &i in &k.relaxations {
             out.push((with_relax(&r, i), vec![1]));
         }
     }
     for (_, p) in preset_protocols(preset) {
-        out.push((p, seeds(preset)));
+        out.push((p, study_seeds(preset)));
     }
     out
 }
@@ -282,13 +275,7 @@ pub struct Point {
 }
 
 fn point(knob: &str, relax: Integrator, m: &Measured, reference: &Measured) -> Point {
-    let mut error = [0.0; 4];
-    let mut noise = [0.0; 4];
-    for k in 0..4 {
-        (error[k], noise[k]) = super::cost::paired_error(
-            m.values.iter().zip(&reference.values).map(|(a, b)| (a[k].as_slice(), b[k].as_slice())),
-        );
-    }
+    let (error, noise) = paired_errors(&m.values, &reference.values);
     Point { knob: knob.into(), relax, wall_seconds: m.wall_seconds, error, noise, residual: m.residual }
 }
 
@@ -305,7 +292,7 @@ pub fn relax_label(i: &Integrator) -> String {
 pub fn points(inputs: &RunSet) -> Result<(Vec<Point>, Measured)> {
     let preset = inputs.preset;
     let r = reference(preset);
-    let reference_all = measure(inputs, &r, &seeds(preset))?;
+    let reference_all = measure(inputs, &r, &study_seeds(preset))?;
     let reference_one = measure(inputs, &r, &[1])?;
     let mut out = Vec::new();
     for k in knobs(preset) {
@@ -314,7 +301,7 @@ pub fn points(inputs: &RunSet) -> Result<(Vec<Point>, Measured)> {
         }
     }
     for (name, p) in preset_protocols(preset) {
-        out.push(point(name, p.relax, &measure(inputs, &p, &seeds(preset))?, &reference_all));
+        out.push(point(name, p.relax, &measure(inputs, &p, &study_seeds(preset))?, &reference_all));
     }
     Ok((out, reference_all))
 }

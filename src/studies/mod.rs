@@ -34,6 +34,15 @@ impl<'a> RunSet<'a> {
     }
 }
 
+/// The seeds of a cost study's ensembles at a study preset (both halves; the mechanics half's
+/// knob points use the first): one at `smoke`, three otherwise.
+pub fn study_seeds(preset: Preset) -> Vec<u64> {
+    match preset {
+        Preset::Smoke => vec![1],
+        _ => vec![1, 2, 3],
+    }
+}
+
 /// Fidelity preset (docs/model.md §7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
