@@ -3,6 +3,51 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The largest condition number κ of the fit's design matrix `[1, x, x²]` that
+/// [`HarmonicFit::fit`] accepts. The normal equations square it (relative error about κ² ε, ε
+/// the machine epsilon): at κ = 10⁴ the coefficients keep about 8 of their 16 digits. The
+/// presets' strain grids (13 or 5 strains evenly spread over ξ ∈ [0.97, 1.03]) have κ = 3.39
+/// and 3.08, about one digit.
+pub const MAX_CONDITION: f64 = 1e4;
+
+/// A set of strains the harmonic fit cannot resolve.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// Fewer than three distinct strains, or strains so bunched that `[1, x, x²]` is nearly
+    /// singular.
+    #[error(
+        "the strains do not determine a parabola: the condition number of the fit's design matrix is {condition:.3e} \
+         (allowed at most {MAX_CONDITION:e}; at least 3 distinct strains spread over the range)"
+    )]
+    IllConditioned {
+        /// The design matrix's condition number (∞ when singular).
+        condition: f64,
+    },
+}
+
+/// The centring scale `s` (the largest |ξ − 1|) of the fit's variable `x = (ξ − 1)/s`.
+fn scale(strains: impl Iterator<Item = f64>) -> f64 {
+    strains.map(|xi| (xi - 1.0).abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE)
+}
+
+/// The condition number `σ_max/σ_min` of the fit's design matrix `[1, x, x²]` (rows per strain,
+/// `x = (ξ − 1)/s`), from nalgebra's singular values; ∞ when fewer than 3 strains, singular or
+/// not finite.
+pub fn condition_number(strains: &[f64]) -> f64 {
+    if strains.len() < 3 {
+        return f64::INFINITY;
+    }
+    let s = scale(strains.iter().copied());
+    let x = nalgebra::DMatrix::from_fn(strains.len(), 3, |i, j| ((strains[i] - 1.0) / s).powi(j as i32));
+    let sv = x.singular_values();
+    let (lo, hi) = sv.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    if lo > 0.0 && lo.is_finite() && hi.is_finite() {
+        hi / lo
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// The least-squares fit `Δw = G (ξ − ξ0)²/2 + w̃` with standard errors.
 ///
 /// Fitted as `a + b x + c x²` in the centred, scaled variable `x = (ξ − 1)/s` (s the largest
@@ -28,9 +73,15 @@ pub struct HarmonicFit {
 }
 
 impl HarmonicFit {
-    /// Fits `(ξ, Δw)` points (at least 3 distinct ξ; with 3 the errors are zero).
-    pub fn fit(points: &[(f64, f64)]) -> Self {
-        let s = points.iter().map(|p| (p.0 - 1.0).abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    /// Fits `(ξ, Δw)` points (with 3 strains the errors are zero), or refuses strains whose
+    /// design matrix has a condition number above [`MAX_CONDITION`] (fewer than 3 distinct ξ).
+    /// The solve is by the normal equations, which every stored shear result was computed with.
+    pub fn fit(points: &[(f64, f64)]) -> Result<Self, FitError> {
+        let condition = condition_number(&points.iter().map(|p| p.0).collect::<Vec<_>>());
+        if condition > MAX_CONDITION {
+            return Err(FitError::IllConditioned { condition });
+        }
+        let s = scale(points.iter().map(|p| p.0));
         // Normal equations of [1, x, x²].
         let mut m = [[0.0; 3]; 3];
         let mut r = [0.0; 3];
@@ -73,7 +124,7 @@ impl HarmonicFit {
             }
             v.max(0.0).sqrt()
         };
-        Self {
+        Ok(Self {
             g: 2.0 * c / (s * s),
             xi0: 1.0 - s * b / (2.0 * c),
             w_tilde: a - b * b / (4.0 * c),
@@ -81,7 +132,7 @@ impl HarmonicFit {
             se_xi0: se(&grads[1]),
             se_w_tilde: se(&grads[2]),
             rms_residual: (rss / n).sqrt(),
-        }
+        })
     }
 }
 
@@ -124,11 +175,29 @@ mod tests {
                 (xi, g * (xi - xi0) * (xi - xi0) / 2.0 + wt)
             })
             .collect();
-        let f = HarmonicFit::fit(&pts);
+        let f = HarmonicFit::fit(&pts).unwrap();
         assert!((f.g - g).abs() < 1e-9 * g, "{f:?}");
         assert!((f.xi0 - xi0).abs() < 1e-12, "{f:?}");
         assert!((f.w_tilde - wt).abs() < 1e-12, "{f:?}");
         assert!(f.rms_residual < 1e-13 && f.se_g < 1e-9, "{f:?}");
+    }
+
+    #[test]
+    fn strains_that_do_not_determine_a_parabola_are_refused() {
+        let parabola = |xs: &[f64]| xs.iter().map(|&x| (x, 5.0 * (x - 1.0) * (x - 1.0))).collect::<Vec<_>>();
+        for bad in [&[1.0, 1.0, 1.0][..], &[0.98, 1.02, 0.98, 1.02], &[0.99, 1.01], &[0.97, 1.0, 1.0 + 1e-9]] {
+            let e = HarmonicFit::fit(&parabola(bad)).unwrap_err();
+            let FitError::IllConditioned { condition } = e.clone();
+            assert!(condition > MAX_CONDITION, "{bad:?}: {e}");
+            assert!(e.to_string().contains("at least 3 distinct strains"), "{e}");
+        }
+        // The paper's grids: 13 and 5 strains evenly over [0.97, 1.03].
+        for n in [13, 5] {
+            let xs: Vec<f64> = (0..n).map(|k| 0.97 + 0.06 * k as f64 / (n - 1) as f64).collect();
+            let c = condition_number(&xs);
+            assert!((3.0..3.4).contains(&c), "{n} strains: condition number {c}");
+            assert!((HarmonicFit::fit(&parabola(&xs)).unwrap().g - 10.0).abs() < 1e-9);
+        }
     }
 
     #[test]
@@ -141,7 +210,7 @@ mod tests {
                 (xi, 10.0 * (xi - 1.0) * (xi - 1.0) / 2.0 + eps)
             })
             .collect();
-        let f = HarmonicFit::fit(&pts);
+        let f = HarmonicFit::fit(&pts).unwrap();
         assert!((f.g - 10.0).abs() < 0.05, "{f:?}");
         assert!(f.se_g > 1e-4 && f.se_g < 1e-2, "{f:?}");
         assert!((f.rms_residual - 1e-6).abs() < 2e-7, "{f:?}");

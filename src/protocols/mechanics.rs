@@ -408,10 +408,10 @@ pub fn pure_shear(
         let dw = dw_terms.iter().sum();
         points.push(ShearPoint { xi, dw, dw_terms, relaxation });
     }
-    let fit = HarmonicFit::fit(&points.iter().map(|p| (p.xi, p.dw)).collect::<Vec<_>>());
+    let fit = HarmonicFit::fit(&points.iter().map(|p| (p.xi, p.dw)).collect::<Vec<_>>())?;
     let term_fits = (0..terms.len())
         .map(|k| HarmonicFit::fit(&points.iter().map(|p| (p.xi, p.dw_terms[k])).collect::<Vec<_>>()))
-        .collect();
+        .collect::<Result<_, _>>()?;
     Ok(ShearResult { terms, reference: w_ref, reference_relaxation, points, fit, term_fits })
 }
 

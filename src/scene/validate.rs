@@ -22,6 +22,14 @@ impl Scene {
                         allowed: "at least 3 strains, each in (0.5, 2)",
                     });
                 }
+                let condition = crate::analysis::fit::condition_number(strains);
+                if condition > crate::analysis::fit::MAX_CONDITION {
+                    return Err(StateError::OutOfRange {
+                        field: "protocol.strains (condition number of the harmonic fit)",
+                        value: condition,
+                        allowed: "at most 1e4: at least 3 distinct strains, spread over their range",
+                    });
+                }
                 Some(relax)
             }
             Some(Protocol::T1Barrier { junctions, relax, .. }) => {

@@ -303,6 +303,14 @@ fn scene_cases(dir: &Path) -> Vec<Case> {
             vec!["model.small_angle.alpha0 = 4 is out of range"],
         ),
         (
+            "shear strains that do not determine a parabola",
+            format!(
+                "{base}[protocol]\nkind = \"pure_shear\"\nstrains = [0.98, 1.02, 0.98, 1.02]\n\
+                 relax = {{ kind = \"fire\", ftol = 1e-8 }}\n"
+            ),
+            vec!["protocol.strains (condition number of the harmonic fit) = ", "at least 3 distinct strains"],
+        ),
+        (
             "stage halvings 99",
             disorder.replace("time = 1.0 }\n", "time = 1.0 }\nhalvings = 99\n"),
             vec!["stages.halvings = 99 is out of range"],

@@ -41,7 +41,7 @@ fn regular_hexagonal_ape_lattice_has_the_analytic_shear_modulus() {
             assert!(pt.relaxation.max_force <= 1e-11 && pt.relaxation.collapsed == 0, "{:?}", pt.relaxation);
         }
         // The protocol's fit of its measurements equals the same fit of the exact curve to 1e-6.
-        let exact_fit = HarmonicFit::fit(&strains().iter().map(|&x| (x, exact(x))).collect::<Vec<_>>());
+        let exact_fit = HarmonicFit::fit(&strains().iter().map(|&x| (x, exact(x))).collect::<Vec<_>>()).unwrap();
         assert!((r.fit.g - exact_fit.g).abs() <= 1e-6 * exact_fit.g, "q0 {qa0}: G {} vs {}", r.fit.g, exact_fit.g);
         // Δw depends on ξ + 1/ξ, symmetric in ln ξ, not in ξ: the fit's ξ0 is off 1 by the cubic
         // term, identically for the exact curve.
