@@ -146,13 +146,17 @@ fn wrong_path(w: WrongModel, s: &Scene) -> std::path::PathBuf {
     repo().join(WRONG_EVIDENCE).join(w.name()).join(format!("{}.json", monolayer::cache::RunCache::key(s)))
 }
 
-/// Runs `s` under the wrong model from the tissue the claims' evidence `q` holds for it.
+/// The run of `s` under the wrong model `w`, from the initial tissue the claims' evidence `q`
+/// holds for it.
+fn run(q: &Quick, w: WrongModel, s: &Scene) -> anyhow::Result<RunResult> {
+    let start = q.cache.tissue(&s.tissue, false)?;
+    s.run_with_model(start, |h0| Ok(w.build(&s.model, h0)), &mut monolayer::dynamics::Silent)
+}
+
+/// [`run`] as a committed wrong-model run, with what made it (panics naming the run if it fails).
 fn compute(q: &Quick, w: WrongModel, s: &Scene) -> WrongRun {
-    let start = q.cache.tissue(&s.tissue, false).unwrap();
     let clock = std::time::Instant::now();
-    let result = s
-        .run_with_model(start, |h0| Ok(w.build(&s.model, h0)), &mut monolayer::dynamics::Silent)
-        .unwrap_or_else(|e| panic!("{} under the {} model: {e:#}", s.describe(), w.name()));
+    let result = run(q, w, s).unwrap_or_else(|e| panic!("{} under the {} model: {e:#}", s.describe(), w.name()));
     WrongRun {
         wrong_model: w.name().into(),
         crate_version: env!("CARGO_PKG_VERSION").into(),
@@ -316,12 +320,9 @@ fn a_trapezoid_volume_fails_the_exactness_check_and_the_claims_cannot_tell() {
 fn the_claims_fail_for_a_flipped_perimeter_sign() {
     let q = quick();
     let s = ShapeSweep::DISORDERED.scene(Preset::Quick, 3.95);
-    let start = q.cache.tissue(&s.tissue, false).unwrap();
     let w = WrongModel::FlippedPerimeterSign;
-    let e = s
-        .run_with_model(start, |h0| Ok(w.build(&s.model, h0)), &mut monolayer::dynamics::Silent)
-        .err()
-        .unwrap_or_else(|| panic!("{} completes under the flipped perimeter sign", s.describe()));
+    let e =
+        run(q, w, &s).err().unwrap_or_else(|| panic!("{} completes under the flipped perimeter sign", s.describe()));
     let unstable = e.chain().any(|c| {
         matches!(
             c.downcast_ref::<monolayer::error::DynamicsError>(),
