@@ -30,6 +30,14 @@ pub enum Integrator {
     },
 }
 
+impl Integrator {
+    /// Whether a fixed-topology relaxation with this integrator may end short of its tolerance
+    /// (FIRE's `allow_unconverged`; Euler runs for its time and always ends).
+    pub fn allows_unconverged(&self) -> bool {
+        matches!(self, Integrator::Fire { allow_unconverged: true, .. })
+    }
+}
+
 fn max_steps() -> u64 {
     1_000_000
 }

@@ -69,16 +69,71 @@ pub struct FixedRelaxation {
 /// checked: if the force pulls its points apart (by more than `ftol`), the tie is released and
 /// FIRE resumes, so a short edge that wants to stay open is not kept closed; a tie released once
 /// that closes again stays held, its pull reported as [`FixedRelaxation::opening`]. Up to 16
-/// rounds; a stall without short edges is an error, unless the integrator allows ending unconverged
+/// rounds ([`MAX_ROUNDS`]); a stall without short edges is an error, unless the integrator allows ending unconverged
 /// (`allow_unconverged`), when the state reached is returned with its `max_force`.
+/// [`relax_fixed_to_end`] returns every end with its [`FixedTermination`] instead.
 pub fn relax_fixed(
     tissue: &mut Tissue,
     model: &mut Model,
     how: &Integrator,
     prismatic: bool,
 ) -> anyhow::Result<FixedRelaxation> {
+    let (relaxation, termination) = relax_fixed_to_end(tissue, model, how, prismatic)?;
+    match termination.error() {
+        Some(e) if !how.allows_unconverged() => Err(e),
+        _ => Ok(relaxation),
+    }
+}
+
+/// Why a fixed-topology relaxation ([`relax_fixed_to_end`]) ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FixedTermination {
+    /// FIRE reached `ftol` with every held edge settled; Euler ran its time.
+    Converged,
+    /// FIRE ended above `ftol` (out of steps or stalled) with no short edge left to hold: the
+    /// last round's steps and force.
+    NotConverged {
+        /// Steps of the last round.
+        steps: u64,
+        /// Its largest force (projected onto the held motions).
+        max_force: f64,
+        /// The tolerance asked for.
+        ftol: f64,
+    },
+    /// Edges kept closing and opening for [`MAX_ROUNDS`] rounds; the relaxation's `max_force`
+    /// is then the unprojected force of the state reached.
+    Cycling,
+}
+
+impl FixedTermination {
+    /// The error of an end short of convergence: [`crate::error::DynamicsError::NotConverged`]
+    /// (the CLI's exit status 3) or the cycling message; `None` when converged.
+    pub fn error(&self) -> Option<anyhow::Error> {
+        match *self {
+            FixedTermination::Converged => None,
+            FixedTermination::NotConverged { steps, max_force, ftol } => {
+                Some(crate::error::DynamicsError::NotConverged { steps, max_force, ftol }.into())
+            }
+            FixedTermination::Cycling => Some(anyhow::anyhow!(
+                "fixed-topology relaxation: edges kept closing and opening after {MAX_ROUNDS} rounds"
+            )),
+        }
+    }
+}
+
+/// Rounds of FIRE, each ended by convergence or a stall, that [`relax_fixed_to_end`] runs at most.
+pub const MAX_ROUNDS: usize = 16;
+
+/// [`relax_fixed`] that returns every end of the relaxation with why it ended; errors are
+/// failures only (a non-finite energy or force, an unstable Euler step at every Δt).
+pub fn relax_fixed_to_end(
+    tissue: &mut Tissue,
+    model: &mut Model,
+    how: &Integrator,
+    prismatic: bool,
+) -> anyhow::Result<(FixedRelaxation, FixedTermination)> {
     let mut out = FixedRelaxation::default();
-    let (ftol, max_steps, allow_unconverged) = match *how {
+    let (ftol, max_steps) = match *how {
         Integrator::Euler { dt, time } => {
             // At fixed topology a closing edge makes the energy non-monotone at its cusp (Euler
             // chatters there with rises of order F²Δt: measured after a 2D T1 resolution whose
@@ -99,15 +154,16 @@ pub fn relax_fixed(
             if prismatic {
                 tissue.make_prismatic();
             }
-            return Ok(FixedRelaxation { max_force: r.max_force, steps: r.steps, dt: Some(dt_used), ..out });
+            let relaxation = FixedRelaxation { max_force: r.max_force, steps: r.steps, dt: Some(dt_used), ..out };
+            return Ok((relaxation, FixedTermination::Converged));
         }
-        Integrator::Fire { ftol, max_steps, allow_unconverged } => (ftol, max_steps, allow_unconverged),
+        Integrator::Fire { ftol, max_steps, .. } => (ftol, max_steps),
     };
     let settings = FireSettings { ftol, max_steps, ..FireSettings::default() };
     let mut ties: Vec<Tie> = Vec::new();
     let mut released: Vec<Tie> = Vec::new();
     let mut rounds = 0;
-    while rounds < 16 {
+    while rounds < MAX_ROUNDS {
         // Watch for edges closing during the run, so that they are held when they get short
         // rather than after a whole stalled run (see `ClosingWatch`).
         let mut watch = ClosingWatch::default();
@@ -131,7 +187,7 @@ pub fn relax_fixed(
                 let opening: Vec<Tie> = pulled.iter().map(|p| p.0).filter(|t| !released.contains(t)).collect();
                 if opening.is_empty() {
                     let opening = pulled.iter().map(|p| p.1).fold(0.0, f64::max);
-                    return Ok(FixedRelaxation { opening, ..held(out, &ties) });
+                    return Ok((FixedRelaxation { opening, ..held(out, &ties) }, FixedTermination::Converged));
                 }
                 ties.retain(|t| !opening.contains(t));
                 released.extend(opening);
@@ -147,19 +203,14 @@ pub fn relax_fixed(
                 rounds += 1;
                 out.steps += report.steps;
                 if close_short_edges(tissue, &mut ties, prismatic, None) == 0 {
-                    if allow_unconverged {
-                        return Ok(FixedRelaxation { max_force: report.max_force, ..held(out, &ties) });
-                    }
-                    return Err(run.not_converged(ftol).into());
+                    let end = FixedTermination::NotConverged { steps: report.steps, max_force: report.max_force, ftol };
+                    return Ok((FixedRelaxation { max_force: report.max_force, ..held(out, &ties) }, end));
                 }
             }
         }
     }
-    if allow_unconverged {
-        let max_force = model.evaluation(tissue).max_force();
-        return Ok(FixedRelaxation { max_force, ..held(out, &ties) });
-    }
-    anyhow::bail!("fixed-topology relaxation: edges kept closing and opening after 16 rounds")
+    let max_force = model.evaluation(tissue).max_force();
+    Ok((FixedRelaxation { max_force, ..held(out, &ties) }, FixedTermination::Cycling))
 }
 
 /// Steps between two looks of [`ClosingWatch`].

@@ -4,6 +4,7 @@ use super::*;
 use crate::dynamics::{
     euler, with_halvings, EulerSettings, NoHook, Observer, Prismatic, StabilityGuard, StepHook, TissueDynamics,
 };
+use crate::protocols::mechanics::{relax_fixed_to_end, FixedRelaxation};
 
 impl Scene {
     /// Runs the scene from a given initial tissue (see [`crate::cache::RunCache`] for the cached,
@@ -73,24 +74,21 @@ impl Scene {
                 Integrator::Fire { .. } => {
                     observer.stage_started(k, 0);
                     // Fixed-topology minimisation that handles closing edges (see relax_fixed).
-                    let r = match crate::protocols::mechanics::relax_fixed(
-                        &mut tissue,
-                        &mut model,
-                        &st.integrator,
-                        prism,
-                    ) {
-                        Ok(r) => r,
-                        // A relaxation that ended unconverged is this stage's result; a failure
-                        // (a non-finite energy or force) stays an error.
-                        Err(e) if st.allow_unconverged && !is_dynamics_failure(&e) => {
+                    let (r, end) = relax_fixed_to_end(&mut tissue, &mut model, &st.integrator, prism)?;
+                    let r = match end.error() {
+                        None => r,
+                        Some(_) if st.integrator.allows_unconverged() => r,
+                        // A stage that accepts an unconverged end reports the state reached:
+                        // its whole force and the step budget spent.
+                        Some(_) if st.allow_unconverged => {
                             let max_force = model.evaluation(&tissue).max_force();
                             let steps = match st.integrator {
                                 Integrator::Fire { max_steps, .. } => max_steps,
                                 Integrator::Euler { .. } => 0,
                             };
-                            crate::protocols::mechanics::FixedRelaxation { max_force, steps, ..Default::default() }
+                            FixedRelaxation { max_force, steps, ..Default::default() }
                         }
-                        Err(e) => return Err(e),
+                        Some(e) => return Err(e),
                     };
                     let eval = model.evaluation(&tissue);
                     let events = (r.collapsed + r.tied) as u64;
@@ -137,13 +135,4 @@ impl Scene {
             measurement,
         })
     }
-}
-
-/// Whether an error is a failure of the dynamics (non-finite values, an unstable step), as
-/// opposed to a relaxation that ended without reaching its tolerance.
-fn is_dynamics_failure(e: &anyhow::Error) -> bool {
-    e.chain().any(|c| {
-        c.downcast_ref::<crate::error::DynamicsError>()
-            .is_some_and(|d| !matches!(d, crate::error::DynamicsError::NotConverged { .. }))
-    })
 }

@@ -124,3 +124,33 @@ fn fire_holds_closing_edges_while_it_runs() {
         );
     }
 }
+
+/// A fixed-topology relaxation that ends short of its tolerance says so as a termination, not
+/// an error: `relax_fixed_to_end` reports `NotConverged` with the last round's steps and force;
+/// `relax_fixed` turns that into the `NotConverged` error (the CLI's exit status 3) unless the
+/// integrator allows an unconverged end, when it returns the same state and report.
+#[test]
+fn an_unconverged_fixed_relaxation_is_a_termination_and_an_error_only_when_not_allowed() {
+    use monolayer::error::DynamicsError;
+    use monolayer::protocols::mechanics::{relax_fixed, relax_fixed_to_end, FixedTermination};
+    let start = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0: 1.5, jitter: 0.05, seed: 4 }).unwrap();
+    let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.6 }, 1.5);
+    let strict = Integrator::Fire { ftol: 1e-9, max_steps: 20, allow_unconverged: false };
+    let lenient = Integrator::Fire { ftol: 1e-9, max_steps: 20, allow_unconverged: true };
+    let mut t = start.clone();
+    let (r, end) = relax_fixed_to_end(&mut t, &mut model, &strict, false).unwrap();
+    let FixedTermination::NotConverged { steps, max_force, ftol } = end else { panic!("{end:?}") };
+    assert!(steps <= 20 && max_force > 1e-9 && ftol == 1e-9 && r.max_force == max_force, "{end:?} {r:?}");
+    let e = relax_fixed(&mut start.clone(), &mut model, &strict, false).unwrap_err();
+    assert!(
+        matches!(e.downcast_ref::<DynamicsError>(), Some(DynamicsError::NotConverged { .. })),
+        "{e:#}"
+    );
+    let mut u = start.clone();
+    assert_eq!(relax_fixed(&mut u, &mut model, &lenient, false).unwrap(), r);
+    assert_eq!(u.columns(), t.columns(), "the same state either way");
+    let mut c = start;
+    let converged = Integrator::Fire { ftol: 1e-6, max_steps: 100_000, allow_unconverged: false };
+    let (r, end) = relax_fixed_to_end(&mut c, &mut model, &converged, false).unwrap();
+    assert!(end == FixedTermination::Converged && end.error().is_none() && r.max_force <= 1e-6, "{end:?}");
+}
