@@ -97,17 +97,18 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         ));
     }
     let mut stability = String::from(
-        "scene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge\n",
+        "scene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge,lanczos_steps\n",
     );
     for (name, l) in &limits {
         stability.push_str(&format!(
-            "{name},{},{},{},{},{},{}\n",
+            "{name},{},{},{},{},{},{},{}\n",
             l.measured,
             l.unstable,
             l.lambda_max,
             2.0 / l.lambda_max,
             l.lambda_max_smooth.map_or(String::new(), |x| x.to_string()),
-            l.shortest_edge
+            l.shortest_edge,
+            l.lanczos_steps
         ));
     }
 

@@ -27,7 +27,7 @@
 
 use super::sweep::ShapeSweep;
 use super::{study_seeds, Preset, RunSet};
-use crate::analysis::stability::{lambda_max, stability_limit, StabilityLimit};
+use crate::analysis::stability::{lambda_max, stability_limit, LanczosSettings, StabilityLimit};
 use crate::analysis::statistics::paired_errors;
 use crate::scene::{Integrator, RunResult, Scene, Stage};
 use anyhow::{Context, Result};
@@ -404,7 +404,8 @@ pub fn stability_limits(inputs: &RunSet) -> Result<Vec<(&'static str, StabilityL
         let mut limit = stability_limit(&tissue, &mut model)?;
         if scene.model.small_angle.is_some() {
             let smooth = crate::scene::ModelSpec { small_angle: None, ..scene.model.clone() };
-            limit.lambda_max_smooth = Some(lambda_max(&tissue, &mut smooth.build(tissue.h0())?, 200, 1));
+            limit.lambda_max_smooth =
+                Some(lambda_max(&tissue, &mut smooth.build(tissue.h0())?, &LanczosSettings::default())?.value);
         }
         out.push((name, limit));
     }

@@ -126,3 +126,41 @@ fn tiny_tissues_postpone_resolutions_the_box_cannot_hold() {
     assert!(state.spare_columns.is_empty());
     state.into_tissue().expect("a valid tissue");
 }
+
+/// The Lanczos λ_max of the stability analysis is the largest eigenvalue of the whole Hessian:
+/// on a relaxed 4 × 4 tissue (128 coordinates) the dense finite-difference Hessian, symmetrised
+/// and diagonalised by nalgebra, has the same largest eigenvalue to 10⁻⁶; the iteration
+/// resolves it in fewer products than coordinates; and a budget too small for the tolerance is
+/// an error that names the setting.
+#[test]
+fn the_lanczos_lambda_max_is_the_largest_eigenvalue_of_the_dense_hessian() {
+    use monolayer::analysis::stability::{lambda_max, LanczosSettings};
+    let mut t = jittered(4, 4, 1.5, 0.05, 2);
+    let mut m = model(3.8);
+    fire(&mut t, &mut m, &FireSettings::with_ftol(1e-9), &mut Silent).unwrap();
+    let n = 4 * t.n_columns();
+    let eps = 1e-6;
+    let mut dense = nalgebra::DMatrix::zeros(n, n);
+    for i in 0..n {
+        let mut grad_at = |sign: f64| {
+            let mut s = t.clone();
+            s.columns_mut()[i / 4][i % 4] += sign * eps;
+            m.evaluation(&s).gradient.concat()
+        };
+        let (gp, gm) = (grad_at(1.0), grad_at(-1.0));
+        for j in 0..n {
+            dense[(j, i)] = (gp[j] - gm[j]) / (2.0 * eps);
+        }
+    }
+    let asymmetry = (&dense - dense.transpose()).abs().max() / dense.abs().max();
+    assert!(asymmetry < 1e-6, "the finite-difference Hessian is not symmetric: {asymmetry:e}");
+    let exact = nalgebra::SymmetricEigen::new((&dense + dense.transpose()) / 2.0).eigenvalues.max();
+    let settings = LanczosSettings::default();
+    let l = lambda_max(&t, &mut m, &settings).unwrap();
+    assert!((l.value - exact).abs() <= 1e-6 * exact, "Lanczos {} vs dense {exact}", l.value);
+    assert!(l.residual <= settings.tolerance * l.value && l.iterations < n, "{l:?} ({n} coordinates)");
+    let short = LanczosSettings { max_iterations: 3, ..settings };
+    let e = lambda_max(&t, &mut m, &short).unwrap_err();
+    assert_eq!(e.iterations, 3);
+    assert!(e.to_string().contains("LanczosSettings.max_iterations"), "{e}");
+}
