@@ -79,8 +79,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             p.protocol.label(),
             p.against_study_reference,
             p.wall_seconds,
-            p.halved,
-            p.fire_residual.map_or(String::new(), |f| f.to_string())
+            p.diagnostics.halved,
+            p.diagnostics.fire_residual.map_or(String::new(), |f| f.to_string())
         ));
         for k in 0..N_OBSERVABLES {
             csv.push_str(&format!(",{},{}", p.error[k], p.noise[k]));

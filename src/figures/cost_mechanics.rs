@@ -36,7 +36,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
     csv.push('\n');
     for p in &points {
-        write!(csv, "{},{},{},{}", p.knob, relax_label(&p.relax), p.wall_seconds, p.residual)?;
+        write!(csv, "{},{},{},{}", p.knob, relax_label(&p.protocol.relax), p.wall_seconds, p.diagnostics.0)?;
         for k in 0..4 {
             write!(csv, ",{},{}", p.error[k], p.noise[k])?;
         }
@@ -47,7 +47,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         "reference,{},{},{},,,,,,,,",
         relax_label(&reference(preset).relax),
         refm.wall_seconds,
-        refm.residual
+        refm.diagnostics.0
     )?;
     let mut references = String::from("scene,seed");
     for (name, _) in OBSERVABLES {
@@ -71,7 +71,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let r = reference(preset);
     let mut shown: Vec<(String, Integrator, RGBColor)> = vec![("reference".into(), r.relax, BLACK)];
     let wanted = [euler(1e-3, 50.0), euler(1e-3, 1000.0), fire(1e-4)];
-    let all: Vec<Integrator> = knobs(preset).into_iter().flat_map(|k| k.relaxations).collect();
+    let all: Vec<Integrator> = knobs(preset).into_iter().flat_map(|k| k.points.into_iter().map(|p| p.relax)).collect();
     for (i, w) in wanted.iter().enumerate() {
         if all.contains(w) {
             shown.push((relax_label(w), *w, KNOB_COLORS[i % KNOB_COLORS.len()]));

@@ -25,10 +25,10 @@
 //! The tissue-size knob compares sizes at the `quick` protocol against 32 × 32 at the same
 //! protocol (a 144-cell reference cannot measure finite-size error).
 
+use super::cost_study::{self, CostStudy};
 use super::sweep::ShapeSweep;
 use super::{study_seeds, Preset, RunSet};
 use crate::analysis::stability::{lambda_max, stability_limit, LanczosSettings, StabilityLimit};
-use crate::analysis::statistics::paired_errors;
 use crate::scene::{Integrator, RunResult, Scene, Stage};
 use anyhow::{Context, Result};
 
@@ -115,15 +115,7 @@ pub fn study_scenes(preset: Preset) -> Vec<(&'static str, ShapeSweep, f64)> {
 }
 
 /// One knob of the study: its protocols and the protocol its errors are measured against.
-#[derive(Clone, Debug)]
-pub struct Knob {
-    /// Name (legend, CSV).
-    pub name: &'static str,
-    /// The protocols, from cheap to expensive.
-    pub points: Vec<Protocol>,
-    /// The reference.
-    pub reference: Protocol,
-}
+pub type Knob = cost_study::Knob<Protocol>;
 
 /// The knobs at a study preset (see the module table).
 pub fn knobs(preset: Preset) -> Vec<Knob> {
@@ -216,24 +208,6 @@ pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, Protocol)> {
     }
 }
 
-/// Every distinct protocol the study runs, in a stable order.
-pub fn protocols(preset: Preset) -> Vec<Protocol> {
-    let mut out: Vec<Protocol> = Vec::new();
-    let mut add = |p: Protocol| {
-        if !out.contains(&p) {
-            out.push(p);
-        }
-    };
-    for k in knobs(preset) {
-        add(k.reference);
-        k.points.into_iter().for_each(&mut add);
-    }
-    for (_, p) in preset_protocols(preset) {
-        add(p);
-    }
-    out
-}
-
 /// The scenes of one protocol: study scene × seed, scene-major.
 pub fn protocol_scenes(preset: Preset, p: &Protocol) -> Vec<Scene> {
     let mut out = Vec::new();
@@ -247,7 +221,7 @@ pub fn protocol_scenes(preset: Preset, p: &Protocol) -> Vec<Scene> {
 
 /// Every scene of the study at a study preset.
 pub fn scenes(preset: Preset) -> Vec<Scene> {
-    protocols(preset).iter().flat_map(|p| protocol_scenes(preset, p)).collect()
+    cost_study::scenes::<ShapeCostStudy, N_OBSERVABLES>(preset)
 }
 
 /// Number of observables of the study.
@@ -273,55 +247,52 @@ fn observe(r: &RunResult) -> Result<[f64; N_OBSERVABLES]> {
     Ok([r.shape.qa.mean, r.shape.qb.mean, r.shape.rho, r.energy / n, apical.slope, basal.slope])
 }
 
-/// A protocol's measured ensemble: per study scene, mean and standard error of each observable,
-/// and its cost.
-#[derive(Clone, Debug)]
-pub struct Measured {
-    /// The protocol.
-    pub protocol: Protocol,
-    /// `[scene][observable][seed]`: the observable of each run.
-    pub values: Vec<[Vec<f64>; N_OBSERVABLES]>,
-    /// Mean wall time per scene: runs plus the disorder tissues they need, divided by the runs.
-    pub wall_seconds: f64,
+/// How a protocol's runs went.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunDiagnostics {
     /// Runs that fell back to a smaller Δt (restarts after the stability guard tripped).
     pub halved: usize,
     /// Largest final force of the FIRE stages (`None` without FIRE).
     pub fire_residual: Option<f64>,
 }
 
-/// One point of the study: a protocol's error per observable against a reference.
-#[derive(Clone, Debug)]
-pub struct Point {
-    /// Knob name, or the preset's name.
-    pub knob: String,
-    /// Whether the error is against the study's reference (the paper protocol at the study's
-    /// size): only such points form the Pareto front (the size knob has its own reference).
-    pub against_study_reference: bool,
-    /// The protocol.
-    pub protocol: Protocol,
-    /// Wall seconds per scene.
-    pub wall_seconds: f64,
-    /// Per observable: RMS over scenes of the ensemble-mean difference from the reference. Scenes
-    /// where the observable is undefined (a Lewis slope without non-hexagonal cells) are left out;
-    /// NaN if it is undefined everywhere.
-    pub error: [f64; N_OBSERVABLES],
-    /// Per observable: the noise of that difference (RMS over scenes of the standard error of the
-    /// seed-paired differences). An error below twice its noise is not resolved.
-    pub noise: [f64; N_OBSERVABLES],
-    /// See [`Measured::halved`].
-    pub halved: usize,
-    /// See [`Measured::fire_residual`].
-    pub fire_residual: Option<f64>,
-}
+/// A protocol's measured ensemble: per study scene, each observable per seed; its mean wall time
+/// per scene (runs plus the disorder tissues they need, divided by the runs).
+pub type Measured = cost_study::Measured<Protocol, RunDiagnostics, N_OBSERVABLES>;
 
-impl Point {
-    /// Whether the error of observable `k` is within twice its noise.
-    pub fn noise_limited(&self, k: usize) -> bool {
-        self.error[k] <= 2.0 * self.noise[k]
+/// One point of the study: a protocol's error per observable against a reference.
+pub type Point = cost_study::Point<Protocol, RunDiagnostics, N_OBSERVABLES>;
+
+/// The shape half of the cost study as a [`CostStudy`]: every knob's protocols on all study seeds.
+pub struct ShapeCostStudy;
+
+impl CostStudy<N_OBSERVABLES> for ShapeCostStudy {
+    type Protocol = Protocol;
+    type Diagnostics = RunDiagnostics;
+
+    fn knobs(preset: Preset) -> Vec<Knob> {
+        knobs(preset)
+    }
+
+    fn knob_seeds(preset: Preset) -> Vec<u64> {
+        study_seeds(preset)
+    }
+
+    fn presets(preset: Preset) -> Vec<(&'static str, Protocol)> {
+        preset_protocols(preset)
+    }
+
+    fn protocol_scenes(preset: Preset, p: &Protocol, seeds: &[u64]) -> Vec<Scene> {
+        debug_assert_eq!(seeds, study_seeds(preset), "the shape study measures every protocol on all seeds");
+        protocol_scenes(preset, p)
+    }
+
+    fn measure(inputs: &RunSet, p: &Protocol, _seeds: &[u64]) -> Result<Measured> {
+        measure(inputs, p)
     }
 }
 
-/// A protocol's ensemble measured on the study's runs.
+/// A protocol's ensemble measured on the study's runs (all study seeds).
 pub fn measure(inputs: &RunSet, p: &Protocol) -> Result<Measured> {
     let preset = inputs.preset;
     let scenes = protocol_scenes(preset, p);
@@ -348,48 +319,18 @@ pub fn measure(inputs: &RunSet, p: &Protocol) -> Result<Measured> {
         results.iter().filter(|r| r.stages.first().and_then(|st| st.dt).is_some_and(|dt| dt < p.dt * 0.99)).count();
     let fire_residual =
         p.fire.map(|_| results.iter().filter_map(|r| r.stages.last()).map(|st| st.max_force).fold(0.0, f64::max));
-    Ok(Measured { protocol: *p, values, wall_seconds: wall / scenes.len() as f64, halved, fire_residual })
-}
-
-fn point(knob: &str, m: &Measured, reference: &Measured, study: &Protocol) -> Point {
-    // Differences are paired by seed (the same seed gives the same initial tissue wherever the
-    // protocols share its generation), so the noise is the standard error of the paired
-    // differences: what is left of the chaos of T1 sequences once the start is common.
-    let (error, noise) = paired_errors(&m.values, &reference.values);
-    Point {
-        knob: knob.into(),
-        against_study_reference: reference.protocol == *study,
-        protocol: m.protocol,
-        wall_seconds: m.wall_seconds,
-        error,
-        noise,
-        halved: m.halved,
-        fire_residual: m.fire_residual,
-    }
+    Ok(Measured {
+        protocol: *p,
+        values,
+        wall_seconds: wall / scenes.len() as f64,
+        diagnostics: RunDiagnostics { halved, fire_residual },
+    })
 }
 
 /// Every point of the study at a preset: knob points against their references, then the presets
 /// against the study's reference (the first knob's).
 pub fn points(inputs: &RunSet) -> Result<Vec<Point>> {
-    let preset = inputs.preset;
-    let mut measured: Vec<Measured> = Vec::new();
-    for p in protocols(preset) {
-        measured.push(measure(inputs, &p)?);
-    }
-    let get = |p: &Protocol| measured.iter().find(|m| m.protocol == *p).expect("every protocol measured");
-    let mut out = Vec::new();
-    let knobs = knobs(preset);
-    let Some(study) = knobs.first().map(|k| k.reference) else { return Ok(out) };
-    for k in &knobs {
-        let r = get(&k.reference);
-        for p in &k.points {
-            out.push(point(k.name, get(p), r, &study));
-        }
-    }
-    for (name, p) in preset_protocols(preset) {
-        out.push(point(name, get(&p), get(&study), &study));
-    }
-    Ok(out)
+    cost_study::points::<ShapeCostStudy, N_OBSERVABLES>(inputs)
 }
 
 /// The stability limit on each study scene's reference end state (seed 1).

@@ -35,9 +35,9 @@
 //! | `smoke` | t_d = 10, T1 stage t = 5, FIRE 10⁻¹⁰, 5 strains, 2 junctions, q_a0 = 3.95 | Euler t = 1 … 20; FIRE 10⁻² … 10⁻⁸ | 1 |
 //! | `paper` | as `quick` | as `quick` | 3 |
 
+use super::cost_study::{self, CostStudy};
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
 use super::{study_seeds, Preset, RunSet};
-use crate::analysis::statistics::paired_errors;
 use crate::protocols::mechanics::ShearResult;
 use crate::scene::{Integrator, RunResult, Scene};
 use crate::terms::Component;
@@ -99,35 +99,31 @@ pub fn reference(preset: Preset) -> MechanicsProtocol {
     }
 }
 
-/// One knob: its relaxations, from cheap to expensive, applied to the reference (seed 1).
-#[derive(Clone, Debug)]
-pub struct Knob {
-    /// Name (legend, CSV).
-    pub name: &'static str,
-    /// The fixed-topology relaxations of the shear and barrier protocols.
-    pub relaxations: Vec<Integrator>,
+/// One knob: the reference (seed 1) with its fixed-topology relaxation replaced, from cheap to
+/// expensive.
+pub type Knob = cost_study::Knob<MechanicsProtocol>;
+
+/// A knob from its relaxations: each applied to the reference.
+fn knob(preset: Preset, name: &'static str, relaxations: &[Integrator]) -> Knob {
+    let r = reference(preset);
+    Knob { name, points: relaxations.iter().map(|&i| with_relax(&r, i)).collect(), reference: r }
 }
 
 /// The knobs of a study preset.
 pub fn knobs(preset: Preset) -> Vec<Knob> {
     match preset {
         Preset::Smoke => vec![
-            Knob {
-                name: "Euler relaxation time",
-                relaxations: [1.0, 2.0, 5.0, 10.0, 20.0].map(|t| euler(1e-3, t)).to_vec(),
-            },
-            Knob { name: "FIRE tolerance", relaxations: [1e-2, 1e-4, 1e-6, 1e-8].map(fire).to_vec() },
+            knob(preset, "Euler relaxation time", &[1.0, 2.0, 5.0, 10.0, 20.0].map(|t| euler(1e-3, t))),
+            knob(preset, "FIRE tolerance", &[1e-2, 1e-4, 1e-6, 1e-8].map(fire)),
         ],
         Preset::Quick | Preset::Converged | Preset::Paper => vec![
-            Knob {
-                name: "Euler relaxation time",
-                relaxations: [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0].map(|t| euler(1e-3, t)).to_vec(),
-            },
-            Knob {
-                name: "Euler Δt (t = 20)",
-                relaxations: [4e-3, 2e-3, 5e-4, 1e-4].map(|dt| euler(dt, 20.0)).to_vec(),
-            },
-            Knob { name: "FIRE tolerance", relaxations: [1e-2, 1e-4, 1e-6, 1e-8].map(fire).to_vec() },
+            knob(
+                preset,
+                "Euler relaxation time",
+                &[10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0].map(|t| euler(1e-3, t)),
+            ),
+            knob(preset, "Euler Δt (t = 20)", &[4e-3, 2e-3, 5e-4, 1e-4].map(|dt| euler(dt, 20.0))),
+            knob(preset, "FIRE tolerance", &[1e-2, 1e-4, 1e-6, 1e-8].map(fire)),
         ],
     }
 }
@@ -168,25 +164,9 @@ pub fn protocol_scenes(preset: Preset, p: &MechanicsProtocol, seeds: &[u64]) -> 
     out
 }
 
-/// Every protocol of the study with the seeds it runs at, in a stable order: the reference, the
-/// knob points, the presets.
-pub fn protocols(preset: Preset) -> Vec<(MechanicsProtocol, Vec<u64>)> {
-    let r = reference(preset);
-    let mut out = vec![(r.clone(), study_seeds(preset))];
-    for k in knobs(preset) {
-        for &i in &k.relaxations {
-            out.push((with_relax(&r, i), vec![1]));
-        }
-    }
-    for (_, p) in preset_protocols(preset) {
-        out.push((p, study_seeds(preset)));
-    }
-    out
-}
-
 /// Every scene of the study at a study preset.
 pub fn scenes(preset: Preset) -> Vec<Scene> {
-    protocols(preset).iter().flat_map(|(p, s)| protocol_scenes(preset, p, s)).collect()
+    cost_study::scenes::<MechanicsCostStudy, 4>(preset)
 }
 
 /// The observables: name, label.
@@ -206,19 +186,50 @@ fn observe(shear: &RunResult, barrier: &RunResult) -> Result<[f64; 4]> {
     Ok([sh.fit.g / u, sh.term_fits[p].g / u, sh.term_fits[v].g / u, dw / u])
 }
 
-/// A protocol's measured values: `[scene][observable][seed]`, its cost per scene and the largest
-/// force left by its relaxations.
-#[derive(Clone, Debug)]
-pub struct Measured {
-    /// `[scene][observable][seed]`.
-    pub values: Vec<[Vec<f64>; 4]>,
-    /// Mean wall seconds per scene (disorder, preparation, shear, barrier).
-    pub wall_seconds: f64,
-    /// Largest max |F| left by any fixed-topology relaxation of the shear and barrier runs.
-    pub residual: f64,
+/// A protocol's measured values: `[scene][observable][seed]`, its cost per scene (disorder,
+/// preparation, shear, barrier) and the largest force left by its relaxations.
+pub type Measured = cost_study::Measured<MechanicsProtocol, ResidualForce, 4>;
+
+/// One point of the study: a protocol's error per observable against the reference (no seed
+/// noise for knob points, which share the reference's tissue).
+pub type Point = cost_study::Point<MechanicsProtocol, ResidualForce, 4>;
+
+/// The largest max |F| left by any fixed-topology relaxation of a protocol's shear and barrier
+/// runs (the reference state's, every strained state's, every barrier's 4-fold and after states).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResidualForce(pub f64);
+
+/// The mechanics half of the cost study as a [`CostStudy`]: knobs on seed 1, presets on all
+/// study seeds.
+pub struct MechanicsCostStudy;
+
+impl CostStudy<4> for MechanicsCostStudy {
+    type Protocol = MechanicsProtocol;
+    type Diagnostics = ResidualForce;
+
+    fn knobs(preset: Preset) -> Vec<Knob> {
+        knobs(preset)
+    }
+
+    fn knob_seeds(_: Preset) -> Vec<u64> {
+        vec![1]
+    }
+
+    fn presets(preset: Preset) -> Vec<(&'static str, MechanicsProtocol)> {
+        preset_protocols(preset)
+    }
+
+    fn protocol_scenes(preset: Preset, p: &MechanicsProtocol, seeds: &[u64]) -> Vec<Scene> {
+        protocol_scenes(preset, p, seeds)
+    }
+
+    fn measure(inputs: &RunSet, p: &MechanicsProtocol, seeds: &[u64]) -> Result<Measured> {
+        measure(inputs, p, seeds)
+    }
 }
 
-fn measure(inputs: &RunSet, p: &MechanicsProtocol, seeds: &[u64]) -> Result<Measured> {
+/// A protocol's ensemble over `seeds`, from the study's runs.
+pub fn measure(inputs: &RunSet, p: &MechanicsProtocol, seeds: &[u64]) -> Result<Measured> {
     let preset = inputs.preset;
     let scenes = protocol_scenes(preset, p, seeds);
     let mut values: Vec<[Vec<f64>; 4]> = Vec::new();
@@ -252,31 +263,12 @@ fn measure(inputs: &RunSet, p: &MechanicsProtocol, seeds: &[u64]) -> Result<Meas
         wall += inputs.cache.cost_seconds(&pair[0]).context("a study run without a recorded wall time")?;
         wall += inputs.cache.wall_seconds(&pair[1]).context("a study run without a recorded wall time")?;
     }
-    Ok(Measured { values, wall_seconds: wall / (scenes.len() / 2) as f64, residual })
-}
-
-/// One point of the study: a protocol's error per observable against the reference.
-#[derive(Clone, Debug)]
-pub struct Point {
-    /// Knob name, or the preset's name.
-    pub knob: String,
-    /// The protocol's fixed-topology relaxation.
-    pub relax: Integrator,
-    /// Wall seconds per scene.
-    pub wall_seconds: f64,
-    /// Per observable: RMS over scenes of the mean over seeds of the difference from the
-    /// reference.
-    pub error: [f64; 4],
-    /// Per observable: RMS over scenes of the standard error of the seed-paired differences
-    /// (zero for knob points, which share the reference's tissue).
-    pub noise: [f64; 4],
-    /// See [`Measured::residual`].
-    pub residual: f64,
-}
-
-fn point(knob: &str, relax: Integrator, m: &Measured, reference: &Measured) -> Point {
-    let (error, noise) = paired_errors(&m.values, &reference.values);
-    Point { knob: knob.into(), relax, wall_seconds: m.wall_seconds, error, noise, residual: m.residual }
+    Ok(Measured {
+        protocol: p.clone(),
+        values,
+        wall_seconds: wall / (scenes.len() / 2) as f64,
+        diagnostics: ResidualForce(residual),
+    })
 }
 
 /// A label of a relaxation for legends and the CSV.
@@ -288,20 +280,8 @@ pub fn relax_label(i: &Integrator) -> String {
 }
 
 /// Every point of the study: knob points against the reference's seed 1, presets against the
-/// reference over all seeds. Also returns the reference's measurement.
+/// reference over all seeds. Also returns the reference's measurement over all seeds.
 pub fn points(inputs: &RunSet) -> Result<(Vec<Point>, Measured)> {
-    let preset = inputs.preset;
-    let r = reference(preset);
-    let reference_all = measure(inputs, &r, &study_seeds(preset))?;
-    let reference_one = measure(inputs, &r, &[1])?;
-    let mut out = Vec::new();
-    for k in knobs(preset) {
-        for &i in &k.relaxations {
-            out.push(point(k.name, i, &measure(inputs, &with_relax(&r, i), &[1])?, &reference_one));
-        }
-    }
-    for (name, p) in preset_protocols(preset) {
-        out.push(point(name, p.relax, &measure(inputs, &p, &study_seeds(preset))?, &reference_all));
-    }
-    Ok((out, reference_all))
+    let reference_all = measure(inputs, &reference(inputs.preset), &study_seeds(inputs.preset))?;
+    Ok((cost_study::points::<MechanicsCostStudy, 4>(inputs)?, reference_all))
 }

@@ -5,6 +5,7 @@
 
 pub mod cost;
 pub mod cost_mechanics;
+pub mod cost_study;
 pub mod mech;
 pub mod sweep;
 

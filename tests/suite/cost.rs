@@ -65,7 +65,7 @@ fn smoke_study_trends_are_monotone_and_the_stability_limit_matches_the_hessian()
     let fire = by_knob(&pts, names[2]);
     assert_falls(&fire, &with_lewis, "FIRE tolerance");
     for p in &fire {
-        assert!(p.fire_residual.unwrap() <= p.protocol.fire.unwrap(), "{p:?}");
+        assert!(p.diagnostics.fire_residual.unwrap() <= p.protocol.fire.unwrap(), "{p:?}");
     }
     for p in &pts {
         assert_eq!(p.error[2], 0.0, "ρ changed at fixed topology: {p:?}");
@@ -111,7 +111,7 @@ fn smoke_mechanics_study_errors_fall_with_relaxation_time_and_fire_tolerance() {
     let (pts, reference) = cm::points(&inputs).unwrap();
     let g = reference.values[0][0][0];
     assert!(g > 100.0, "G/w0 at 3.95 is of order 300 (Fig. 3b): {g}");
-    assert!(reference.residual <= 1e-10, "the reference is converged: {}", reference.residual);
+    assert!(reference.diagnostics.0 <= 1e-10, "the reference is converged: {}", reference.diagnostics.0);
     // G (observable 0) and the mean barrier (3) along the FIRE tolerance; the mean barrier along
     // the Euler relaxation time. Euler's G is not monotone in t: Euler chatters where an edge
     // closes (its residual max|F| rises from 0.20 at t = 10 to 0.42 at t = 20), which puts a
@@ -132,11 +132,11 @@ fn smoke_mechanics_study_errors_fall_with_relaxation_time_and_fire_tolerance() {
         }
     }
     for p in pts.iter().filter(|p| p.knob == "FIRE tolerance") {
-        let Integrator::Fire { ftol, .. } = p.relax else { panic!("{p:?}") };
-        assert!(p.residual <= ftol, "FIRE converged to its tolerance: {p:?}");
+        let Integrator::Fire { ftol, .. } = p.protocol.relax else { panic!("{p:?}") };
+        assert!(p.diagnostics.0 <= ftol, "FIRE converged to its tolerance: {p:?}");
     }
     for p in &pts {
-        assert!(p.wall_seconds > 0.0 && p.residual.is_finite(), "{p:?}");
+        assert!(p.wall_seconds > 0.0 && p.diagnostics.0.is_finite(), "{p:?}");
         assert!(p.error.iter().all(|x| x.is_finite()), "{p:?}");
         assert!(p.noise.iter().all(|x| *x == 0.0), "one seed, one tissue: no noise: {p:?}");
     }

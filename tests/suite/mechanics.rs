@@ -142,10 +142,7 @@ fn an_unconverged_fixed_relaxation_is_a_termination_and_an_error_only_when_not_a
     let FixedTermination::NotConverged { steps, max_force, ftol } = end else { panic!("{end:?}") };
     assert!(steps <= 20 && max_force > 1e-9 && ftol == 1e-9 && r.max_force == max_force, "{end:?} {r:?}");
     let e = relax_fixed(&mut start.clone(), &mut model, &strict, false).unwrap_err();
-    assert!(
-        matches!(e.downcast_ref::<DynamicsError>(), Some(DynamicsError::NotConverged { .. })),
-        "{e:#}"
-    );
+    assert!(matches!(e.downcast_ref::<DynamicsError>(), Some(DynamicsError::NotConverged { .. })), "{e:#}");
     let mut u = start.clone();
     assert_eq!(relax_fixed(&mut u, &mut model, &lenient, false).unwrap(), r);
     assert_eq!(u.columns(), t.columns(), "the same state either way");
