@@ -176,3 +176,77 @@ pub fn points<S: CostStudy<N>, const N: usize>(inputs: &RunSet) -> Result<Vec<Po
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cache::RunCache;
+
+    /// A study whose protocols are numbers: protocol p observes `p + seed` on one scene, so
+    /// every error is known in closed form.
+    struct Toy;
+
+    impl CostStudy<1> for Toy {
+        type Protocol = u32;
+        type Diagnostics = usize;
+        fn knobs(_: Preset) -> Vec<Knob<u32>> {
+            vec![
+                Knob { name: "a", points: vec![1, 2], reference: 0 },
+                // Shares the study's reference and a protocol of knob a: each is measured once.
+                Knob { name: "b", points: vec![2, 3], reference: 10 },
+            ]
+        }
+        fn knob_seeds(_: Preset) -> Vec<u64> {
+            vec![1]
+        }
+        fn presets(_: Preset) -> Vec<(&'static str, u32)> {
+            vec![("fast", 5)]
+        }
+        fn protocol_scenes(_: Preset, _: &u32, _: &[u64]) -> Vec<Scene> {
+            Vec::new()
+        }
+        fn measure(_: &RunSet, p: &u32, seeds: &[u64]) -> Result<MeasuredOf<Toy, 1>> {
+            let values = vec![[seeds.iter().map(|&s| f64::from(*p) + s as f64).collect()]];
+            Ok(Measured { protocol: *p, values, wall_seconds: f64::from(*p), diagnostics: seeds.len() })
+        }
+    }
+
+    #[test]
+    fn the_skeleton_measures_each_protocol_once_against_the_right_reference() {
+        let preset = Preset::Quick;
+        let listed = protocols::<Toy, 1>(preset);
+        let all = study_seeds(preset);
+        let one = vec![1];
+        assert_eq!(
+            listed,
+            vec![
+                (0, all.clone()),
+                (0, one.clone()),
+                (1, one.clone()),
+                (2, one.clone()),
+                (10, one.clone()),
+                (3, one),
+                (5, all)
+            ]
+        );
+        let cache = RunCache::new(std::env::temp_dir().join("monolayer-toy-study"));
+        let inputs = RunSet { preset, scenes: &[], results: &[], cache: &cache };
+        let pts = points::<Toy, 1>(&inputs).unwrap();
+        let got: Vec<(&str, u32, bool, f64, usize)> = pts
+            .iter()
+            .map(|p| (p.knob.as_str(), p.protocol, p.against_study_reference, p.error[0], p.diagnostics))
+            .collect();
+        // Knob points on seed 1 against their knob's reference; the preset on all seeds against 0.
+        assert_eq!(
+            got,
+            vec![
+                ("a", 1, true, 1.0, 1),
+                ("a", 2, true, 2.0, 1),
+                ("b", 2, false, 8.0, 1),
+                ("b", 3, false, 7.0, 1),
+                ("fast", 5, true, 5.0, 3)
+            ]
+        );
+        assert!(pts.iter().all(|p| p.noise[0] == 0.0), "differences constant over seeds have no noise");
+    }
+}
