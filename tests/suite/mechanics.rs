@@ -151,3 +151,43 @@ fn an_unconverged_fixed_relaxation_is_a_termination_and_an_error_only_when_not_a
     let (r, end) = relax_fixed_to_end(&mut c, &mut model, &converged, false).unwrap();
     assert!(end == FixedTermination::Converged && end.error().is_none() && r.max_force <= 1e-6, "{end:?}");
 }
+
+/// The harmonic fit solves the normal equations of `[1, x, x²]` (every stored shear result was
+/// computed so); with the design matrices' condition numbers capped, that loses about κ² ε. On
+/// every shear result of the claims' committed evidence (total and per term), an SVD
+/// least-squares solve (nalgebra) gives the same G and ξ0: G to 1e-13 of the scale `max|Δw|/s²`
+/// of its data, ξ0 to 1e-11 of the strain range (measured on the 270 fits: 1.4e-15 and 1.1e-13).
+#[test]
+fn the_fit_agrees_with_an_svd_least_squares_solve_on_every_committed_shear() {
+    use monolayer::cache::RunCache;
+    use monolayer::scene::Measurement;
+    let cache = RunCache::new(concat!(env!("CARGO_MANIFEST_DIR"), "/golden/claims-quick"));
+    let (mut fits, mut worst_g, mut worst_xi0) = (0, 0.0f64, 0.0f64);
+    for entry in std::fs::read_dir(cache.root().join("runs")).unwrap() {
+        let path = entry.unwrap().path();
+        let key = path.file_stem().unwrap().to_str().unwrap();
+        let (_, r) = cache.get_by_key(key).unwrap();
+        let Some(Measurement::PureShear(sh)) = &r.measurement else { continue };
+        let xi: Vec<f64> = sh.points.iter().map(|p| p.xi).collect();
+        let s = xi.iter().map(|x| (x - 1.0).abs()).fold(0.0, f64::max);
+        let design = nalgebra::DMatrix::from_fn(xi.len(), 3, |i, j| ((xi[i] - 1.0) / s).powi(j as i32));
+        let svd = design.svd(true, true);
+        let series = std::iter::once((sh.fit, sh.points.iter().map(|p| p.dw).collect::<Vec<_>>())).chain(
+            sh.term_fits.iter().enumerate().map(|(k, f)| (*f, sh.points.iter().map(|p| p.dw_terms[k]).collect())),
+        );
+        for (fit, dw) in series {
+            let c = svd.solve(&nalgebra::DVector::from_vec(dw.clone()), 0.0).unwrap();
+            let scale = dw.iter().map(|y| y.abs()).fold(0.0, f64::max) / (s * s);
+            if scale == 0.0 {
+                continue;
+            }
+            let g = 2.0 * c[2] / (s * s);
+            worst_g = worst_g.max((g - fit.g).abs() / scale);
+            let xi0 = 1.0 - s * c[1] / (2.0 * c[2]);
+            worst_xi0 = worst_xi0.max((xi0 - fit.xi0).abs() / s);
+            fits += 1;
+        }
+    }
+    assert!(fits > 100, "the evidence holds shear results: {fits}");
+    assert!(worst_g < 1e-13 && worst_xi0 < 1e-11, "G {worst_g:e}, ξ0 {worst_xi0:e}");
+}
