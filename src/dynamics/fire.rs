@@ -383,4 +383,50 @@ mod tests {
         assert!((h[0][0] - 2.0).abs() < 1e-15 && (h[1][0] - 2.0).abs() < 1e-15 && h[0][1].abs() < 1e-15);
         assert_eq!((h[0][2], h[1][2]), (5.0, 7.0), "basal points untouched");
     }
+
+    /// The Gram–Schmidt tie basis is the orthogonal factorisation of the constraint rows: on 60
+    /// seeded ties among 25 columns (cycles, dependent layers and repeats among them) its rows are
+    /// orthonormal to 10⁻¹⁴, as many as the rank nalgebra's SVD finds, and the projector onto
+    /// the held motions equals the one from the SVD's row space to 10⁻¹².
+    #[test]
+    fn the_tie_basis_spans_the_constraint_rows_as_an_svd_does() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let n_cols = 25u32;
+        let ties: Vec<Tie> = (0..60)
+            .map(|_| {
+                let a = rng.random_range(0..n_cols);
+                let b = (a + rng.random_range(1..4)) % n_cols;
+                let layer = [Layer::Apical, Layer::Basal, Layer::Mid][rng.random_range(0..3)];
+                Tie { cols: [a, b], layer }
+            })
+            .collect();
+        let n = 2 * n_cols as usize;
+        let constraints = nalgebra::DMatrix::from_fn(ties.len(), n, |i, v| {
+            let t = &ties[i];
+            t.sides()
+                .iter()
+                .map(|&side| {
+                    f64::from(u8::from(v == 2 * t.cols[1] as usize + side))
+                        - f64::from(u8::from(v == 2 * t.cols[0] as usize + side))
+                })
+                .sum()
+        });
+        let basis = tie_basis(&ties);
+        let b =
+            nalgebra::DMatrix::from_fn(basis.len(), n, |i, v| basis[i].iter().find(|e| e.0 == v).map_or(0.0, |e| e.1));
+        let gram = &b * b.transpose() - nalgebra::DMatrix::identity(basis.len(), basis.len());
+        assert!(gram.abs().max() < 1e-14, "rows not orthonormal: {:e}", gram.abs().max());
+        let svd = constraints.clone().svd(false, true);
+        let top = svd.singular_values.max();
+        let rank = svd.singular_values.iter().filter(|&&x| x > 1e-9 * top).count();
+        assert_eq!(basis.len(), rank, "one basis row per independent tie");
+        let v_t = svd.v_t.unwrap();
+        let rows: Vec<usize> =
+            (0..svd.singular_values.len()).filter(|&k| svd.singular_values[k] > 1e-9 * top).collect();
+        let v = v_t.select_rows(&rows);
+        let gap = (b.transpose() * &b - v.transpose() * &v).abs().max();
+        assert!(gap < 1e-12, "projectors differ by {gap:e}");
+        assert!(rank < ties.len(), "the sample has dependent ties");
+    }
 }
