@@ -169,8 +169,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             };
             xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
         }
-        // Stability: the measured limit against 2/λ_max, one point per study scene. (Without the
-        // angle term λ_max is the same to 1e-9: the CSV has both.)
+        // Stability: the measured limit against 2/λ_max, one point per study scene (the CSV has
+        // λ_max without the angle term too).
         let pts: Vec<(&str, (f64, f64))> = limits
             .iter()
             .filter(|(_, l)| l.lambda_max > 0.0 && l.measured > 0.0)
