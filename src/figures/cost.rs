@@ -193,7 +193,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         let axes = Axes {
             title: "g   Euler stability limit",
-            x_desc: "log₁₀ 2/λ_max (power iteration)",
+            x_desc: "log₁₀ 2/λ_max (Lanczos)",
             y_desc: "log₁₀ largest stable Δt (√2 ladder)",
             x_range: (lo, hi),
             y_range: (lo, hi),

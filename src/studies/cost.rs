@@ -12,7 +12,7 @@
 //! error vs wall time per observable with the Pareto front and the presets; the CSV lists every
 //! point. The Euler stability limit is measured on the reference end states (the largest Δt of a
 //! √2 ladder that stays stable for 2000 fixed-topology steps) and compared with `2/λ_max` of the
-//! Hessian, λ_max from power iteration on finite-difference Hessian-vector products.
+//! Hessian, λ_max by a Lanczos iteration on finite-difference Hessian-vector products.
 //!
 //! Scale per preset of the study (the runs are ordinary scenes, cached and plannable):
 //!
