@@ -241,13 +241,8 @@ impl FireRun {
     pub fn converged(self, ftol: f64) -> Result<RelaxReport, DynamicsError> {
         match self.termination {
             Termination::Converged => Ok(self.report),
-            _ => Err(self.not_converged(ftol)),
+            _ => Err(DynamicsError::NotConverged { steps: self.report.steps, max_force: self.report.max_force, ftol }),
         }
-    }
-
-    /// The [`DynamicsError::NotConverged`] that says where this run ended against `ftol`.
-    pub fn not_converged(&self, ftol: f64) -> DynamicsError {
-        DynamicsError::NotConverged { steps: self.report.steps, max_force: self.report.max_force, ftol }
     }
 }
 

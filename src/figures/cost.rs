@@ -6,7 +6,7 @@ use super::plot::{xy_panel, Axes, Curve, Style};
 use super::{plot_error, FigureDef, Rendered};
 use crate::analysis::pareto::pareto_front;
 use crate::studies::cost::*;
-use crate::studies::RunSet;
+use crate::studies::{study_seeds, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
 
@@ -88,7 +88,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         csv.push('\n');
     }
     for k in knobs(preset) {
-        let cost = measure(inputs, &k.reference)?.wall_seconds;
+        let cost = measure(inputs, &k.reference, &study_seeds(inputs.preset))?.wall_seconds;
         csv.push_str(&format!(
             "reference of {},{},,{cost},,{}\n",
             k.name,

@@ -208,11 +208,11 @@ pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, Protocol)> {
     }
 }
 
-/// The scenes of one protocol: study scene × seed, scene-major.
-pub fn protocol_scenes(preset: Preset, p: &Protocol) -> Vec<Scene> {
+/// The scenes of one protocol over `seeds`: study scene × seed, scene-major.
+pub fn protocol_scenes(preset: Preset, p: &Protocol, seeds: &[u64]) -> Vec<Scene> {
     let mut out = Vec::new();
     for (_, sweep, q) in study_scenes(preset) {
-        for seed in study_seeds(preset) {
+        for &seed in seeds {
             out.push(p.scene(&sweep, q, seed));
         }
     }
@@ -283,20 +283,18 @@ impl CostStudy<N_OBSERVABLES> for ShapeCostStudy {
     }
 
     fn protocol_scenes(preset: Preset, p: &Protocol, seeds: &[u64]) -> Vec<Scene> {
-        debug_assert_eq!(seeds, study_seeds(preset), "the shape study measures every protocol on all seeds");
-        protocol_scenes(preset, p)
+        protocol_scenes(preset, p, seeds)
     }
 
-    fn measure(inputs: &RunSet, p: &Protocol, _seeds: &[u64]) -> Result<Measured> {
-        measure(inputs, p)
+    fn measure(inputs: &RunSet, p: &Protocol, seeds: &[u64]) -> Result<Measured> {
+        measure(inputs, p, seeds)
     }
 }
 
-/// A protocol's ensemble measured on the study's runs (all study seeds).
-pub fn measure(inputs: &RunSet, p: &Protocol) -> Result<Measured> {
-    let preset = inputs.preset;
-    let scenes = protocol_scenes(preset, p);
-    let n_seeds = study_seeds(preset).len();
+/// A protocol's ensemble over `seeds`, from the study's runs.
+pub fn measure(inputs: &RunSet, p: &Protocol, seeds: &[u64]) -> Result<Measured> {
+    let scenes = protocol_scenes(inputs.preset, p, seeds);
+    let n_seeds = seeds.len();
     let mut results = Vec::new();
     for s in &scenes {
         results.push(inputs.result(s)?);

@@ -51,6 +51,13 @@ struct Quick {
     claims: Vec<Claim>,
 }
 
+impl Quick {
+    /// The evidence's result of one of its scenes.
+    fn result(&self, s: &Scene) -> Option<&RunResult> {
+        self.scenes.iter().position(|x| x == s).map(|k| &self.results[k])
+    }
+}
+
 fn repo() -> &'static std::path::Path {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -433,7 +440,7 @@ fn the_committed_claims_report_is_the_papers_scale_and_matches_the_figures() {
 /// result, and a look-up of any scene's result among the runs).
 fn with_results(replace: impl Fn(&Scene, &RunResult, &dyn Fn(&Scene) -> Option<RunResult>) -> RunResult) -> Vec<Claim> {
     let q = quick();
-    let result_of = |s: &Scene| q.scenes.iter().position(|x| x == s).map(|k| q.results[k].clone());
+    let result_of = |s: &Scene| q.result(s).cloned();
     let results: Vec<RunResult> = q.scenes.iter().zip(&q.results).map(|(s, r)| replace(s, r, &result_of)).collect();
     evaluate(&q.scenes, &results)
 }

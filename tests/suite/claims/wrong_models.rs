@@ -242,9 +242,14 @@ fn wrong_runs() -> &'static Vec<(WrongModel, Vec<WrongRun>)> {
     })
 }
 
+/// The runs of one wrong model (see [`wrong_runs`]).
+fn runs_of(w: WrongModel) -> &'static [WrongRun] {
+    &wrong_runs().iter().find(|(x, _)| *x == w).unwrap().1
+}
+
 /// The claims with every replaced run's result that of the wrong model `w`.
 fn claims_under(w: WrongModel) -> Vec<Claim> {
-    let (_, runs) = wrong_runs().iter().find(|(x, _)| *x == w).unwrap();
+    let runs = runs_of(w);
     with_results(|s, r, _| runs.iter().find(|run| run.scene == *s).map_or_else(|| r.clone(), |run| run.result.clone()))
 }
 
@@ -280,11 +285,10 @@ fn a_trapezoid_volume_fails_the_exactness_check_and_the_claims_cannot_tell() {
     let q = quick();
     let claims = claims_under(WrongModel::TrapezoidVolume);
     print_verdicts(&claims, "trapezoid volume");
-    let (_, runs) = wrong_runs().iter().find(|(w, _)| *w == WrongModel::TrapezoidVolume).unwrap();
-    let moved = runs
+    let moved = runs_of(WrongModel::TrapezoidVolume)
         .iter()
         .map(|run| {
-            let right = &q.results[q.scenes.iter().position(|s| *s == run.scene).unwrap()];
+            let right = q.result(&run.scene).unwrap();
             (run.result.shape.qb.mean - right.shape.qb.mean).abs()
         })
         .fold(0.0, f64::max);
@@ -292,7 +296,7 @@ fn a_trapezoid_volume_fails_the_exactness_check_and_the_claims_cannot_tell() {
     assert!(moved > 1e-3, "the trapezoid rule leaves the relaxed states as they are (mean q_b within {moved:.1e})");
     // A relaxed disordered state (the generated tissues are right prisms, where the rules agree).
     let relaxed = ShapeSweep::DISORDERED.scene(Preset::Quick, 3.0);
-    let state = &q.results[q.scenes.iter().position(|s| *s == relaxed).unwrap()].state;
+    let state = &q.result(&relaxed).unwrap().state;
     let t = state.clone().into_computed_tissue().unwrap();
     let reference: f64 = monolayer::geometry::measure_all(&t).iter().map(|c| (c.volume - 1.0).powi(2)).sum();
     let energy = |term: Box<dyn EnergyTerm>| {
