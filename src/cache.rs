@@ -117,6 +117,22 @@ impl RunCache {
         Self::key_of(&text)
     }
 
+    /// Checks, before any work, that the cache path can be one: not a file, and without a line
+    /// break (a plan's lines and SLURM scripts carry it). A missing folder is an empty cache.
+    pub fn check_folder(&self) -> Result<()> {
+        let root = &self.root;
+        if root.exists() && !root.is_dir() {
+            anyhow::bail!("--cache {}: it is a file, not a cache folder", root.display());
+        }
+        if root.to_string_lossy().contains(['\n', '\r']) {
+            anyhow::bail!(
+                "--cache {:?}: a path with a line break cannot go into a plan's lines or a SLURM script",
+                root.display()
+            );
+        }
+        Ok(())
+    }
+
     /// Checks that the cache folder can be written (creating it), so that a read-only or
     /// misspelt cache fails before any work, not after the first run.
     pub fn check_writable(&self) -> Result<()> {

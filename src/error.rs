@@ -2,6 +2,16 @@
 
 use thiserror::Error;
 
+/// A number as a message shows it: plainly from 10⁻⁴ to 10⁶ (`0.35`, `1000`), in e-notation
+/// beyond (`1e308`, `1e-300`), so that no message spells out three hundred digits.
+pub fn shown(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// A tissue state that violates the model's invariants.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum StateError {
@@ -129,7 +139,7 @@ pub enum StateError {
     #[error("the tissue has no cells; a state needs at least one cell")]
     NoCells,
     /// A parameter outside its allowed range.
-    #[error("{field} = {value} is out of range: {allowed}")]
+    #[error("{field} = {} is out of range: {allowed}", shown(*value))]
     OutOfRange {
         /// Field name as the user writes it.
         field: &'static str,

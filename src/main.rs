@@ -68,7 +68,7 @@ fn main() -> std::process::ExitCode {
     match run(Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("Error: {e:?}");
+            report(&e);
             let not_converged = e.chain().any(|c| {
                 matches!(
                     c.downcast_ref::<monolayer::error::DynamicsError>(),
@@ -76,6 +76,24 @@ fn main() -> std::process::ExitCode {
                 )
             });
             std::process::ExitCode::from(if not_converged { EXIT_NOT_CONVERGED } else { 1 })
+        }
+    }
+}
+
+/// Prints an error and its causes, as anyhow's `{:?}` does but without a backtrace: the errors that
+/// reach here are the user's (a bad value, a missing file), and `RUST_BACKTRACE=1`, set for a
+/// panic's sake, would bury each under forty frames of the engine's internals.
+fn report(e: &anyhow::Error) {
+    eprintln!("Error: {e}");
+    let causes: Vec<String> = e.chain().skip(1).map(|c| c.to_string()).collect();
+    if !causes.is_empty() {
+        eprintln!("\nCaused by:");
+        for (k, c) in causes.iter().enumerate() {
+            if causes.len() == 1 {
+                eprintln!("    {c}");
+            } else {
+                eprintln!("    {k}: {c}");
+            }
         }
     }
 }

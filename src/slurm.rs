@@ -55,11 +55,11 @@ impl SlurmOptions {
         if self.max_array == 0 {
             bail!("--max-array = 0 is out of range: allowed >= 1");
         }
-        if !(self.safety.is_finite() && self.safety >= 1.0) {
-            bail!("--safety = {} is out of range: allowed >= 1", self.safety);
+        if !(self.safety.is_finite() && (1.0..=MAX_SAFETY).contains(&self.safety)) {
+            bail!("--safety = {} is out of range: allowed 1 to {MAX_SAFETY}", crate::error::shown(self.safety));
         }
         if !(self.seconds_per_work.is_finite() && self.seconds_per_work > 0.0) {
-            bail!("--seconds-per-work = {} is out of range: allowed > 0", self.seconds_per_work);
+            bail!("--seconds-per-work = {} is out of range: allowed > 0", crate::error::shown(self.seconds_per_work));
         }
         for (name, p) in [("--binary", &self.binary), ("--cache", &self.cache), ("--output", &self.figures_out)] {
             if !p.is_absolute() {
@@ -77,15 +77,21 @@ impl SlurmOptions {
             }
         }
         if let Some(t) = &self.time {
-            if t.is_empty() || !t.chars().all(|c| c.is_ascii_digit() || c == ':' || c == '-') {
-                bail!("--time {t:?}: allowed SLURM time formats such as MM, HH:MM:SS or D-HH:MM:SS");
+            if slurm_minutes(t).is_none_or(|m| m == 0 || m > MAX_TASK_MINUTES) {
+                bail!(
+                    "--time {t:?}: allowed a SLURM time MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS from one \
+                     minute to 365 days"
+                );
             }
         }
         // Everything below goes into #SBATCH lines and the submission script: SLURM's own syntax
         // only, so that no value can add a line or run a command at submission.
-        let digits = self.mem.trim_end_matches(['K', 'M', 'G', 'T']);
-        if digits.is_empty() || !digits.chars().all(|c| c.is_ascii_digit()) || self.mem.len() - digits.len() > 1 {
-            bail!("--mem {:?}: allowed a whole number with an optional unit K, M, G or T (e.g. 500M, 1G)", self.mem);
+        if slurm_megabytes(&self.mem).is_none_or(|mb| mb == 0 || mb > MAX_MEM_MEGABYTES) {
+            bail!(
+                "--mem {:?}: allowed a whole number with an optional unit K, M, G or T (e.g. 500M, 1G), from 1M to \
+                 1024T",
+                self.mem
+            );
         }
         for (name, v) in [("--partition", &self.partition), ("--account", &self.account)] {
             if let Some(v) = v {
@@ -96,7 +102,9 @@ impl SlurmOptions {
         }
         for e in &self.extra {
             let allowed = |c: char| c.is_ascii_alphanumeric() || "-_=.,:/@%+".contains(c);
-            if !e.starts_with("--") || !e.chars().all(allowed) {
+            let name = e.strip_prefix("--").map(|r| r.split('=').next().unwrap_or(""));
+            let named = name.is_some_and(|n| n.starts_with(|c: char| c.is_ascii_alphabetic()));
+            if !named || !e.chars().all(allowed) {
                 bail!(
                     "--sbatch {e:?}: allowed one sbatch option --NAME or --NAME=VALUE of letters, digits and - _ = . , : / @ % + \
                      (no spaces, quotes, newlines or shell characters)"
@@ -104,6 +112,60 @@ impl SlurmOptions {
             }
         }
         Ok(())
+    }
+}
+
+/// The largest `--safety` factor: a task's time limit is its estimate times this at most.
+pub const MAX_SAFETY: f64 = 100.0;
+
+/// The longest time limit a task may be given: 365 days, in minutes.
+pub const MAX_TASK_MINUTES: u64 = 365 * 24 * 60;
+
+/// The largest `--mem`: 1024 T, in megabytes.
+pub const MAX_MEM_MEGABYTES: u64 = 1024 * 1024 * 1024;
+
+/// A SLURM time limit (`MM`, `MM:SS`, `HH:MM:SS`, `D-HH`, `D-HH:MM`, `D-HH:MM:SS`) in minutes,
+/// rounded up; `None` if it is none of these.
+pub fn slurm_minutes(t: &str) -> Option<u64> {
+    let number = |p: &str| {
+        (!p.is_empty() && p.len() <= 9 && p.bytes().all(|b| b.is_ascii_digit()))
+            .then(|| p.parse::<u64>().ok())
+            .flatten()
+    };
+    let (days, rest) = match t.split_once('-') {
+        Some((d, r)) => (Some(number(d)?), r),
+        None => (None, t),
+    };
+    let parts: Vec<u64> = rest.split(':').map(number).collect::<Option<_>>()?;
+    let seconds = match (days, parts.as_slice()) {
+        (None, [m]) => m * 60,
+        (None, [m, s]) => m * 60 + s,
+        (None, [h, m, s]) => h * 3600 + m * 60 + s,
+        (Some(d), [h]) => d * 86400 + h * 3600,
+        (Some(d), [h, m]) => d * 86400 + h * 3600 + m * 60,
+        (Some(d), [h, m, s]) => d * 86400 + h * 3600 + m * 60 + s,
+        _ => return None,
+    };
+    Some(seconds.div_ceil(60))
+}
+
+/// A SLURM memory size (a whole number, with an optional unit K, M, G or T; M without one) in
+/// megabytes, rounded up; `None` if it is not one or overflows.
+pub fn slurm_megabytes(mem: &str) -> Option<u64> {
+    let (digits, unit) = match mem.char_indices().last()? {
+        (k, c) if c.is_ascii_alphabetic() => (&mem[..k], c),
+        _ => (mem, 'M'),
+    };
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let n: u64 = digits.parse().ok()?;
+    match unit {
+        'K' => Some(n.div_ceil(1024)),
+        'M' => Some(n),
+        'G' => n.checked_mul(1024),
+        'T' => n.checked_mul(1024 * 1024),
+        _ => None,
     }
 }
 
@@ -194,9 +256,25 @@ pub fn write_scripts(
     o: &SlurmOptions,
 ) -> Result<SlurmFiles> {
     o.validate()?;
+    if o.time.is_none() {
+        let seconds = max_work(&plan.lines) * o.seconds_per_work * o.safety + MARGIN_SECONDS;
+        if seconds.is_nan() || seconds / 60.0 > MAX_TASK_MINUTES as f64 {
+            bail!(
+                "the longest task's time limit would be {seconds:.3e} s (estimate x --safety {}), above 365 days: \
+                 lower --safety or --seconds-per-work, or give --time",
+                o.safety
+            );
+        }
+    }
     let dir = std::path::absolute(dir)?;
     if dir.to_string_lossy().contains(['\n', '\r']) {
         bail!("--dir {:?}: a path with a line break cannot go into a SLURM script", dir.display());
+    }
+    // #SBATCH lines are not shell: sbatch takes their values unquoted, up to the first blank.
+    for (name, p) in [("--dir", &dir), ("the working directory", &o.workdir)] {
+        if p.to_string_lossy().contains(char::is_whitespace) {
+            bail!("{name} {:?}: a path with a blank cannot go into an #SBATCH line; use one without", p.display());
+        }
     }
     let (plan_path, sbatch, submit) = (dir.join("plan.txt"), dir.join("array.sbatch"), dir.join("submit.sh"));
     let logs = dir.join("logs");

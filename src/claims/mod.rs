@@ -144,12 +144,49 @@ pub struct Claim {
     pub checks: Vec<Check>,
     /// Checks sharper than the paper's statement: their failures are findings.
     pub beyond: Vec<Check>,
+    /// Why the claim could not be evaluated at the preset (its grid lacks a state the claim is
+    /// about, e.g. q_a0 = 1.5 at `smoke`); `None` when it was. An unevaluated claim has no checks
+    /// and neither holds nor fails.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub not_evaluated: Option<String>,
 }
 
+/// A run a claim needs that its preset does not have (the preset's grid lacks the state the claim
+/// is about): the claim is reported as not evaluated at that preset, the others are evaluated.
+#[derive(Clone, Debug)]
+pub struct NotInPreset {
+    /// The preset.
+    pub preset: Preset,
+    /// The run, described ([`Scene::describe`]).
+    pub run: String,
+}
+
+impl std::fmt::Display for NotInPreset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "the `{}` preset has no run {}", self.preset.name(), self.run)
+    }
+}
+
+impl std::error::Error for NotInPreset {}
+
 impl Claim {
-    /// Whether every check of the paper's statement holds.
+    /// Whether the claim was evaluated and every check of the paper's statement holds.
     pub fn holds(&self) -> bool {
-        self.checks.iter().all(|c| c.holds)
+        self.not_evaluated.is_none() && self.checks.iter().all(|c| c.holds)
+    }
+
+    /// Whether the claim was evaluated and a check of the paper's statement fails.
+    pub fn fails(&self) -> bool {
+        self.not_evaluated.is_none() && !self.holds()
+    }
+
+    /// The verdict in one word: `holds`, `fails` or `not evaluated`.
+    pub fn verdict(&self) -> &'static str {
+        match (self.not_evaluated.is_some(), self.holds()) {
+            (true, _) => "not evaluated",
+            (false, true) => "holds",
+            (false, false) => "fails",
+        }
     }
 
     /// The check closest to (or furthest past) its bound, of `checks`.
@@ -410,10 +447,13 @@ impl<'a> Evidence<'a> {
         &self.transitions
     }
 
+    /// The result of `scene`, or a [`NotInPreset`] error if the preset's runs lack it.
     fn of(&self, scene: &Scene) -> Result<&'a RunResult> {
-        let i = self.scenes.iter().position(|s| s == scene).ok_or_else(|| {
-            anyhow!("the claims need the run {} ({})", crate::cache::RunCache::key(scene), scene.describe())
-        })?;
+        let i = self
+            .scenes
+            .iter()
+            .position(|s| s == scene)
+            .ok_or_else(|| anyhow::Error::new(NotInPreset { preset: self.preset, run: scene.describe() }))?;
         Ok(&self.results[i])
     }
 
@@ -450,33 +490,42 @@ fn stats<T>(runs: &[T], f: impl Fn(&T) -> f64) -> SeedStats {
 /// A claim's checks: as the paper states it, and beyond.
 type Checks = (Vec<Check>, Vec<Check>);
 
-/// Evaluates claims 1–11 on the runs of [`scenes`] at the evidence's preset.
+/// A claim's evaluation on the evidence.
+type ClaimFn = fn(&Evidence) -> Result<Checks>;
+
+/// Evaluates claims 1–11 on the runs of [`scenes`] at the evidence's preset. A claim whose run
+/// the preset lacks ([`NotInPreset`]) is reported as not evaluated, with the reason; any other
+/// error is returned.
 pub fn evaluate(ev: &Evidence) -> Result<Vec<Claim>> {
-    let checks: [Checks; 11] = [
-        shapes::claim_1(ev)?,
-        shapes::claim_2(ev)?,
-        shapes::claim_3(ev)?,
-        shapes::claim_4(ev)?,
-        shapes::claim_5(ev)?,
-        mechanics::claim_6(ev)?,
-        mechanics::claim_7(ev)?,
-        mechanics::claim_8(ev)?,
-        mechanics::claim_9(ev)?,
-        mechanics::claim_10(ev)?,
-        mechanics::claim_11(ev)?,
+    let claims: [ClaimFn; 11] = [
+        shapes::claim_1,
+        shapes::claim_2,
+        shapes::claim_3,
+        shapes::claim_4,
+        shapes::claim_5,
+        mechanics::claim_6,
+        mechanics::claim_7,
+        mechanics::claim_8,
+        mechanics::claim_9,
+        mechanics::claim_10,
+        mechanics::claim_11,
     ];
-    Ok(checks
+    claims
         .into_iter()
         .zip(STATEMENTS)
         .enumerate()
-        .map(|(k, ((checks, beyond), (statement, figures)))| Claim {
-            number: k as u8 + 1,
-            statement,
-            figures,
-            checks,
-            beyond,
+        .map(|(k, (claim, (statement, figures)))| {
+            let number = k as u8 + 1;
+            let (checks, beyond, not_evaluated) = match claim(ev) {
+                Ok((checks, beyond)) => (checks, beyond, None),
+                Err(e) => match e.downcast_ref::<NotInPreset>() {
+                    Some(missing) => (Vec::new(), Vec::new(), Some(missing.to_string())),
+                    None => return Err(e.context(format!("claim {number}"))),
+                },
+            };
+            Ok(Claim { number, statement, figures, checks, beyond, not_evaluated })
         })
-        .collect())
+        .collect()
 }
 
 /// What `monolayer claims` produced.

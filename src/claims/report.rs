@@ -62,6 +62,12 @@ pub fn report_markdown(
          model, not verdicts on the paper). The table gives the checks that hold and the paper's tightest one; \
          `claims.json` beside this file has every check with its per-seed values.\n\n",
     );
+    if preset == Preset::Smoke {
+        s.push_str(
+            "At `smoke` (12 × 12 tissues disordered for t = 10, two-point grids, seconds per run) the report tests \
+             the pipeline: its verdicts are not evidence about the paper.\n\n",
+        );
+    }
     s.push_str(
         "| claim | the paper says | figures | as the paper states it | tightest check | measured | bound | beyond the paper |\n",
     );
@@ -70,7 +76,10 @@ pub fn report_markdown(
         let (what, measured, bound) = c
             .tightest()
             .map_or(("-".into(), "-".into(), "-".into()), |t| (cell(&t.what), short(t.measured), t.criterion()));
-        let verdict = if c.holds() { "holds" } else { "**fails**" };
+        let verdict = match c.verdict() {
+            "fails" => "**fails**".to_string(),
+            v => v.to_string(),
+        };
         let beyond = if c.beyond.is_empty() {
             "-".to_string()
         } else if c.findings().next().is_none() {
@@ -86,7 +95,15 @@ pub fn report_markdown(
             tally(&c.checks)
         ));
     }
-    if claims.iter().any(|c| !c.holds()) {
+    if claims.iter().any(|c| c.not_evaluated.is_some()) {
+        s.push_str(&format!("\n## Claims the `{}` preset cannot evaluate\n\n", preset.name()));
+        for c in claims {
+            if let Some(why) = &c.not_evaluated {
+                s.push_str(&format!("- claim {}: {}.\n", c.number, why));
+            }
+        }
+    }
+    if claims.iter().any(|c| c.fails()) {
         s.push_str("\n## Failing checks of the paper's statements\n\n");
         rows(&mut s, claims.iter().flat_map(|c| c.failures().map(move |k| (c.number, k))));
     }

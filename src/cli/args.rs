@@ -236,12 +236,12 @@ pub struct ExportArgs {
     /// (a run's scene supplies its own model).
     #[arg(long, allow_negative_numbers = true)]
     pub qa0: Option<f64>,
-    /// For a state file with --qa0: the apical perimeter modulus k_p.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
-    pub kp: f64,
-    /// For a state file with --qa0: the volume modulus k_V.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 100.0)]
-    pub kv: f64,
+    /// For a state file with --qa0: the apical perimeter modulus k_p [default: 10].
+    #[arg(long, allow_negative_numbers = true, requires = "qa0")]
+    pub kp: Option<f64>,
+    /// For a state file with --qa0: the volume modulus k_V [default: 100].
+    #[arg(long, allow_negative_numbers = true, requires = "qa0")]
+    pub kv: Option<f64>,
     /// Output .vtu file.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -269,7 +269,7 @@ pub struct RelaxArgs {
     /// FIRE iteration budget.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1_000_000)]
     pub max_steps: u64,
-    /// Write the relaxation as a VTK time series into this folder (frame_NNNNNNNN.vtu and
+    /// Write the relaxation as a VTK time series into this folder (frame_NNNNNN.vtu and
     /// trajectory.pvd; Euler only).
     #[arg(long)]
     pub trajectory: Option<PathBuf>,
@@ -376,7 +376,8 @@ impl ParamArgs {
 /// A scene file, parsed and validated; errors name the file.
 pub fn read_scene(path: &std::path::Path) -> Result<monolayer::scene::Scene> {
     let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
-    monolayer::scene::Scene::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    monolayer::scene::Scene::from_toml(text).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))
 }
 
 /// The figures named by ids and groups, each once, in the order given.

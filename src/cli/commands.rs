@@ -4,6 +4,7 @@ use super::args::*;
 use super::progress::Bar;
 use anyhow::{bail, Result};
 use monolayer::dynamics::{self, EulerSettings, FireSettings, NoHook, Observer, StabilityGuard};
+use monolayer::io_util::{check_output_file, check_output_folder};
 use monolayer::observables::ShapeSummary;
 use monolayer::provenance::Provenance;
 use monolayer::state::{load_state, save_state};
@@ -15,6 +16,7 @@ use std::path::PathBuf;
 /// Write a regular (optionally perturbed) honeycomb state file.
 pub fn honeycomb(a: HoneycombArgs) -> Result<()> {
     let HoneycombArgs { nx, ny, h0, jitter, seed, output } = a;
+    check_output_file("--output", &output)?;
     let spec = HoneycombSpec { nx, ny, h0, jitter, seed };
     let t = monolayer::honeycomb(&spec)?;
     let prov = Provenance::new("honeycomb", json!({"nx": nx, "ny": ny, "h0": h0, "jitter": jitter, "seed": seed}));
@@ -26,6 +28,7 @@ pub fn honeycomb(a: HoneycombArgs) -> Result<()> {
 /// Generate a disordered (or, at small σ, ordered) initial tissue: line-tension noise with T1s.
 pub fn disorder(a: DisorderArgs) -> Result<()> {
     let DisorderArgs { nx, ny, sigma, t, dt, seed, h0, output } = a;
+    check_output_file("--output", &output)?;
     monolayer::state::check_h0("h0", h0)?;
     let spec = monolayer::protocols::DisorderSpec {
         sigma,
@@ -60,7 +63,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 monolayer::plan::Plan::parse(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", plan.display()))?;
             let line = parsed.line(index)?;
             let cache = monolayer::cache::RunCache::new(cache);
-            cache.check_writable()?;
+            writable_cache(&cache)?;
             let start = std::time::Instant::now();
             let computed = line.job.execute(&cache)?;
             println!(
@@ -84,7 +87,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 };
                 let scene = read_scene(path)?;
                 let cache = monolayer::cache::RunCache::new(cache);
-                cache.check_writable()?;
+                writable_cache(&cache)?;
                 let tissue = cache.tissue(&scene.tissue, false)?;
                 let params = (!scene.model.ape_2d).then(|| scene.model.params());
                 let key = monolayer::cache::RunCache::key(&scene);
@@ -106,7 +109,7 @@ pub fn run(a: RunArgs) -> Result<()> {
             let jobs = checked_jobs(jobs)?;
             let parsed = files.iter().map(|p| read_scene(p)).collect::<Result<Vec<_>>>()?;
             let cache = monolayer::cache::RunCache::new(cache);
-            cache.check_writable()?;
+            writable_cache(&cache)?;
             let bar = Bar::runs(parsed.len() as u64);
             let results = cache.run_all(&parsed, jobs, force, &|scene, s| bar.run_done(scene, s))?;
             bar.bar.finish_and_clear();
@@ -149,7 +152,11 @@ pub fn run(a: RunArgs) -> Result<()> {
 pub fn plan(a: PlanArgs) -> Result<()> {
     let PlanArgs { ids, preset, cache, all, level, output } = a;
     let (defs, claims) = targets(&ids)?;
+    if let Some(path) = &output {
+        check_output_file("--output", path)?;
+    }
     let cache = monolayer::cache::RunCache::new(cache);
+    cache.check_folder()?;
     let mut plan = monolayer::plan::Plan::for_targets(&defs, claims, preset, &cache, all);
     if let Some(l) = level {
         plan = plan.level(l);
@@ -233,7 +240,9 @@ pub fn slurm(a: SlurmArgs) -> Result<()> {
         binary,
     } = a;
     let (defs, claims) = targets(&ids)?;
+    check_output_folder("--dir", &dir)?;
     let cache = monolayer::cache::RunCache::new(std::path::absolute(&cache)?);
+    cache.check_folder()?;
     let plan = monolayer::plan::Plan::for_targets(&defs, claims, preset, &cache, all);
     let calibrated = monolayer::plan::calibrate(&cache);
     let rate = seconds_per_work.or(calibrated).unwrap_or(monolayer::plan::DEFAULT_SECONDS_PER_WORK);
@@ -300,16 +309,22 @@ pub fn figure(a: FigureArgs) -> Result<()> {
                 }
             }
         }
-        FigureArgs { ids, build: BuildArgs { output, preset, .. }, .. } if ids.is_empty() => {
-            let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
-            use monolayer::figures::{distinct_runs, last_build, EXTRA, FIGURES, GROUPS};
+        FigureArgs { ids, build: BuildArgs { output, .. }, .. } if ids.is_empty() => {
+            use monolayer::figures::{default_output, distinct_runs, last_build, EXTRA, FIGURES, GROUPS};
             use monolayer::studies::Preset;
             let presets = [Preset::Smoke, Preset::Quick, Preset::Converged, Preset::Paper];
-            println!("{:<8} {:<28} {:<18} content", "id", "runs smoke/quick/conv./paper", "last build");
+            // The last build in the folder given, or in every preset's default folder.
+            let folders: Vec<PathBuf> = match &output {
+                Some(o) => vec![o.clone()],
+                None => presets.iter().map(|&p| default_output(p)).collect(),
+            };
+            println!("{:<16} {:<28} {:<28} content", "id", "runs smoke/quick/conv./paper", "last build (preset, wall)");
             for f in FIGURES.iter().chain(EXTRA) {
                 let runs: Vec<String> = presets.iter().map(|&p| (f.scenes)(p).len().to_string()).collect();
-                let last = last_build(&output, f.id).map_or("-".into(), |(p, s)| format!("{p}, {s:.0} s"));
-                println!("{:<8} {:<28} {:<18} {}", f.id, runs.join(" / "), last, f.about);
+                let builds: Vec<String> =
+                    folders.iter().filter_map(|o| last_build(o, f.id)).map(|(p, s)| format!("{p} {s:.0} s")).collect();
+                let last = if builds.is_empty() { "-".to_string() } else { builds.join(", ") };
+                println!("{:<16} {:<28} {:<28} {}", f.id, runs.join(" / "), last, f.about);
             }
             let all: Vec<_> = FIGURES.iter().collect();
             let distinct: Vec<String> = presets.iter().map(|&p| distinct_runs(&all, p).to_string()).collect();
@@ -321,12 +336,15 @@ pub fn figure(a: FigureArgs) -> Result<()> {
                 println!("group {g}: {}", ids.join(", "));
             }
             println!("group all: the paper's figures (not the cost study)");
-            println!("last build: preset and wall time from the provenance header of {}/ID.csv", output.display());
+            let shown: Vec<String> = folders.iter().map(|o| o.display().to_string()).collect();
+            println!("last build: preset and wall time from the provenance header of ID.csv in {}", shown.join(", "));
         }
         FigureArgs { ids, build: BuildArgs { preset, cache, output, jobs, cache_only }, force, json, .. } => {
             let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
             let defs = figure_defs(&ids)?;
+            check_output_folder("--output", &output)?;
             let cache = monolayer::cache::RunCache::new(cache);
+            cache.check_folder()?;
             if cache_only {
                 // Check every figure first, so that nothing is written unless all can be.
                 let scenes: Vec<_> = defs.iter().flat_map(|d| (d.scenes)(preset)).collect();
@@ -335,7 +353,7 @@ pub fn figure(a: FigureArgs) -> Result<()> {
                     bail!(monolayer::figures::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
                 }
             } else {
-                cache.check_writable()?;
+                writable_cache(&cache)?;
             }
             let runs = runs_of(cache_only, jobs, force)?;
             let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
@@ -366,9 +384,11 @@ pub fn figure(a: FigureArgs) -> Result<()> {
 pub fn claims(a: ClaimsArgs) -> Result<()> {
     let ClaimsArgs { build: BuildArgs { preset, cache, output, jobs, cache_only } } = a;
     let output = output.unwrap_or_else(|| monolayer::figures::default_output(preset));
+    check_output_folder("--output", &output)?;
     let cache = monolayer::cache::RunCache::new(cache);
+    cache.check_folder()?;
     if !cache_only {
-        cache.check_writable()?;
+        writable_cache(&cache)?;
     }
     let runs = runs_of(cache_only, jobs, false)?;
     // The bisections add runs as results come in: the bar counts the runs known before any.
@@ -376,6 +396,10 @@ pub fn claims(a: ClaimsArgs) -> Result<()> {
     let report = monolayer::claims::write_report(preset, &cache, runs, &output, &|scene, s| bar.run_done(scene, s))?;
     bar.bar.finish_and_clear();
     for c in &report.claims {
+        if let Some(why) = &c.not_evaluated {
+            println!("claim {:>2}: not evaluated at {}: {why}", c.number, preset.name());
+            continue;
+        }
         let held = |v: &[monolayer::claims::Check]| v.iter().filter(|k| k.holds).count();
         println!(
             "claim {:>2}: {} as the paper states it ({}/{} checks); beyond the paper {}/{} hold",
@@ -431,13 +455,18 @@ pub fn energy(a: EnergyArgs) -> Result<()> {
 /// state of a cached run named by its scene file or its key.
 pub fn export(a: ExportArgs) -> Result<()> {
     let ExportArgs { state, scene, key, cache, qa0, kp, kv, output } = a;
+    check_output_file("--output", &output)?;
     let (tissue, params, source) = if let Some(path) = state {
-        let params = qa0.map(|qa0| MonolayerParams { kp, kv, qa0 });
+        let d = MonolayerParams::default();
+        let params = qa0.map(|qa0| MonolayerParams { kp: kp.unwrap_or(d.kp), kv: kv.unwrap_or(d.kv), qa0 });
         if let Some(p) = &params {
             p.validate()?;
         }
         (load_state(&path)?, params, json!({"state": path.display().to_string()}))
     } else {
+        if qa0.is_some() {
+            bail!("--qa0, --kp and --kv apply to a state file: a run's scene (--scene, --key) supplies its own model");
+        }
         let cache = monolayer::cache::RunCache::new(&cache);
         let (scene, result) = match (scene, key) {
             (Some(path), _) => {
@@ -473,6 +502,10 @@ pub fn export(a: ExportArgs) -> Result<()> {
 /// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance).
 pub fn relax(a: RelaxArgs) -> Result<()> {
     let RelaxArgs { state, params, integrator, dt, t, ftol, max_steps, trajectory, every, json: as_json, output } = a;
+    check_output_file("--output", &output)?;
+    if let Some(dir) = &trajectory {
+        check_output_folder("--trajectory", dir)?;
+    }
     let mut tissue = load_state(&state)?;
     let (model_params, mut model) = params.model(tissue.h0())?;
     if trajectory.is_some() && every == 0 {
@@ -616,6 +649,18 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> 
     }
     if !eval.reported.is_finite() {
         bail!("the energy is not finite");
+    }
+    Ok(())
+}
+
+/// Checks that the cache can be written (creating it) and says where it is if this run created
+/// it, so that a command run from another folder does not leave a `cache/` there unannounced.
+fn writable_cache(cache: &monolayer::cache::RunCache) -> Result<()> {
+    let fresh = !cache.root().exists();
+    cache.check_writable()?;
+    if fresh {
+        let at = std::path::absolute(cache.root()).unwrap_or_else(|_| cache.root().to_path_buf());
+        eprintln!("created the run cache {}", at.display());
     }
     Ok(())
 }

@@ -31,8 +31,14 @@ impl T1Settings {
     /// Checks the ranges, naming the field (`t1.threshold`, `t1.t4`, `t1.split`).
     pub fn validate(&self) -> Result<(), crate::error::StateError> {
         use crate::error::StateError::OutOfRange;
-        if !(self.threshold.is_finite() && self.threshold > 0.0) {
-            return Err(OutOfRange { field: "t1.threshold", value: self.threshold, allowed: "a finite length > 0" });
+        if !(self.threshold.is_finite() && self.threshold > 0.0 && self.threshold <= MAX_T1_THRESHOLD) {
+            return Err(OutOfRange {
+                field: "t1.threshold",
+                value: self.threshold,
+                allowed:
+                    "a length > 0 and at most 0.5 (a unit-area hexagon's edge is 0.62: a threshold near it merges \
+                          every junction)",
+            });
         }
         if !(self.t4.is_finite() && self.t4 >= 0.0) {
             return Err(OutOfRange { field: "t1.t4", value: self.t4, allowed: "a finite time >= 0" });
@@ -47,6 +53,9 @@ impl T1Settings {
         Ok(())
     }
 }
+
+/// The longest T1 threshold a run accepts (the paper's is 0.01).
+pub const MAX_T1_THRESHOLD: f64 = 0.5;
 
 /// Ornstein–Uhlenbeck line tensions, `dγ = −γ/τ dt + sqrt(2σ²/τ) dW` (docs/model.md §2).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

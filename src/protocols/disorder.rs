@@ -63,11 +63,11 @@ impl DisorderSpec {
         if !(self.tau.is_finite() && self.tau > 0.0) {
             return Err(OutOfRange { field: "tau", value: self.tau, allowed: "a finite number > 0" });
         }
-        if !(self.kv.is_finite() && self.kv > 0.0) {
+        if !(self.kv.is_finite() && self.kv > 0.0 && self.kv <= crate::terms::MAX_MODULUS) {
             return Err(OutOfRange {
                 field: "kv",
                 value: self.kv,
-                allowed: "a finite number > 0 (the volume term keeps cells from collapsing)",
+                allowed: "a number > 0 (the volume term keeps cells from collapsing) and at most 1e6",
             });
         }
         self.t1.validate()?;

@@ -543,6 +543,14 @@ pub fn t1_barriers(
     how: &Integrator,
     prismatic: bool,
 ) -> anyhow::Result<BarrierResult> {
+    if count > reference.n_junctions() {
+        anyhow::bail!(crate::error::StateError::OutOfRange {
+            field: "protocol.junctions",
+            value: count as f64,
+            allowed: "at most the tissue's number of junctions (3 per cell; those the relaxed reference holds \
+                      closed are not sampled)",
+        });
+    }
     let mut base = reference.clone();
     relax_fixed(&mut base, model, how, prismatic)?;
     let reference_energies = term_energies(&base, model);

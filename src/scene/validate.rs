@@ -33,8 +33,12 @@ impl Scene {
                 Some(relax)
             }
             Some(Protocol::T1Barrier { junctions, relax, .. }) => {
-                if *junctions == 0 {
-                    return Err(StateError::OutOfRange { field: "protocol.junctions", value: 0.0, allowed: ">= 1" });
+                if *junctions == 0 || *junctions > 3 * crate::state::MAX_CELLS {
+                    return Err(StateError::OutOfRange {
+                        field: "protocol.junctions",
+                        value: *junctions as f64,
+                        allowed: "1 to 3·2^20 (3 junctions per cell, at most 2^20 cells), and at most the tissue's",
+                    });
                 }
                 Some(relax)
             }
@@ -87,6 +91,9 @@ impl Scene {
             }
             TissueSource::Disorder(spec) => spec.validate()?,
             TissueSource::Relaxed { scene } => scene.validate()?,
+        }
+        if let Some(h0) = self.rescale_h0 {
+            crate::state::check_h0("rescale_h0", h0)?;
         }
         self.model.params().validate()
     }

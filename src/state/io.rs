@@ -103,8 +103,10 @@ impl StateFile {
 /// Reads and validates a state file.
 pub fn load_state(path: &Path) -> Result<Tissue> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading state file {}", path.display()))?;
+    // A byte-order mark (as some Windows editors write) is not JSON; it carries no meaning in UTF-8.
+    let json = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let file: StateFile =
-        serde_json::from_str(&text).with_context(|| format!("parsing state file {}", path.display()))?;
+        serde_json::from_str(json).with_context(|| format!("parsing state file {}", path.display()))?;
     file.into_tissue().with_context(|| format!("invalid state file {}", path.display()))
 }
 

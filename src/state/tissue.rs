@@ -64,8 +64,8 @@ impl Tissue {
         oriented: bool,
     ) -> Result<Self, StateError> {
         check_h0("h0", h0)?;
-        positive_finite("box[0] (Lx)", bx.lx)?;
-        positive_finite("box[1] (Ly)", bx.ly)?;
+        box_side("box[0] (Lx)", bx.lx)?;
+        box_side("box[1] (Ly)", bx.ly)?;
         if let Some(v) = columns.iter().flatten().find(|v| !v.is_finite()) {
             return Err(StateError::OutOfRange { field: "columns", value: *v, allowed: "finite numbers" });
         }
@@ -334,11 +334,15 @@ pub fn check_h0(field: &'static str, h0: f64) -> Result<(), StateError> {
     }
 }
 
-fn positive_finite(field: &'static str, v: f64) -> Result<(), StateError> {
-    if v.is_finite() && v > 0.0 {
+/// The longest box side a state may have: 2²⁰ cells (the most a tissue may have) of the largest
+/// area (1/h0 = 1000) span 3.3·10⁴ in a square box.
+pub const MAX_BOX_SIDE: f64 = 1e6;
+
+fn box_side(field: &'static str, v: f64) -> Result<(), StateError> {
+    if v.is_finite() && v > 0.0 && v <= MAX_BOX_SIDE {
         Ok(())
     } else {
-        Err(StateError::OutOfRange { field, value: v, allowed: "a finite number > 0" })
+        Err(StateError::OutOfRange { field, value: v, allowed: "a length > 0 and at most 1e6" })
     }
 }
 

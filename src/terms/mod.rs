@@ -141,21 +141,32 @@ impl MonolayerParams {
         self.qa0 / h0.sqrt()
     }
 
-    /// Checks every parameter's range, naming the field.
+    /// Checks every parameter's range, naming the field: `k_p` and `k_V` in [0, [`MAX_MODULUS`]],
+    /// `q_a0` in [0, [`MAX_QA0`]], so that every energy of a valid state is finite.
     pub fn validate(&self) -> Result<(), crate::error::StateError> {
         use crate::error::StateError::OutOfRange;
-        if !(self.kp.is_finite() && self.kp >= 0.0) {
-            return Err(OutOfRange { field: "kp", value: self.kp, allowed: "a finite number >= 0" });
-        }
-        if !(self.kv.is_finite() && self.kv >= 0.0) {
-            return Err(OutOfRange { field: "kv", value: self.kv, allowed: "a finite number >= 0" });
-        }
-        if !(self.qa0.is_finite() && self.qa0 >= 0.0) {
-            return Err(OutOfRange { field: "qa0", value: self.qa0, allowed: "a finite number >= 0" });
+        const MODULUS: &str = "a number from 0 to 1e6";
+        const SHAPE: &str = "a number from 0 to 100 (the regular hexagon's is 3.72)";
+        for (field, value, max, allowed) in [
+            ("kp", self.kp, MAX_MODULUS, MODULUS),
+            ("kv", self.kv, MAX_MODULUS, MODULUS),
+            ("qa0", self.qa0, MAX_QA0, SHAPE),
+        ] {
+            if !(value.is_finite() && (0.0..=max).contains(&value)) {
+                return Err(OutOfRange { field, value, allowed });
+            }
         }
         Ok(())
     }
 }
+
+/// The largest modulus `k_p` or `k_V` a model accepts: 10⁴ times the paper's `k_V` = 100; a
+/// stiffer term makes any explicit step that resolves the others unstable.
+pub const MAX_MODULUS: f64 = 1e6;
+
+/// The largest target shape index `q_a0` a model accepts: a perimeter 100 times the square root of
+/// the area (the regular hexagon's is 3.72, the paper's grid ends at 4.0).
+pub const MAX_QA0: f64 = 100.0;
 
 /// Parameters of the matched 2D APE model (docs/model.md §2, paper Eq. 3) on the apical layer.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -58,8 +58,13 @@ fn state_cases(dir: &Path) -> Vec<Case> {
         ("zero Ly", edit(&|v| v["box"][1] = json!(0.0)), vec!["box[1] (Ly) = 0 is out of range"]),
         ("box as text", edit(&|v| v["box"][0] = json!("wide")), vec!["invalid type: string \"wide\""]),
         ("zero h0", edit(&|v| v["h0"] = json!(0.0)), vec!["h0 = 0 is out of range"]),
-        ("tiny h0", edit(&|v| v["h0"] = json!(1e-300)), vec!["h0 = 0.000", "between 0.001 and 1000"]),
-        ("huge h0", edit(&|v| v["h0"] = json!(1e300)), vec!["h0 = 1000000", "between 0.001 and 1000"]),
+        ("tiny h0", edit(&|v| v["h0"] = json!(1e-300)), vec!["h0 = 1e-300 is out of range", "between 0.001 and 1000"]),
+        ("huge h0", edit(&|v| v["h0"] = json!(1e300)), vec!["h0 = 1e300 is out of range", "between 0.001 and 1000"]),
+        (
+            "box of 1e308",
+            edit(&|v| v["box"][0] = json!(1e308)),
+            vec!["box[0] (Lx) = 1e308 is out of range", "at most 1e6"],
+        ),
         ("negative h0", edit(&|v| v["h0"] = json!(-1.5)), vec!["h0 = -1.5 is out of range"]),
         ("column of three numbers", edit(&|v| v["columns"][3] = json!([0.1, 0.2, 0.3])), vec!["invalid length 3"]),
         ("column as text", edit(&|v| v["columns"][3][1] = json!("x")), vec!["invalid type: string \"x\""]),
@@ -202,6 +207,37 @@ fn cli_cases(dir: &Path) -> Vec<Case> {
         case("relax: unknown flag", &format!("relax {s} --no-such-flag -o {{out}}"), 2, &["--no-such-flag"]),
         case("relax: output is a folder", &format!("relax {s} --t 0.01 -o {}", dir.display()), 1, &["it is a folder"]),
         case("energy: qa0 inf", &format!("energy {s} --qa0 inf"), 1, &["qa0 = inf is out of range"]),
+        case("energy: qa0 1e308", &format!("energy {s} --qa0 1e308"), 1, &["qa0 = 1e308 is out of range", "0 to 100"]),
+        case("energy: kp 1e308", &format!("energy {s} --kp 1e308"), 1, &["kp = 1e308 is out of range", "0 to 1e6"]),
+        case("energy: kv 1e308", &format!("energy {s} --kv 1e308"), 1, &["kv = 1e308 is out of range", "0 to 1e6"]),
+        case("relax: kp 1e308", &format!("relax {s} --kp 1e308 -o {{out}}"), 1, &["kp = 1e308 is out of range"]),
+        case("relax: output under a file", &format!("relax {s} -o {a}/out"), 1, &["is a file, not a folder"]),
+        case(
+            "relax: trajectory under a file",
+            &format!("relax {s} --trajectory {a}/tr -o {{out}}"),
+            1,
+            &["--trajectory", "is a file, not a folder"],
+        ),
+        case(
+            "disorder: output under a file",
+            &format!("disorder --nx 4 --ny 4 -o {a}/out"),
+            1,
+            &["is a file, not a folder"],
+        ),
+        case("honeycomb: output under a file", &format!("honeycomb -o {a}/out"), 1, &["is a file, not a folder"]),
+        case(
+            "honeycomb: a 256-byte name",
+            &format!("honeycomb -o {{dir}}/{}", "o".repeat(256)),
+            1,
+            &["256 bytes", "at most 255"],
+        ),
+        case("export: kp without qa0", &format!("export {s} --kp=-5 -o {{out}}.vtu"), 2, &["--qa0"]),
+        case(
+            "export: a model for a cached run",
+            "export --key deadbeef --qa0 3 --cache {dir}/c -o {out}.vtu",
+            1,
+            &["apply to a state file"],
+        ),
         case("export: negative qa0", &format!("export {s} --qa0 -1 -o {{out}}.vtu"), 1, &["qa0 = -1 is out of range"]),
         case("export: wrong extension", &format!("export {s} -o {{out}}"), 1, &[".vtu"]),
         case("export: bad key", "export --key zz/../x --cache {dir}/c -o {out}.vtu", 1, &["run key", "hexadecimal"]),
@@ -222,7 +258,7 @@ fn cli_cases(dir: &Path) -> Vec<Case> {
             "figure: cache is a file",
             &format!("figure fig2 --preset smoke --cache {a} -o {{out}}"),
             1,
-            &["is not writable"],
+            &["it is a file, not a cache folder"],
         ),
         case("figure: force and cache-only", "figure fig2 --force --cache-only -o {out}", 2, &["--cache-only"]),
         case(
@@ -235,9 +271,39 @@ fn cli_cases(dir: &Path) -> Vec<Case> {
             "claims: cache is a file",
             &format!("claims --preset smoke --cache {a} -o {{out}}"),
             1,
-            &["is not writable"],
+            &["it is a file, not a cache folder"],
         ),
         case("plan: unknown id", "plan figS11 -o {out}", 1, &["unknown figure \"figS11\""]),
+        case(
+            "plan: cache is a file",
+            &format!("plan fig2 --cache {a} -o {{out}}"),
+            1,
+            &["it is a file, not a cache folder"],
+        ),
+        case(
+            "plan: output under a file",
+            &format!("plan fig2 --cache {{dir}}/c -o {a}/out"),
+            1,
+            &["is a file, not a folder"],
+        ),
+        case(
+            "claims: cache-only on a file",
+            &format!("claims --preset smoke --cache {a} --cache-only -o {{out}}"),
+            1,
+            &["it is a file, not a cache folder"],
+        ),
+        case(
+            "figure: output under a file",
+            &format!("figure fig2 --preset smoke --cache {{dir}}/c -o {a}/out"),
+            1,
+            &["is a file, not a folder"],
+        ),
+        case(
+            "claims: output under a file",
+            &format!("claims --preset smoke --cache {{dir}}/c -o {a}/out"),
+            1,
+            &["is a file, not a folder"],
+        ),
         case("hard-case: unknown", "hard-case nosuch", 1, &["unknown hard case \"nosuch\""]),
     ]
 }
@@ -282,7 +348,7 @@ fn scene_cases(dir: &Path) -> Vec<Case> {
         (
             "Euler shorter than a step",
             disorder.replace("time = 1.0 }", "time = 1e-5 }"),
-            vec!["t = 0.00001 is out of range"],
+            vec!["t = 1e-5 is out of range"],
         ),
         (
             "disorder sigma negative",
@@ -309,6 +375,39 @@ fn scene_cases(dir: &Path) -> Vec<Case> {
                  relax = {{ kind = \"fire\", ftol = 1e-8 }}\n"
             ),
             vec!["protocol.strains (condition number of the harmonic fit) = ", "at least 3 distinct strains"],
+        ),
+        ("rescale_h0 NaN", format!("rescale_h0 = nan\n{base}"), vec!["scene-", ".toml", "rescale_h0 = NaN is out of range"]),
+        ("rescale_h0 inf", format!("rescale_h0 = inf\n{base}"), vec!["rescale_h0 = inf is out of range"]),
+        ("rescale_h0 negative", format!("rescale_h0 = -1.0\n{base}"), vec!["rescale_h0 = -1 is out of range"]),
+        (
+            "T1 threshold 1e308",
+            disorder.replace("threshold = 0.01", "threshold = 1e308"),
+            vec!["t1.threshold = 1e308 is out of range", "at most 0.5"],
+        ),
+        (
+            "T1 threshold 1e308 in a stage",
+            disorder.replace(
+                "[[stages]]\nintegrator = { kind = \"euler\", dt = 1e-3, time = 1.0 }\n",
+                "[[stages]]\nintegrator = { kind = \"euler\", dt = 1e-3, time = 1.0 }\nt1 = { threshold = 1e308, t4 = 0.02, split = 0.001 }\n",
+            ),
+            vec!["t1.threshold = 1e308 is out of range"],
+        ),
+        ("qa0 1e308", base.replace("qa0 = 3.0", "qa0 = 1e308"), vec!["qa0 = 1e308 is out of range"]),
+        (
+            "junctions 2^63 - 1",
+            format!(
+                "{base}[protocol]\nkind = \"t1_barrier\"\njunctions = 9223372036854775807\nseed = 1\n\
+                 relax = {{ kind = \"fire\", ftol = 1e-8 }}\n"
+            ),
+            vec!["protocol.junctions = 9.223372036854776e18 is out of range"],
+        ),
+        (
+            "more junctions than the tissue has",
+            format!(
+                "{base}[protocol]\nkind = \"t1_barrier\"\njunctions = 1000\nseed = 1\n\
+                 relax = {{ kind = \"fire\", ftol = 1e-8 }}\n"
+            ),
+            vec!["protocol.junctions = 1000 is out of range", "the tissue's number of junctions"],
         ),
         (
             "stage halvings 99",
@@ -360,6 +459,23 @@ fn cluster_cases(dir: &Path) -> Vec<Case> {
         case("slurm: max-parallel 0", &slurm("--max-parallel 0"), 1, &["--max-parallel = 0 is out of range"]),
         case("slurm: max-array 0", &slurm("--max-array 0"), 1, &["--max-array = 0 is out of range"]),
         case("slurm: negative safety", &slurm("--safety -1"), 1, &["--safety = -1 is out of range"]),
+        case("slurm: safety 1e308", &slurm("--safety 1e308"), 1, &["--safety = 1e308 is out of range", "1 to 100"]),
+        case("slurm: a task longer than a year", &slurm("--seconds-per-work 1e300"), 1, &["above 365 days", "--time"]),
+        case("slurm: time of colons", &slurm("--time ::::"), 1, &["--time \"::::\""]),
+        case("slurm: time 0", &slurm("--time 0"), 1, &["--time \"0\"", "from one minute"]),
+        case(
+            "slurm: memory beyond u64",
+            &slurm("--mem 99999999999999999999999T"),
+            1,
+            &["--mem \"99999999999999999999999T\""],
+        ),
+        case("slurm: sbatch option without a name", &slurm("--sbatch=--"), 1, &["--sbatch \"--\""]),
+        case(
+            "slurm: dir is a file",
+            &format!("slurm fig2 --preset smoke --cache {{dir}}/plan-cache --dir {}", plan.display()),
+            1,
+            &["--dir", "it is a file, not a folder"],
+        ),
         case(
             "slurm: negative seconds per work",
             &slurm("--seconds-per-work -1"),
@@ -376,7 +492,22 @@ fn every_bad_input_is_refused_clearly_and_writes_nothing() {
     cases.extend(cli_cases(&root));
     cases.extend(scene_cases(&root));
     cases.extend(cluster_cases(&root));
-    assert!(cases.len() >= 80, "{} cases", cases.len());
+    // Paths a shell would split: a line break in a cache path, a blank in a SLURM folder.
+    cases.push(Case {
+        name: "plan: a line break in the cache path".into(),
+        args: ["plan", "fig2", "--preset", "smoke", "--cache", "{dir}/a\nb", "-o", "{out}"].map(String::from).to_vec(),
+        status: 1,
+        says: vec!["a path with a line break"],
+    });
+    cases.push(Case {
+        name: "slurm: a blank in --dir".into(),
+        args: ["slurm", "fig2", "--preset", "smoke", "--cache", "{dir}/c", "--dir", "{dir}/out dir"]
+            .map(String::from)
+            .to_vec(),
+        status: 1,
+        says: vec!["a path with a blank cannot go into an #SBATCH line"],
+    });
+    assert!(cases.len() >= 120, "{} cases", cases.len());
     let mut failures = Vec::new();
     for (k, c) in cases.iter().enumerate() {
         let case_dir = root.join(format!("case-{k}"));
@@ -426,4 +557,22 @@ fn every_bad_input_is_refused_clearly_and_writes_nothing() {
         }
     }
     assert!(failures.is_empty(), "{} of {} cases failed:\n{}", failures.len(), cases.len(), failures.join("\n"));
+}
+
+/// A state file with a UTF-8 byte-order mark (as some editors write) is read as the same state.
+#[test]
+fn a_state_file_with_a_byte_order_mark_is_read() {
+    let root = dir();
+    let valid = root.join("valid.json");
+    valid_state(&root);
+    let bom = root.join("bom.json");
+    let mut bytes = "\u{feff}".as_bytes().to_vec();
+    bytes.extend(std::fs::read(&valid).unwrap());
+    std::fs::write(&bom, bytes).unwrap();
+    let energy = |p: &Path| {
+        let out = Command::new(env!("CARGO_BIN_EXE_monolayer")).arg("energy").arg(p).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    assert_eq!(energy(&bom), energy(&valid));
 }

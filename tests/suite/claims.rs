@@ -741,3 +741,40 @@ fn the_claims_share_the_figures_runs() {
     assert_eq!(claims::scenes(Preset::Quick).len(), 399);
     assert_eq!(claims::scenes(Preset::Converged).len(), 762);
 }
+
+/// `monolayer claims` at `smoke` computes its runs and evaluates every claim the preset's grids
+/// allow: claim 5 asks for the Lewis law's n0 at q_a0 = 1.5, which the smoke grid lacks, and is
+/// reported as not evaluated, with the missing run named, in `claims.md` and `claims.json`; the
+/// other ten are evaluated.
+#[test]
+fn claims_at_smoke_evaluate_what_the_preset_has() {
+    let dir = std::env::temp_dir().join(format!("monolayer-claims-smoke-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let cache = monolayer::cache::RunCache::new(dir.join("cache"));
+    let runs = monolayer::cache::Runs::Compute { jobs: 2, force: false };
+    let report = claims::write_report(Preset::Smoke, &cache, runs, &dir.join("out"), &|_, _| {}).unwrap();
+    assert_eq!(report.claims.len(), 11);
+    for c in &report.claims {
+        if c.number == 5 {
+            let why = c.not_evaluated.as_deref().expect("claim 5 is not evaluated at smoke");
+            assert!(why.contains("`smoke` preset has no run") && why.contains("qa0 1.5"), "{why}");
+            assert!(c.checks.is_empty() && !c.holds() && !c.fails() && c.verdict() == "not evaluated");
+        } else {
+            assert!(
+                c.not_evaluated.is_none() && !c.checks.is_empty(),
+                "claim {} at smoke: {:?}",
+                c.number,
+                c.not_evaluated
+            );
+        }
+    }
+    let md = std::fs::read_to_string(&report.markdown).unwrap();
+    assert!(
+        md.contains("## Claims the `smoke` preset cannot evaluate") && md.contains("- claim 5: the `smoke` preset")
+    );
+    assert!(md.contains("| 5 |") && md.contains("not evaluated (0/0)"), "{md}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report.json).unwrap()).unwrap();
+    assert!(json["claims"][4]["not_evaluated"].as_str().unwrap().contains("qa0 1.5"));
+    assert!(json["claims"][0].get("not_evaluated").is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
