@@ -232,7 +232,8 @@ pub struct ExportArgs {
     /// Cache folder (with --scene or --key).
     #[arg(long, default_value = "cache")]
     pub cache: PathBuf,
-    /// For a state file: the apical target shape index q_a0, which adds per-cell energies
+    /// For a state file: the apical target shape index q_a0, which adds per-cell energies.
+    /// Without it, the model `relax` recorded in the state's provenance is used, if there is one
     /// (a run's scene supplies its own model).
     #[arg(long, allow_negative_numbers = true)]
     pub qa0: Option<f64>,

@@ -447,7 +447,7 @@ pub fn energy(a: EnergyArgs) -> Result<()> {
     let t = load_state(&state)?;
     let (_, mut model) = params.model(t.h0())?;
     let eval = model.evaluation(&t);
-    print_energy(&t, &model, &eval, json)?;
+    print_energy(&t, &model, &eval, &params, json)?;
     Ok(())
 }
 
@@ -458,11 +458,24 @@ pub fn export(a: ExportArgs) -> Result<()> {
     check_output_file("--output", &output)?;
     let (tissue, params, source) = if let Some(path) = state {
         let d = MonolayerParams::default();
-        let params = qa0.map(|qa0| MonolayerParams { kp: kp.unwrap_or(d.kp), kv: kv.unwrap_or(d.kv), qa0 });
+        let (tissue, prov) = monolayer::state::load_state_with_provenance(&path)?;
+        // Without --qa0, the model `relax` recorded in the state's provenance, if it did.
+        let recorded = prov.as_ref().and_then(recorded_model);
+        let params = match (qa0, recorded) {
+            (Some(qa0), _) => Some(MonolayerParams { kp: kp.unwrap_or(d.kp), kv: kv.unwrap_or(d.kv), qa0 }),
+            (None, recorded) => recorded,
+        };
         if let Some(p) = &params {
             p.validate()?;
         }
-        (load_state(&path)?, params, json!({"state": path.display().to_string()}))
+        let model_from = if qa0.is_some() {
+            "command line"
+        } else if params.is_some() {
+            "state provenance"
+        } else {
+            "none"
+        };
+        (tissue, params, json!({"state": path.display().to_string(), "model_from": model_from}))
     } else {
         if qa0.is_some() {
             bail!("--qa0, --kp and --kv apply to a state file: a run's scene (--scene, --key) supplies its own model");
@@ -511,6 +524,7 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
     if trajectory.is_some() && every == 0 {
         bail!("--every 0: a frame needs at least one step between frames (allowed: >= 1)");
     }
+    let mut unconverged = None;
     let (report, settings) = match integrator {
         IntegratorArg::Euler => {
             let s = EulerSettings { dt, time: t, guard: StabilityGuard::default() };
@@ -549,16 +563,25 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
             let s = FireSettings { ftol, max_steps, ..FireSettings::default() };
             s.validate()?;
             let mut bar = Bar::spinner();
-            let r = dynamics::fire(&mut tissue, &mut model, &s, &mut bar)?;
+            let run = dynamics::fire_watched(&mut tissue, &mut model, &s, &mut bar, &[], &mut |_, _| false)?;
             bar.bar.finish_and_clear();
-            (r, json!({"integrator": "fire", "ftol": ftol, "settings": s}))
+            unconverged = run.clone().converged(ftol).err();
+            let ended = format!("{:?}", run.termination).to_lowercase();
+            (run.report, json!({"integrator": "fire", "ftol": ftol, "settings": s, "termination": ended}))
         }
     };
     let mut parameters = json!({"input": state.display().to_string(), "model": params.json()});
     parameters["relaxation"] = settings;
     let mut prov = Provenance::new("relax", parameters).to_json();
     prov["report"] = serde_json::to_value(&report)?;
+    prov["converged"] = json!(unconverged.is_none());
+    // A FIRE run out of its budget keeps its work: the state it reached is written, marked
+    // unconverged in its provenance, and the command exits with status 3.
     save_state(&output, &tissue, Some(prov))?;
+    if let Some(e) = unconverged {
+        eprintln!("wrote the unconverged state to {} (\"converged\": false in its provenance)", output.display());
+        return Err(e.into());
+    }
     eprintln!(
         "{}: {} steps, {} evaluations, max |F| = {:.3e}; wrote {}",
         report.integrator,
@@ -585,7 +608,7 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
             bail!("the energy is not finite");
         }
     } else {
-        print_energy(&tissue, &model, &eval, false)?;
+        print_energy(&tissue, &model, &eval, &params, false)?;
     }
     Ok(())
 }
@@ -622,7 +645,9 @@ fn plan_comments(
     ]
 }
 
-fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> Result<()> {
+/// The energies, shapes and largest force of a state, and the model they were computed with (its
+/// defaults included, so that no output hides the q_a0 it assumed).
+fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, params: &ParamArgs, as_json: bool) -> Result<()> {
     let shape = ShapeSummary::of(t);
     use monolayer::terms::Component;
     let terms = [Component::Lateral, Component::Perimeter, Component::Volume];
@@ -637,6 +662,7 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> 
         out.insert("max_force".into(), json!(eval.max_force()));
         let forces: Vec<[f64; 4]> = eval.gradient.iter().map(|g| g.map(|x| -x)).collect();
         out.insert("forces".into(), json!(forces));
+        out.insert("model".into(), params.json());
         println!("{}", serde_json::to_string(&out)?);
     } else {
         for c in terms {
@@ -646,6 +672,14 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, as_json: bool) -> 
         println!("{:<10} {:.6}", "mean_qa", shape.qa.mean);
         println!("{:<10} {:.6}", "mean_qb", shape.qb.mean);
         println!("{:<10} {:.3e}", "max_force", eval.max_force());
+        println!(
+            "{:<10} kp = {}, kv = {}, qa0 = {}{} (set with --kp, --kv, --qa0)",
+            "model",
+            params.kp,
+            params.kv,
+            params.qa0,
+            if params.small_angle { ", small-angle term" } else { "" }
+        );
     }
     if !eval.reported.is_finite() {
         bail!("the energy is not finite");
@@ -663,4 +697,12 @@ fn writable_cache(cache: &monolayer::cache::RunCache) -> Result<()> {
         eprintln!("created the run cache {}", at.display());
     }
     Ok(())
+}
+
+/// The 3D model a state's provenance records (`relax` writes `parameters.model` with k_p, k_V and
+/// q_a0), if it records one.
+fn recorded_model(provenance: &serde_json::Value) -> Option<MonolayerParams> {
+    let m = provenance.get("parameters")?.get("model")?;
+    let get = |k: &str| m.get(k).and_then(serde_json::Value::as_f64);
+    Some(MonolayerParams { kp: get("kp")?, kv: get("kv")?, qa0: get("qa0")? })
 }

@@ -102,12 +102,20 @@ impl StateFile {
 
 /// Reads and validates a state file.
 pub fn load_state(path: &Path) -> Result<Tissue> {
+    Ok(load_state_with_provenance(path)?.0)
+}
+
+/// Reads and validates a state file, and returns its provenance too (the command and model that
+/// wrote it, if the suite did).
+pub fn load_state_with_provenance(path: &Path) -> Result<(Tissue, Option<serde_json::Value>)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading state file {}", path.display()))?;
     // A byte-order mark (as some Windows editors write) is not JSON; it carries no meaning in UTF-8.
     let json = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let file: StateFile =
+    let mut file: StateFile =
         serde_json::from_str(json).with_context(|| format!("parsing state file {}", path.display()))?;
-    file.into_tissue().with_context(|| format!("invalid state file {}", path.display()))
+    let provenance = file.provenance.take();
+    let tissue = file.into_tissue().with_context(|| format!("invalid state file {}", path.display()))?;
+    Ok((tissue, provenance))
 }
 
 /// Writes a state file atomically (temporary file in the same folder, then rename).

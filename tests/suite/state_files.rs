@@ -215,6 +215,8 @@ fn cli_energy_json_reports_every_term_and_the_forces() {
     assert_eq!(forces.len(), t.n_columns());
     assert_eq!(forces[7][2].as_f64().unwrap(), -e.gradient[7][2]);
     assert!(v["mean_qa"].as_f64().unwrap() > 3.0);
+    // The model the numbers were computed with, its defaults included.
+    assert_eq!(v["model"], serde_json::json!({"kp": 10.0, "kv": 100.0, "qa0": 3.9, "small_angle": false}));
 }
 
 /// A 4 × 4 jittered honeycomb state written by the CLI to the temporary file `name`.
@@ -360,6 +362,20 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
     let (plain, with_model) = (std::fs::read_to_string(plain).unwrap(), std::fs::read_to_string(with_model).unwrap());
     assert!(plain.contains("NumberOfCells=\"16\"") && !plain.contains("energy_volume"));
     assert!(with_model.contains("Name=\"energy_volume\""));
+    // A state `relax` wrote carries its model: exported without --qa0, it has the per-cell energies
+    // of that model, the same as with the model given.
+    let relaxed = tmp("hc-export-relaxed.json");
+    let r = run(&["relax", state.to_str().unwrap(), "--qa0", "3.8", "--t", "0.01", "-o", relaxed.to_str().unwrap()]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let (recorded, given) = (tmp("recorded.vtu"), tmp("given.vtu"));
+    assert!(run(&["export", relaxed.to_str().unwrap(), "-o", recorded.to_str().unwrap()]).status.success());
+    assert!(run(&["export", relaxed.to_str().unwrap(), "--qa0", "3.8", "-o", given.to_str().unwrap()])
+        .status
+        .success());
+    let (recorded, given) = (std::fs::read_to_string(recorded).unwrap(), std::fs::read_to_string(given).unwrap());
+    assert!(recorded.contains("state provenance") && given.contains("command line"));
+    let data = |doc: &str| doc.split("<CellData").nth(1).unwrap().to_string();
+    assert_eq!(data(&recorded), data(&given), "the recorded model's energies differ from the given one's");
     // A cached run, by scene and by key.
     let scene = tmp("export.toml");
     std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/honeycomb-relax.toml"), &scene).unwrap();
@@ -499,8 +515,14 @@ fn cli_json_results_and_exit_status() {
         "-o",
         tmp("never-json.json").to_str().unwrap(),
     ]);
+    // Out of its budget, FIRE keeps its work: the state it reached is written, marked unconverged,
+    // and the exit status says so.
     assert_eq!(r.status.code(), Some(3), "{}", String::from_utf8_lossy(&r.stderr));
-    assert!(!tmp("never-json.json").exists());
+    let kept: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp("never-json.json")).unwrap()).unwrap();
+    assert_eq!(kept["provenance"]["converged"], false, "{}", kept["provenance"]);
+    assert_eq!(kept["provenance"]["parameters"]["relaxation"]["termination"], "steplimit");
+    assert_eq!(kept["provenance"]["report"]["steps"], 3);
     assert_eq!(run(&["energy", tmp("does-not-exist.json").to_str().unwrap()]).status.code(), Some(1));
     assert_eq!(run(&["relax", s, "--no-such-flag"]).status.code(), Some(2));
     // `run --json`: one object per scene.
