@@ -156,7 +156,7 @@ pub(super) fn claim_4(ev: &Evidence) -> Result<Checks> {
     let (mut c, mut beyond) = (Vec::new(), Vec::new());
     for q in sweep::grid(ev.preset) {
         let (r3, r2) = (ev.shapes(dis, q)?, ev.shapes(ShapeSweep::APE_2D, q)?);
-        let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: q };
+        let p = MonolayerParams { kp: crate::terms::PAPER_KP, kv: crate::terms::PAPER_KV, qa0: q };
         let gap = SeedStats::of(
             r3.iter()
                 .zip(&r2)

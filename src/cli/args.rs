@@ -344,10 +344,10 @@ pub struct BuildArgs {
 #[derive(Args, Clone, Copy)]
 pub struct ParamArgs {
     /// Apical perimeter modulus k_p.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = monolayer::terms::PAPER_KP)]
     pub kp: f64,
     /// Volume modulus k_V.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 100.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = monolayer::terms::PAPER_KV)]
     pub kv: f64,
     /// Apical target shape index q_a0 (target perimeter q_a0 / sqrt(h0)).
     #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]

@@ -46,7 +46,7 @@ impl DisorderSpec {
             h0: 1.5,
             sigma: 0.35,
             tau: 1.0,
-            kv: 100.0,
+            kv: crate::terms::PAPER_KV,
             time: 1000.0,
             dt: 1e-3,
             seed,

@@ -10,7 +10,7 @@ use crate::error::DynamicsError;
 use crate::geometry::measure_all;
 use crate::observables::{self_overlapping_cells, ShapeSummary};
 use crate::state::{honeycomb, HoneycombSpec, Tissue};
-use crate::terms::{Model, MonolayerParams, SmallAngleRepulsion};
+use crate::terms::{Model, MonolayerParams, SmallAngleRepulsion, PAPER_KP, PAPER_KV};
 use anyhow::{bail, Result};
 use serde_json::{json, Value};
 
@@ -104,7 +104,7 @@ fn relax_with_t1s(t: &mut Tissue, model: &mut Model, time: f64) -> Result<u64> {
 
 fn large_qa0(seed: u64) -> Result<Value> {
     let start = disordered_start(seed)?;
-    let p = MonolayerParams { kp: 10.0, kv: 100.0, qa0: 4.2 };
+    let p = MonolayerParams { kp: PAPER_KP, kv: PAPER_KV, qa0: 4.2 };
     let mut out = json!({"qa0": 4.2, "time": 50.0});
     for (key, angle) in [("without_angle_term", false), ("with_angle_term", true)] {
         let mut t = start.clone();
@@ -125,7 +125,7 @@ fn soft_perimeter(seed: u64) -> Result<Value> {
     let mut runs = Vec::new();
     for kp in [10.0, 1.0, 0.1, 0.01, 0.001] {
         let mut t = start.clone();
-        let mut model = Model::monolayer(&MonolayerParams { kp, kv: 100.0, qa0: 3.9 }, t.h0());
+        let mut model = Model::monolayer(&MonolayerParams { kp, kv: PAPER_KV, qa0: 3.9 }, t.h0());
         let t1s = relax_with_t1s(&mut t, &mut model, 20.0)?;
         let mut h = health(&t, &mut model);
         h["kp"] = json!(kp);
@@ -141,7 +141,7 @@ fn held_four_fold(seed: u64) -> Result<Value> {
     // (FIRE is not used here: at fixed topology a junction that wants to vanish has its minimum
     // at the cusp ℓ = 0 of |ℓ|, where no force tolerance can be met.)
     let mut t = disordered_start(seed)?;
-    let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.95 }, t.h0());
+    let mut model = Model::monolayer(&MonolayerParams { kp: PAPER_KP, kv: PAPER_KV, qa0: 3.95 }, t.h0());
     let mut d = TissueDynamics::new(Some(T1Settings::default()), None, 0);
     let s = EulerSettings { dt: 1e-3, time: 20.0, guard: StabilityGuard::default() };
     euler(&mut t, &mut model, &s, &mut d, &mut Silent)?;
@@ -195,7 +195,7 @@ fn simultaneous_t1s(_seed: u64) -> Result<Value> {
         set_junction_length(&mut t, k, 0.008);
     }
     let merged = d.after_step(&mut t, 0.0, 1e-3)?;
-    let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.7 }, 1.5);
+    let mut model = Model::monolayer(&MonolayerParams { kp: PAPER_KP, kv: PAPER_KV, qa0: 3.7 }, 1.5);
     let s = EulerSettings { dt: 1e-3, time: 5.0, guard: StabilityGuard::default() };
     euler(&mut t, &mut model, &s, &mut d, &mut Silent)?;
     let mut h = health(&t, &mut model);
@@ -209,7 +209,7 @@ fn simultaneous_t1s(_seed: u64) -> Result<Value> {
 
 fn euler_beyond_limit(seed: u64) -> Result<Value> {
     let mut t = honeycomb(&HoneycombSpec { nx: 12, ny: 12, h0: 1.5, jitter: 0.05, seed })?;
-    let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.0 }, 1.5);
+    let mut model = Model::monolayer(&MonolayerParams { kp: PAPER_KP, kv: PAPER_KV, qa0: 3.0 }, 1.5);
     let s = EulerSettings { dt: 0.01, time: 100.0, guard: StabilityGuard::default() };
     match euler(&mut t, &mut model, &s, &mut crate::dynamics::NoHook, &mut Silent) {
         Err(e @ DynamicsError::Unstable { .. }) => Ok(json!({"detected": true, "error": e.to_string()})),

@@ -89,7 +89,13 @@ impl MechanicsSweep {
             seed: p.seed,
             tissue: TissueSource::Disorder(self.disorder(p)),
             rescale_h0: (self.h0 != 1.5).then_some(self.h0),
-            model: ModelSpec { kp: 10.0, kv: 100.0, qa0, small_angle: None, ape_2d: self.ape_2d },
+            model: ModelSpec {
+                kp: crate::terms::PAPER_KP,
+                kv: crate::terms::PAPER_KV,
+                qa0,
+                small_angle: None,
+                ape_2d: self.ape_2d,
+            },
             stages: vec![
                 Stage {
                     integrator: p.t1_stage,

@@ -68,8 +68,14 @@ pub struct ShapeSweep {
 
 impl ShapeSweep {
     /// The paper's disordered sweep (Fig. 1 d).
-    pub const DISORDERED: Self =
-        Self { sigma: SIGMA_DISORDERED, h0: 1.5, kp: 10.0, small_angle: true, ape_2d: false, seed: 1 };
+    pub const DISORDERED: Self = Self {
+        sigma: SIGMA_DISORDERED,
+        h0: 1.5,
+        kp: crate::terms::PAPER_KP,
+        small_angle: true,
+        ape_2d: false,
+        seed: 1,
+    };
     /// The paper's ordered sweep (Fig. 1 e), without the angle term.
     pub const ORDERED: Self = Self { sigma: SIGMA_ORDERED, small_angle: false, ..Self::DISORDERED };
     /// The matched 2D APE model on the disordered tissue (Fig. 1 h), without the angle term.
@@ -98,7 +104,7 @@ impl ShapeSweep {
             rescale_h0: (self.h0 != 1.5).then_some(self.h0),
             model: ModelSpec {
                 kp: self.kp,
-                kv: 100.0,
+                kv: crate::terms::PAPER_KV,
                 qa0,
                 small_angle: self.small_angle.then_some(AngleSpec { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 }),
                 ape_2d: self.ape_2d,

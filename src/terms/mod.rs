@@ -129,9 +129,15 @@ pub struct MonolayerParams {
     pub qa0: f64,
 }
 
+/// The paper's apical perimeter modulus `k_p` (docs/model.md §2), the default everywhere.
+pub const PAPER_KP: f64 = 10.0;
+
+/// The paper's volume modulus `k_V` (docs/model.md §2), the default everywhere.
+pub const PAPER_KV: f64 = 100.0;
+
 impl Default for MonolayerParams {
     fn default() -> Self {
-        Self { kp: 10.0, kv: 100.0, qa0: 3.0 }
+        Self { kp: PAPER_KP, kv: PAPER_KV, qa0: 3.0 }
     }
 }
 
