@@ -38,6 +38,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// `text` without a leading UTF-8 byte-order mark: some editors write one, it carries no meaning
+/// in UTF-8, and neither JSON nor TOML parsers accept it.
+pub fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
 /// Checks, before any work, that a file can be written at `path`: it is not a folder, its name
 /// fits the file system's 255 bytes, and its nearest existing ancestor is a folder (the missing
 /// ones are created when it is written). `field` names the option (e.g. `--output`).

@@ -377,8 +377,8 @@ impl ParamArgs {
 /// A scene file, parsed and validated; errors name the file.
 pub fn read_scene(path: &std::path::Path) -> Result<monolayer::scene::Scene> {
     let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    monolayer::scene::Scene::from_toml(text).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))
+    monolayer::scene::Scene::from_toml(monolayer::io_util::without_bom(&text))
+        .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))
 }
 
 /// The figures named by ids and groups, each once, in the order given.

@@ -457,24 +457,19 @@ pub fn export(a: ExportArgs) -> Result<()> {
     let ExportArgs { state, scene, key, cache, qa0, kp, kv, output } = a;
     check_output_file("--output", &output)?;
     let (tissue, params, source) = if let Some(path) = state {
-        let d = MonolayerParams::default();
         let (tissue, prov) = monolayer::state::load_state_with_provenance(&path)?;
         // Without --qa0, the model `relax` recorded in the state's provenance, if it did.
-        let recorded = prov.as_ref().and_then(recorded_model);
-        let params = match (qa0, recorded) {
-            (Some(qa0), _) => Some(MonolayerParams { kp: kp.unwrap_or(d.kp), kv: kv.unwrap_or(d.kv), qa0 }),
-            (None, recorded) => recorded,
+        let (params, model_from) = match (qa0, prov.as_ref().and_then(recorded_model)) {
+            (Some(qa0), _) => {
+                let d = MonolayerParams::default();
+                (Some(MonolayerParams { kp: kp.unwrap_or(d.kp), kv: kv.unwrap_or(d.kv), qa0 }), "command line")
+            }
+            (None, Some(recorded)) => (Some(recorded), "state provenance"),
+            (None, None) => (None, "none"),
         };
         if let Some(p) = &params {
             p.validate()?;
         }
-        let model_from = if qa0.is_some() {
-            "command line"
-        } else if params.is_some() {
-            "state provenance"
-        } else {
-            "none"
-        };
         (tissue, params, json!({"state": path.display().to_string(), "model_from": model_from}))
     } else {
         if qa0.is_some() {

@@ -109,8 +109,7 @@ pub fn load_state(path: &Path) -> Result<Tissue> {
 /// wrote it, if the suite did).
 pub fn load_state_with_provenance(path: &Path) -> Result<(Tissue, Option<serde_json::Value>)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading state file {}", path.display()))?;
-    // A byte-order mark (as some Windows editors write) is not JSON; it carries no meaning in UTF-8.
-    let json = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let json = crate::io_util::without_bom(&text);
     let mut file: StateFile =
         serde_json::from_str(json).with_context(|| format!("parsing state file {}", path.display()))?;
     let provenance = file.provenance.take();
