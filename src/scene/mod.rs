@@ -292,6 +292,23 @@ pub struct Scene {
     pub protocol: Option<Protocol>,
 }
 
+/// What a scene does to its tissue: everything of a [`Scene`] but where the tissue comes from.
+/// [`Procedure::run`] applies it to any tissue in memory (a state file's, one made in Python);
+/// a scene's own is [`Scene::procedure`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Procedure<'a> {
+    /// Seed of the procedure's random numbers (T1 bookkeeping, barrier junction draws).
+    pub seed: u64,
+    /// Rescale the tissue to this height first, if set.
+    pub rescale_h0: Option<f64>,
+    /// Energy terms.
+    pub model: &'a ModelSpec,
+    /// Stages, run in order.
+    pub stages: &'a [Stage],
+    /// A measurement on the final state, if any.
+    pub protocol: Option<&'a Protocol>,
+}
+
 /// What a scene produced: the reduced observables and the final state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
@@ -324,6 +341,17 @@ impl Scene {
         let s: Scene = toml::from_str(text).context("invalid scene")?;
         s.validate()?;
         Ok(s)
+    }
+
+    /// What the scene does to its tissue.
+    pub fn procedure(&self) -> Procedure<'_> {
+        Procedure {
+            seed: self.seed,
+            rescale_h0: self.rescale_h0,
+            model: &self.model,
+            stages: &self.stages,
+            protocol: self.protocol.as_ref(),
+        }
     }
 
     /// Every integrator the scene relaxes with: those of the scene it starts from (recursively),

@@ -19,6 +19,25 @@ impl Scene {
     /// copy of the apical one. For energies of one's own, and for the claims tests' wrong models.
     pub fn run_with_model(
         &self,
+        tissue: Tissue,
+        model: impl FnOnce(f64) -> Result<Model>,
+        observer: &mut dyn Observer,
+    ) -> Result<RunResult> {
+        self.validate()?;
+        self.procedure().run_with_model(tissue, model, observer)
+    }
+}
+
+impl Procedure<'_> {
+    /// Runs the stages and the protocol on `tissue` with the model its [`ModelSpec`] builds.
+    pub fn run(&self, tissue: Tissue, observer: &mut dyn Observer) -> Result<RunResult> {
+        self.run_with_model(tissue, |h0| Ok(self.model.build(h0)?), observer)
+    }
+
+    /// Runs the stages and the protocol on `tissue` with the energy `model` makes for the
+    /// tissue's height (after any `rescale_h0`); see [`Scene::run_with_model`].
+    pub fn run_with_model(
+        &self,
         mut tissue: Tissue,
         model: impl FnOnce(f64) -> Result<Model>,
         observer: &mut dyn Observer,
@@ -111,7 +130,7 @@ impl Scene {
             observer.stage_ended(k, &tissue);
             reports.push(report);
         }
-        let measurement = match &self.protocol {
+        let measurement = match self.protocol {
             None => None,
             Some(Protocol::PureShear { strains, relax }) => Some(Measurement::PureShear(
                 crate::protocols::mechanics::pure_shear(&tissue, &mut model, strains, relax, prism)?,

@@ -4,7 +4,22 @@ use super::*;
 use crate::dynamics::{EulerSettings, StabilityGuard};
 
 impl Scene {
-    /// Checks ranges that serde cannot, naming the field.
+    /// Checks ranges that serde cannot, naming the field: the tissue source's and the
+    /// [`Procedure`]'s.
+    pub fn validate(&self) -> Result<(), StateError> {
+        match &self.tissue {
+            TissueSource::Honeycomb { nx, ny, h0, jitter, seed } => {
+                HoneycombSpec { nx: *nx, ny: *ny, h0: *h0, jitter: *jitter, seed: *seed }.validate()?
+            }
+            TissueSource::Disorder(spec) => spec.validate()?,
+            TissueSource::Relaxed { scene } => scene.validate()?,
+        }
+        self.procedure().validate()
+    }
+}
+
+impl Procedure<'_> {
+    /// Checks the ranges of everything but the tissue, naming the field.
     pub fn validate(&self) -> Result<(), StateError> {
         if self.stages.is_empty() && self.protocol.is_none() {
             return Err(StateError::OutOfRange {
@@ -13,7 +28,7 @@ impl Scene {
                 allowed: "at least one stage (or a protocol)",
             });
         }
-        let relax = match &self.protocol {
+        let relax = match self.protocol {
             Some(Protocol::PureShear { strains, relax }) => {
                 if strains.len() < 3 || strains.iter().any(|x| !(x.is_finite() && *x > 0.5 && *x < 2.0)) {
                     return Err(StateError::OutOfRange {
@@ -58,7 +73,7 @@ impl Scene {
         if let Some(a) = &self.model.small_angle {
             a.validate()?;
         }
-        for st in &self.stages {
+        for st in self.stages {
             if let Some(t1) = &st.t1 {
                 t1.validate()?;
             }
@@ -84,13 +99,6 @@ impl Scene {
                     }
                 }
             }
-        }
-        match &self.tissue {
-            TissueSource::Honeycomb { nx, ny, h0, jitter, seed } => {
-                HoneycombSpec { nx: *nx, ny: *ny, h0: *h0, jitter: *jitter, seed: *seed }.validate()?
-            }
-            TissueSource::Disorder(spec) => spec.validate()?,
-            TissueSource::Relaxed { scene } => scene.validate()?,
         }
         if let Some(h0) = self.rescale_h0 {
             crate::state::check_h0("rescale_h0", h0)?;

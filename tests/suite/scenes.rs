@@ -53,6 +53,31 @@ fn scenes_round_trip_through_toml() {
 }
 
 #[test]
+fn a_procedure_on_a_tissue_in_memory_is_the_scene_run() {
+    // Euler with T1s, then FIRE: the stages a scene runs, applied to the tissue its source
+    // builds, without the source.
+    let mut scene = relax_scene(3.9);
+    scene.seed = 5;
+    scene.stages.insert(
+        0,
+        Stage {
+            integrator: Integrator::Euler { dt: 1e-3, time: 2.0 },
+            t1: Some(monolayer::dynamics::T1Settings { threshold: 0.01, t4: 0.02, split: 0.001 }),
+            resolve_four_fold: true,
+            halvings: 2,
+            allow_unconverged: false,
+        },
+    );
+    let tissue = scene.tissue.build().unwrap();
+    let by_scene = scene.run_from(tissue.clone(), &mut monolayer::dynamics::Silent).unwrap();
+    let by_procedure = scene.procedure().run(tissue, &mut monolayer::dynamics::Silent).unwrap();
+    assert_eq!(by_scene, by_procedure);
+    // Its checks are the scene's, without the tissue's.
+    let empty = Procedure { stages: &[], protocol: None, ..scene.procedure() };
+    assert!(empty.validate().unwrap_err().to_string().contains("stages"));
+}
+
+#[test]
 fn bad_scenes_name_the_field() {
     let unknown = "[tissue]\nkind = \"honeycomb\"\nnx = 6\nny = 6\nh0 = 1.5\n[model]\nqa0 = 3.0\nkpp = 1.0\n[[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\n";
     let msg = format!("{:#}", Scene::from_toml(unknown).unwrap_err());

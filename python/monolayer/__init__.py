@@ -1,0 +1,279 @@
+"""The 3D apicobasal vertex model of epithelial monolayers, from Python.
+
+Every number is computed by the Rust engine of the ``monolayer`` reproducibility suite, exactly
+as its CLI and scenes compute it (same build, same seed, same bits). Arrays are numpy
+``float64``; structured results are the dicts the suite writes as JSON (``docs/data.md``).
+
+>>> import monolayer as ml
+>>> tissue = ml.Tissue.honeycomb(12, 12, h0=1.5)
+>>> model = ml.Model(qa0=3.0)
+>>> relaxed = ml.fire(tissue.copy(), model, ftol=1e-8)
+>>> abs(float(model.forces(relaxed.tissue).max())) < 1e-8
+True
+
+The model and its conventions are in ``docs/model.md`` of the repository, this package in
+``docs/python.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+from . import _core
+from ._core import Model, Tissue
+
+__all__ = [
+    "Tissue",
+    "Model",
+    "RunResult",
+    "T1",
+    "euler",
+    "fire",
+    "run",
+    "linear_response",
+    "pure_shear",
+    "t1_barriers",
+    "run_scene",
+    "cached_run",
+    "scene_key",
+    "export_vtu",
+    "read_table",
+    "version",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+@dataclass(frozen=True)
+class T1:
+    """T1 transitions during an Euler stage (a scene stage's ``t1`` table).
+
+    A junction shorter than ``threshold`` (in units of the cell size) is resolved: its columns
+    merge into a 4-fold column that splits, ``split`` apart, along the other diagonal once it has
+    been 4-fold for ``t4`` time units (docs/model.md §3).
+    """
+
+    threshold: float = 0.01
+    t4: float = 0.02
+    split: float = 0.001
+
+    def to_dict(self) -> Dict[str, float]:
+        """The stage's ``t1`` table."""
+        return {"threshold": self.threshold, "t4": self.t4, "split": self.split}
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What a run produced: its final tissue and the run's record (the fields of a cached run).
+
+    ``record`` holds ``initial`` and ``shape`` (shape summaries), ``energies`` (reported energy
+    per component), ``energy``, ``stages`` (one relaxation report each), ``t1_count``,
+    ``four_fold``, ``self_overlapping`` and, after a protocol, ``measurement``.
+    """
+
+    tissue: Tissue
+    record: Dict[str, Any]
+    key: Optional[str] = None
+
+    @property
+    def energy(self) -> float:
+        """The reported energy w of the final tissue."""
+        return float(self.record["energy"])
+
+    @property
+    def energies(self) -> Dict[str, float]:
+        """The reported energy per component of the final tissue."""
+        return {name: float(w) for name, w in self.record["energies"]}
+
+    @property
+    def shape(self) -> Dict[str, Any]:
+        """The final tissue's shape summary (q_a, q_b, volume: mean and sd; ρ; side histogram)."""
+        return dict(self.record["shape"])
+
+    @property
+    def stages(self) -> List[Dict[str, Any]]:
+        """One relaxation report per stage (integrator, steps, evaluations, max |F|, Δt used)."""
+        return list(self.record["stages"])
+
+    @property
+    def t1_count(self) -> int:
+        """T1 transitions over all stages."""
+        return int(self.record["t1_count"])
+
+    @property
+    def measurement(self) -> Optional[Dict[str, Any]]:
+        """What the protocol measured (``kind`` names it), or ``None`` without a protocol."""
+        m = self.record.get("measurement")
+        return None if m is None else dict(m)
+
+
+def _stage_euler(dt: float, time: float, t1: Optional[T1], resolve_four_fold: bool) -> Dict[str, Any]:
+    stage: Dict[str, Any] = {"integrator": {"kind": "euler", "dt": dt, "time": time}}
+    if t1 is not None:
+        stage["t1"] = t1.to_dict()
+        stage["resolve_four_fold"] = resolve_four_fold
+    return stage
+
+
+def _fire(ftol: float, max_steps: int, allow_unconverged: bool = False) -> Dict[str, Any]:
+    fire: Dict[str, Any] = {"kind": "fire", "ftol": ftol, "max_steps": max_steps}
+    if allow_unconverged:
+        fire["allow_unconverged"] = True
+    return fire
+
+
+def run(
+    tissue: Tissue,
+    model: Model,
+    stages: Sequence[Mapping[str, Any]],
+    protocol: Optional[Mapping[str, Any]] = None,
+    seed: int = 0,
+) -> RunResult:
+    """Run scene stages, then a scene protocol, on a copy of ``tissue``.
+
+    ``stages`` and ``protocol`` are a scene's ``[[stages]]`` and ``[protocol]`` tables as dicts
+    (``docs/scenes.md``); ``seed`` seeds the T1 bookkeeping and the barrier draw. The tissue
+    passed in is not changed. Raises ``ValueError`` naming the field for out-of-range input.
+    """
+    end, record = _core.run(
+        tissue,
+        model,
+        json.dumps(list(stages)),
+        None if protocol is None else json.dumps(dict(protocol)),
+        seed,
+    )
+    return RunResult(end, record)
+
+
+def euler(
+    tissue: Tissue,
+    model: Model,
+    dt: float = 1e-3,
+    time: float = 100.0,
+    t1: Optional[T1] = T1(),
+    resolve_four_fold: bool = True,
+    seed: int = 0,
+) -> RunResult:
+    """Overdamped dynamics (explicit Euler, friction 1) for ``time`` at step ``dt``.
+
+    With ``t1`` (the default: the paper's T1 settings) short junctions undergo T1 transitions;
+    ``t1=None`` keeps the topology fixed. ``resolve_four_fold`` splits the 4-fold columns still
+    pending at the end. The step is halved (up to 6 times) if the stability guard stops it.
+    """
+    return run(tissue, model, [_stage_euler(dt, time, t1, resolve_four_fold)], seed=seed)
+
+
+def fire(tissue: Tissue, model: Model, ftol: float = 1e-8, max_steps: int = 1_000_000) -> RunResult:
+    """Minimise the energy with FIRE at fixed topology until max |F| ≤ ``ftol``.
+
+    Closing junctions are held at a small length (docs/model.md §5); raises ``RuntimeError`` if
+    ``max_steps`` run out first.
+    """
+    return run(tissue, model, [{"integrator": _fire(ftol, max_steps)}])
+
+
+def linear_response(
+    tissue: Tissue, model: Model, ftol: float = 1e-8, max_steps: int = 1_000_000, allow_unconverged: bool = False
+) -> Dict[str, Any]:
+    """The linear-response shear modulus and zero modes of the tissue's relaxed state.
+
+    The state is relaxed with FIRE first (to ``ftol``) and polished by Newton; returns the
+    measurement (``g``, ``g_per_cell``, the zero modes and the relaxation's record; docs/data.md).
+    """
+    r = run(tissue, model, [], {"kind": "linear_response", "relax": _fire(ftol, max_steps, allow_unconverged)})
+    assert r.measurement is not None
+    return r.measurement
+
+
+def pure_shear(
+    tissue: Tissue,
+    model: Model,
+    strains: Sequence[float] = (0.97, 0.985, 1.0, 1.015, 1.03),
+    ftol: float = 1e-8,
+    max_steps: int = 1_000_000,
+) -> Dict[str, Any]:
+    """The shear modulus from pure shear ``x → ξx, y → y/ξ`` at each strain ξ (a harmonic fit).
+
+    Every strained state is relaxed with FIRE at fixed topology; returns the measurement (``g``,
+    its per-term parts, Δw per strain).
+    """
+    protocol = {"kind": "pure_shear", "strains": [float(x) for x in strains], "relax": _fire(ftol, max_steps)}
+    r = run(tissue, model, [], protocol)
+    assert r.measurement is not None
+    return r.measurement
+
+
+def t1_barriers(
+    tissue: Tissue, model: Model, junctions: int = 8, seed: int = 1, ftol: float = 1e-8, max_steps: int = 1_000_000
+) -> Dict[str, Any]:
+    """T1 energy barriers of ``junctions`` junctions drawn with ``seed``.
+
+    Each junction is contracted to zero length and the state relaxed (the barrier δw), then
+    resolved; returns the measurement (per junction: δw, w' − w, lengths).
+    """
+    protocol = {"kind": "t1_barrier", "junctions": junctions, "seed": seed, "relax": _fire(ftol, max_steps)}
+    r = run(tissue, model, [], protocol)
+    assert r.measurement is not None
+    return r.measurement
+
+
+def _scene_text(scene: Union[str, PathLike]) -> str:
+    """A scene's TOML or JSON: the text itself, or the file a path names."""
+    if isinstance(scene, str) and ("\n" in scene or scene.lstrip().startswith("{")):
+        return scene
+    return Path(scene).read_text(encoding="utf-8")
+
+
+def run_scene(scene: Union[str, PathLike], cache: PathLike = "cache", force: bool = False) -> RunResult:
+    """Run a scene (TOML text, recognised by its line breaks; JSON text, as a plan line carries
+    it; or a path to a TOML file) through the run cache at ``cache``.
+
+    A run the cache holds is served from it (unless ``force``); a new run is stored there, where
+    ``monolayer run``, ``figure`` and ``export`` find it. The result's ``key`` is the cache key.
+    """
+    key, record, tissue = _core.run_scene(_scene_text(scene), os.fspath(cache), force)
+    return RunResult(tissue, record, key)
+
+
+def cached_run(key: str, cache: PathLike = "cache") -> Tuple[str, RunResult]:
+    """The cached run of ``key`` (as ``monolayer export --key`` finds it): its scene as TOML, and
+    its result."""
+    scene, record, tissue = _core.cached_run(key, os.fspath(cache))
+    return scene, RunResult(tissue, record, key)
+
+
+def scene_key(scene: Union[str, PathLike]) -> str:
+    """The cache key of a scene (TOML or JSON text, or a path to a TOML file)."""
+    return _core.scene_key(_scene_text(scene))
+
+
+def export_vtu(tissue: Tissue, path: PathLike, model: Optional[Model] = None) -> None:
+    """Write the tissue as VTK XML (``.vtu``: one polyhedron per cell, with the cell arrays of
+    ``docs/data.md``); per-cell energies are written when a 3D ``model`` is given."""
+    _core.export_vtu(tissue, os.fspath(path), model)
+
+
+def read_table(path: PathLike) -> Any:
+    """A figure table (``figures/*.csv``) as a pandas DataFrame; its ``#`` provenance header is
+    returned as ``DataFrame.attrs["provenance"]`` (a dict). Needs pandas."""
+    import pandas as pd  # type: ignore[import-untyped,unused-ignore]
+
+    text = Path(path).read_text(encoding="utf-8")
+    header = "\n".join(line[2:] for line in text.splitlines() if line.startswith("# ") or line == "#")
+    frame = pd.read_csv(path, comment="#")
+    try:
+        frame.attrs["provenance"] = json.loads(header) if header.strip() else {}
+    except json.JSONDecodeError:
+        frame.attrs["provenance"] = {"text": header}
+    return frame
+
+
+def version() -> Dict[str, Any]:
+    """The engine's provenance: crate version, physics version (a change of bits bumps it) and
+    the git revision it was built from."""
+    crate, physics, git = _core.version()
+    return {"crate": crate, "physics": physics, "git": git}

@@ -1,0 +1,92 @@
+"""Models: energies and forces against the CLI, finite differences and exact results."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import monolayer as ml
+
+
+def test_energy_and_forces_equal_the_cli_bit_for_bit(tmp_path: Path, cli, jittered: ml.Tissue) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "h.json"
+    jittered.save(path)
+    out = json.loads(cli("energy", path, "--qa0", 3.9, "--kp", 12, "--kv", 90, "--json"))
+    model = ml.Model(qa0=3.9, kp=12.0, kv=90.0)
+    w, parts, forces = model.evaluate(jittered)
+    assert w == out["total"]
+    assert dict(parts) == {k: out[k] for k in ("lateral", "perimeter", "volume")}
+    assert np.array_equal(forces, np.array(out["forces"]))
+    assert model.energy(jittered) == w and np.array_equal(model.forces(jittered), forces)
+    assert model.components(jittered) == ["lateral", "perimeter", "volume"]
+
+
+def test_forces_are_minus_the_gradient(jittered: ml.Tissue) -> None:
+    """Central differences of the energy against the analytic forces, on 12 coordinates (every
+    term's gradient is checked in the Rust suite; this checks the arrays' layout and sign)."""
+    for model in (ml.Model(qa0=3.9), ml.Model(qa0=3.9, ape_2d=True)):
+        forces = model.forces(jittered)
+        h = 1e-6
+        cols = jittered.columns
+        rng = np.random.default_rng(7)
+        for i, k in zip(rng.integers(0, jittered.n_columns, 12), rng.integers(0, 4, 12)):
+            if model.ape_2d and k >= 2:
+                continue  # the 2D model has no basal energy
+            probe = jittered.copy()
+            plus, minus = cols.copy(), cols.copy()
+            plus[i, k] += h
+            minus[i, k] -= h
+            probe.set_columns(plus)
+            wp = model.energy(probe)
+            probe.set_columns(minus)
+            wm = model.energy(probe)
+            assert -(wp - wm) / (2 * h) == pytest.approx(forces[i, k], rel=1e-6, abs=1e-6)
+
+
+def test_the_regular_honeycomb_is_an_equilibrium() -> None:
+    t = ml.Tissue.honeycomb(12, 12, h0=1.5)
+    for model in (ml.Model(qa0=3.0), ml.Model(qa0=3.9), ml.Model(qa0=3.95, ape_2d=True)):
+        assert np.abs(model.forces(t)).max() < 1e-12
+
+
+def test_prism_energy_is_the_2d_ape_energy_plus_c(jittered: ml.Tissue) -> None:
+    """Paper Eq. 3: on right prisms the 3D energy is w_APE + C, C = N k_p (p_a0² − p0'²)."""
+    prism = jittered.copy()
+    cols = prism.columns
+    cols[:, 2:] = cols[:, :2]
+    prism.set_columns(cols)
+    kp, kv, qa0, h0 = 10.0, 100.0, 3.9, prism.h0
+    pa0 = qa0 / math.sqrt(h0)
+    p0 = pa0 - h0 / (4 * kp)
+    c = prism.n_cells * kp * (pa0**2 - p0**2)
+    w3 = ml.Model(qa0=qa0, kp=kp, kv=kv).energy(prism)
+    w2 = ml.Model(qa0=qa0, kp=kp, kv=kv, ape_2d=True).energy(prism)
+    assert w3 == pytest.approx(w2 + c, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"qa0": -1.0}, "qa0"),
+        ({"qa0": 1e308}, "qa0"),
+        ({"qa0": 3.9, "kp": 1e308}, "kp"),
+        ({"qa0": 3.9, "kv": float("nan")}, "kv"),
+        ({"qa0": 3.9, "kp": 0.0, "ape_2d": True}, "kp"),
+    ],
+)
+def test_bad_parameters_name_the_field(kwargs, field: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ValueError, match=field):
+        ml.Model(**kwargs)
+
+
+def test_a_model_follows_the_tissue_height() -> None:
+    """The built terms are reused per height and rebuilt for another one."""
+    model = ml.Model(qa0=3.9)
+    low, high = ml.Tissue.honeycomb(6, 6, h0=1.0), ml.Tissue.honeycomb(6, 6, h0=2.0)
+    w_low, w_high = model.energy(low), model.energy(high)
+    assert model.energy(low) == w_low and model.energy(high) == w_high and w_low != w_high
+    assert ml.Model(qa0=3.9).energy(high) == w_high

@@ -1,0 +1,149 @@
+"""Relaxation, protocols, scenes and the run cache, against the CLI and exact results."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import monolayer as ml
+
+SCENE = """
+seed = 2
+
+[tissue]
+kind = "honeycomb"
+nx = 6
+ny = 6
+h0 = 1.5
+jitter = 0.05
+seed = 3
+
+[model]
+qa0 = 3.9
+
+[[stages]]
+integrator = { kind = "euler", dt = 0.001, time = 2.0 }
+t1 = { threshold = 0.01, t4 = 0.02, split = 0.001 }
+
+[[stages]]
+integrator = { kind = "fire", ftol = 1e-8 }
+"""
+
+
+def test_fire_reaches_its_tolerance_and_leaves_the_input(jittered: ml.Tissue) -> None:
+    before = jittered.columns
+    model = ml.Model(qa0=3.9)
+    r = ml.fire(jittered, model, ftol=1e-9)
+    assert np.array_equal(jittered.columns, before)
+    assert np.abs(model.forces(r.tissue)).max() <= 1e-9 * np.sqrt(2) + 1e-15
+    assert r.energy == model.energy(r.tissue) and r.energy < model.energy(jittered)
+    assert r.stages[0]["integrator"] == "fire" and r.stages[0]["max_force"] <= 1e-9
+
+
+def test_fire_out_of_steps_raises(jittered: ml.Tissue) -> None:
+    with pytest.raises(RuntimeError, match="above the tolerance"):
+        ml.fire(jittered, ml.Model(qa0=3.9), ftol=1e-12, max_steps=5)
+
+
+def test_euler_is_seeded_and_does_t1s() -> None:
+    tissue, _ = ml.Tissue.disorder(6, 6, sigma=0.35, seed=2, time=20.0)
+    model = ml.Model(qa0=3.95)
+    a = ml.euler(tissue, model, dt=1e-3, time=5.0, seed=1)
+    b = ml.euler(tissue, model, dt=1e-3, time=5.0, seed=1)
+    frozen = ml.euler(tissue, model, dt=1e-3, time=5.0, t1=None)
+    assert np.array_equal(a.tissue.columns, b.tissue.columns)
+    assert frozen.t1_count == 0
+    assert a.stages[0]["integrator"] == "euler"
+
+
+def test_a_scene_from_python_equals_the_cli_run(tmp_path: Path, cli) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "scene.toml"
+    path.write_text(SCENE)
+    cache = tmp_path / "cache"
+    py = ml.run_scene(SCENE, cache=cache)
+    assert py.key == ml.scene_key(path) == ml.scene_key(SCENE)
+    out = json.loads(cli("run", path, "--cache", tmp_path / "cli-cache", "--json"))
+    assert out["key"] == py.key and out["energy"] == py.energy and out["t1_count"] == py.t1_count
+    assert out["shape"] == py.shape
+    # Served from the cache the second time, the same record.
+    again = ml.run_scene(path, cache=cache)
+    assert again.record == py.record
+    scene, cached = ml.cached_run(py.key, cache=cache)
+    assert cached.record == py.record and "honeycomb" in scene
+    # The same stages run on the same tissue from Python: the same bits.
+    start = ml.Tissue.honeycomb(6, 6, 1.5, 0.05, 3)
+    stages = [
+        {"integrator": {"kind": "euler", "dt": 0.001, "time": 2.0}, "t1": ml.T1().to_dict()},
+        {"integrator": {"kind": "fire", "ftol": 1e-8}},
+    ]
+    direct = ml.run(start, ml.Model(qa0=3.9), stages, seed=2)
+    assert direct.energy == py.energy and np.array_equal(direct.tissue.columns, py.tissue.columns)
+
+
+def test_linear_response_agrees_with_pure_shear() -> None:
+    """The ordered tissue's G from the Hessian and from a harmonic fit of pure shear."""
+    tissue = ml.Tissue.honeycomb(6, 6, h0=1.5)
+    model = ml.Model(qa0=3.6)
+    lr = ml.linear_response(tissue, model)
+    shear = ml.pure_shear(tissue, model, strains=(0.995, 0.9975, 1.0, 1.0025, 1.005))
+    assert lr["kind"] == "linear_response" and shear["kind"] == "pure_shear"
+    g, fit = lr["response"]["g"], shear["fit"]
+    assert g > 0 and lr["response"]["zero_modes"] is not None
+    # Within three standard errors of the fit (the fit's strains are finite, the Hessian's not).
+    assert abs(g - fit["g"]) <= 3 * fit["se_g"]
+
+
+def test_t1_barriers_measure_the_junctions_asked() -> None:
+    tissue = ml.Tissue.honeycomb(6, 6, h0=1.5, jitter=0.02, seed=1)
+    m = ml.t1_barriers(tissue, ml.Model(qa0=3.8), junctions=3, seed=4)
+    assert m["kind"] == "t1_barrier" and len(m["junctions"]) == 3
+    assert all(j["refused"] is None and j["dw4"] > 0 for j in m["junctions"])
+
+
+@pytest.mark.parametrize(
+    "stages, protocol, field",
+    [
+        ([{"integrator": {"kind": "euler", "dt": -1.0, "time": 1.0}}], None, "dt"),
+        (
+            [{"integrator": {"kind": "euler", "dt": 1e-3, "time": 1.0}, "t1": {"threshold": 2.0, "t4": 0.02, "split": 0.001}}],
+            None,
+            "threshold",
+        ),
+        ([], None, "stages"),
+        ([], {"kind": "pure_shear", "strains": [1.0], "relax": {"kind": "fire", "ftol": 1e-8}}, "strains"),
+        ([{"integrator": {"kind": "leapfrog"}}], None, "stages"),
+    ],
+)
+def test_bad_stages_name_the_field(stages, protocol, field: str, jittered: ml.Tissue) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ValueError, match=field):
+        ml.run(jittered, ml.Model(qa0=3.9), stages, protocol)
+
+
+def test_bad_scene_text_names_the_field(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="qa0"):
+        ml.run_scene(SCENE.replace("qa0 = 3.9", "qa0 = -3.9"), cache=tmp_path / "cache")
+
+
+def test_export_vtu(tmp_path: Path, jittered: ml.Tissue) -> None:
+    path = tmp_path / "t.vtu"
+    ml.export_vtu(jittered, path, ml.Model(qa0=3.9))
+    text = path.read_text()
+    assert text.startswith("<?xml") and 'NumberOfCells="36"' in text
+    with pytest.raises(ValueError, match=r"\.vtu"):
+        ml.export_vtu(jittered, tmp_path / "t.txt")
+
+
+def test_read_table_keeps_the_provenance() -> None:
+    pd = pytest.importorskip("pandas")
+    root = Path(__file__).resolve().parents[2]
+    frame = ml.read_table(root / "figures" / "fig2.csv")
+    assert isinstance(frame, pd.DataFrame) and len(frame) > 0
+    assert frame.attrs["provenance"]["producer"] == "fig2"
+
+
+def test_version_names_the_build() -> None:
+    v = ml.version()
+    assert v["crate"] == "0.1.0" and v["physics"] >= 1 and v["git"]
