@@ -40,11 +40,7 @@ pub const PHYSICS_VERSION: u32 = 5;
 /// closing edges are held while FIRE runs instead of after a stalled run.
 pub const FIRE_VERSION: u32 = 3;
 
-/// SHA-256 of `bytes` as 64 lowercase hexadecimal digits: the cache's keys and digests.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    use sha2::Digest;
-    sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
-}
+use crate::io_util::sha256_hex;
 
 /// What a look-up of one cache file found.
 enum Lookup<R> {
@@ -327,7 +323,7 @@ impl RunCache {
         let source = match &scene.tissue {
             TissueSource::Disorder(_) => self.tissue_wall_seconds(&scene.tissue)?,
             TissueSource::Relaxed { scene } => self.cost_seconds(scene)?,
-            TissueSource::Honeycomb { .. } => 0.0,
+            TissueSource::Honeycomb { .. } | TissueSource::State { .. } => 0.0,
         };
         Some(self.wall_seconds(scene)? + source)
     }
@@ -412,7 +408,7 @@ impl RunCache {
             let depth = match src {
                 TissueSource::Disorder(_) => 0,
                 TissueSource::Relaxed { scene } => collect(&scene.tissue, levels).map_or(1, |d| d + 1),
-                TissueSource::Honeycomb { .. } => return None,
+                TissueSource::Honeycomb { .. } | TissueSource::State { .. } => return None,
             };
             if levels.len() <= depth {
                 levels.resize_with(depth + 1, Vec::new);

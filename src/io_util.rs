@@ -159,6 +159,12 @@ fn sync_folder(dir: &Path) {
     let _ = dir;
 }
 
+/// SHA-256 of `bytes` as 64 lowercase hexadecimal digits: the cache's keys and digests.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -49,10 +49,32 @@ pub const FIRE_EVALUATIONS: u64 = 20_000;
 /// 12 000 evaluations of 50 µs; a Newton step about 0.15 s more.
 pub const LINEAR_RESPONSE_EVALUATIONS: u64 = 15_000;
 
-fn integrator_evaluations(i: &Integrator) -> u64 {
-    match *i {
-        Integrator::Euler { dt, time } => (time / dt).round() as u64,
-        Integrator::Fire { max_steps, .. } => max_steps.min(FIRE_EVALUATIONS),
+/// Where a run's state lies, for its cost: next to a rigidity transition the relaxations creep
+/// along soft modes and take far longer than elsewhere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Regime {
+    /// Any run: FIRE takes [`FIRE_EVALUATIONS`], a linear response [`LINEAR_RESPONSE_EVALUATIONS`]
+    /// more.
+    #[default]
+    Typical,
+    /// A bisection's midpoint (and the preparation it starts from): by construction next to the
+    /// transition. FIRE runs its whole budget `max_steps`, and a linear response's relaxation
+    /// and polish rounds [`NEAR_TRANSITION_POLISH_BUDGETS`] budgets.
+    NearTransition,
+}
+
+/// FIRE budgets (`max_steps` each) that a linear response's relaxation and its rounds of FIRE and
+/// Newton take next to the transition, for the estimate. Measured at `converged` on the 2D
+/// bisections' midpoints (30 states per size): 4.0 budgets on average at 1024 cells, 1.5 at 576,
+/// 0.14 at 144; the largest size's, so the estimate bounds the smaller ones' from above. Their
+/// preparations' FIRE stages took 1.0 budget on average at 576 and 1024 cells.
+pub const NEAR_TRANSITION_POLISH_BUDGETS: u64 = 4;
+
+fn integrator_evaluations(i: &Integrator, regime: Regime) -> u64 {
+    match (*i, regime) {
+        (Integrator::Euler { dt, time }, _) => (time / dt).round() as u64,
+        (Integrator::Fire { max_steps, .. }, Regime::Typical) => max_steps.min(FIRE_EVALUATIONS),
+        (Integrator::Fire { max_steps, .. }, Regime::NearTransition) => max_steps,
     }
 }
 
@@ -62,23 +84,36 @@ fn cells(source: &TissueSource) -> usize {
         TissueSource::Honeycomb { nx, ny, .. } => nx * ny,
         TissueSource::Disorder(d) => d.nx * d.ny,
         TissueSource::Relaxed { scene } => cells(&scene.tissue),
+        // Read for the estimate only; a file that cannot be read fails the run, not the plan.
+        TissueSource::State { .. } => source.build().map_or(0, |t| t.n_cells()),
     }
 }
 
 /// Force evaluations a scene performs (stages and protocol), estimated without running it.
 pub fn scene_evaluations(scene: &Scene) -> u64 {
-    let stages: u64 = scene.stages.iter().map(|s| integrator_evaluations(&s.integrator)).sum();
+    scene_evaluations_in(scene, Regime::Typical)
+}
+
+/// [`scene_evaluations`] of a run in `regime`.
+pub fn scene_evaluations_in(scene: &Scene, regime: Regime) -> u64 {
+    let fire = |i: &Integrator| integrator_evaluations(i, regime);
+    let stages: u64 = scene.stages.iter().map(|s| fire(&s.integrator)).sum();
     let protocol = match &scene.protocol {
         None => 0,
         // The reference state and every strained state are relaxed.
-        Some(Protocol::PureShear { strains, relax }) => (strains.len() as u64 + 1) * integrator_evaluations(relax),
+        Some(Protocol::PureShear { strains, relax }) => (strains.len() as u64 + 1) * fire(relax),
         // The reference, then per junction the contracted and the resolved state.
-        Some(Protocol::T1Barrier { junctions, relax, .. }) => {
-            (2 * *junctions as u64 + 1) * integrator_evaluations(relax)
+        Some(Protocol::T1Barrier { junctions, relax, .. }) => (2 * *junctions as u64 + 1) * fire(relax),
+        // The relaxation (and next to the transition the polish rounds), then the Hessian's
+        // probes and the factorisations, which cost about as much as LINEAR_RESPONSE_EVALUATIONS
+        // force evaluations.
+        Some(Protocol::LinearResponse { relax }) => {
+            let rounds = match regime {
+                Regime::Typical => 1,
+                Regime::NearTransition => NEAR_TRANSITION_POLISH_BUDGETS,
+            };
+            rounds * fire(relax) + LINEAR_RESPONSE_EVALUATIONS
         }
-        // The relaxation, then the Hessian's probes and the factorisations, which cost about
-        // as much as LINEAR_RESPONSE_EVALUATIONS force evaluations.
-        Some(Protocol::LinearResponse { relax }) => integrator_evaluations(relax) + LINEAR_RESPONSE_EVALUATIONS,
     };
     stages + protocol
 }
@@ -133,10 +168,15 @@ impl Job {
 
     /// Work in cell-evaluations (force evaluations × cells): the unit of the time estimates.
     pub fn work(&self) -> f64 {
+        self.work_in(Regime::Typical)
+    }
+
+    /// [`Job::work`] of a job in `regime`.
+    pub fn work_in(&self, regime: Regime) -> f64 {
         match self {
             Job::Tissue(TissueSource::Disorder(d)) => (d.time / d.dt).round() * (d.nx * d.ny) as f64,
             Job::Tissue(_) => 0.0,
-            Job::Run(s) => scene_evaluations(s) as f64 * cells(&s.tissue) as f64,
+            Job::Run(s) => scene_evaluations_in(s, regime) as f64 * cells(&s.tissue) as f64,
         }
     }
 
@@ -156,6 +196,15 @@ pub struct PlanLine {
     pub level: u32,
     /// The work.
     pub job: Job,
+    /// Where the run lies, for its cost estimate (a parsed line is [`Regime::Typical`]).
+    pub regime: Regime,
+}
+
+impl PlanLine {
+    /// The line's estimated work (cell-evaluations) in its regime.
+    pub fn work(&self) -> f64 {
+        self.job.work_in(self.regime)
+    }
 }
 
 /// The jobs a set of figures needs, in a stable order (by level, then as the figures name them).
@@ -168,7 +217,7 @@ pub struct Plan {
 /// Level of the job that makes a source, if any (honeycombs are built on the spot).
 fn source_level(source: &TissueSource) -> Option<u32> {
     match source {
-        TissueSource::Honeycomb { .. } => None,
+        TissueSource::Honeycomb { .. } | TissueSource::State { .. } => None,
         TissueSource::Disorder(_) => Some(0),
         TissueSource::Relaxed { scene } => Some(scene_level(scene)),
     }
@@ -182,6 +231,13 @@ impl Plan {
     /// The jobs the scenes need: with `all`, every job; otherwise the scenes missing from the
     /// cache and those of their dependencies that are missing too.
     pub fn for_scenes(scenes: &[Scene], cache: &RunCache, all: bool) -> Self {
+        let typical: Vec<(Scene, Regime)> = scenes.iter().map(|s| (s.clone(), Regime::Typical)).collect();
+        Self::for_scenes_in(&typical, cache, all)
+    }
+
+    /// [`Plan::for_scenes`] with each scene's regime; a run's preparation (the scene its tissue
+    /// is the end of) is in the run's regime, a shared disorder tissue in none.
+    pub fn for_scenes_in(scenes: &[(Scene, Regime)], cache: &RunCache, all: bool) -> Self {
         let mut seen = BTreeSet::new();
         let mut lines = Vec::new();
         // Dependencies are pushed before the scene that needs them; the stable sort by level
@@ -189,6 +245,7 @@ impl Plan {
         fn visit(
             job: Job,
             level: u32,
+            regime: Regime,
             cache: &RunCache,
             all: bool,
             seen: &mut BTreeSet<String>,
@@ -199,18 +256,20 @@ impl Plan {
             }
             if let Job::Run(s) = &job {
                 match &s.tissue {
-                    TissueSource::Disorder(_) => visit(Job::Tissue(s.tissue.clone()), 0, cache, all, seen, lines),
+                    TissueSource::Disorder(_) => {
+                        visit(Job::Tissue(s.tissue.clone()), 0, Regime::Typical, cache, all, seen, lines)
+                    }
                     TissueSource::Relaxed { scene } => {
                         let l = scene_level(scene);
-                        visit(Job::Run((**scene).clone()), l, cache, all, seen, lines)
+                        visit(Job::Run((**scene).clone()), l, regime, cache, all, seen, lines)
                     }
-                    TissueSource::Honeycomb { .. } => {}
+                    TissueSource::Honeycomb { .. } | TissueSource::State { .. } => {}
                 }
             }
-            lines.push(PlanLine { level, job });
+            lines.push(PlanLine { level, job, regime });
         }
-        for s in scenes {
-            visit(Job::Run(s.clone()), scene_level(s), cache, all, &mut seen, &mut lines);
+        for (s, regime) in scenes {
+            visit(Job::Run(s.clone()), scene_level(s), *regime, cache, all, &mut seen, &mut lines);
         }
         lines.sort_by_key(|l| l.level);
         Self { lines }
@@ -219,12 +278,12 @@ impl Plan {
     /// The jobs the figures need at a preset (see [`Plan::for_scenes`]); for an adaptive figure
     /// (a bisection) the runs its next round needs given what the cache holds.
     pub fn for_figures(defs: &[&FigureDef], preset: Preset, cache: &RunCache, all: bool) -> Self {
-        Self::for_scenes(&known_scenes(defs, false, preset, cache), cache, all)
+        Self::for_scenes_in(&known_scenes(defs, false, preset, cache), cache, all)
     }
 
     /// [`Plan::for_figures`], and with `claims` the claims report's runs as well.
     pub fn for_targets(defs: &[&FigureDef], claims: bool, preset: Preset, cache: &RunCache, all: bool) -> Self {
-        Self::for_scenes(&known_scenes(defs, claims, preset, cache), cache, all)
+        Self::for_scenes_in(&known_scenes(defs, claims, preset, cache), cache, all)
     }
 
     /// Only the lines of one level (indices renumbered from 0).
@@ -319,7 +378,7 @@ impl Plan {
                     crate::cache::PHYSICS_VERSION
                 );
             }
-            lines.push(PlanLine { level, job });
+            lines.push(PlanLine { level, job, regime: Regime::Typical });
         }
         Ok(Self { lines })
     }
@@ -334,33 +393,47 @@ impl Plan {
     }
 }
 
-/// The scenes of the figures (and the claims) known at this point: their `scenes`, and the next
-/// round of each adaptive part given what the cache holds.
-pub fn known_scenes(defs: &[&FigureDef], claims: bool, preset: Preset, cache: &RunCache) -> Vec<Scene> {
+/// The scenes of the figures (and the claims) known at this point, each with its regime: their
+/// `scenes` ([`Regime::Typical`]), and the next round of each adaptive part given what the cache
+/// holds (bisection midpoints: [`Regime::NearTransition`]).
+pub fn known_scenes(defs: &[&FigureDef], claims: bool, preset: Preset, cache: &RunCache) -> Vec<(Scene, Regime)> {
     let lookup = |s: &Scene| cache.get(s);
-    let mut scenes: Vec<Scene> = defs.iter().flat_map(|d| (d.scenes)(preset)).collect();
+    let typical = |v: Vec<Scene>| v.into_iter().map(|s| (s, Regime::Typical));
+    let near = |v: Vec<Scene>| v.into_iter().map(|s| (s, Regime::NearTransition));
+    let mut scenes: Vec<(Scene, Regime)> = defs.iter().flat_map(|d| typical((d.scenes)(preset))).collect();
     for d in defs {
         if let Some(a) = &d.adaptive {
             // A bisection replays on the cache; what it cannot replay yet is its next round.
-            scenes.extend((a.next)(preset, &lookup).unwrap_or_default());
+            scenes.extend(near((a.next)(preset, &lookup).unwrap_or_default()));
         }
     }
     if claims {
-        scenes.extend(crate::claims::scenes(preset));
-        scenes.extend(crate::claims::next_runs(preset, &lookup).unwrap_or_default());
+        scenes.extend(typical(crate::claims::scenes(preset)));
+        scenes.extend(near(crate::claims::next_runs(preset, &lookup).unwrap_or_default()));
     }
     scenes
 }
 
+/// Work (cell-evaluations) of a run next to a transition and of the preparations its tissue
+/// comes from (each midpoint has its own; shared disorder tissues are counted with `scenes`).
+fn near_transition_work(scene: &Scene) -> f64 {
+    let own = Job::Run(scene.clone()).work_in(Regime::NearTransition);
+    match &scene.tissue {
+        TissueSource::Relaxed { scene } => own + near_transition_work(scene),
+        _ => own,
+    }
+}
+
 /// Work (cell-evaluations) that the adaptive parts of the figures (and the claims) add beyond
-/// their `scenes` from an empty cache: their expected runs.
+/// their `scenes` from an empty cache: their expected runs, next to the transition, with their
+/// preparations.
 pub fn adaptive_work(defs: &[&FigureDef], claims: bool, preset: Preset) -> f64 {
     let mut expected: Vec<Scene> =
         defs.iter().filter_map(|d| d.adaptive.as_ref()).flat_map(|a| (a.expected)(preset)).collect();
     if claims {
         expected.extend(crate::claims::expected_runs(preset));
     }
-    expected.into_iter().map(|s| Job::Run(s).work()).sum()
+    expected.iter().map(near_transition_work).sum()
 }
 
 /// Seconds per cell-evaluation assumed when the cache has nothing to calibrate from: the median

@@ -203,7 +203,7 @@ fn task_time(max_work: f64, o: &SlurmOptions) -> String {
 
 /// Largest work among plan lines.
 fn max_work(lines: &[crate::plan::PlanLine]) -> f64 {
-    lines.iter().map(|l| l.job.work()).fold(0.0, f64::max)
+    lines.iter().map(|l| l.work()).fold(0.0, f64::max)
 }
 
 /// Splits a plan into arrays: by level, at most `max_array` tasks each, with the time per task.

@@ -221,11 +221,13 @@ def t1_barriers(
     return r.measurement
 
 
-def _scene_text(scene: Union[str, PathLike]) -> str:
-    """A scene's TOML or JSON: the text itself, or the file a path names."""
+def _scene_text(scene: Union[str, PathLike]) -> Tuple[str, Optional[str]]:
+    """A scene's TOML or JSON and the folder its relative state-file paths start from: the text
+    itself (the working directory), or the file a path names (its folder)."""
     if isinstance(scene, str) and ("\n" in scene or scene.lstrip().startswith("{")):
-        return scene
-    return Path(scene).read_text(encoding="utf-8")
+        return scene, None
+    path = Path(scene)
+    return path.read_text(encoding="utf-8"), os.fspath(path.parent)
 
 
 def run_scene(scene: Union[str, PathLike], cache: PathLike = "cache", force: bool = False) -> RunResult:
@@ -234,8 +236,11 @@ def run_scene(scene: Union[str, PathLike], cache: PathLike = "cache", force: boo
 
     A run the cache holds is served from it (unless ``force``); a new run is stored there, where
     ``monolayer run``, ``figure`` and ``export`` find it. The result's ``key`` is the cache key.
+    A ``[tissue] kind = "state"`` path is relative to the scene file's folder (for text: to the
+    working directory); the file's SHA-256 joins the key.
     """
-    key, record, tissue = _core.run_scene(_scene_text(scene), os.fspath(cache), force)
+    text, base = _scene_text(scene)
+    key, record, tissue = _core.run_scene(text, os.fspath(cache), force, base)
     return RunResult(tissue, record, key)
 
 
@@ -248,7 +253,8 @@ def cached_run(key: str, cache: PathLike = "cache") -> Tuple[str, RunResult]:
 
 def scene_key(scene: Union[str, PathLike]) -> str:
     """The cache key of a scene (TOML or JSON text, or a path to a TOML file)."""
-    return _core.scene_key(_scene_text(scene))
+    text, base = _scene_text(scene)
+    return _core.scene_key(text, base)
 
 
 def export_vtu(tissue: Tissue, path: PathLike, model: Optional[Model] = None) -> None:

@@ -106,13 +106,15 @@ def run(
 ) -> Tuple[Tissue, Dict[str, Any]]:
     """Runs JSON scene stages and protocol on a copy of ``tissue``."""
 
-def run_scene(scene: str, cache: _Path, force: bool = False) -> Tuple[str, Dict[str, Any], Tissue]:
+def run_scene(
+    scene: str, cache: _Path, force: bool = False, base: Optional[_Path] = None
+) -> Tuple[str, Dict[str, Any], Tissue]:
     """Runs a scene (TOML or JSON text) through the run cache: its key, result and final tissue."""
 
 def cached_run(key: str, cache: _Path) -> Tuple[str, Dict[str, Any], Tissue]:
     """A cached run: its scene as TOML, its result and final tissue."""
 
-def scene_key(scene: str) -> str:
+def scene_key(scene: str, base: Optional[_Path] = None) -> str:
     """The cache key of a scene (TOML or JSON text)."""
 
 def export_vtu(tissue: Tissue, path: _Path, model: Optional[Model] = None) -> None:

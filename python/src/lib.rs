@@ -392,31 +392,36 @@ fn run<'py>(
     Ok((PyTissue { inner: end }, to_py(py, &result)?))
 }
 
-/// A scene from its TOML text, or from its JSON (a plan line's last field), validated.
-fn parse_scene(text: &str) -> PyResult<Scene> {
+/// A scene from its TOML text, or from its JSON (a plan line's last field), validated, its state
+/// files pinned: relative paths relative to `base` (the scene file's folder), else to the working
+/// directory.
+fn parse_scene(text: &str, base: Option<PathBuf>) -> PyResult<Scene> {
     let text = monolayer::io_util::without_bom(text);
-    if text.trim_start().starts_with('{') {
+    let mut scene = if text.trim_start().starts_with('{') {
         let scene: Scene =
             serde_json::from_str(text).map_err(|e| PyValueError::new_err(format!("invalid scene: {e}")))?;
         scene.validate().map_err(state_err)?;
-        Ok(scene)
+        scene
     } else {
-        Scene::from_toml(text).map_err(py_err)
-    }
+        Scene::from_toml(text).map_err(py_err)?
+    };
+    scene.pin_state_files(base.as_deref()).map_err(|e| PyValueError::new_err(format!("{e:#}")))?;
+    Ok(scene)
 }
 
 /// Runs a scene (TOML or JSON text) through the run cache at `cache` (served from it when it
 /// holds the run, unless `force`); returns the scene's cache key, its result and its final
 /// tissue.
 #[pyfunction]
-#[pyo3(signature = (scene, cache, force = false))]
+#[pyo3(signature = (scene, cache, force = false, base = None))]
 fn run_scene<'py>(
     py: Python<'py>,
     scene: &str,
     cache: PathBuf,
     force: bool,
+    base: Option<PathBuf>,
 ) -> PyResult<(String, Bound<'py, PyAny>, PyTissue)> {
-    let scene = parse_scene(scene)?;
+    let scene = parse_scene(scene, base)?;
     let cache = monolayer::cache::RunCache::new(cache);
     cache.check_writable().map_err(py_err)?;
     let (result, _) = py.detach(|| cache.run(&scene, force)).map_err(py_err)?;
@@ -435,8 +440,9 @@ fn cached_run<'py>(py: Python<'py>, key: &str, cache: PathBuf) -> PyResult<(Stri
 
 /// The cache key of a scene (TOML or JSON text): where `run_scene` stores it.
 #[pyfunction]
-fn scene_key(scene: &str) -> PyResult<String> {
-    let scene = parse_scene(scene)?;
+#[pyo3(signature = (scene, base = None))]
+fn scene_key(scene: &str, base: Option<PathBuf>) -> PyResult<String> {
+    let scene = parse_scene(scene, base)?;
     Ok(monolayer::cache::RunCache::key(&scene))
 }
 

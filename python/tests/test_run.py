@@ -147,3 +147,26 @@ def test_read_table_keeps_the_provenance() -> None:
 def test_version_names_the_build() -> None:
     v = ml.version()
     assert v["crate"] == "0.1.0" and v["physics"] >= 1 and v["git"]
+
+
+def test_a_scene_from_ones_own_tissue(tmp_path: Path, cli) -> None:  # type: ignore[no-untyped-def]
+    """A `kind = "state"` scene: the path relative to the scene file, the file's SHA-256 in the key;
+    the same run from Python and from the CLI."""
+    (tmp_path / "tissues").mkdir()
+    start = ml.euler(ml.Tissue.honeycomb(6, 6, h0=1.5, jitter=0.05, seed=8), ml.Model(qa0=3.8), time=1.0).tissue
+    start.save(tmp_path / "tissues" / "mine.json")
+    scene = tmp_path / "scene.toml"
+    scene.write_text(
+        '[tissue]\nkind = "state"\npath = "tissues/mine.json"\n\n[model]\nqa0 = 3.9\n\n'
+        '[[stages]]\nintegrator = { kind = "fire", ftol = 1e-8 }\n'
+    )
+    py = ml.run_scene(scene, cache=tmp_path / "cache")
+    out = json.loads(cli("run", scene, "--cache", tmp_path / "cli-cache", "--json"))
+    assert out["key"] == py.key and out["energy"] == py.energy
+    direct = ml.fire(start, ml.Model(qa0=3.9), ftol=1e-8)
+    assert np.array_equal(direct.tissue.columns, py.tissue.columns)
+    # Another tissue in the same file: another key.
+    ml.Tissue.honeycomb(6, 6, h0=1.5).save(tmp_path / "tissues" / "mine.json")
+    assert ml.scene_key(scene) != py.key
+    with pytest.raises(ValueError, match="tissue.path"):
+        ml.scene_key(scene.read_text().replace("mine.json", "none.json"))

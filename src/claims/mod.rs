@@ -300,10 +300,7 @@ pub fn next_runs(preset: Preset, lookup: &dyn Fn(&Scene) -> Option<RunResult>) -
 /// For cost estimates: one representative scene (the bracket's middle) per midpoint every
 /// bisection of the claims is expected to evaluate.
 pub fn expected_runs(preset: Preset) -> Vec<Scene> {
-    let st = transition_study(preset);
-    let mid = 0.5 * (st.bracket.0 + st.bracket.1);
-    let n = st.midpoints() * crate::studies::rigidity::Criterion::ALL.len();
-    st.seeds.iter().flat_map(|&seed| std::iter::repeat_n(st.response_2d(12, seed, mid), n)).collect()
+    transition_study(preset).expected_midpoints()
 }
 
 /// Every run the claims need, computed through `cache` (or only read from it): [`scenes`], then

@@ -374,11 +374,14 @@ impl ParamArgs {
     }
 }
 
-/// A scene file, parsed and validated; errors name the file.
+/// A scene file, parsed and validated, its state files pinned (relative to the scene file's
+/// folder); errors name the file.
 pub fn read_scene(path: &std::path::Path) -> Result<monolayer::scene::Scene> {
     let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
-    monolayer::scene::Scene::from_toml(monolayer::io_util::without_bom(&text))
-        .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))
+    let mut scene = monolayer::scene::Scene::from_toml(monolayer::io_util::without_bom(&text))
+        .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
+    scene.pin_state_files(path.parent()).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
+    Ok(scene)
 }
 
 /// The figures named by ids and groups, each once, in the order given.

@@ -162,7 +162,7 @@ pub fn plan(a: PlanArgs) -> Result<()> {
         plan = plan.level(l);
     }
     let rate = monolayer::plan::calibrate(&cache).unwrap_or(monolayer::plan::DEFAULT_SECONDS_PER_WORK);
-    let hours = plan.lines.iter().map(|l| l.job.work()).sum::<f64>() * rate / 3600.0 + 0.0;
+    let hours = plan.lines.iter().map(|l| l.work()).sum::<f64>() * rate / 3600.0 + 0.0;
     let mut comments = plan_comments(&ids, preset, &cache, all, level);
     comments.push(format!("estimated {hours:.3} core-hours at {rate:.3e} s per cell-evaluation"));
     // What the cached jobs took, against what the estimate says for them (listed with --all).
@@ -174,7 +174,7 @@ pub fn plan(a: PlanArgs) -> Result<()> {
         };
         if let Some(w) = wall {
             recorded += w;
-            estimate += l.job.work() * rate;
+            estimate += l.work() * rate;
             timed += 1;
         }
     }

@@ -37,19 +37,11 @@ fn next(preset: Preset, lookup: &dyn Fn(&Scene) -> Option<RunResult>) -> Result<
     RigidityStudy::of(preset).next_runs(lookup)
 }
 
-/// One representative scene (the bracket's middle) per midpoint of every bisection.
+/// One representative scene (the bracket's middle) per midpoint of every tissue's bisections.
+/// The two criteria's bisections share their runs where they agree, as they did on every state of
+/// the `converged` study (40 midpoints per size after four rounds: one per tissue and round).
 fn expected(preset: Preset) -> Vec<Scene> {
-    let st = RigidityStudy::of(preset);
-    let mid = 0.5 * (st.bracket.0 + st.bracket.1);
-    let mut out = Vec::new();
-    for &side in &st.sides {
-        for &seed in &st.seeds {
-            for _ in 0..st.midpoints() * Criterion::ALL.len() {
-                out.push(st.response_2d(side, seed, mid));
-            }
-        }
-    }
-    out
+    RigidityStudy::of(preset).expected_midpoints()
 }
 
 /// The colour of a tissue size.

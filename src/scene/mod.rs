@@ -62,6 +62,17 @@ pub enum TissueSource {
         /// The scene whose final state this is.
         scene: Box<Scene>,
     },
+    /// A state file (as `monolayer honeycomb`, `disorder`, `relax` and the Python package write):
+    /// one's own tissue. The file's SHA-256 is part of the scene, so its cache key follows the
+    /// file's content: a changed file is a new scene, never a stale cached run.
+    State {
+        /// The file; a relative path in a scene file is relative to that file's folder.
+        path: std::path::PathBuf,
+        /// SHA-256 of the file's bytes (64 hexadecimal digits). Filled in when a scene file is
+        /// read without it ([`Scene::pin_state_files`]); checked when the tissue is built.
+        #[serde(default)]
+        sha256: String,
+    },
 }
 
 impl TissueSource {
@@ -75,8 +86,29 @@ impl TissueSource {
             TissueSource::Relaxed { scene } => {
                 Ok(scene.run_from(scene.tissue.build()?, &mut crate::dynamics::Silent)?.state.into_tissue()?)
             }
+            TissueSource::State { path, sha256 } => {
+                let bytes = read_state_bytes(path)?;
+                let found = crate::io_util::sha256_hex(&bytes);
+                if !sha256.is_empty() && *sha256 != found {
+                    anyhow::bail!(
+                        "tissue.sha256 = {sha256} does not match {} (SHA-256 {found}): the file changed since \
+                         the scene named it; remove tissue.sha256 to use the file as it is now (a new scene)",
+                        path.display()
+                    );
+                }
+                let text = std::str::from_utf8(&bytes)
+                    .map_err(|e| anyhow::anyhow!("{}: not UTF-8 text ({e})", path.display()))?;
+                let file: StateFile = serde_json::from_str(crate::io_util::without_bom(text))
+                    .with_context(|| format!("{}: not a state file", path.display()))?;
+                Ok(file.into_tissue().with_context(|| format!("{}: an invalid tissue", path.display()))?)
+            }
         }
     }
+}
+
+/// The bytes of a state file a scene names, or an error naming the field and the file.
+fn read_state_bytes(path: &std::path::Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| anyhow::anyhow!("tissue.path = {}: {e}", path.display()))
 }
 
 /// The small-angle repulsion's parameters, when a scene enables it.
@@ -343,6 +375,26 @@ impl Scene {
         Ok(s)
     }
 
+    /// Pins the state files the scene starts from (its own tissue and, recursively, the scenes
+    /// it starts from): a relative `tissue.path` becomes relative to `base` (a scene file's
+    /// folder; `None` leaves it relative to the working directory), and a missing
+    /// `tissue.sha256` is filled in from the file, so that the cache key follows the content.
+    pub fn pin_state_files(&mut self, base: Option<&std::path::Path>) -> Result<()> {
+        match &mut self.tissue {
+            TissueSource::State { path, sha256 } => {
+                if let Some(base) = base.filter(|_| path.is_relative()) {
+                    *path = base.join(&*path);
+                }
+                if sha256.is_empty() {
+                    *sha256 = crate::io_util::sha256_hex(&read_state_bytes(path)?);
+                }
+                Ok(())
+            }
+            TissueSource::Relaxed { scene } => scene.pin_state_files(base),
+            _ => Ok(()),
+        }
+    }
+
     /// What the scene does to its tissue.
     pub fn procedure(&self) -> Procedure<'_> {
         Procedure {
@@ -387,6 +439,7 @@ impl Scene {
             TissueSource::Honeycomb { nx, ny, jitter, .. } => format!("honeycomb {nx}x{ny}, jitter {jitter}"),
             TissueSource::Disorder(d) => format!("disorder {}x{}, sigma {}, t {}", d.nx, d.ny, d.sigma, d.time),
             TissueSource::Relaxed { scene } => format!("end of [{}]", scene.describe()),
+            TissueSource::State { path, .. } => format!("state {}", path.display()),
         };
         let m = &self.model;
         let protocol = match &self.protocol {

@@ -13,6 +13,22 @@ impl Scene {
             }
             TissueSource::Disorder(spec) => spec.validate()?,
             TissueSource::Relaxed { scene } => scene.validate()?,
+            TissueSource::State { path, sha256 } => {
+                if path.as_os_str().is_empty() {
+                    return Err(StateError::OutOfRange {
+                        field: "tissue.path",
+                        value: 0.0,
+                        allowed: "the path of a state file",
+                    });
+                }
+                if !(sha256.is_empty() || (sha256.len() == 64 && sha256.bytes().all(|b| b.is_ascii_hexdigit()))) {
+                    return Err(StateError::OutOfRange {
+                        field: "tissue.sha256",
+                        value: sha256.len() as f64,
+                        allowed: "64 hexadecimal digits (the file's SHA-256), or absent",
+                    });
+                }
+            }
         }
         self.procedure().validate()
     }

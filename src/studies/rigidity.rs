@@ -347,6 +347,20 @@ impl RigidityStudy {
         out
     }
 
+    /// For cost estimates: one representative scene (the bracket's middle) per midpoint each
+    /// tissue's bisections evaluate, the two criteria sharing their runs (as they do wherever
+    /// they agree).
+    pub fn expected_midpoints(&self) -> Vec<Scene> {
+        let mid = 0.5 * (self.bracket.0 + self.bracket.1);
+        let mut out = Vec::new();
+        for &side in &self.sides {
+            for &seed in &self.seeds {
+                out.extend(std::iter::repeat_n(self.response_2d(side, seed, mid), self.midpoints()));
+            }
+        }
+        out
+    }
+
     /// Midpoints every bisection evaluates after its two ends.
     pub fn midpoints(&self) -> usize {
         let mut width = self.bracket.1 - self.bracket.0;

@@ -323,3 +323,44 @@ fn plans_calibrate_from_the_recorded_wall_times() {
     assert_eq!(rate, rates[rates.len() / 2]);
     assert_eq!(monolayer::plan::calibrate(&monolayer::cache::RunCache::new("/nonexistent/cache")), None);
 }
+
+/// Bisection midpoints are costed next to the transition: FIRE at its whole budget, a linear
+/// response at `NEAR_TRANSITION_POLISH_BUDGETS` budgets, and each midpoint's own preparation
+/// counted with it; a plan's static lines stay typical.
+#[test]
+fn bisection_midpoints_are_costed_next_to_the_transition() {
+    use monolayer::plan::{Regime, LINEAR_RESPONSE_EVALUATIONS, NEAR_TRANSITION_POLISH_BUDGETS};
+    use monolayer::scene::{Integrator, Protocol, TissueSource};
+    let study = monolayer::studies::rigidity::RigidityStudy::of(Preset::Quick);
+    let lr = study.response_2d(12, 1, 3.91);
+    let Some(Protocol::LinearResponse { relax: Integrator::Fire { max_steps, .. } }) = lr.protocol else {
+        panic!("{:?}", lr.protocol)
+    };
+    let TissueSource::Relaxed { scene: prep } = &lr.tissue else { panic!("{:?}", lr.tissue) };
+    let cells = 144.0;
+    let typical = (max_steps.min(monolayer::plan::FIRE_EVALUATIONS) + LINEAR_RESPONSE_EVALUATIONS) as f64 * cells;
+    let near = (NEAR_TRANSITION_POLISH_BUDGETS * max_steps + LINEAR_RESPONSE_EVALUATIONS) as f64 * cells;
+    assert_eq!(Job::Run(lr.clone()).work(), typical);
+    assert_eq!(Job::Run(lr.clone()).work_in(Regime::NearTransition), near);
+    // The preparation's FIRE stage at its budget, its Euler stage as it is.
+    let prep_near = Job::Run((**prep).clone()).work_in(Regime::NearTransition);
+    assert!(prep_near > Job::Run((**prep).clone()).work());
+    // From an empty cache: every expected midpoint with its preparation.
+    let def = figure("ext_transition_2d").unwrap();
+    let expected = study.expected_midpoints();
+    assert_eq!(expected.len(), study.sides.len() * study.seeds.len() * study.midpoints());
+    let by_hand: f64 = expected
+        .iter()
+        .map(|s| {
+            let TissueSource::Relaxed { scene } = &s.tissue else { unreachable!() };
+            Job::Run(s.clone()).work_in(Regime::NearTransition)
+                + Job::Run((**scene).clone()).work_in(Regime::NearTransition)
+        })
+        .sum();
+    assert_eq!(monolayer::plan::adaptive_work(&[def], false, Preset::Quick), by_hand);
+    // A plan's static lines are typical; a parsed line is typical.
+    let dir = std::env::temp_dir().join(format!("monolayer-regime-{}", std::process::id()));
+    let plan = Plan::for_figures(&[def], Preset::Quick, &RunCache::new(&dir), true);
+    assert!(plan.lines.iter().all(|l| l.regime == Regime::Typical));
+    assert!(plan.lines.iter().all(|l| l.work() == l.job.work()));
+}

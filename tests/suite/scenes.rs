@@ -78,6 +78,47 @@ fn a_procedure_on_a_tissue_in_memory_is_the_scene_run() {
 }
 
 #[test]
+fn a_scene_starts_from_a_state_file_keyed_by_its_content() {
+    let dir = tmpdir("state-source");
+    std::fs::create_dir_all(dir.join("tissues")).unwrap();
+    let honeycomb = TissueSource::Honeycomb { nx: 6, ny: 6, h0: 1.5, jitter: 0.05, seed: 2 };
+    let state = dir.join("tissues/mine.json");
+    monolayer::state::save_state(&state, &honeycomb.build().unwrap(), None).unwrap();
+    let text = relax_scene(3.9).to_toml().replace(
+        "[tissue]\nkind = \"honeycomb\"\nnx = 6\nny = 6\nh0 = 1.5\njitter = 0.05\nseed = 2",
+        "[tissue]\nkind = \"state\"\npath = \"tissues/mine.json\"",
+    );
+    assert!(text.contains("kind = \"state\""), "{text}");
+    let mut scene = Scene::from_toml(&text).unwrap();
+    scene.pin_state_files(Some(&dir)).unwrap();
+    let TissueSource::State { path, sha256 } = &scene.tissue else { panic!("{:?}", scene.tissue) };
+    assert_eq!(path, &state);
+    assert_eq!(*sha256, monolayer::io_util::sha256_hex(&std::fs::read(&state).unwrap()));
+    // The same tissue as the honeycomb scene's, the same run.
+    let cache = RunCache::new(dir.join("cache"));
+    let from_state = cache.run(&scene, false).unwrap().0;
+    assert_eq!(from_state.state, cache.run(&relax_scene(3.9), false).unwrap().0.state);
+    assert!(scene.describe().starts_with("state "));
+    // The key follows the content: another tissue in the same file is another scene ...
+    let key = RunCache::key(&scene);
+    let other = TissueSource::Honeycomb { nx: 6, ny: 6, h0: 1.5, jitter: 0.05, seed: 3 };
+    monolayer::state::save_state(&state, &other.build().unwrap(), None).unwrap();
+    let mut again = Scene::from_toml(&text).unwrap();
+    again.pin_state_files(Some(&dir)).unwrap();
+    assert_ne!(RunCache::key(&again), key);
+    // ... and the pinned scene refuses the changed file rather than run on it.
+    let e = format!("{:#}", scene.tissue.build().unwrap_err());
+    assert!(e.contains("tissue.sha256") && e.contains("changed"), "{e}");
+    // A missing file names the field and the path; a malformed digest the field.
+    let mut missing = Scene::from_toml(&text.replace("tissues/mine.json", "tissues/none.json")).unwrap();
+    let e = format!("{:#}", missing.pin_state_files(Some(&dir)).unwrap_err());
+    assert!(e.contains("tissue.path") && e.contains("none.json"), "{e}");
+    let bad = text.replace("path = \"tissues/mine.json\"", "path = \"tissues/mine.json\"\nsha256 = \"abc\"");
+    let e = format!("{:#}", Scene::from_toml(&bad).unwrap_err());
+    assert!(e.contains("tissue.sha256"), "{e}");
+}
+
+#[test]
 fn bad_scenes_name_the_field() {
     let unknown = "[tissue]\nkind = \"honeycomb\"\nnx = 6\nny = 6\nh0 = 1.5\n[model]\nqa0 = 3.0\nkpp = 1.0\n[[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\n";
     let msg = format!("{:#}", Scene::from_toml(unknown).unwrap_err());
@@ -137,7 +178,7 @@ fn edit_entry(path: &std::path::Path, reseal: bool, edit: impl Fn(&mut serde_jso
     edit(&mut entry);
     let text = entry.to_string();
     let digest = if reseal {
-        format!("sha256:{}", monolayer::cache::sha256_hex(text.as_bytes()))
+        format!("sha256:{}", monolayer::io_util::sha256_hex(text.as_bytes()))
     } else {
         file["digest"].as_str().unwrap().to_string()
     };
