@@ -44,9 +44,9 @@ enum Command {
     /// Write a tissue as VTK XML (.vtu, for ParaView, VisIt, meshio): a state file, or the end
     /// state of a cached run named by its scene file or its key.
     Export(cli::args::ExportArgs),
-    /// Relax a state at fixed topology (no T1s) with explicit Euler (for a time) or FIRE (to a
-    /// force tolerance); a FIRE run out of its budget writes the state it reached and exits 3.
-    /// Relaxation with T1s is a scene's stage with `t1` set (`monolayer run`, docs/scenes.md).
+    /// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance); at fixed
+    /// topology unless `--t1` (Euler with the paper's T1 transitions); a FIRE run out of its
+    /// budget writes the state it reached and exits 3.
     Relax(cli::args::RelaxArgs),
 }
 

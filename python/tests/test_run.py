@@ -170,3 +170,16 @@ def test_a_scene_from_ones_own_tissue(tmp_path: Path, cli) -> None:  # type: ign
     assert ml.scene_key(scene) != py.key
     with pytest.raises(ValueError, match="tissue.path"):
         ml.scene_key(scene.read_text().replace("mine.json", "none.json"))
+
+
+def test_euler_with_t1s_equals_the_cli_relax(tmp_path: Path, cli) -> None:  # type: ignore[no-untyped-def]
+    """`monolayer relax --t1` and `euler` from Python: the same T1 dynamics, the same bits."""
+    # A young disordered tissue (t_d = 2) at 3.95: junctions still shrink through T1s.
+    tissue, _ = ml.Tissue.disorder(6, 6, sigma=0.35, seed=2, time=2.0)
+    tissue.save(tmp_path / "d.json")
+    out = json.loads(
+        cli("relax", tmp_path / "d.json", "--qa0", 3.95, "--t", 10, "--t1", "--seed", 4, "-o", tmp_path / "r.json", "--json")
+    )
+    py = ml.euler(tissue, ml.Model(qa0=3.95), dt=1e-3, time=10.0, seed=4)
+    assert out["t1_count"] == py.t1_count >= 1
+    assert np.array_equal(ml.Tissue.load(tmp_path / "r.json").columns, py.tissue.columns)

@@ -270,6 +270,14 @@ pub struct RelaxArgs {
     /// FIRE iteration budget.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1_000_000)]
     pub max_steps: u64,
+    /// Euler with T1 transitions (the paper's settings: a junction below 0.01 merges into a
+    /// 4-fold column that splits 0.001 apart after t = 0.02); 4-fold columns still pending at
+    /// the end are split. Without it the topology is fixed.
+    #[arg(long)]
+    pub t1: bool,
+    /// With --t1: seed of the T1 bookkeeping's random choices.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
     /// Write the relaxation as a VTK time series into this folder (frame_NNNNNN.vtu and
     /// trajectory.pvd; Euler only).
     #[arg(long)]

@@ -507,9 +507,27 @@ pub fn export(a: ExportArgs) -> Result<()> {
     Ok(())
 }
 
-/// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance).
+/// Relax a state with explicit Euler (for a time, with T1s on `--t1`) or FIRE (to a force
+/// tolerance, at fixed topology).
 pub fn relax(a: RelaxArgs) -> Result<()> {
-    let RelaxArgs { state, params, integrator, dt, t, ftol, max_steps, trajectory, every, json: as_json, output } = a;
+    let RelaxArgs {
+        state,
+        params,
+        integrator,
+        dt,
+        t,
+        ftol,
+        max_steps,
+        t1,
+        seed,
+        trajectory,
+        every,
+        json: as_json,
+        output,
+    } = a;
+    if t1 && matches!(integrator, IntegratorArg::Fire) {
+        bail!("--t1 applies to --integrator euler: FIRE minimises at fixed topology (it has no trajectory for T1s)");
+    }
     check_output_file("--output", &output)?;
     if let Some(dir) = &trajectory {
         check_output_folder("--trajectory", dir)?;
@@ -520,13 +538,21 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
         bail!("--every 0: a frame needs at least one step between frames (allowed: >= 1)");
     }
     let mut unconverged = None;
+    let mut t1_count = None;
     let (report, settings) = match integrator {
         IntegratorArg::Euler => {
             let s = EulerSettings { dt, time: t, guard: StabilityGuard::default() };
             s.validate()?;
             let mut bar = Bar::steps(s.steps());
+            let mut dynamics =
+                t1.then(|| dynamics::TissueDynamics::new(Some(dynamics::T1Settings::default()), None, seed));
+            let mut frozen = NoHook;
+            let hook: &mut dyn dynamics::StepHook = match dynamics.as_mut() {
+                Some(d) => d,
+                None => &mut frozen,
+            };
             let r = match &trajectory {
-                None => dynamics::euler(&mut tissue, &mut model, &s, &mut NoHook, &mut bar)?,
+                None => dynamics::euler(&mut tissue, &mut model, &s, hook, &mut bar)?,
                 Some(dir) => {
                     let prov = Provenance::new(
                         "relax --trajectory",
@@ -534,10 +560,10 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
                     )
                     .to_json();
                     let mut frames = monolayer::vtk::Trajectory::new(dir, every, Some(model_params), prov)?;
-                    let mut stepper = dynamics::EulerStepper::new(&mut tissue, &mut model, &s, &mut NoHook)?;
+                    let mut stepper = dynamics::EulerStepper::new(&mut tissue, &mut model, &s, &mut *hook)?;
                     frames.frame(&tissue, 0, 0.0)?;
                     for i in 1..=s.steps() {
-                        stepper.step(&mut tissue, &mut model, &mut NoHook)?;
+                        stepper.step(&mut tissue, &mut model, &mut *hook)?;
                         bar.observe(i, stepper.time(), stepper.evaluation());
                         if i % every == 0 || i == s.steps() {
                             frames.frame(&tissue, i, stepper.time())?;
@@ -549,7 +575,13 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
                 }
             };
             bar.bar.finish_and_clear();
-            (r, json!({"integrator": "euler", "dt": dt, "t": t}))
+            if let Some(d) = dynamics.as_mut() {
+                t1_count = Some(d.t1_count());
+                d.resolve_all(&mut tissue)?;
+                tissue.canonicalize();
+            }
+            let t1s = t1.then(|| json!({"settings": dynamics::T1Settings::default(), "seed": seed}));
+            (r, json!({"integrator": "euler", "dt": dt, "t": t, "t1": t1s}))
         }
         IntegratorArg::Fire if trajectory.is_some() => {
             bail!("--trajectory records Euler steps; use --integrator euler (or export the FIRE result)")
@@ -570,6 +602,7 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
     let mut prov = Provenance::new("relax", parameters).to_json();
     prov["report"] = serde_json::to_value(&report)?;
     prov["converged"] = json!(unconverged.is_none());
+    prov["t1_count"] = json!(t1_count);
     // A FIRE run out of its budget keeps its work: the state it reached is written, marked
     // unconverged in its provenance, and the command exits with status 3.
     save_state(&output, &tissue, Some(prov))?;
@@ -578,11 +611,12 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
         return Err(e.into());
     }
     eprintln!(
-        "{}: {} steps, {} evaluations, max |F| = {:.3e}; wrote {}",
+        "{}: {} steps, {} evaluations, max |F| = {:.3e}{}; wrote {}",
         report.integrator,
         report.steps,
         report.evaluations,
         report.max_force,
+        t1_count.map_or(String::new(), |n| format!(", {n} T1s")),
         output.display()
     );
     let eval = model.evaluation(&tissue);
@@ -593,6 +627,7 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
         let out = json!({
             "output": output.display().to_string(),
             "report": report,
+            "t1_count": t1_count,
             "energies": energies,
             "total": eval.reported,
             "shape": shape,

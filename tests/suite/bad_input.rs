@@ -184,6 +184,12 @@ fn cli_cases(dir: &Path) -> Vec<Case> {
         case("relax: t shorter than a step", &format!("relax {s} --dt 0.1 --t 0.01 -o {{out}}"), 1, &["t = 0.01"]),
         case("relax: t 1e300", &format!("relax {s} --t 1e300 -o {{out}}"), 1, &["steps", "out of range"]),
         case("relax: negative dt", &format!("relax {s} --dt -1 -o {{out}}"), 1, &["dt = -1 is out of range"]),
+        case(
+            "relax: T1s under FIRE",
+            &format!("relax {s} --t1 --integrator fire -o {{out}}"),
+            1,
+            &["--t1 applies to --integrator euler"],
+        ),
         case("relax: dt NaN", &format!("relax {s} --dt NaN -o {{out}}"), 1, &["dt = NaN is out of range"]),
         case("relax: ftol 0", &format!("relax {s} --integrator fire --ftol 0 -o {{out}}"), 1, &["ftol = 0"]),
         case("relax: ftol inf", &format!("relax {s} --integrator fire --ftol inf -o {{out}}"), 1, &["ftol = inf"]),
