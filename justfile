@@ -33,7 +33,7 @@ disorder NX="32" NY="32" SIGMA="0.35" SEED="1":
 hard-case NAME="":
     cargo run --release -- hard-case {{NAME}}
 
-# The extension studies (docs/model.md §9): the 2D transition as the tissue grows, 3D solidity as the tissue grows, the 2D barriers classed, the paper's Euler protocol against FIRE. quick (committed in figures/quick/): 44 min wall here on 2 cores shared with another job, 0.61 h of run time against the plan's 0.48 core-hours; converged: ext_solidity_3d (25 min), ext_barriers_2d (1.30 h of run time) and ext_verbatim (93 min wall) are committed in figures/; the 2D transition (10 tissues per size, N up to 1024) is not, its near-transition rounds take hours here (README, Known limits).
+# The extension studies (docs/model.md §9): the 2D transition as the tissue grows, 3D solidity as the tissue grows, the 2D barriers classed, the paper's Euler protocol against FIRE. quick (committed in figures/quick/): 44 min wall here on 2 cores shared with another job, 0.61 h of run time against the plan's 0.48 core-hours; converged, all four committed in figures/: ext_transition_2d (5.2 h of run time recorded, 1 080 runs; the plan estimates 7.0 core-hours), ext_solidity_3d (25 min), ext_barriers_2d (1.30 h of run time), ext_verbatim (93 min wall).
 extensions PRESET="quick":
     cargo run --release -- figure extensions --preset {{PRESET}}
 
