@@ -23,6 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
+import numpy as np
+
 from . import _core
 from ._core import Model, Tissue
 
@@ -78,6 +80,10 @@ class RunResult:
     tissue: Tissue
     record: Dict[str, Any]
     key: Optional[str] = None
+    series: Optional[Dict[str, "np.ndarray[Any, Any]"]] = None
+    """With ``series_every``: the Euler stages' observables over time, one array per column
+    (``stage, step, t, energy, energy_<component>…, max_force, qa_mean, qa_sd, qb_mean, qb_sd,
+    rho, topology_changes``; docs/data.md), a row every ``series_every`` steps."""
 
     @property
     def energy(self) -> float:
@@ -126,27 +132,44 @@ def _fire(ftol: float, max_steps: int, allow_unconverged: bool = False) -> Dict[
     return fire
 
 
+def _series(text: Optional[str]) -> Optional[Dict[str, "np.ndarray[Any, Any]"]]:
+    """The CSV of a time series as one array per column (integers where the column is)."""
+    if text is None:
+        return None
+    lines = text.strip().splitlines()
+    names = lines[0].split(",")
+    values = np.array([[float(v) for v in line.split(",")] for line in lines[1:]]).reshape(-1, len(names))
+    integer = {"stage", "step", "topology_changes"}
+    return {n: values[:, k].astype(np.int64) if n in integer else values[:, k] for k, n in enumerate(names)}
+
+
 def run(
     tissue: Tissue,
     model: Model,
     stages: Sequence[Mapping[str, Any]],
     protocol: Optional[Mapping[str, Any]] = None,
     seed: int = 0,
+    series_every: int = 0,
 ) -> RunResult:
     """Run scene stages, then a scene protocol, on a copy of ``tissue``.
 
     ``stages`` and ``protocol`` are a scene's ``[[stages]]`` and ``[protocol]`` tables as dicts
-    (``docs/scenes.md``); ``seed`` seeds the T1 bookkeeping and the barrier draw. The tissue
-    passed in is not changed. Raises ``ValueError`` naming the field for out-of-range input.
+    (``docs/scenes.md``); ``seed`` seeds the T1 bookkeeping and the barrier draw. With
+    ``series_every`` > 0 the result's ``series`` holds the Euler stages' observables every that
+    many steps. The tissue passed in is not changed. Raises ``ValueError`` naming the field for
+    out-of-range input.
     """
-    end, record = _core.run(
+    if series_every < 0:
+        raise ValueError(f"series_every = {series_every} is out of range: 0 (none) or a number of steps >= 1")
+    end, record, series = _core.run(
         tissue,
         model,
         json.dumps(list(stages)),
         None if protocol is None else json.dumps(dict(protocol)),
         seed,
+        series_every,
     )
-    return RunResult(end, record)
+    return RunResult(end, record, series=_series(series))
 
 
 def euler(
@@ -157,14 +180,17 @@ def euler(
     t1: Optional[T1] = T1(),
     resolve_four_fold: bool = True,
     seed: int = 0,
+    series_every: int = 0,
 ) -> RunResult:
     """Overdamped dynamics (explicit Euler, friction 1) for ``time`` at step ``dt``.
 
     With ``t1`` (the default: the paper's T1 settings) short junctions undergo T1 transitions;
     ``t1=None`` keeps the topology fixed. ``resolve_four_fold`` splits the 4-fold columns still
     pending at the end. The step is halved (up to 6 times) if the stability guard stops it.
+    With ``series_every`` > 0 the result's ``series`` records the observables every that many
+    steps.
     """
-    return run(tissue, model, [_stage_euler(dt, time, t1, resolve_four_fold)], seed=seed)
+    return run(tissue, model, [_stage_euler(dt, time, t1, resolve_four_fold)], seed=seed, series_every=series_every)
 
 
 def fire(tissue: Tissue, model: Model, ftol: float = 1e-8, max_steps: int = 1_000_000) -> RunResult:

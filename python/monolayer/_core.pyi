@@ -102,9 +102,10 @@ class Model:
         """Energy, energy per component and forces in one evaluation."""
 
 def run(
-    tissue: Tissue, model: Model, stages: str, protocol: Optional[str] = None, seed: int = 0
-) -> Tuple[Tissue, Dict[str, Any]]:
-    """Runs JSON scene stages and protocol on a copy of ``tissue``."""
+    tissue: Tissue, model: Model, stages: str, protocol: Optional[str] = None, seed: int = 0, every: int = 0
+) -> Tuple[Tissue, Dict[str, Any], Optional[str]]:
+    """Runs JSON scene stages and protocol on a copy of ``tissue``; with ``every`` > 0 also the
+    Euler stages' time series as CSV text."""
 
 def run_scene(
     scene: str, cache: _Path, force: bool = False, base: Optional[_Path] = None

@@ -368,10 +368,12 @@ impl PyModel {
 }
 
 /// Runs `stages` (a JSON list of scene stages) and then `protocol` (a JSON scene protocol, or
-/// none) on a copy of `tissue` with `model`: the engine of every scene. Returns the final tissue
-/// and the run's result (the fields of a cached run, docs/data.md).
+/// none) on a copy of `tissue` with `model`: the engine of every scene. Returns the final tissue,
+/// the run's result (the fields of a cached run, docs/data.md) and, with `every` > 0, the time
+/// series of its Euler stages as CSV text (a row every `every` steps; `monolayer run --series`).
 #[pyfunction]
-#[pyo3(signature = (tissue, model, stages, protocol = None, seed = 0))]
+#[pyo3(signature = (tissue, model, stages, protocol = None, seed = 0, every = 0))]
+#[allow(clippy::type_complexity)]
 fn run<'py>(
     py: Python<'py>,
     tissue: &PyTissue,
@@ -379,7 +381,8 @@ fn run<'py>(
     stages: &str,
     protocol: Option<&str>,
     seed: u64,
-) -> PyResult<(PyTissue, Bound<'py, PyAny>)> {
+    every: u64,
+) -> PyResult<(PyTissue, Bound<'py, PyAny>, Option<String>)> {
     let stages: Vec<Stage> = serde_json::from_str(stages).map_err(|e| PyValueError::new_err(format!("stages: {e}")))?;
     let protocol: Option<Protocol> =
         protocol.map(serde_json::from_str).transpose().map_err(|e| PyValueError::new_err(format!("protocol: {e}")))?;
@@ -387,9 +390,19 @@ fn run<'py>(
         Procedure { seed, rescale_h0: None, model: &model.spec, stages: &stages, protocol: protocol.as_ref() };
     procedure.validate().map_err(state_err)?;
     let start = tissue.inner.clone();
-    let result = py.detach(|| procedure.run(start, &mut Silent)).map_err(py_err)?;
+    let names = model.spec.build(start.h0()).map_err(state_err)?.term_names();
+    let (result, series) = py
+        .detach(|| {
+            if every == 0 {
+                procedure.run(start, &mut Silent).map(|r| (r, None))
+            } else {
+                let mut recorder = monolayer::dynamics::TimeSeries::new(every, names);
+                procedure.run(start, &mut recorder).map(|r| (r, Some(recorder.to_csv())))
+            }
+        })
+        .map_err(py_err)?;
     let end = result.state.clone().into_computed_tissue().map_err(state_err)?;
-    Ok((PyTissue { inner: end }, to_py(py, &result)?))
+    Ok((PyTissue { inner: end }, to_py(py, &result)?, series))
 }
 
 /// A scene from its TOML text, or from its JSON (a plan line's last field), validated, its state

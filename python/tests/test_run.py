@@ -183,3 +183,27 @@ def test_euler_with_t1s_equals_the_cli_relax(tmp_path: Path, cli) -> None:  # ty
     py = ml.euler(tissue, ml.Model(qa0=3.95), dt=1e-3, time=10.0, seed=4)
     assert out["t1_count"] == py.t1_count >= 1
     assert np.array_equal(ml.Tissue.load(tmp_path / "r.json").columns, py.tissue.columns)
+
+
+def test_a_time_series_from_python_equals_the_cli_series(tmp_path: Path, cli) -> None:  # type: ignore[no-untyped-def]
+    """`euler(..., series_every=N)` and `monolayer run --series FILE --every N`: the same rows."""
+    tissue, _ = ml.Tissue.disorder(6, 6, sigma=0.35, seed=2, time=2.0)
+    tissue.save(tmp_path / "d.json")
+    scene = tmp_path / "scene.toml"
+    scene.write_text(
+        'seed = 4\n\n[tissue]\nkind = "state"\npath = "d.json"\n\n[model]\nqa0 = 3.95\n\n'
+        '[[stages]]\nintegrator = { kind = "euler", dt = 0.001, time = 10.0 }\n'
+        "t1 = { threshold = 0.01, t4 = 0.02, split = 0.001 }\nresolve_four_fold = true\n"
+    )
+    cli("run", scene, "--cache", tmp_path / "cache", "--series", tmp_path / "s.csv", "--every", 2000)
+    py = ml.euler(tissue, ml.Model(qa0=3.95), dt=1e-3, time=10.0, seed=4, series_every=2000)
+    assert py.series is not None
+    lines = [l for l in (tmp_path / "s.csv").read_text().splitlines() if not l.startswith("#")]
+    header = lines[0].split(",")
+    assert list(py.series) == header
+    cli_rows = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
+    assert np.array_equal(np.column_stack([py.series[c] for c in header]).astype(float), cli_rows)
+    assert list(py.series["step"]) == [0, 2000, 4000, 6000, 8000, 10000]
+    assert py.series["topology_changes"][-1] >= 2 * py.t1_count >= 2
+    with pytest.raises(ValueError, match="series_every"):
+        ml.euler(tissue, ml.Model(qa0=3.95), series_every=-1)

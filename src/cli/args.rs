@@ -88,8 +88,14 @@ pub struct RunArgs {
     /// folder (frame_NNNNNN.vtu, trajectory.pvd).
     #[arg(long, conflicts_with_all = ["plan", "force"])]
     pub trajectory: Option<PathBuf>,
-    /// With --trajectory: a frame every this many Euler steps (and each stage's end).
-    #[arg(long, default_value_t = 1000, requires = "trajectory")]
+    /// Run one scene outside the cache and write observables over time to this CSV file: every
+    /// `--every` steps of its Euler stages, the energy (total and per component), max |F|, mean
+    /// and sd of q_a and q_b, ρ and the topology edits so far (docs/data.md).
+    #[arg(long, conflicts_with_all = ["plan", "force", "trajectory"])]
+    pub series: Option<PathBuf>,
+    /// With --trajectory: a frame every this many Euler steps (and each stage's end); with
+    /// --series: a row every this many Euler steps.
+    #[arg(long, default_value_t = 1000)]
     pub every: u64,
 }
 

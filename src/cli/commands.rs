@@ -76,10 +76,46 @@ pub fn run(a: RunArgs) -> Result<()> {
                 start.elapsed().as_secs_f64()
             );
         }
-        RunArgs { scenes, scene, cache, force, jobs, json, trajectory, every, .. } => {
+        RunArgs { scenes, scene, cache, force, jobs, json, trajectory, series, every, .. } => {
             let files: Vec<PathBuf> = scenes.into_iter().chain(scene).collect();
             if files.is_empty() {
                 bail!("no scene given: pass scene files (or --scene FILE), or --plan FILE --index I");
+            }
+            if (trajectory.is_some() || series.is_some()) && every == 0 {
+                bail!("--every 0: a record needs at least one step between records (allowed: >= 1)");
+            }
+            if let Some(out) = series {
+                let [path] = files.as_slice() else {
+                    bail!("--series records one scene; {} were given", files.len());
+                };
+                check_output_file("--series", &out)?;
+                let scene = read_scene(path)?;
+                let cache = monolayer::cache::RunCache::new(cache);
+                writable_cache(&cache)?;
+                let tissue = cache.tissue(&scene.tissue, false)?;
+                let names = scene.model.build(tissue.h0())?.term_names();
+                let mut recorder = dynamics::TimeSeries::new(every, names);
+                let r = scene.run_from(tissue, &mut recorder)?;
+                let key = monolayer::cache::RunCache::key(&scene);
+                let prov = Provenance::new("run --series", json!({"scene": scene, "key": key, "every": every}));
+                let mut text = String::new();
+                for line in serde_json::to_string_pretty(&prov.to_json())?.lines() {
+                    text.push_str("# ");
+                    text.push_str(line);
+                    text.push('\n');
+                }
+                text.push_str(&recorder.to_csv());
+                monolayer::io_util::write_atomic(&out, text.as_bytes())?;
+                eprintln!("{} rows; wrote {}", recorder.rows().len(), out.display());
+                println!(
+                    "{}  key {key}  q_a {:.6}  q_b {:.6}  w {:.10}  T1s {}",
+                    path.display(),
+                    r.shape.qa.mean,
+                    r.shape.qb.mean,
+                    r.energy,
+                    r.t1_count
+                );
+                return Ok(());
             }
             if let Some(dir) = trajectory {
                 let [path] = files.as_slice() else {

@@ -236,6 +236,7 @@ pub fn euler(
     observer: &mut dyn Observer,
 ) -> Result<RelaxReport, DynamicsError> {
     let mut stepper = EulerStepper::new(tissue, model, settings, hook)?;
+    observer.observe(0, 0.0, stepper.evaluation());
     observer.observe_tissue(0, 0.0, tissue);
     for _ in 0..settings.steps() {
         stepper.step(tissue, model, hook)?;

@@ -8,11 +8,13 @@
 mod euler;
 mod fire;
 mod integrator;
+mod series;
 mod tissue_dynamics;
 
 pub use euler::{euler, with_halvings, EulerSettings, EulerStepper, StabilityGuard, HALVINGS, MAX_EULER_STEPS};
 pub use fire::{fire, fire_tied, fire_watched, FireRun, FireSettings, Layer, Termination, Tie};
 pub use integrator::Integrator;
+pub use series::{SeriesRow, TimeSeries};
 pub use tissue_dynamics::{junction_edge_lengths, junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
 
 use crate::error::DynamicsError;
@@ -137,11 +139,12 @@ impl<H: StepHook> StepHook for Prismatic<H> {
 
 /// Receives progress from an integrator (progress bars, trajectory writers).
 pub trait Observer {
-    /// Called every step with the step index, time and the fresh evaluation.
+    /// Called every step with the step index, time and the fresh evaluation (by Euler runs also
+    /// at step 0, with the evaluation of the initial state).
     fn observe(&mut self, step: u64, t: f64, eval: &Evaluation);
 
     /// Called by Euler runs with the tissue: at step 0 before the first step, then after every
-    /// step (after [`Observer::observe`]). Default: nothing.
+    /// step (each after [`Observer::observe`] of the same step). Default: nothing.
     fn observe_tissue(&mut self, step: u64, t: f64, tissue: &Tissue) {
         let _ = (step, t, tissue);
     }

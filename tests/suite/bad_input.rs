@@ -258,6 +258,18 @@ fn cli_cases(dir: &Path) -> Vec<Case> {
             &["--jobs = 0 is out of range"],
         ),
         case("run: jobs 10^6", "run x.toml --jobs 1000000", 1, &["--jobs = 1000000 is out of range"]),
+        case(
+            "run: series every 0",
+            &format!("run {}/../scene-0.toml --series {{out}} --every 0", dir.display()),
+            1,
+            &["--every 0", "allowed: >= 1"],
+        ),
+        case(
+            "run: series of two scenes",
+            &format!("run {d}/../scene-0.toml {d}/../scene-0.toml --series {{out}}", d = dir.display()),
+            1,
+            &["--series records one scene; 2 were given"],
+        ),
         case("figure: unknown id", "figure fig9 -o {out}", 1, &["unknown figure \"fig9\""]),
         case("figure: unknown preset", "figure fig2 --preset huge -o {out}", 2, &["huge"]),
         case(

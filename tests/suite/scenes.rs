@@ -359,3 +359,41 @@ fn nested_tables_refuse_unknown_fields_and_bad_values() {
         assert!(msg.contains(want), "{want}: {msg}\n{text}");
     }
 }
+
+#[test]
+fn a_time_series_records_every_euler_stage_at_its_interval() {
+    use monolayer::dynamics::TimeSeries;
+    let mut scene = relax_scene(3.9);
+    scene.stages = vec![
+        Stage {
+            integrator: Integrator::Euler { dt: 1e-3, time: 1.0 },
+            t1: None,
+            resolve_four_fold: false,
+            halvings: 2,
+            allow_unconverged: false,
+        },
+        scene.stages[0].clone(),
+    ];
+    let tissue = scene.tissue.build().unwrap();
+    let names = scene.model.build(tissue.h0()).unwrap().term_names();
+    let mut series = TimeSeries::new(250, names.clone());
+    let r = scene.run_from(tissue.clone(), &mut series).unwrap();
+    // Steps 0, 250, …, 1000 of the Euler stage; the FIRE stage has no time and no rows.
+    let steps: Vec<u64> = series.rows().iter().map(|row| row.step).collect();
+    assert_eq!(steps, [0, 250, 500, 750, 1000]);
+    assert!(series.rows().iter().all(|row| row.stage == 0 && row.topology_changes == 0));
+    // The first row is the initial state's energy; without noise the energy only falls; each
+    // row's components sum to its total.
+    let mut model = scene.model.build(tissue.h0()).unwrap();
+    assert_eq!(series.rows()[0].energy, model.evaluation(&tissue).reported);
+    assert!(series.rows().windows(2).all(|w| w[1].energy <= w[0].energy));
+    for row in series.rows() {
+        assert_eq!(row.energies.len(), names.len());
+        let sum: f64 = row.energies.iter().sum();
+        assert!((sum - row.energy).abs() <= 1e-12 * row.energy.abs(), "{sum} vs {}", row.energy);
+    }
+    assert!(r.energy < series.rows()[4].energy);
+    let csv = series.to_csv();
+    assert!(csv.starts_with("stage,step,t,energy,energy_lateral,energy_perimeter,energy_volume,max_force,"));
+    assert_eq!(csv.lines().count(), 6);
+}
