@@ -107,14 +107,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 text.push_str(&recorder.to_csv());
                 monolayer::io_util::write_atomic(&out, text.as_bytes())?;
                 eprintln!("{} rows; wrote {}", recorder.rows().len(), out.display());
-                println!(
-                    "{}  key {key}  q_a {:.6}  q_b {:.6}  w {:.10}  T1s {}",
-                    path.display(),
-                    r.shape.qa.mean,
-                    r.shape.qb.mean,
-                    r.energy,
-                    r.t1_count
-                );
+                print_recorded_run(path, &key, &r);
                 return Ok(());
             }
             if let Some(dir) = trajectory {
@@ -132,14 +125,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 let r = scene.run_from(tissue, &mut frames)?;
                 let n = frames.finish()?;
                 eprintln!("{n} frames; wrote {}", dir.join("trajectory.pvd").display());
-                println!(
-                    "{}  key {key}  q_a {:.6}  q_b {:.6}  w {:.10}  T1s {}",
-                    path.display(),
-                    r.shape.qa.mean,
-                    r.shape.qb.mean,
-                    r.energy,
-                    r.t1_count
-                );
+                print_recorded_run(path, &key, &r);
                 return Ok(());
             }
             let jobs = checked_jobs(jobs)?;
@@ -182,6 +168,18 @@ pub fn run(a: RunArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The line `run --series` and `run --trajectory` print for the scene they recorded.
+fn print_recorded_run(path: &std::path::Path, key: &str, r: &monolayer::scene::RunResult) {
+    println!(
+        "{}  key {key}  q_a {:.6}  q_b {:.6}  w {:.10}  T1s {}",
+        path.display(),
+        r.shape.qa.mean,
+        r.shape.qb.mean,
+        r.energy,
+        r.t1_count
+    );
 }
 
 /// List the runs figures need that the cache lacks, one self-contained line each, by level.
