@@ -31,4 +31,11 @@ impl Provenance {
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::to_value(self).expect("provenance is plain data")
     }
+
+    /// As the header of a CSV table: the pretty-printed JSON, each line behind `# `
+    /// (docs/data.md, *Provenance header*).
+    pub fn csv_header(&self) -> String {
+        let json = serde_json::to_string_pretty(self).expect("provenance is plain data");
+        json.lines().map(|l| format!("# {l}\n")).collect()
+    }
 }

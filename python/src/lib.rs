@@ -250,6 +250,30 @@ impl PyModel {
     }
 }
 
+impl PyModel {
+    /// Evaluates `tissue`, writes the forces into a new `(n_columns, 4)` array and hands the
+    /// evaluation to `f` as well.
+    fn evaluate_into_array<'py, T>(
+        &self,
+        py: Python<'py>,
+        tissue: &PyTissue,
+        f: impl FnOnce(&Model, &Evaluation) -> T,
+    ) -> PyResult<(T, Bound<'py, PyArray2<f64>>)> {
+        let out = PyArray2::<f64>::zeros(py, [tissue.inner.n_columns(), 4], false);
+        let value = {
+            let mut rw = out.readwrite();
+            let dst = rw.as_slice_mut().map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            self.with_evaluation(&tissue.inner, |m, e| {
+                for (d, g) in dst.iter_mut().zip(e.gradient.as_flattened()) {
+                    *d = -g;
+                }
+                f(m, e)
+            })?
+        };
+        Ok((value, out))
+    }
+}
+
 #[pymethods]
 impl PyModel {
     /// The 3D model (or, with `ape_2d`, the matched 2D APE model on the apical layer) at target
@@ -319,18 +343,7 @@ impl PyModel {
     /// The forces −∂w/∂(x_a, y_a, x_b, y_b) on every vertex column, an `(n_columns, 4)` array
     /// (the force of every acting term, the small-angle guard included).
     fn forces<'py>(&self, py: Python<'py>, tissue: &PyTissue) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let n = tissue.inner.n_columns();
-        let out = PyArray2::<f64>::zeros(py, [n, 4], false);
-        {
-            let mut rw = out.readwrite();
-            let dst = rw.as_slice_mut().map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-            self.with_evaluation(&tissue.inner, |_, e| {
-                for (d, g) in dst.iter_mut().zip(e.gradient.as_flattened()) {
-                    *d = -g;
-                }
-            })?;
-        }
-        Ok(out)
+        Ok(self.evaluate_into_array(py, tissue, |_, _| ())?.1)
     }
 
     /// Energy, energy per component and forces in one evaluation.
@@ -340,19 +353,8 @@ impl PyModel {
         py: Python<'py>,
         tissue: &PyTissue,
     ) -> PyResult<(f64, Vec<(String, f64)>, Bound<'py, PyArray2<f64>>)> {
-        let n = tissue.inner.n_columns();
-        let out = PyArray2::<f64>::zeros(py, [n, 4], false);
-        let (w, parts) = {
-            let mut rw = out.readwrite();
-            let dst = rw.as_slice_mut().map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-            self.with_evaluation(&tissue.inner, |m, e| {
-                for (d, g) in dst.iter_mut().zip(e.gradient.as_flattened()) {
-                    *d = -g;
-                }
-                (e.reported, m.reported_energies(e))
-            })?
-        };
-        Ok((w, parts, out))
+        let ((w, parts), forces) = self.evaluate_into_array(py, tissue, |m, e| (e.reported, m.reported_energies(e)))?;
+        Ok((w, parts, forces))
     }
 
     fn __repr__(&self) -> String {

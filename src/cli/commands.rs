@@ -98,13 +98,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 let r = scene.run_from(tissue, &mut recorder)?;
                 let key = monolayer::cache::RunCache::key(&scene);
                 let prov = Provenance::new("run --series", json!({"scene": scene, "key": key, "every": every}));
-                let mut text = String::new();
-                for line in serde_json::to_string_pretty(&prov.to_json())?.lines() {
-                    text.push_str("# ");
-                    text.push_str(line);
-                    text.push('\n');
-                }
-                text.push_str(&recorder.to_csv());
+                let text = prov.csv_header() + &recorder.to_csv();
                 monolayer::io_util::write_atomic(&out, text.as_bytes())?;
                 eprintln!("{} rows; wrote {}", recorder.rows().len(), out.display());
                 print_recorded_run(path, &key, &r);

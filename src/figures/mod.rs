@@ -371,7 +371,7 @@ pub fn make_figure(
             "wall_seconds": start.elapsed().as_secs_f64(),
         }),
     );
-    let header: String = serde_json::to_string_pretty(&prov)?.lines().map(|l| format!("# {l}\n")).collect();
+    let header = prov.csv_header();
     let svg_path = out.join(format!("{}.svg", def.id));
     crate::io_util::write_atomic(&svg_path, rendered.svg.as_bytes())?;
     let mut tables = Vec::new();

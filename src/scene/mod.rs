@@ -98,9 +98,7 @@ impl TissueSource {
                 }
                 let text = std::str::from_utf8(&bytes)
                     .map_err(|e| anyhow::anyhow!("{}: not UTF-8 text ({e})", path.display()))?;
-                let file: StateFile = serde_json::from_str(crate::io_util::without_bom(text))
-                    .with_context(|| format!("{}: not a state file", path.display()))?;
-                Ok(file.into_tissue().with_context(|| format!("{}: an invalid tissue", path.display()))?)
+                Ok(crate::state::parse_state(text, path)?.0)
             }
         }
     }

@@ -109,7 +109,13 @@ pub fn load_state(path: &Path) -> Result<Tissue> {
 /// wrote it, if the suite did).
 pub fn load_state_with_provenance(path: &Path) -> Result<(Tissue, Option<serde_json::Value>)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading state file {}", path.display()))?;
-    let json = crate::io_util::without_bom(&text);
+    parse_state(&text, path)
+}
+
+/// Parses and validates the text of the state file at `path` (named in errors), and returns its
+/// provenance too.
+pub fn parse_state(text: &str, path: &Path) -> Result<(Tissue, Option<serde_json::Value>)> {
+    let json = crate::io_util::without_bom(text);
     let mut file: StateFile =
         serde_json::from_str(json).with_context(|| format!("parsing state file {}", path.display()))?;
     let provenance = file.provenance.take();

@@ -9,7 +9,7 @@ mod topology;
 mod topology_edit;
 
 pub use honeycomb::{hexagon_edge, honeycomb, HoneycombSpec, MAX_CELLS};
-pub use io::{load_state, load_state_with_provenance, save_state, StateFile};
+pub use io::{load_state, load_state_with_provenance, parse_state, save_state, StateFile};
 pub use periodic_box::PeriodicBox;
 pub use t1::{FourFold, T1Refusal};
 pub use tissue::{check_h0, Tissue, H0_RANGE, MAX_BOXES_OUTSIDE, MAX_BOX_SIDE};
