@@ -245,13 +245,24 @@ fn quote(p: &Path) -> String {
     }
 }
 
-/// Writes `DIR/plan.txt`, `DIR/array.sbatch` and `DIR/submit.sh` (atomically, each) for the plan of
-/// `ids` at `preset`; `comments` are the plan's provenance lines.
+/// What the assembly job builds once every task has finished.
+#[derive(Clone, Debug, Default)]
+pub struct Assembly {
+    /// Figure ids and groups (`monolayer figure … --cache-only`).
+    pub figures: Vec<String>,
+    /// The claims report (`monolayer claims … --cache-only`).
+    pub claims: bool,
+    /// Scene files, sweeps included (`monolayer run … --table DIR/table.csv`: one table of them).
+    pub scene_files: Vec<PathBuf>,
+}
+
+/// Writes `DIR/plan.txt`, `DIR/array.sbatch` and `DIR/submit.sh` (atomically, each) for the plan
+/// of `targets` at `preset`; `comments` are the plan's provenance lines.
 pub fn write_scripts(
     dir: &Path,
     plan: &Plan,
     comments: &[String],
-    ids: &[String],
+    targets: &Assembly,
     preset: &str,
     o: &SlurmOptions,
 ) -> Result<SlurmFiles> {
@@ -281,13 +292,36 @@ pub fn write_scripts(
     std::fs::create_dir_all(&logs)?;
     crate::io_util::write_atomic(&plan_path, plan.to_text(comments).as_bytes())?;
     let chunks = chunks(plan, o);
-    let assemble = format!(
-        "{} figure {} --preset {preset} --cache {} -o {} --cache-only",
-        quote(&o.binary),
-        ids.join(" "),
-        quote(&o.cache),
-        quote(&o.figures_out)
-    );
+    let mut steps = Vec::new();
+    if !targets.figures.is_empty() {
+        steps.push(format!(
+            "{} figure {} --preset {preset} --cache {} -o {} --cache-only",
+            quote(&o.binary),
+            targets.figures.join(" "),
+            quote(&o.cache),
+            quote(&o.figures_out)
+        ));
+    }
+    if targets.claims {
+        steps.push(format!(
+            "{} claims --preset {preset} --cache {} -o {} --cache-only",
+            quote(&o.binary),
+            quote(&o.cache),
+            quote(&o.figures_out)
+        ));
+    }
+    if !targets.scene_files.is_empty() {
+        let files: Vec<String> =
+            targets.scene_files.iter().map(|f| quote(&std::path::absolute(f).unwrap_or_else(|_| f.clone()))).collect();
+        steps.push(format!(
+            "{} run {} --cache {} --table {}",
+            quote(&o.binary),
+            files.join(" "),
+            quote(&o.cache),
+            quote(&dir.join("table.csv"))
+        ));
+    }
+    let assemble = steps.join(" && ");
 
     // The array script. Its own #SBATCH --array covers the whole plan, so `sbatch array.sbatch`
     // alone is correct too (a task computes a missing dependency itself), only less efficient than

@@ -42,6 +42,8 @@ __all__ = [
     "run_scene",
     "cached_run",
     "scene_key",
+    "sweep_scenes",
+    "run_sweep",
     "export_vtu",
     "read_table",
     "version",
@@ -283,6 +285,39 @@ def scene_key(scene: Union[str, PathLike]) -> str:
     return _core.scene_key(text, base)
 
 
+def sweep_scenes(scene: Union[str, PathLike]) -> List[Tuple[Dict[str, Any], str]]:
+    """The scenes a scene with a ``[sweep]`` table stands for (TOML or JSON text, or a path):
+    ``(values, scene TOML)`` per point, ``values`` mapping each swept field (``"model.qa0"``) to
+    its value, in the sweep's order (axes by field name, the last varying fastest). A scene
+    without ``[sweep]`` is one point with no values. Every point is validated first: a bad one
+    raises ``ValueError`` naming the point, its values and the field."""
+    text, base = _scene_text(scene)
+    return [(json.loads(values), toml) for values, toml in _core.sweep_scenes(text, base)]
+
+
+def run_sweep(scene: Union[str, PathLike], cache: PathLike = "cache", jobs: int = 2, force: bool = False) -> Any:
+    """Run every scene of a sweep through the run cache with ``jobs`` threads and return their
+    table as a pandas DataFrame: the rows ``monolayer run FILE --table`` writes (columns in
+    ``docs/data.md``, *Sweep tables*), the provenance in ``DataFrame.attrs["provenance"]``."""
+    text, base = _scene_text(scene)
+    return _frame(_core.run_sweep(text, os.fspath(cache), jobs, force, base))
+
+
+def _frame(text: str) -> Any:
+    """A CSV text with a ``#`` provenance header as a DataFrame (the header in ``attrs``)."""
+    import io
+
+    import pandas as pd  # type: ignore[import-untyped,unused-ignore]
+
+    header = "\n".join(line[2:] for line in text.splitlines() if line.startswith("# ") or line == "#")
+    frame = pd.read_csv(io.StringIO(text), comment="#", dtype={"key": str})
+    try:
+        frame.attrs["provenance"] = json.loads(header) if header.strip() else {}
+    except json.JSONDecodeError:
+        frame.attrs["provenance"] = {"text": header}
+    return frame
+
+
 def export_vtu(tissue: Tissue, path: PathLike, model: Optional[Model] = None) -> None:
     """Write the tissue as VTK XML (``.vtu``: one polyhedron per cell, with the cell arrays of
     ``docs/data.md``); per-cell energies are written when a 3D ``model`` is given."""
@@ -292,16 +327,7 @@ def export_vtu(tissue: Tissue, path: PathLike, model: Optional[Model] = None) ->
 def read_table(path: PathLike) -> Any:
     """A figure table (``figures/*.csv``) as a pandas DataFrame; its ``#`` provenance header is
     returned as ``DataFrame.attrs["provenance"]`` (a dict). Needs pandas."""
-    import pandas as pd  # type: ignore[import-untyped,unused-ignore]
-
-    text = Path(path).read_text(encoding="utf-8")
-    header = "\n".join(line[2:] for line in text.splitlines() if line.startswith("# ") or line == "#")
-    frame = pd.read_csv(path, comment="#")
-    try:
-        frame.attrs["provenance"] = json.loads(header) if header.strip() else {}
-    except json.JSONDecodeError:
-        frame.attrs["provenance"] = {"text": header}
-    return frame
+    return _frame(Path(path).read_text(encoding="utf-8"))
 
 
 def version() -> Dict[str, Any]:

@@ -118,6 +118,14 @@ def cached_run(key: str, cache: _Path) -> Tuple[str, Dict[str, Any], Tissue]:
 def scene_key(scene: str, base: Optional[_Path] = None) -> str:
     """The cache key of a scene (TOML or JSON text)."""
 
+def sweep_scenes(scene: str, base: Optional[_Path] = None) -> List[Tuple[str, str]]:
+    """The points of a sweep: (swept values as JSON text, scene as TOML) each."""
+
+def run_sweep(
+    scene: str, cache: _Path, jobs: int = 2, force: bool = False, base: Optional[_Path] = None
+) -> str:
+    """Runs every point of a sweep through the run cache; their table as CSV text."""
+
 def export_vtu(tissue: Tissue, path: _Path, model: Optional[Model] = None) -> None:
     """Writes the tissue as VTK XML."""
 

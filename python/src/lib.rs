@@ -461,6 +461,70 @@ fn scene_key(scene: &str, base: Option<PathBuf>) -> PyResult<String> {
     Ok(monolayer::cache::RunCache::key(&scene))
 }
 
+/// The points of a scene (TOML or JSON text) with a `[sweep]` table, or its one scene: for each,
+/// the swept values (a JSON object, field → value) and the scene as TOML.
+fn parse_sweep(text: &str, base: Option<PathBuf>) -> PyResult<Vec<monolayer::scene::sweep::SweepPoint>> {
+    let text = monolayer::io_util::without_bom(text);
+    let table: toml::Table = if text.trim_start().starts_with('{') {
+        serde_json::from_str(text).map_err(|e| PyValueError::new_err(format!("invalid scene: {e}")))?
+    } else {
+        toml::from_str(text).map_err(|e| PyValueError::new_err(format!("invalid scene: {e}")))?
+    };
+    let mut points =
+        monolayer::scene::sweep::scenes_from_table(table).map_err(|e| PyValueError::new_err(format!("{e:#}")))?;
+    for p in &mut points {
+        p.scene.pin_state_files(base.as_deref()).map_err(|e| PyValueError::new_err(format!("{e:#}")))?;
+    }
+    Ok(points)
+}
+
+/// The scenes of a sweep: `(values as JSON text, scene as TOML)` per point, in the sweep's order.
+#[pyfunction]
+#[pyo3(signature = (scene, base = None))]
+fn sweep_scenes(scene: &str, base: Option<PathBuf>) -> PyResult<Vec<(String, String)>> {
+    parse_sweep(scene, base)?
+        .iter()
+        .map(|p| {
+            let values: serde_json::Map<String, serde_json::Value> = p
+                .values
+                .iter()
+                .map(|(f, v)| {
+                    Ok((f.clone(), serde_json::to_value(v).map_err(|e| PyValueError::new_err(e.to_string()))?))
+                })
+                .collect::<PyResult<_>>()?;
+            Ok((serde_json::Value::Object(values).to_string(), p.scene.to_toml()))
+        })
+        .collect()
+}
+
+/// Runs every scene of a sweep through the run cache with `jobs` threads and returns their
+/// table (`monolayer run --table`'s rows, with a provenance header) as CSV text.
+#[pyfunction]
+#[pyo3(signature = (scene, cache, jobs = 2, force = false, base = None))]
+fn run_sweep(
+    py: Python<'_>,
+    scene: &str,
+    cache: PathBuf,
+    jobs: usize,
+    force: bool,
+    base: Option<PathBuf>,
+) -> PyResult<String> {
+    if jobs == 0 {
+        return Err(PyValueError::new_err("jobs = 0: at least one thread runs the scenes (allowed: >= 1)"));
+    }
+    let points = parse_sweep(scene, base)?;
+    let scenes: Vec<Scene> = points.iter().map(|p| p.scene.clone()).collect();
+    let cache = monolayer::cache::RunCache::new(cache);
+    cache.check_writable().map_err(py_err)?;
+    let results = py.detach(|| cache.run_all(&scenes, jobs, force, &|_, _| {})).map_err(py_err)?;
+    let keys: Vec<String> = scenes.iter().map(monolayer::cache::RunCache::key).collect();
+    let prov = monolayer::provenance::Provenance::new(
+        "python run_sweep",
+        serde_json::json!({"scene": scene, "scenes": scenes.len()}),
+    );
+    Ok(prov.csv_header() + &monolayer::scene::sweep::table_csv(&points, &keys, &results))
+}
+
 /// Writes `tissue` as VTK XML (.vtu) at `path`, with per-cell energies when `model` (3D) is given.
 #[pyfunction]
 #[pyo3(signature = (tissue, path, model = None))]
@@ -494,6 +558,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_scene, m)?)?;
     m.add_function(wrap_pyfunction!(cached_run, m)?)?;
     m.add_function(wrap_pyfunction!(scene_key, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_scenes, m)?)?;
+    m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(export_vtu, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())

@@ -207,3 +207,45 @@ def test_a_time_series_from_python_equals_the_cli_series(tmp_path: Path, cli) ->
     assert py.series["topology_changes"][-1] >= 2 * py.t1_count >= 2
     with pytest.raises(ValueError, match="series_every"):
         ml.euler(tissue, ml.Model(qa0=3.95), series_every=-1)
+
+
+SWEEP = """
+[tissue]
+kind = "honeycomb"
+nx = 4
+ny = 4
+h0 = 1.5
+jitter = 0.05
+
+[model]
+qa0 = 3.7
+
+[[stages]]
+integrator = { kind = "fire", ftol = 1e-8 }
+
+[sweep]
+model.qa0 = [3.7, 3.9]
+tissue.seed = [1, 2, 3]
+"""
+
+
+def test_a_sweep_from_python_equals_the_cli_table(tmp_path: Path, cli) -> None:  # type: ignore[no-untyped-def]
+    """A 2-field sweep over 3 seeds: `run_sweep` and `monolayer run FILE --table` give the same
+    table, each row the run of the scene `sweep_scenes` names for it."""
+    (tmp_path / "sweep.toml").write_text(SWEEP)
+    cli("run", tmp_path / "sweep.toml", "--cache", tmp_path / "cli-cache", "--table", tmp_path / "t.csv")
+    from_cli = ml.read_table(tmp_path / "t.csv")
+    py = ml.run_sweep(tmp_path / "sweep.toml", cache=tmp_path / "cache")
+    assert py.equals(from_cli)
+    assert list(py["model.qa0"]) == [3.7, 3.7, 3.7, 3.9, 3.9, 3.9]
+    assert list(py["tissue.seed"]) == [1, 2, 3, 1, 2, 3]
+    points = ml.sweep_scenes(SWEEP)
+    assert [v for v, _ in points][4] == {"model.qa0": 3.9, "tissue.seed": 2}
+    for (_, scene), key, energy in zip(points, py["key"], py["energy"]):
+        one = ml.run_scene(scene, cache=tmp_path / "cache")
+        assert one.key == key and one.energy == energy
+    assert py.attrs["provenance"]["producer"] == "python run_sweep"
+    with pytest.raises(ValueError, match=r"sweep point 3 \(model.qa0 = -1, tissue.seed = 1\): model.qa0 = -1 is out of range"):
+        ml.sweep_scenes(SWEEP.replace("[3.7, 3.9]", "[3.7, -1.0]"))
+    with pytest.raises(ValueError, match="sweep.model.qa0 = 3.9"):
+        ml.sweep_scenes(SWEEP.replace("[3.7, 3.9]", "3.9"))

@@ -61,7 +61,7 @@ pub struct DisorderArgs {
 /// Arguments of `monolayer run`.
 #[derive(Args)]
 pub struct RunArgs {
-    /// Scene files.
+    /// Scene files (a file with a `[sweep]` table stands for every scene of its sweep).
     pub scenes: Vec<PathBuf>,
     /// Scene file (the same as a positional one; may repeat).
     #[arg(long = "scene")]
@@ -93,6 +93,10 @@ pub struct RunArgs {
     /// and sd of q_a and q_b, ρ and the topology edits so far (docs/data.md).
     #[arg(long, conflicts_with_all = ["plan", "force", "trajectory"])]
     pub series: Option<PathBuf>,
+    /// Write one table of the scenes run (a sweep's points with their swept fields) to this CSV
+    /// file (docs/data.md, *Sweep tables*).
+    #[arg(long, conflicts_with_all = ["plan", "trajectory", "series"])]
+    pub table: Option<PathBuf>,
     /// With --trajectory: a frame every this many Euler steps (and each stage's end); with
     /// --series: a row every this many Euler steps.
     #[arg(long, default_value_t = 1000)]
@@ -102,7 +106,8 @@ pub struct RunArgs {
 /// Arguments of `monolayer plan`.
 #[derive(Args)]
 pub struct PlanArgs {
-    /// Figure ids or groups (`fig1`, `extensions`, `all`), or `claims` (the claims report's runs).
+    /// Figure ids or groups (`fig1`, `extensions`, `all`), `claims` (the claims report's runs), or
+    /// scene files (`*.toml`, sweeps included).
     #[arg(required = true)]
     pub ids: Vec<String>,
     /// Fidelity preset.
@@ -125,7 +130,8 @@ pub struct PlanArgs {
 /// Arguments of `monolayer slurm`.
 #[derive(Args)]
 pub struct SlurmArgs {
-    /// Figure ids or groups (`fig1`, `extensions`, `all`), or `claims` (the claims report's runs).
+    /// Figure ids or groups (`fig1`, `extensions`, `all`), `claims` (the claims report's runs), or
+    /// scene files (`*.toml`, sweeps included).
     #[arg(required = true)]
     pub ids: Vec<String>,
     /// Fidelity preset.
@@ -391,11 +397,28 @@ impl ParamArgs {
 /// A scene file, parsed and validated, its state files pinned (relative to the scene file's
 /// folder); errors name the file.
 pub fn read_scene(path: &std::path::Path) -> Result<monolayer::scene::Scene> {
+    let mut points = read_scenes(path)?;
+    if points.len() != 1 {
+        bail!("{}: a sweep of {} scenes where one scene is needed", path.display(), points.len());
+    }
+    Ok(points.remove(0).scene)
+}
+
+/// The scenes of a scene file: its one scene, or every point of its `[sweep]`; state files
+/// pinned relative to the file's folder.
+pub fn read_scenes(path: &std::path::Path) -> Result<Vec<monolayer::scene::sweep::SweepPoint>> {
     let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
-    let mut scene = monolayer::scene::Scene::from_toml(monolayer::io_util::without_bom(&text))
+    let mut points = monolayer::scene::sweep::scenes_from_toml(monolayer::io_util::without_bom(&text))
         .map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
-    scene.pin_state_files(path.parent()).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
-    Ok(scene)
+    for p in &mut points {
+        p.scene.pin_state_files(path.parent()).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
+    }
+    Ok(points)
+}
+
+/// Whether a target names a scene file rather than a figure or a group.
+pub fn is_scene_file(id: &str) -> bool {
+    id.ends_with(".toml") || std::path::Path::new(id).is_file()
 }
 
 /// The figures named by ids and groups, each once, in the order given.

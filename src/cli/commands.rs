@@ -76,7 +76,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 start.elapsed().as_secs_f64()
             );
         }
-        RunArgs { scenes, scene, cache, force, jobs, json, trajectory, series, every, .. } => {
+        RunArgs { scenes, scene, cache, force, jobs, json, trajectory, series, table, every, .. } => {
             let files: Vec<PathBuf> = scenes.into_iter().chain(scene).collect();
             if files.is_empty() {
                 bail!("no scene given: pass scene files (or --scene FILE), or --plan FILE --index I");
@@ -123,17 +123,42 @@ pub fn run(a: RunArgs) -> Result<()> {
                 return Ok(());
             }
             let jobs = checked_jobs(jobs)?;
-            let parsed = files.iter().map(|p| read_scene(p)).collect::<Result<Vec<_>>>()?;
+            if let Some(out) = &table {
+                check_output_file("--table", out)?;
+            }
+            // Every file's scenes (a sweep's points), each labelled `FILE` or `FILE[i]`.
+            let mut labels = Vec::new();
+            let mut points = Vec::new();
+            for path in &files {
+                let file_points = read_scenes(path)?;
+                let sweep = !file_points.is_empty() && !file_points[0].values.is_empty();
+                for (i, p) in file_points.into_iter().enumerate() {
+                    labels.push(if sweep { format!("{}[{i}]", path.display()) } else { path.display().to_string() });
+                    points.push(p);
+                }
+            }
+            let parsed: Vec<monolayer::scene::Scene> = points.iter().map(|p| p.scene.clone()).collect();
             let cache = monolayer::cache::RunCache::new(cache);
             writable_cache(&cache)?;
             let bar = Bar::runs(parsed.len() as u64);
             let results = cache.run_all(&parsed, jobs, force, &|scene, s| bar.run_done(scene, s))?;
             bar.bar.finish_and_clear();
-            for ((path, scene), r) in files.iter().zip(&parsed).zip(&results) {
+            let keys: Vec<String> = parsed.iter().map(monolayer::cache::RunCache::key).collect();
+            if let Some(out) = &table {
+                let prov = Provenance::new(
+                    "run --table",
+                    json!({"scene_files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>()}),
+                );
+                let text = prov.csv_header() + &monolayer::scene::sweep::table_csv(&points, &keys, &results);
+                monolayer::io_util::write_atomic(out, text.as_bytes())?;
+                eprintln!("{} rows; wrote {}", results.len(), out.display());
+            }
+            for (((label, point), key), r) in labels.iter().zip(&points).zip(&keys).zip(&results) {
                 if json {
                     let out = json!({
-                        "scene": path.display().to_string(),
-                        "key": monolayer::cache::RunCache::key(scene),
+                        "scene": label,
+                        "sweep": point.values.iter().map(|(f, v)| (f.clone(), serde_json::to_value(v).unwrap_or_default())).collect::<serde_json::Map<_, _>>(),
+                        "key": key,
                         "shape": r.shape,
                         "energy": r.energy,
                         "energies": r.energies,
@@ -147,9 +172,12 @@ pub fn run(a: RunArgs) -> Result<()> {
                     continue;
                 }
                 println!(
-                    "{}  key {}  q_a {:.6} ± {:.6}  q_b {:.6} ± {:.6}  ρ {:.4}  w {:.10}  T1s {}",
-                    path.display(),
-                    monolayer::cache::RunCache::key(scene),
+                    "{label}{}  key {key}  q_a {:.6} ± {:.6}  q_b {:.6} ± {:.6}  ρ {:.4}  w {:.10}  T1s {}",
+                    if point.values.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", monolayer::scene::sweep::describe(&point.values))
+                    },
                     r.shape.qa.mean,
                     r.shape.qa.sd,
                     r.shape.qb.mean,
@@ -179,13 +207,13 @@ fn print_recorded_run(path: &std::path::Path, key: &str, r: &monolayer::scene::R
 /// List the runs figures need that the cache lacks, one self-contained line each, by level.
 pub fn plan(a: PlanArgs) -> Result<()> {
     let PlanArgs { ids, preset, cache, all, level, output } = a;
-    let (defs, claims) = targets(&ids)?;
+    let targets = targets(&ids)?;
     if let Some(path) = &output {
         check_output_file("--output", path)?;
     }
     let cache = monolayer::cache::RunCache::new(cache);
     cache.check_folder()?;
-    let mut plan = monolayer::plan::Plan::for_targets(&defs, claims, preset, &cache, all);
+    let mut plan = targets.plan(preset, &cache, all);
     if let Some(l) = level {
         plan = plan.level(l);
     }
@@ -216,7 +244,7 @@ pub fn plan(a: PlanArgs) -> Result<()> {
             recorded / estimate
         ));
     }
-    let adaptive = monolayer::plan::adaptive_work(&defs, claims, preset) * rate / 3600.0;
+    let adaptive = monolayer::plan::adaptive_work(&targets.defs, targets.assembly.claims, preset) * rate / 3600.0;
     if adaptive > 0.0 {
         comments.push(format!(
             "the bisections add runs round by round as results come in (plan again as a round finishes, or run \
@@ -267,11 +295,11 @@ pub fn slurm(a: SlurmArgs) -> Result<()> {
         extra,
         binary,
     } = a;
-    let (defs, claims) = targets(&ids)?;
+    let targets = targets(&ids)?;
     check_output_folder("--dir", &dir)?;
     let cache = monolayer::cache::RunCache::new(std::path::absolute(&cache)?);
     cache.check_folder()?;
-    let plan = monolayer::plan::Plan::for_targets(&defs, claims, preset, &cache, all);
+    let plan = targets.plan(preset, &cache, all);
     let calibrated = monolayer::plan::calibrate(&cache);
     let rate = seconds_per_work.or(calibrated).unwrap_or(monolayer::plan::DEFAULT_SECONDS_PER_WORK);
     let options = monolayer::slurm::SlurmOptions {
@@ -304,7 +332,7 @@ pub fn slurm(a: SlurmArgs) -> Result<()> {
         },
         monolayer::slurm::MARGIN_SECONDS
     ));
-    let files = monolayer::slurm::write_scripts(&dir, &plan, &comments, &ids, preset.name(), &options)?;
+    let files = monolayer::slurm::write_scripts(&dir, &plan, &comments, &targets.assembly, preset.name(), &options)?;
     println!("wrote {}, {} and {}", files.plan.display(), files.sbatch.display(), files.submit.display());
     for c in &files.chunks {
         println!(
@@ -671,11 +699,42 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
     Ok(())
 }
 
-/// The figures `ids` name and whether they name the claims report (`claims`).
-fn targets(ids: &[String]) -> Result<(Vec<&'static monolayer::figures::FigureDef>, bool)> {
-    let claims = ids.iter().any(|i| i == "claims");
-    let figures: Vec<String> = ids.iter().filter(|i| *i != "claims").cloned().collect();
-    Ok((figure_defs(&figures)?, claims))
+/// What `plan` and `slurm` targets name: figures and groups, the claims report (`claims`), and
+/// scene files (sweeps included).
+struct Targets {
+    defs: Vec<&'static monolayer::figures::FigureDef>,
+    assembly: monolayer::slurm::Assembly,
+    /// The scene files' scenes.
+    scenes: Vec<monolayer::scene::Scene>,
+}
+
+fn targets(ids: &[String]) -> Result<Targets> {
+    let mut assembly = monolayer::slurm::Assembly { claims: ids.iter().any(|i| i == "claims"), ..Default::default() };
+    let mut scenes = Vec::new();
+    for id in ids.iter().filter(|i| *i != "claims") {
+        if is_scene_file(id) {
+            let path = PathBuf::from(id);
+            scenes.extend(read_scenes(&path)?.into_iter().map(|p| p.scene));
+            assembly.scene_files.push(path);
+        } else {
+            assembly.figures.push(id.clone());
+        }
+    }
+    Ok(Targets { defs: figure_defs(&assembly.figures)?, assembly, scenes })
+}
+
+impl Targets {
+    /// The jobs of every target (see [`monolayer::plan::Plan::for_scenes_in`]).
+    fn plan(
+        &self,
+        preset: monolayer::studies::Preset,
+        cache: &monolayer::cache::RunCache,
+        all: bool,
+    ) -> monolayer::plan::Plan {
+        let mut scenes = monolayer::plan::known_scenes(&self.defs, self.assembly.claims, preset, cache);
+        scenes.extend(self.scenes.iter().map(|s| (s.clone(), monolayer::plan::Regime::Typical)));
+        monolayer::plan::Plan::for_scenes_in(&scenes, cache, all)
+    }
 }
 
 /// The provenance lines of a plan.

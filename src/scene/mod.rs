@@ -24,6 +24,7 @@
 //! ```
 
 mod run;
+pub mod sweep;
 mod validate;
 
 use crate::dynamics::{FireSettings, RelaxReport, T1Settings};

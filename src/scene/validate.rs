@@ -119,6 +119,19 @@ impl Procedure<'_> {
         if let Some(h0) = self.rescale_h0 {
             crate::state::check_h0("rescale_h0", h0)?;
         }
-        self.model.params().validate()
+        // The parameters' own names, as the scene spells them.
+        self.model.params().validate().map_err(|e| match e {
+            StateError::OutOfRange { field, value, allowed } => StateError::OutOfRange {
+                field: match field {
+                    "kp" => "model.kp",
+                    "kv" => "model.kv",
+                    "qa0" => "model.qa0",
+                    other => other,
+                },
+                value,
+                allowed,
+            },
+            other => other,
+        })
     }
 }

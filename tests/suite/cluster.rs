@@ -364,3 +364,34 @@ fn bisection_midpoints_are_costed_next_to_the_transition() {
     assert!(plan.lines.iter().all(|l| l.regime == Regime::Typical));
     assert!(plan.lines.iter().all(|l| l.work() == l.job.work()));
 }
+
+/// A sweep file is a target like a figure: `plan` lists its points (with the state file its
+/// tissue starts from), each line runs alone, and `run FILE --table` then collects from the
+/// cache the same table a local run writes; `slurm`'s assembly collects it too.
+#[test]
+fn a_sweep_goes_through_plan_and_slurm_to_one_table() {
+    let dir = tmpdir("sweep");
+    ok(&dir, &["honeycomb", "--nx", "4", "--ny", "4", "--jitter", "0.05", "--seed", "5", "-o", "mine.json"]);
+    let sweep = "[tissue]\nkind = \"state\"\npath = \"mine.json\"\n\n[model]\nqa0 = 3.7\n\n[[stages]]\n\
+                 integrator = { kind = \"fire\", ftol = 1e-8 }\n\n[sweep]\nmodel.qa0 = [3.7, 3.9]\nseed = [1, 2, 3]\n";
+    std::fs::write(dir.join("sweep.toml"), sweep).unwrap();
+    ok(&dir, &["plan", "sweep.toml", "--cache", "c", "-o", "plan.txt"]);
+    assert_eq!(plan_lines(&dir.join("plan.txt")), 6, "one run per point");
+    for i in 0..6 {
+        ok(&dir, &["run", "--plan", "plan.txt", "--index", &i.to_string(), "--cache", "c"]);
+    }
+    assert!(ok(&dir, &["plan", "sweep.toml", "--cache", "c"]).contains("nothing to do"));
+    ok(&dir, &["run", "sweep.toml", "--cache", "c", "--table", "collected.csv"]);
+    ok(&dir, &["run", "sweep.toml", "--cache", "local", "--table", "local.csv"]);
+    let collected = data(&dir.join("collected.csv"));
+    assert_eq!(collected, data(&dir.join("local.csv")));
+    assert!(collected.starts_with("point,model.qa0,seed,key,qa_mean"), "{collected}");
+    assert_eq!(collected.lines().count(), 7);
+    ok(&dir, &["slurm", "sweep.toml", "--cache", "c2", "--dir", "job"]);
+    let submit = std::fs::read_to_string(dir.join("job/submit.sh")).unwrap();
+    assert!(
+        submit.contains("sweep.toml --cache") && submit.contains("--table") && !submit.contains(" figure "),
+        "{submit}"
+    );
+    assert_eq!(plan_lines(&dir.join("job/plan.txt")), 6);
+}
