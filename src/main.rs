@@ -25,6 +25,9 @@ enum Command {
     Honeycomb(cli::args::HoneycombArgs),
     /// Generate a disordered (or, at small σ, ordered) initial tissue: line-tension noise with T1s.
     Disorder(cli::args::DisorderArgs),
+    /// Print a scene file's scenes as they run (every default filled in) with their cache keys, or
+    /// the reference of every scene field (`--reference`, `--schema`).
+    Scene(cli::args::SceneArgs),
     /// Run scenes (TOML files) through the run cache, in parallel, and print their observables;
     /// or, with `--plan FILE --index I`, exactly one line of a plan (a cluster task).
     Run(cli::args::RunArgs),
@@ -45,8 +48,8 @@ enum Command {
     /// state of a cached run named by its scene file or its key.
     Export(cli::args::ExportArgs),
     /// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance); at fixed
-    /// topology unless `--t1` (Euler with the paper's T1 transitions); a FIRE run out of its
-    /// budget writes the state it reached and exits 3.
+    /// topology unless `--t1` (Euler with the paper's T1 transitions), with line-tension noise
+    /// if `--sigma`; a FIRE run out of its budget writes the state it reached and exits 3.
     Relax(cli::args::RelaxArgs),
 }
 
@@ -104,6 +107,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Honeycomb(a) => cli::commands::honeycomb(a),
         Command::Disorder(a) => cli::commands::disorder(a),
+        Command::Scene(a) => cli::commands::scene(a),
         Command::Run(a) => cli::commands::run(a),
         Command::Plan(a) => cli::commands::plan(a),
         Command::Slurm(a) => cli::commands::slurm(a),

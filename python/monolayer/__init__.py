@@ -119,11 +119,15 @@ class RunResult:
         return None if m is None else dict(m)
 
 
-def _stage_euler(dt: float, time: float, t1: Optional[T1], resolve_four_fold: bool) -> Dict[str, Any]:
+def _stage_euler(
+    dt: float, time: float, t1: Optional[T1], resolve_four_fold: bool, sigma: float = 0.0, tau: float = 1.0
+) -> Dict[str, Any]:
     stage: Dict[str, Any] = {"integrator": {"kind": "euler", "dt": dt, "time": time}}
     if t1 is not None:
         stage["t1"] = t1.to_dict()
         stage["resolve_four_fold"] = resolve_four_fold
+    if sigma != 0.0 or tau != 1.0:
+        stage["noise"] = {"sigma": sigma, "tau": tau}
     return stage
 
 
@@ -183,16 +187,22 @@ def euler(
     resolve_four_fold: bool = True,
     seed: int = 0,
     series_every: int = 0,
+    sigma: float = 0.0,
+    tau: float = 1.0,
 ) -> RunResult:
     """Overdamped dynamics (explicit Euler, friction 1) for ``time`` at step ``dt``.
 
     With ``t1`` (the default: the paper's T1 settings) short junctions undergo T1 transitions;
     ``t1=None`` keeps the topology fixed. ``resolve_four_fold`` splits the 4-fold columns still
-    pending at the end. The step is halved (up to 6 times) if the stability guard stops it.
-    With ``series_every`` > 0 the result's ``series`` records the observables every that many
-    steps.
+    pending at the end. ``sigma`` > 0 adds line-tension noise: Ornstein–Uhlenbeck tensions of
+    stationary sd ``sigma`` and correlation time ``tau`` on every junction, their energy
+    γ (l_a + l_b) acting during the run (``seed`` seeds them and the T1 bookkeeping; the end
+    tissue carries its tensions). The step is halved (up to 6 times) if the stability guard
+    stops it. With ``series_every`` > 0 the result's ``series`` records the observables every
+    that many steps (``energy_line_tension`` too, with noise).
     """
-    return run(tissue, model, [_stage_euler(dt, time, t1, resolve_four_fold)], seed=seed, series_every=series_every)
+    stage = _stage_euler(dt, time, t1, resolve_four_fold, sigma, tau)
+    return run(tissue, model, [stage], seed=seed, series_every=series_every)
 
 
 def fire(tissue: Tissue, model: Model, ftol: float = 1e-8, max_steps: int = 1_000_000) -> RunResult:

@@ -392,7 +392,7 @@ fn run<'py>(
         Procedure { seed, rescale_h0: None, model: &model.spec, stages: &stages, protocol: protocol.as_ref() };
     procedure.validate().map_err(state_err)?;
     let start = tissue.inner.clone();
-    let names = model.spec.build(start.h0()).map_err(state_err)?.term_names();
+    let names = procedure.components(start.h0()).map_err(state_err)?;
     let (result, series) = py
         .detach(|| {
             if every == 0 {

@@ -249,3 +249,23 @@ def test_a_sweep_from_python_equals_the_cli_table(tmp_path: Path, cli) -> None: 
         ml.sweep_scenes(SWEEP.replace("[3.7, 3.9]", "[3.7, -1.0]"))
     with pytest.raises(ValueError, match="sweep.model.qa0 = 3.9"):
         ml.sweep_scenes(SWEEP.replace("[3.7, 3.9]", "3.9"))
+
+
+def test_euler_with_noise_equals_the_cli_relax_and_the_disorder_generation(tmp_path: Path, cli) -> None:  # type: ignore[no-untyped-def]
+    """Line-tension noise with T1s: `euler(..., sigma=…)`, `monolayer relax --t1 --sigma` and,
+    from the regular honeycomb with k_p = 0, the disorder generation give the same bits."""
+    start = ml.Tissue.honeycomb(6, 6, h0=1.5)
+    start.save(tmp_path / "h.json")
+    model = ml.Model(qa0=3.0, kp=0.0)
+    py = ml.euler(start, model, time=3.0, seed=7, sigma=0.35, series_every=1000)
+    generated, _ = ml.Tissue.disorder(6, 6, sigma=0.35, seed=7, time=3.0)
+    assert np.array_equal(py.tissue.columns, generated.columns)
+    out = json.loads(
+        cli("relax", tmp_path / "h.json", "--kp", 0, "--qa0", 3.0, "--t", 3, "--t1", "--sigma", 0.35,
+            "--seed", 7, "-o", tmp_path / "r.json", "--json")
+    )
+    assert out["t1_count"] == py.t1_count > 0
+    assert np.array_equal(ml.Tissue.load(tmp_path / "r.json").columns, py.tissue.columns)
+    assert py.series is not None and py.series["energy_line_tension"][-1] != 0.0
+    with pytest.raises(ValueError, match="noise.sigma = -1"):
+        ml.euler(start, model, sigma=-1.0)

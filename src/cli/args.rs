@@ -58,6 +58,21 @@ pub struct DisorderArgs {
     pub output: PathBuf,
 }
 
+/// Arguments of `monolayer scene`.
+#[derive(Args)]
+pub struct SceneArgs {
+    /// Scene files (a sweep prints every point).
+    #[arg(required_unless_present_any = ["schema", "reference"])]
+    pub files: Vec<PathBuf>,
+    /// Print the JSON Schema of a scene file.
+    #[arg(long, conflicts_with_all = ["files", "reference"])]
+    pub schema: bool,
+    /// Print the scene reference (Markdown: every field's type, default, unit and allowed
+    /// range; `docs/scene-reference.md`).
+    #[arg(long, conflicts_with = "files")]
+    pub reference: bool,
+}
+
 /// Arguments of `monolayer run`.
 #[derive(Args)]
 pub struct RunArgs {
@@ -287,7 +302,15 @@ pub struct RelaxArgs {
     /// the end are split. Without it the topology is fixed.
     #[arg(long)]
     pub t1: bool,
-    /// With --t1: seed of the T1 bookkeeping's random choices.
+    /// Euler with line-tension noise of this stationary σ: Ornstein–Uhlenbeck tensions on every
+    /// junction (docs/model.md §2), their energy γ (l_a + l_b) acting during the run; the
+    /// tensions are written with the state. 0 (the default) = none.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub sigma: f64,
+    /// With --sigma: the tensions' correlation time τ_m.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
+    pub tau: f64,
+    /// Seed of the T1 bookkeeping's random choices and of the noise (ChaCha8).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Write the relaxation as a VTK time series into this folder (frame_NNNNNN.vtu and

@@ -93,7 +93,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 let cache = monolayer::cache::RunCache::new(cache);
                 writable_cache(&cache)?;
                 let tissue = cache.tissue(&scene.tissue, false)?;
-                let names = scene.model.build(tissue.h0())?.term_names();
+                let names = scene.procedure().components(tissue.h0())?;
                 let mut recorder = dynamics::TimeSeries::new(every, names);
                 let r = scene.run_from(tissue, &mut recorder)?;
                 let key = monolayer::cache::RunCache::key(&scene);
@@ -187,6 +187,36 @@ pub fn run(a: RunArgs) -> Result<()> {
                     r.t1_count
                 );
             }
+        }
+    }
+    Ok(())
+}
+
+/// Print a scene file's scenes (canonical TOML, defaults filled in) and keys, or the reference.
+pub fn scene(a: SceneArgs) -> Result<()> {
+    if a.schema {
+        println!("{}", serde_json::to_string_pretty(&monolayer::scene::reference::schema())?);
+        return Ok(());
+    }
+    if a.reference {
+        print!("{}", monolayer::scene::reference::markdown());
+        return Ok(());
+    }
+    for path in &a.files {
+        let points = read_scenes(path)?;
+        for (i, p) in points.iter().enumerate() {
+            let label = if p.values.is_empty() {
+                path.display().to_string()
+            } else {
+                format!("{}[{i}] ({})", path.display(), monolayer::scene::sweep::describe(&p.values))
+            };
+            println!(
+                "# {label}
+# key {}
+{}",
+                monolayer::cache::RunCache::key(&p.scene),
+                p.scene.to_toml()
+            );
         }
     }
     Ok(())
@@ -575,6 +605,8 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
         ftol,
         max_steps,
         t1,
+        sigma,
+        tau,
         seed,
         trajectory,
         every,
@@ -583,6 +615,15 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
     } = a;
     if t1 && matches!(integrator, IntegratorArg::Fire) {
         bail!("--t1 applies to --integrator euler: FIRE minimises at fixed topology (it has no trajectory for T1s)");
+    }
+    let noise = (sigma != 0.0 || tau != 1.0).then_some(dynamics::LineTensionNoise { sigma, tau });
+    if let Some(n) = &noise {
+        n.validate().map_err(|e| {
+            anyhow::anyhow!("{}", e.to_string().replace("noise.sigma", "--sigma").replace("noise.tau", "--tau"))
+        })?;
+        if matches!(integrator, IntegratorArg::Fire) {
+            bail!("--sigma applies to --integrator euler: noise needs a time, FIRE minimises");
+        }
     }
     check_output_file("--output", &output)?;
     if let Some(dir) = &trajectory {
@@ -600,8 +641,11 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
             let s = EulerSettings { dt, time: t, guard: StabilityGuard::default() };
             s.validate()?;
             let mut bar = Bar::steps(s.steps());
-            let mut dynamics =
-                t1.then(|| dynamics::TissueDynamics::new(Some(dynamics::T1Settings::default()), None, seed));
+            let mut dynamics = (t1 || noise.is_some())
+                .then(|| dynamics::TissueDynamics::new(t1.then(dynamics::T1Settings::default), noise, seed));
+            if noise.is_some() {
+                model.push(Box::new(monolayer::terms::LineTension));
+            }
             let mut frozen = NoHook;
             let hook: &mut dyn dynamics::StepHook = match dynamics.as_mut() {
                 Some(d) => d,
@@ -631,13 +675,16 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
                 }
             };
             bar.bar.finish_and_clear();
-            if let Some(d) = dynamics.as_mut() {
+            if noise.is_some() {
+                model.pop();
+            }
+            if let Some(d) = dynamics.as_mut().filter(|_| t1) {
                 t1_count = Some(d.t1_count());
                 d.resolve_all(&mut tissue)?;
                 tissue.canonicalize();
             }
-            let t1s = t1.then(|| json!({"settings": dynamics::T1Settings::default(), "seed": seed}));
-            (r, json!({"integrator": "euler", "dt": dt, "t": t, "t1": t1s}))
+            let t1s = t1.then(|| json!({"settings": dynamics::T1Settings::default()}));
+            (r, json!({"integrator": "euler", "dt": dt, "t": t, "t1": t1s, "noise": noise, "seed": seed}))
         }
         IntegratorArg::Fire if trajectory.is_some() => {
             bail!("--trajectory records Euler steps; use --integrator euler (or export the FIRE result)")

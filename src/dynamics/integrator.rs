@@ -4,21 +4,21 @@
 use serde::{Deserialize, Serialize};
 
 /// How a stage integrates.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Integrator {
     /// Explicit Euler for a time.
     Euler {
-        /// Time step.
+        /// Time step Δt (the paper's is 10⁻³). Unit: time. Allowed: > 0.
         dt: f64,
-        /// Duration.
+        /// Duration. Unit: time. Allowed: 0, or from half a step to 10¹⁰ steps of `dt`.
         time: f64,
     },
     /// FIRE to a force tolerance (fixed topology only).
     Fire {
-        /// Tolerance on max |F|.
+        /// Tolerance on max |F| (the largest force on any point). Unit: force. Allowed: > 0.
         ftol: f64,
-        /// Iteration budget.
+        /// Iteration budget. Unit: count. Allowed: >= 1.
         #[serde(default = "max_steps")]
         max_steps: u64,
         /// In a mechanics protocol's fixed-topology relaxations: a FIRE run that stalls short of

@@ -54,7 +54,8 @@ pub struct TimeSeries {
 
 impl TimeSeries {
     /// A recorder every `every` steps (at least 1) of a model with these energy components
-    /// ([`crate::terms::Model::term_names`]).
+    /// ([`crate::scene::Procedure::components`]); a component an evaluation lacks (a term only
+    /// some stages add, last) is recorded as 0.
     pub fn new(every: u64, components: Vec<&'static str>) -> Self {
         Self {
             every: every.max(1),
@@ -103,7 +104,10 @@ impl TimeSeries {
 impl Observer for TimeSeries {
     fn observe(&mut self, step: u64, t: f64, eval: &Evaluation) {
         if step.is_multiple_of(self.every) {
-            self.last = Some((step, t, eval.reported, eval.max_force(), eval.term_energies.clone()));
+            // A stage's own last term (a noisy stage's line tensions) is 0 in the other stages.
+            let mut terms = eval.term_energies.clone();
+            terms.resize(self.components.len(), 0.0);
+            self.last = Some((step, t, eval.reported, eval.max_force(), terms));
         }
     }
 

@@ -9,15 +9,16 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 /// T1 parameters (docs/model.md §3).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
 pub struct T1Settings {
     /// Merge a junction when `ℓ = (l_a + l_b)/2` falls below this and decreased since the
-    /// previous step (default 0.01).
+    /// previous step. Unit: length. Allowed: > 0 and at most 0.5.
     pub threshold: f64,
-    /// Lifetime of a 4-fold column before it resolves (default 0.02).
+    /// Lifetime of a 4-fold column before it resolves. Unit: time. Allowed: >= 0.
     pub t4: f64,
-    /// Distance of the two new basal points at resolution (default 0.001).
+    /// Distance of the two new basal points at resolution. Unit: length. Allowed: > 0 and below
+    /// `threshold`.
     pub split: f64,
 }
 
@@ -57,13 +58,36 @@ impl T1Settings {
 /// The longest T1 threshold a run accepts (the paper's is 0.01).
 pub const MAX_T1_THRESHOLD: f64 = 0.5;
 
-/// Ornstein–Uhlenbeck line tensions, `dγ = −γ/τ dt + sqrt(2σ²/τ) dW` (docs/model.md §2).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Ornstein–Uhlenbeck line tensions, `dγ = −γ/τ dt + sqrt(2σ²/τ) dW` (docs/model.md §2), each
+/// junction's γ adding `γ (l_a + l_b)` to the energy while they act. A tissue that carries no
+/// tensions starts from the stationary distribution.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct LineTensionNoise {
-    /// Stationary standard deviation σ.
+    /// Stationary standard deviation σ of the tensions (0.35 makes the paper's disordered
+    /// tissue). Unit: tension (the lateral tension's). Allowed: 0 to 10.
     pub sigma: f64,
-    /// Correlation time τ_m (default 1).
+    /// Correlation time τ_m. Unit: time. Allowed: > 0 and at most 10⁶.
+    #[serde(default = "one")]
     pub tau: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl LineTensionNoise {
+    /// Checks the ranges, naming the field (`noise.sigma`, `noise.tau`).
+    pub fn validate(&self) -> Result<(), crate::error::StateError> {
+        use crate::error::StateError::OutOfRange;
+        if !(self.sigma.is_finite() && (0.0..=10.0).contains(&self.sigma)) {
+            return Err(OutOfRange { field: "noise.sigma", value: self.sigma, allowed: "a tension from 0 to 10" });
+        }
+        if !(self.tau.is_finite() && self.tau > 0.0 && self.tau <= 1e6) {
+            return Err(OutOfRange { field: "noise.tau", value: self.tau, allowed: "a time > 0 and at most 1e6" });
+        }
+        Ok(())
+    }
 }
 
 /// The between-steps dynamics of a scene: T1s if `t1` is set, OU line tensions if `noise` is set.

@@ -12,29 +12,59 @@ use serde::{Deserialize, Serialize};
 
 /// Disorder generation: from the regular honeycomb, lateral tension and volume elasticity
 /// (`k_p = 0`), OU line tensions of strength σ, T1s on, Euler for `time`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DisorderSpec {
-    /// Cells along x.
+    /// Cells along x. Unit: count. Allowed: >= 3 (at most 2²⁰ cells in all).
     pub nx: usize,
-    /// Rows along y (even).
+    /// Rows along y. Unit: count. Allowed: even, >= 4.
     pub ny: usize,
-    /// Height (the paper generates at 1.5 and rescales).
+    /// Height h0 of the generation (the paper generates at 1.5 and rescales with `rescale_h0`).
+    /// Unit: length. Allowed: 10⁻³ to 10³.
+    #[serde(default = "generation_h0")]
     pub h0: f64,
     /// Stationary σ of the line tensions: 0.35 disordered (ρ ≈ 0.54 on 1024 cells), 0.05 ordered.
+    /// Unit: tension. Allowed: >= 0.
+    #[serde(default = "paper_sigma")]
     pub sigma: f64,
-    /// Correlation time τ_m.
+    /// Correlation time τ_m of the tensions. Unit: time. Allowed: > 0.
+    #[serde(default = "paper_tau")]
     pub tau: f64,
-    /// Volume modulus.
+    /// Volume modulus k_V of the generation. Unit: energy. Allowed: > 0 and at most 10⁶.
+    #[serde(default = "paper_kv")]
     pub kv: f64,
-    /// Run time t (default 1000).
+    /// Run time t_d. Unit: time. Allowed: as an Euler stage's `time`.
+    #[serde(default = "paper_time")]
     pub time: f64,
-    /// Euler step (default 10⁻³).
+    /// Euler step Δt. Unit: time. Allowed: > 0.
+    #[serde(default = "paper_dt")]
     pub dt: f64,
-    /// Seed of the noise.
+    /// Seed of the noise (ChaCha8). Allowed: 0 to 2⁶⁴ − 1.
+    #[serde(default)]
     pub seed: u64,
-    /// T1 parameters.
+    /// T1 parameters (the paper's when absent).
+    #[serde(default)]
     pub t1: T1Settings,
+}
+
+// The paper's generation (docs/model.md §4), each default's one home.
+fn generation_h0() -> f64 {
+    1.5
+}
+fn paper_sigma() -> f64 {
+    0.35
+}
+fn paper_tau() -> f64 {
+    1.0
+}
+fn paper_kv() -> f64 {
+    crate::terms::PAPER_KV
+}
+fn paper_time() -> f64 {
+    1000.0
+}
+fn paper_dt() -> f64 {
+    1e-3
 }
 
 impl DisorderSpec {
@@ -43,12 +73,12 @@ impl DisorderSpec {
         Self {
             nx,
             ny,
-            h0: 1.5,
-            sigma: 0.35,
-            tau: 1.0,
-            kv: crate::terms::PAPER_KV,
-            time: 1000.0,
-            dt: 1e-3,
+            h0: generation_h0(),
+            sigma: paper_sigma(),
+            tau: paper_tau(),
+            kv: paper_kv(),
+            time: paper_time(),
+            dt: paper_dt(),
             seed,
             t1: T1Settings::default(),
         }

@@ -23,6 +23,7 @@
 //! integrator = { kind = "fire", ftol = 1e-8 }
 //! ```
 
+pub mod reference;
 mod run;
 pub mod sweep;
 mod validate;
@@ -37,21 +38,22 @@ use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 /// Where a scene's tissue comes from.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TissueSource {
     /// A (perturbed) honeycomb.
     Honeycomb {
-        /// Cells along x.
+        /// Cells along x. Unit: count. Allowed: >= 3 (at most 2²⁰ cells in all).
         nx: usize,
-        /// Rows along y.
+        /// Rows along y. Unit: count. Allowed: even, >= 4.
         ny: usize,
-        /// Height.
+        /// Height h0 (the paper's is 1.5). Unit: length. Allowed: 10⁻³ to 10³.
         h0: f64,
-        /// Uniform perturbation of every coordinate.
+        /// Uniform perturbation of every coordinate in ±jitter. Unit: length. Allowed: 0 to a
+        /// quarter of the hexagon's edge l0.
         #[serde(default)]
         jitter: f64,
-        /// Seed of the perturbation.
+        /// Seed of the perturbation (ChaCha8). Allowed: 0 to 2⁶⁴ − 1.
         #[serde(default)]
         seed: u64,
     },
@@ -60,17 +62,19 @@ pub enum TissueSource {
     /// The end state of another scene (e.g. the mechanics preparation shared by the shear and
     /// T1-barrier protocols); served from that scene's cached run.
     Relaxed {
-        /// The scene whose final state this is.
+        /// The scene whose final state this is (a whole scene, validated as one).
         scene: Box<Scene>,
     },
     /// A state file (as `monolayer honeycomb`, `disorder`, `relax` and the Python package write):
     /// one's own tissue. The file's SHA-256 is part of the scene, so its cache key follows the
     /// file's content: a changed file is a new scene, never a stale cached run.
     State {
-        /// The file; a relative path in a scene file is relative to that file's folder.
+        /// The state file; a relative path in a scene file is relative to that file's folder.
+        /// Allowed: a readable state file (docs/scenes.md, *State files*).
         path: std::path::PathBuf,
-        /// SHA-256 of the file's bytes (64 hexadecimal digits). Filled in when a scene file is
-        /// read without it ([`Scene::pin_state_files`]); checked when the tissue is built.
+        /// SHA-256 of the file's bytes. Filled in when a scene file is read without it
+        /// ([`Scene::pin_state_files`]); checked when the tissue is built. Allowed: 64
+        /// hexadecimal digits, or absent.
         #[serde(default)]
         sha256: String,
     },
@@ -111,17 +115,17 @@ fn read_state_bytes(path: &std::path::Path) -> Result<Vec<u8>> {
 }
 
 /// The small-angle repulsion's parameters, when a scene enables it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AngleSpec {
-    /// Modulus `k_α`.
+    /// Modulus `k_α`. Unit: energy. Allowed: >= 0.
     #[serde(default = "one")]
     pub k_alpha: f64,
-    /// Threshold `α0`.
+    /// Threshold angle `α0`. Unit: radian. Allowed: in (0, π).
     #[serde(default = "alpha0")]
     pub alpha0: f64,
-    /// Corners with an apical edge shorter than this are inactive (default 0.01, the T1
-    /// threshold; see [`SmallAngleRepulsion`]).
+    /// Corners with an apical edge shorter than this are inactive (the T1 threshold; see
+    /// [`SmallAngleRepulsion`]). Unit: length. Allowed: >= 0.
     #[serde(default = "min_edge")]
     pub min_edge: f64,
 }
@@ -176,29 +180,31 @@ impl Default for AngleSpec {
     }
 }
 fn kp_default() -> f64 {
-    10.0
+    crate::terms::PAPER_KP
 }
 fn kv_default() -> f64 {
-    100.0
+    crate::terms::PAPER_KV
 }
 
 /// Energy terms and parameters of a scene.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
-    /// Apical perimeter modulus (default 10; 0 leaves the term out).
+    /// Apical perimeter modulus k_p (0 leaves the term out). Unit: energy. Allowed: 0 to 10⁶.
     #[serde(default = "kp_default")]
     pub kp: f64,
-    /// Volume modulus (default 100).
+    /// Volume modulus k_V. Unit: energy. Allowed: 0 to 10⁶.
     #[serde(default = "kv_default")]
     pub kv: f64,
-    /// Apical target shape index.
+    /// Apical target shape index q_a0 (the regular hexagon's is 3.72). Unit: dimensionless.
+    /// Allowed: 0 to 100.
     pub qa0: f64,
-    /// The small-angle repulsion, if enabled.
+    /// The small-angle repulsion, if enabled (`small_angle = {}` for the paper's parameters).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub small_angle: Option<AngleSpec>,
     /// Simulate the matched 2D APE model (paper Eq. 3, without its constant C) on the apical
-    /// layer instead of the 3D model; the basal layer is kept a copy of the apical one.
+    /// layer instead of the 3D model; the basal layer is kept a copy of the apical one. Allowed:
+    /// with k_p > 0.
     #[serde(default)]
     pub ape_2d: bool,
 }
@@ -232,22 +238,29 @@ impl ModelSpec {
 pub use crate::dynamics::Integrator;
 
 /// One stage of a scene.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Stage {
     /// The integrator.
     pub integrator: Integrator,
-    /// T1 transitions during the stage; absent = fixed topology.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// T1 transitions during the stage (Euler only): `t1 = true` for the paper's settings, a
+    /// table to change some; absent or `false` = fixed topology.
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "t1_field")]
+    #[schemars(with = "Option<T1Field>")]
     pub t1: Option<T1Settings>,
+    /// Line-tension noise during the stage (Euler only): Ornstein–Uhlenbeck tensions on every
+    /// junction, the energy `γ (l_a + l_b)` acting while the stage runs (docs/model.md §2);
+    /// absent = none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<crate::dynamics::LineTensionNoise>,
     /// Resolve every pending 4-fold column at the end of the stage.
     #[serde(default)]
     pub resolve_four_fold: bool,
     /// How often an Euler stage that the stability guard stops is restarted from its initial
-    /// state with Δt halved (default [`crate::dynamics::HALVINGS`]). The paper's Δt = 10⁻³ is
+    /// state with Δt halved. The paper's Δt = 10⁻³ is
     /// beyond the local stability limit when the small-angle term acts on a sharp corner with
     /// short edges (measured at q_a0 = 3.81 on the disordered 144-cell tissue); the Δt used is
-    /// in the stage's report.
+    /// in the stage's report. Unit: count. Allowed: 0 to 20.
     #[serde(default = "default_halvings")]
     pub halvings: u32,
     /// A FIRE stage that stalls short of its tolerance ends with the state it reached instead of
@@ -261,22 +274,42 @@ fn default_halvings() -> u32 {
     crate::dynamics::HALVINGS
 }
 
+/// How a scene may write a stage's `t1`: a switch for the paper's settings, or the settings.
+#[derive(Deserialize, schemars::JsonSchema)]
+#[serde(untagged)]
+#[allow(dead_code)] // read by serde and schemars only
+enum T1Field {
+    /// `true` for the paper's T1 settings, `false` for none.
+    Switch(bool),
+    /// The settings (each field defaults to the paper's).
+    Settings(T1Settings),
+}
+
+fn t1_field<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<T1Settings>, D::Error> {
+    Ok(match T1Field::deserialize(d)? {
+        T1Field::Switch(true) => Some(T1Settings::default()),
+        T1Field::Switch(false) => None,
+        T1Field::Settings(s) => Some(s),
+    })
+}
+
 /// A measurement on the scene's final state (docs/model.md §5 mechanics); at fixed topology.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Protocol {
     /// Pure shear `x → ξx, y → y/ξ` at each strain, relaxed, Δw per term, harmonic fit.
     PureShear {
-        /// The strains ξ.
+        /// The strains ξ. Unit: dimensionless. Allowed: at least 3, each in (0.5, 2), spread
+        /// enough for a harmonic fit (condition number at most 10⁴).
         strains: Vec<f64>,
         /// How every state is relaxed (the reference too).
         relax: Integrator,
     },
     /// T1 barriers of `junctions` junctions drawn with `seed`.
     T1Barrier {
-        /// How many junctions.
+        /// How many junctions. Unit: count. Allowed: 1 to the tissue's number of junctions.
         junctions: usize,
-        /// Seed of the draw (ChaCha8).
+        /// Seed of the draw (ChaCha8). Allowed: 0 to 2⁶⁴ − 1.
         seed: u64,
         /// How every state is relaxed (the reference too).
         relax: Integrator,
@@ -302,15 +335,18 @@ pub enum Measurement {
 }
 
 /// A complete simulation.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// Seed of the scene's own random numbers (the tissue source carries its own).
+    /// Seed of the scene's own random numbers: T1 bookkeeping and line-tension noise of its
+    /// stages (ChaCha8). The tissue source's `seed` is another: it makes the initial tissue.
+    /// Allowed: 0 to 2⁶⁴ − 1.
     #[serde(default)]
     pub seed: u64,
     /// Initial tissue.
     pub tissue: TissueSource,
-    /// Rescale the initial tissue to this height (docs/model.md §4), if set.
+    /// Rescale the initial tissue to this height (docs/model.md §4), keeping every cell's
+    /// volume, if set. Unit: length. Allowed: 10⁻³ to 10³.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rescale_h0: Option<f64>,
     /// Energy terms.
@@ -364,6 +400,18 @@ pub struct RunResult {
     /// What the scene's protocol measured, if it has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub measurement: Option<Measurement>,
+}
+
+impl Procedure<'_> {
+    /// The energy components its stages evaluate, in the order of their energies: the model's,
+    /// then `line_tension` if a stage has noise (that stage adds the term).
+    pub fn components(&self, h0: f64) -> Result<Vec<&'static str>, StateError> {
+        let mut names = self.model.build(h0)?.term_names();
+        if self.stages.iter().any(|s| s.noise.is_some()) {
+            names.push(crate::terms::Component::LineTension.name());
+        }
+        Ok(names)
+    }
 }
 
 impl Scene {

@@ -58,6 +58,10 @@ impl Procedure<'_> {
         for (k, st) in self.stages.iter().enumerate() {
             let report = match st.integrator {
                 Integrator::Euler { dt, time } => {
+                    // Line tensions act while a noisy stage runs, and only then.
+                    if st.noise.is_some() {
+                        model.push(Box::new(crate::terms::LineTension));
+                    }
                     let start = tissue.clone();
                     let mut attempt = 0;
                     let ((r, dynamics), _) = with_halvings(dt, st.halvings, |dt| {
@@ -65,7 +69,8 @@ impl Procedure<'_> {
                         attempt += 1;
                         tissue = start.clone();
                         let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
-                        let mut dynamics = st.t1.map(|t1| TissueDynamics::new(Some(t1), None, self.seed));
+                        let mut dynamics = (st.t1.is_some() || st.noise.is_some())
+                            .then(|| TissueDynamics::new(st.t1, st.noise, self.seed));
                         let mut frozen = NoHook;
                         let hook: &mut dyn StepHook = match dynamics.as_mut() {
                             Some(d) => d,
@@ -78,6 +83,9 @@ impl Procedure<'_> {
                         }?;
                         Ok((r, dynamics))
                     })?;
+                    if st.noise.is_some() {
+                        model.pop();
+                    }
                     if let Some(mut d) = dynamics {
                         t1_count += d.t1_count();
                         if st.resolve_four_fold {

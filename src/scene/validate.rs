@@ -93,6 +93,16 @@ impl Procedure<'_> {
             if let Some(t1) = &st.t1 {
                 t1.validate()?;
             }
+            if let Some(noise) = &st.noise {
+                noise.validate()?;
+                if matches!(st.integrator, Integrator::Fire { .. }) {
+                    return Err(StateError::OutOfRange {
+                        field: "stages.noise",
+                        value: noise.sigma,
+                        allowed: "absent for FIRE stages (noise needs a time: use an Euler stage)",
+                    });
+                }
+            }
             if st.halvings > MAX_HALVINGS {
                 return Err(StateError::OutOfRange {
                     field: "stages.halvings",

@@ -90,6 +90,7 @@ impl Protocol {
             s.stages.push(Stage {
                 integrator: Integrator::Fire { ftol, max_steps: 200_000, allow_unconverged: false },
                 t1: None,
+                noise: None,
                 resolve_four_fold: false,
                 halvings: 0,
                 allow_unconverged: true,

@@ -100,6 +100,7 @@ impl MechanicsSweep {
                 Stage {
                     integrator: p.t1_stage,
                     t1: Some(T1Settings::default()),
+                    noise: None,
                     resolve_four_fold: true,
                     halvings: p.halvings,
                     allow_unconverged: false,
@@ -107,6 +108,7 @@ impl MechanicsSweep {
                 Stage {
                     integrator: p.preparation_relax,
                     t1: None,
+                    noise: None,
                     resolve_four_fold: false,
                     halvings: p.halvings,
                     allow_unconverged: false,

@@ -112,6 +112,7 @@ impl ShapeSweep {
             stages: vec![Stage {
                 integrator: Integrator::Euler { dt: 1e-3, time: relaxation_time(preset) },
                 t1: Some(T1Settings::default()),
+                noise: None,
                 resolve_four_fold: false,
                 halvings: crate::dynamics::HALVINGS,
                 allow_unconverged: false,

@@ -302,6 +302,21 @@ impl Model {
         self.terms.push(term);
     }
 
+    /// Removes the last term added (a stage's own term, such as a noisy stage's line tensions)
+    /// and returns it.
+    pub fn pop(&mut self) -> Option<Box<dyn EnergyTerm>> {
+        let term = self.terms.pop()?;
+        let i = self.terms.len();
+        for list in [&mut self.junction_terms, &mut self.cell_terms, &mut self.tissue_terms] {
+            list.retain(|&k| k != i);
+        }
+        self.cells_screened =
+            !self.cell_terms.is_empty() && self.cell_terms.iter().all(|&k| self.terms[k].screens_blocks());
+        let offset = self.offsets.pop().expect("one offset per term");
+        self.components.truncate(offset);
+        Some(term)
+    }
+
     /// The 3D model of docs/model.md §2: lateral tension, apical perimeter elasticity and volume
     /// elasticity, as the fused [`ApicobasalKernel`]. A term whose modulus is zero is left out
     /// (and so costs nothing): the model then falls back to the separate terms.

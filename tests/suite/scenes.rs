@@ -20,6 +20,7 @@ fn relax_scene(qa0: f64) -> Scene {
         stages: vec![Stage {
             integrator: Integrator::Fire { ftol: 1e-9, max_steps: 100_000, allow_unconverged: false },
             t1: None,
+            noise: None,
             resolve_four_fold: false,
             halvings: 2,
             allow_unconverged: false,
@@ -39,6 +40,7 @@ fn scenes_round_trip_through_toml() {
         Stage {
             integrator: Integrator::Euler { dt: 1e-3, time: 10.0 },
             t1: Some(monolayer::dynamics::T1Settings::default()),
+            noise: None,
             resolve_four_fold: true,
             halvings: 2,
             allow_unconverged: false,
@@ -63,6 +65,7 @@ fn a_procedure_on_a_tissue_in_memory_is_the_scene_run() {
         Stage {
             integrator: Integrator::Euler { dt: 1e-3, time: 2.0 },
             t1: Some(monolayer::dynamics::T1Settings { threshold: 0.01, t4: 0.02, split: 0.001 }),
+            noise: None,
             resolve_four_fold: true,
             halvings: 2,
             allow_unconverged: false,
@@ -264,6 +267,7 @@ fn disorder_tissues_are_made_once_and_shared() {
             stages: vec![Stage {
                 integrator: Integrator::Euler { dt: 1e-3, time: 1.0 },
                 t1: None,
+                noise: None,
                 resolve_four_fold: false,
                 halvings: 2,
                 allow_unconverged: false,
@@ -368,6 +372,7 @@ fn a_time_series_records_every_euler_stage_at_its_interval() {
         Stage {
             integrator: Integrator::Euler { dt: 1e-3, time: 1.0 },
             t1: None,
+            noise: None,
             resolve_four_fold: false,
             halvings: 2,
             allow_unconverged: false,
@@ -396,4 +401,78 @@ fn a_time_series_records_every_euler_stage_at_its_interval() {
     let csv = series.to_csv();
     assert!(csv.starts_with("stage,step,t,energy,energy_lateral,energy_perimeter,energy_volume,max_force,"));
     assert_eq!(csv.lines().count(), 6);
+}
+
+/// A noisy Euler stage with T1s, from the regular honeycomb with k_p = 0, is the paper's disorder
+/// generation (docs/model.md §4): the same tissue, bit for bit, with its line tensions.
+#[test]
+fn a_noisy_stage_with_t1s_is_the_disorder_generation() {
+    let spec = DisorderSpec { time: 3.0, ..DisorderSpec::paper(6, 6, 7) };
+    let (generated, _) = monolayer::protocols::generate_disorder(&spec, &mut monolayer::dynamics::Silent).unwrap();
+    let scene = Scene::from_toml(
+        r#"
+seed = 7
+[tissue]
+kind = "honeycomb"
+nx = 6
+ny = 6
+h0 = 1.5
+[model]
+kp = 0.0
+qa0 = 3.0
+[[stages]]
+integrator = { kind = "euler", dt = 0.001, time = 3.0 }
+t1 = true
+noise = { sigma = 0.35 }
+resolve_four_fold = true
+"#,
+    )
+    .unwrap();
+    assert_eq!(scene.stages[0].t1, Some(monolayer::dynamics::T1Settings::default()), "t1 = true: the paper's");
+    assert_eq!(scene.stages[0].noise.unwrap().tau, 1.0, "tau defaults to 1");
+    let r = scene.run_from(scene.tissue.build().unwrap(), &mut monolayer::dynamics::Silent).unwrap();
+    assert!(r.t1_count > 0);
+    let end = r.state.into_tissue().unwrap();
+    assert_eq!(end.columns(), generated.columns());
+    assert_eq!(end.junction_tensions(), generated.junction_tensions());
+    assert!(end.junction_tensions().is_some());
+    // The line tensions acted in the stage only: the run's final energies are the model's.
+    assert!(r.energies.iter().all(|(n, _)| n != "line_tension"), "{:?}", r.energies);
+    assert!(r.stages[0].term_energies.iter().any(|(n, _)| n == "line_tension"));
+    // Noise needs a time.
+    let fire = scene.to_toml().replace("kind = \"euler\"\ndt = 0.001\ntime = 3.0", "kind = \"fire\"\nftol = 1e-8");
+    let err = format!(
+        "{:#}",
+        Scene::from_toml(&fire.replace("[stages.t1]\nthreshold = 0.01\nt4 = 0.02\nsplit = 0.001\n", "")).unwrap_err()
+    );
+    assert!(err.contains("stages.noise"), "{err}");
+    let err = format!("{:#}", Scene::from_toml(&scene.to_toml().replace("sigma = 0.35", "sigma = -1.0")).unwrap_err());
+    assert!(err.contains("noise.sigma = -1"), "{err}");
+}
+
+/// `docs/scene-reference.md` is what the code generates (`monolayer scene --reference`), and the
+/// defaults it lists are the ones a scene runs with and records in its canonical TOML (its key).
+#[test]
+fn the_scene_reference_is_current_and_its_defaults_are_applied() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scene-reference.md");
+    let committed = std::fs::read_to_string(path).unwrap();
+    assert!(
+        committed == monolayer::scene::reference::markdown(),
+        "docs/scene-reference.md is stale: run `monolayer scene --reference > docs/scene-reference.md`"
+    );
+    let minimal = Scene::from_toml(
+        "[tissue]\nkind = \"disorder\"\nnx = 6\nny = 6\n\n[model]\nqa0 = 3.8\n\n[[stages]]\n\
+         integrator = { kind = \"euler\", dt = 0.001, time = 1.0 }\nt1 = {}\n",
+    )
+    .unwrap();
+    assert_eq!(minimal.tissue, TissueSource::Disorder(DisorderSpec::paper(6, 6, 0)));
+    assert_eq!((minimal.model.kp, minimal.model.kv), (10.0, 100.0));
+    assert_eq!(minimal.stages[0].t1, Some(monolayer::dynamics::T1Settings::default()));
+    assert_eq!(minimal.stages[0].halvings, monolayer::dynamics::HALVINGS);
+    let canonical = minimal.to_toml();
+    for written in ["kp = 10.0", "kv = 100.0", "sigma = 0.35", "time = 1000.0", "threshold = 0.01", "halvings = 6"] {
+        assert!(canonical.contains(written), "{written} in\n{canonical}");
+    }
+    // Written out in full, the scene is the same scene: the same key.
+    assert_eq!(RunCache::key(&Scene::from_toml(&canonical).unwrap()), RunCache::key(&minimal));
 }
