@@ -44,7 +44,7 @@ enum Command {
     HardCase(cli::args::HardCaseArgs),
     /// Print the energy per term, mean shape indices and max |force| of a state.
     Energy(cli::args::EnergyArgs),
-    /// Write a tissue as VTK XML (.vtu, for ParaView, VisIt, meshio): a state file, or the end
+    /// Write a tissue as VTK XML (.vtu, for ParaView, VisIt, VTK): a state file, or the end
     /// state of a cached run named by its scene file or its key.
     Export(cli::args::ExportArgs),
     /// Relax a state with explicit Euler (for a time) or FIRE (to a force tolerance); at fixed

@@ -328,10 +328,12 @@ def _frame(text: str) -> Any:
     return frame
 
 
-def export_vtu(tissue: Tissue, path: PathLike, model: Optional[Model] = None) -> None:
-    """Write the tissue as VTK XML (``.vtu``: one polyhedron per cell, with the cell arrays of
-    ``docs/data.md``); per-cell energies are written when a 3D ``model`` is given."""
-    _core.export_vtu(tissue, os.fspath(path), model)
+def export_vtu(tissue: Tissue, path: PathLike, model: Optional[Model] = None, ascii: bool = False) -> None:
+    """Write the tissue as VTK XML (``.vtu``, as ``monolayer export`` does; ``docs/data.md``):
+    shared points, one polyhedron per cell, two lines per junction with its tension and lengths,
+    provenance and box as field data; compressed binary unless ``ascii``. Per-cell energies are
+    written when a 3D ``model`` is given."""
+    _core.export_vtu(tissue, os.fspath(path), model, ascii)
 
 
 def read_table(path: PathLike) -> Any:

@@ -126,7 +126,7 @@ def run_sweep(
 ) -> str:
     """Runs every point of a sweep through the run cache; their table as CSV text."""
 
-def export_vtu(tissue: Tissue, path: _Path, model: Optional[Model] = None) -> None:
+def export_vtu(tissue: Tissue, path: _Path, model: Optional[Model] = None, ascii: bool = False) -> None:
     """Writes the tissue as VTK XML."""
 
 def version() -> Tuple[str, int, str]:

@@ -527,8 +527,8 @@ fn run_sweep(
 
 /// Writes `tissue` as VTK XML (.vtu) at `path`, with per-cell energies when `model` (3D) is given.
 #[pyfunction]
-#[pyo3(signature = (tissue, path, model = None))]
-fn export_vtu(tissue: &PyTissue, path: PathBuf, model: Option<&PyModel>) -> PyResult<()> {
+#[pyo3(signature = (tissue, path, model = None, ascii = false))]
+fn export_vtu(tissue: &PyTissue, path: PathBuf, model: Option<&PyModel>, ascii: bool) -> PyResult<()> {
     if path.extension().is_none_or(|e| e != "vtu") {
         return Err(PyValueError::new_err(format!("path {}: the file name must end in .vtu", path.display())));
     }
@@ -539,8 +539,9 @@ fn export_vtu(tissue: &PyTissue, path: PathBuf, model: Option<&PyModel>) -> PyRe
         serde_json::json!({"model": params, "source": "python"}),
     )
     .to_json();
-    let doc = monolayer::vtk::vtu(&tissue.inner, params.as_ref(), &prov);
-    monolayer::io_util::write_atomic(&path, doc.as_bytes()).map_err(py_err)
+    let encoding = if ascii { monolayer::vtk::Encoding::Ascii } else { monolayer::vtk::Encoding::Binary };
+    let doc = monolayer::vtk::vtu(&tissue.inner, params.as_ref(), &prov, None, encoding);
+    monolayer::io_util::write_atomic(&path, &doc).map_err(py_err)
 }
 
 /// The engine's provenance: crate version, physics version and git revision it was built from.

@@ -128,10 +128,30 @@ def test_bad_scene_text_names_the_field(tmp_path: Path) -> None:
 
 
 def test_export_vtu(tmp_path: Path, jittered: ml.Tissue) -> None:
-    path = tmp_path / "t.vtu"
-    ml.export_vtu(jittered, path, ml.Model(qa0=3.9))
-    text = path.read_text()
-    assert text.startswith("<?xml") and 'NumberOfCells="36"' in text
+    """The export as VTK reads it: shared points, the model's volumes, binary and ASCII alike."""
+    vtk = pytest.importorskip("vtk")
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    volumes = []
+    for ascii in (False, True):
+        path = tmp_path / f"t{ascii}.vtu"
+        ml.export_vtu(jittered, path, ml.Model(qa0=3.9), ascii=ascii)
+        assert path.read_bytes().startswith(b"<?xml")
+        reader = vtk.vtkXMLUnstructuredGridReader()
+        reader.SetFileName(str(path))
+        reader.Update()
+        grid = reader.GetOutput()
+        cd = grid.GetCellData()
+        element = vtk_to_numpy(cd.GetArray("element"))
+        assert int((element == 0).sum()) == 36 and int((element > 0).sum()) == 2 * 108
+        own = vtk_to_numpy(grid.GetPointData().GetArray("image")) == 0
+        assert int(own.sum()) == 2 * len(jittered.columns) + 108
+        cells = np.where(element == 0)[0]
+        v = np.array([grid.GetCell(int(i)).ComputeVolume() for i in cells])
+        model = vtk_to_numpy(cd.GetArray("volume"))[cells]
+        assert np.max(np.abs(v - model)) < 1e-12
+        volumes.append(model)
+    assert np.array_equal(volumes[0], volumes[1])
     with pytest.raises(ValueError, match=r"\.vtu"):
         ml.export_vtu(jittered, tmp_path / "t.txt")
 

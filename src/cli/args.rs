@@ -270,6 +270,9 @@ pub struct ExportArgs {
     /// For a state file with --qa0: the volume modulus k_V [default: 100].
     #[arg(long, allow_negative_numbers = true, requires = "qa0")]
     pub kv: Option<f64>,
+    /// Write every array as text instead of compressed binary (about ten times larger).
+    #[arg(long)]
+    pub ascii: bool,
     /// Output .vtu file.
     #[arg(short, long)]
     pub output: PathBuf,

@@ -537,10 +537,10 @@ pub fn energy(a: EnergyArgs) -> Result<()> {
     Ok(())
 }
 
-/// Write a tissue as VTK XML (.vtu, for ParaView, VisIt, meshio): a state file, or the end
+/// Write a tissue as VTK XML (.vtu, for ParaView, VisIt, VTK): a state file, or the end
 /// state of a cached run named by its scene file or its key.
 pub fn export(a: ExportArgs) -> Result<()> {
-    let ExportArgs { state, scene, key, cache, qa0, kp, kv, output } = a;
+    let ExportArgs { state, scene, key, cache, qa0, kp, kv, ascii, output } = a;
     check_output_file("--output", &output)?;
     let (tissue, params, source) = if let Some(path) = state {
         let (tissue, prov) = monolayer::state::load_state_with_provenance(&path)?;
@@ -587,8 +587,9 @@ pub fn export(a: ExportArgs) -> Result<()> {
         bail!("--output {}: the file name must end in .vtu", output.display());
     }
     let prov = Provenance::new("export", json!({"source": source, "model": params})).to_json();
-    let doc = monolayer::vtk::vtu(&tissue, params.as_ref(), &prov);
-    monolayer::io_util::write_atomic(&output, doc.as_bytes())?;
+    let encoding = if ascii { monolayer::vtk::Encoding::Ascii } else { monolayer::vtk::Encoding::Binary };
+    let doc = monolayer::vtk::vtu(&tissue, params.as_ref(), &prov, None, encoding);
+    monolayer::io_util::write_atomic(&output, &doc)?;
     eprintln!("{} cells; wrote {}", tissue.n_cells(), output.display());
     Ok(())
 }

@@ -355,12 +355,13 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
     let run = |args: &[&str]| Command::new(exe).args(args).output().unwrap();
     let state = cli_honeycomb("hc-export.json");
     let (plain, with_model) = (tmp("plain.vtu"), tmp("model.vtu"));
-    assert!(run(&["export", state.to_str().unwrap(), "-o", plain.to_str().unwrap()]).status.success());
-    assert!(run(&["export", state.to_str().unwrap(), "--qa0", "3.8", "-o", with_model.to_str().unwrap()])
+    assert!(run(&["export", state.to_str().unwrap(), "--ascii", "-o", plain.to_str().unwrap()]).status.success());
+    assert!(run(&["export", state.to_str().unwrap(), "--ascii", "--qa0", "3.8", "-o", with_model.to_str().unwrap()])
         .status
         .success());
     let (plain, with_model) = (std::fs::read_to_string(plain).unwrap(), std::fs::read_to_string(with_model).unwrap());
-    assert!(plain.contains("NumberOfCells=\"16\"") && !plain.contains("energy_volume"));
+    // 16 cells and two edges of each of the 48 junctions.
+    assert!(plain.contains("NumberOfCells=\"112\"") && !plain.contains("energy_volume"));
     assert!(with_model.contains("Name=\"energy_volume\""));
     // A state `relax` wrote carries its model: exported without --qa0, it has the per-cell energies
     // of that model, the same as with the model given.
@@ -368,8 +369,8 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
     let r = run(&["relax", state.to_str().unwrap(), "--qa0", "3.8", "--t", "0.01", "-o", relaxed.to_str().unwrap()]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let (recorded, given) = (tmp("recorded.vtu"), tmp("given.vtu"));
-    assert!(run(&["export", relaxed.to_str().unwrap(), "-o", recorded.to_str().unwrap()]).status.success());
-    assert!(run(&["export", relaxed.to_str().unwrap(), "--qa0", "3.8", "-o", given.to_str().unwrap()])
+    assert!(run(&["export", relaxed.to_str().unwrap(), "--ascii", "-o", recorded.to_str().unwrap()]).status.success());
+    assert!(run(&["export", relaxed.to_str().unwrap(), "--ascii", "--qa0", "3.8", "-o", given.to_str().unwrap()])
         .status
         .success());
     let (recorded, given) = (std::fs::read_to_string(recorded).unwrap(), std::fs::read_to_string(given).unwrap());
@@ -389,11 +390,12 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
     );
     assert!(run(&["run", s, "--cache", c]).status.success());
     let (by_scene, by_key) = (tmp("by-scene.vtu"), tmp("by-key.vtu"));
-    assert!(run(&["export", "--scene", s, "--cache", c, "-o", by_scene.to_str().unwrap()]).status.success());
+    assert!(run(&["export", "--scene", s, "--cache", c, "--ascii", "-o", by_scene.to_str().unwrap()]).status.success());
     let key = std::fs::read_dir(cache.join("runs")).unwrap().flatten().next().unwrap().path();
     let key = key.file_stem().unwrap().to_str().unwrap().to_string();
-    assert!(run(&["export", "--key", &key, "--cache", c, "-o", by_key.to_str().unwrap()]).status.success());
-    let body = |p: &PathBuf| std::fs::read_to_string(p).unwrap().split("-->").nth(1).unwrap().to_string();
+    assert!(run(&["export", "--key", &key, "--cache", c, "--ascii", "-o", by_key.to_str().unwrap()]).status.success());
+    // The same tissue, arrays and model; the provenance (field data, comment) names the source.
+    let body = |p: &PathBuf| std::fs::read_to_string(p).unwrap().split("<Piece").nth(1).unwrap().to_string();
     assert_eq!(body(&by_scene), body(&by_key));
     assert!(body(&by_key).contains("Name=\"energy_lateral\""));
     // Bad requests.
@@ -433,7 +435,7 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
     for (k, step) in [0, 20, 40, 50].iter().enumerate() {
         let frame = format!("frame_{k:06}.vtu");
         assert!(pvd.contains(&frame), "{frame}: {pvd}");
-        let text = std::fs::read_to_string(dir.join(&frame)).unwrap();
+        let text = String::from_utf8_lossy(&std::fs::read(dir.join(&frame)).unwrap()).to_string();
         assert!(text.contains(&format!("\"step\": {step}")), "{frame}");
     }
     assert!(!dir.join("frame_000004.vtu").exists());
@@ -466,7 +468,13 @@ fn cli_exports_states_runs_and_trajectories_as_vtk() {
         5,
         "steps 0, 20, 40, the Euler stage's end, the FIRE stage's end: {pvd}"
     );
-    let last = std::fs::read_to_string(scene_dir.join("frame_000004.vtu")).unwrap();
+    let last = String::from_utf8_lossy(&std::fs::read(scene_dir.join("frame_000004.vtu")).unwrap()).to_string();
+    // The .pvd's times are the simulated times: 0, 0.02, 0.04, the Euler end 0.05 and the FIRE
+    // stage's end at the time it started from.
+    let times: Vec<f64> =
+        pvd.split("timestep=\"").skip(1).map(|t| t.split('"').next().unwrap().parse().unwrap()).collect();
+    assert_eq!(times.len(), 5);
+    assert!((times[1] - 0.02).abs() < 1e-12 && (times[3] - 0.05).abs() < 1e-12 && times[4] == times[3], "{times:?}");
     assert!(last.contains("\"end_of_stage\": true") && last.contains("\"stage\": 1"));
     let cached = run(&["run", two.to_str().unwrap(), "--cache", c]);
     let cached = String::from_utf8_lossy(&cached.stdout).to_string();
