@@ -31,7 +31,6 @@ use crate::dynamics::Observer;
 use crate::geometry::measure_cell;
 use crate::observables::polygon_self_intersects;
 use crate::state::Tissue;
-use crate::terms::MonolayerParams;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -46,8 +45,9 @@ pub const POINT_DATA: &[(&str, &str)] = &[
     ("image", "1 for a periodic image (a point repeated for a cell drawn across the box edge), else 0"),
 ];
 
-/// The cell data arrays of a `.vtu` file, in order: name and meaning. The energies are written
-/// only when the model's parameters are known.
+/// The cell data arrays of a `.vtu` file, in order: name and meaning. The energies
+/// (`energy_<component>`, [`crate::scene::ModelSpec::cell_energies`]) are written only when the
+/// model is known.
 pub const CELL_DATA: &[(&str, &str)] = &[
     ("element", "0 a model cell (polyhedron), 1 a junction's apical edge, 2 its basal edge (lines)"),
     ("cell", "index of the cell in the state file's `cells`; -1 on junction edges"),
@@ -60,9 +60,6 @@ pub const CELL_DATA: &[(&str, &str)] = &[
     ("volume", "v, volume enclosed by the triangulated surface"),
     ("inverted", "1 if the apical or basal polygon has non-positive signed area (0 on junction edges)"),
     ("self_overlapping", "1 if the apical polygon intersects itself (0 on junction edges)"),
-    ("energy_lateral", "a_l / 2 (lateral tension 1), if the model is known"),
-    ("energy_perimeter", "k_p (p_a - p_a0)^2, if the model is known"),
-    ("energy_volume", "k_V (v - 1)^2, if the model is known"),
     ("junction", "index of the junction an edge belongs to (the model's junction order); -1 on cells"),
     ("tension", "the junction's line tension gamma, if the tissue carries tensions (else NaN)"),
     ("length", "length of this edge: l_a for the apical, l_b for the basal one"),
@@ -184,19 +181,23 @@ impl PointSet {
     }
 }
 
-/// The tissue as a `.vtu` document (see the module docs). `params` (the 3D model's k_p, k_V,
-/// q_a0) adds the energy of every term per cell; `provenance` goes into the field data, with
-/// `time` as `TimeValue` when given.
+/// Per-cell energies by component, in cell order ([`crate::scene::ModelSpec::cell_energies`]).
+pub type CellEnergies = [crate::scene::CellEnergy];
+
+/// The tissue as a `.vtu` document (see the module docs). `energies` adds the energy of every
+/// component per cell (`energy_<component>`); `provenance` goes into the field data, with `time`
+/// as `TimeValue` when given.
 pub fn vtu(
     tissue: &Tissue,
-    params: Option<&MonolayerParams>,
+    energies: Option<&CellEnergies>,
     provenance: &serde_json::Value,
     time: Option<f64>,
     encoding: Encoding,
 ) -> Vec<u8> {
-    let h0 = tissue.h0();
     let bx = tissue.periodic_box();
     let topo = tissue.topology();
+    let mut energy_columns: Vec<(String, Vec<f64>)> =
+        energies.unwrap_or(&[]).iter().map(|(name, _)| (format!("energy_{name}"), Vec::new())).collect();
     let n_cells = tissue.n_cells();
     let mut pts = PointSet::new(tissue);
     // Every centre of a junction that is its own comes first (in junction order): the face
@@ -271,11 +272,8 @@ pub fn vtu(
         row[column("volume")] = g.volume;
         row[column("inverted")] = f64::from(u8::from(g.apical_area <= 0.0 || g.basal_area <= 0.0));
         row[column("self_overlapping")] = f64::from(u8::from(polygon_self_intersects(&apical)));
-        if let Some(p) = params {
-            let dp = g.apical_perimeter - p.target_perimeter(h0);
-            row[column("energy_lateral")] = 0.5 * g.lateral_area;
-            row[column("energy_perimeter")] = p.kp * dp * dp;
-            row[column("energy_volume")] = p.kv * (g.volume - 1.0) * (g.volume - 1.0);
+        for ((_, w), (_, col)) in energies.unwrap_or(&[]).iter().zip(&mut energy_columns) {
+            col.push(w[c]);
         }
         row[column("junction")] = -1.0;
         for (col, v) in data.iter_mut().zip(row) {
@@ -309,6 +307,9 @@ pub fn vtu(
             for (col, v) in data.iter_mut().zip(row) {
                 col.push(v);
             }
+            for (_, col) in &mut energy_columns {
+                col.push(f64::NAN);
+            }
         }
     }
     let n_elements = types.len();
@@ -328,7 +329,7 @@ pub fn vtu(
     doc.string("provenance", &prov);
     // Field data name their tuple count (VTK's reader assumes none otherwise).
     doc.field("box", &[bx.lx, bx.ly]);
-    doc.field("h0", &[h0]);
+    doc.field("h0", &[tissue.h0()]);
     if let Some(t) = time {
         doc.field("TimeValue", &[t]);
     }
@@ -351,14 +352,14 @@ pub fn vtu(
     doc.array("Int64", "faceoffsets", 1, Values::I64(&face_offsets));
     doc.text.push_str("</Cells>\n<CellData>\n");
     for ((name, _), col) in CELL_DATA.iter().zip(&data) {
-        if name.starts_with("energy_") && params.is_none() {
-            continue;
-        }
         match integer_type(name) {
             Some("UInt8") => doc.array("UInt8", name, 1, Values::U8(&col.iter().map(|&v| v as u8).collect::<Vec<_>>())),
             Some(_) => doc.array("Int64", name, 1, Values::I64(&col.iter().map(|&v| v as i64).collect::<Vec<_>>())),
             None => doc.array("Float64", name, 1, Values::F64(col)),
         }
+    }
+    for (name, col) in &energy_columns {
+        doc.array("Float64", name, 1, Values::F64(col));
     }
     doc.text.push_str("</CellData>\n</Piece>\n</UnstructuredGrid>\n");
     doc.finish()
@@ -545,7 +546,7 @@ fn xml_attribute(v: &str) -> String {
 pub struct Trajectory {
     dir: std::path::PathBuf,
     every: u64,
-    params: Option<MonolayerParams>,
+    model: Option<crate::scene::ModelSpec>,
     provenance: serde_json::Value,
     frames: Vec<(f64, String)>,
     stage: usize,
@@ -560,11 +561,12 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// A writer into `dir` (created), a frame every `every` steps (at least 1).
+    /// A writer into `dir` (created), a frame every `every` steps (at least 1); each frame with
+    /// the per-cell energies of `model` when given.
     pub fn new(
         dir: &std::path::Path,
         every: u64,
-        params: Option<MonolayerParams>,
+        model: Option<crate::scene::ModelSpec>,
         provenance: serde_json::Value,
     ) -> anyhow::Result<Self> {
         if every == 0 {
@@ -574,7 +576,7 @@ impl Trajectory {
         Ok(Self {
             dir: dir.to_path_buf(),
             every,
-            params,
+            model,
             provenance,
             frames: Vec::new(),
             stage: 0,
@@ -598,7 +600,11 @@ impl Trajectory {
         let mut prov = self.provenance.clone();
         prov["frame"] = frame;
         let time = self.offset + self.stage_time;
-        let doc = vtu(tissue, self.params.as_ref(), &prov, Some(time), Encoding::Binary);
+        let energies = match &self.model {
+            Some(m) => m.cell_energies(tissue)?,
+            None => None,
+        };
+        let doc = vtu(tissue, energies.as_deref(), &prov, Some(time), Encoding::Binary);
         crate::io_util::write_atomic(&self.dir.join(&name), &doc)?;
         self.written += 1;
         self.frames.push((time, name));
@@ -674,7 +680,7 @@ mod tests {
         let t = honeycomb(&HoneycombSpec { nx: 4, ny: 4, h0: 1.5, jitter: 0.05, seed: 1 }).unwrap();
         let doc = String::from_utf8(vtu(
             &t,
-            Some(&MonolayerParams::default()),
+            energies(&t).as_deref(),
             &serde_json::json!({"test": "--x"}),
             Some(2.5),
             Encoding::Ascii,
@@ -697,7 +703,11 @@ mod tests {
         let types = section(&doc, "types");
         assert_eq!(types.iter().filter(|&&x| x == 42.0).count(), t.n_cells());
         assert_eq!(types.iter().filter(|&&x| x == 3.0).count(), 2 * nj);
-        for (name, _) in CELL_DATA.iter().chain(POINT_DATA) {
+        for name in CELL_DATA.iter().chain(POINT_DATA).map(|(n, _)| *n).chain([
+            "energy_lateral",
+            "energy_perimeter",
+            "energy_volume",
+        ]) {
             assert!(doc.contains(&format!("Name=\"{name}\"")), "{name}");
         }
         let faces = section(&doc, "faces");
@@ -711,7 +721,7 @@ mod tests {
         assert_eq!(section(&doc, "TimeValue"), [2.5]);
         assert!(doc.contains("Name=\"provenance\""));
         // Binary: the same arrays, compressed, a fraction of the size.
-        let bin = vtu(&t, Some(&MonolayerParams::default()), &serde_json::json!({}), None, Encoding::Binary);
+        let bin = vtu(&t, energies(&t).as_deref(), &serde_json::json!({}), None, Encoding::Binary);
         assert!(bin.len() * 2 < doc.len(), "{} vs {}", bin.len(), doc.len());
     }
 
@@ -743,6 +753,11 @@ mod tests {
         // Times run on over the stages; a stage without time steps (FIRE) adds none.
         assert!(pvd.contains("timestep=\"0\"") && pvd.matches("timestep=\"2\"").count() == 2, "{pvd}");
         std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    fn energies(t: &Tissue) -> Option<Vec<(&'static str, Vec<f64>)>> {
+        let spec: crate::scene::ModelSpec = toml::from_str("qa0 = 3.8").unwrap();
+        spec.cell_energies(t).unwrap()
     }
 
     fn section(doc: &str, name: &str) -> Vec<f64> {

@@ -56,6 +56,11 @@ class Tissue:
     @property
     def cells(self) -> List[npt.NDArray[np.uint32]]:
         """Each cell's vertex columns in order around it."""
+    @property
+    def junction_tensions(self) -> Optional[npt.NDArray[np.float64]]:
+        """Each junction's line tension γ, or None."""
+    @junction_tensions.setter
+    def junction_tensions(self, tensions: Optional[npt.ArrayLike]) -> None: ...
     def junction_lengths(self) -> npt.NDArray[np.float64]:
         """Each junction's apical and basal edge lengths, ``(n_junctions, 2)``."""
     def cell_geometry(self) -> Dict[str, npt.NDArray[Any]]:
@@ -71,8 +76,23 @@ class Model:
     """Which energy terms act, with their parameters (a scene's ``[model]`` table)."""
 
     def __init__(
-        self, qa0: float, kp: float = 10.0, kv: float = 100.0, ape_2d: bool = False, small_angle: bool = False
+        self,
+        qa0: float,
+        kp: float = 10.0,
+        kv: float = 100.0,
+        ape_2d: bool = False,
+        small_angle: bool = False,
+        qa0_cells: Optional[npt.ArrayLike] = None,
+        line_tension: bool = False,
     ) -> None: ...
+    @property
+    def qa0_cells(self) -> Optional[npt.NDArray[np.float64]]:
+        """Each cell's own target shape index, if the model has them."""
+    @property
+    def line_tension(self) -> bool:
+        """Whether the junctions' line tensions act."""
+    def cell_energies(self, tissue: Tissue) -> Dict[str, npt.NDArray[np.float64]]:
+        """The energy of every cell per component (3D model), summing to the component energies."""
     @property
     def qa0(self) -> float:
         """Target apical shape index q_a0."""

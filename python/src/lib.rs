@@ -13,7 +13,7 @@ use monolayer::error::StateError;
 use monolayer::scene::{ModelSpec, Procedure, Protocol, Scene, Stage};
 use monolayer::terms::{Evaluation, Model};
 use monolayer::{HoneycombSpec, Tissue};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -173,6 +173,35 @@ impl PyTissue {
         PyList::new(py, self.inner.cells().iter().map(|c| PyArray1::from_slice(py, c)))
     }
 
+    /// Each junction's line tension γ (an `(n_junctions,)` array, a copy), or None if the tissue
+    /// carries none; a model with `line_tension=True` adds `Σ γ (l_a + l_b)`.
+    #[getter]
+    fn junction_tensions<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.inner.junction_tensions().map(|g| PyArray1::from_slice(py, g))
+    }
+
+    /// Sets one line tension γ per junction (in the order of `junction_lengths`), or None to
+    /// drop them.
+    #[setter]
+    fn set_junction_tensions(&mut self, tensions: Option<PyReadonlyArray1<'_, f64>>) -> PyResult<()> {
+        let g = match tensions {
+            None => None,
+            Some(a) => {
+                let v = a.as_array().to_vec();
+                if v.iter().any(|x| !x.is_finite()) {
+                    return Err(PyValueError::new_err(
+                        "junction_tensions holds a non-finite value (allowed: finite numbers)",
+                    ));
+                }
+                Some(v)
+            }
+        };
+        let n = self.inner.n_junctions();
+        self.inner.set_junction_tensions(g).map_err(|_| {
+            PyValueError::new_err(format!("junction_tensions: the tissue has {n} junctions, one tension each"))
+        })
+    }
+
     /// Each junction's apical and basal edge lengths, an `(n_junctions, 2)` array.
     fn junction_lengths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let lengths = monolayer::dynamics::junction_edge_lengths(&self.inner);
@@ -239,6 +268,7 @@ impl PyModel {
     /// Evaluates `tissue` with the model built for its height, then hands the evaluation to `f`.
     fn with_evaluation<T>(&self, tissue: &Tissue, f: impl FnOnce(&Model, &Evaluation) -> T) -> PyResult<T> {
         let mut guard = self.built.lock().map_err(|_| PyRuntimeError::new_err("the model's workspace is poisoned"))?;
+        self.spec.check_tissue(tissue).map_err(state_err)?;
         let h0 = tissue.h0();
         if guard.as_ref().is_none_or(|(h, _, _)| *h != h0) {
             let model = self.spec.build(h0).map_err(state_err)?;
@@ -278,12 +308,30 @@ impl PyModel {
 impl PyModel {
     /// The 3D model (or, with `ape_2d`, the matched 2D APE model on the apical layer) at target
     /// shape index `qa0`, perimeter modulus `kp` and volume modulus `kv`; `small_angle` adds the
-    /// auxiliary small-angle repulsion with its default parameters.
+    /// auxiliary small-angle repulsion with its default parameters; `qa0_cells` (one value per
+    /// cell) gives every cell its own target (a mixed tissue; 3D only); `line_tension` adds
+    /// the tissue's junction tensions `Σ γ (l_a + l_b)`.
     #[new]
-    #[pyo3(signature = (qa0, kp = 10.0, kv = 100.0, ape_2d = false, small_angle = false))]
-    fn new(qa0: f64, kp: f64, kv: f64, ape_2d: bool, small_angle: bool) -> PyResult<Self> {
-        let spec =
-            ModelSpec { kp, kv, qa0, small_angle: small_angle.then(monolayer::scene::AngleSpec::default), ape_2d };
+    #[pyo3(signature = (qa0, kp = 10.0, kv = 100.0, ape_2d = false, small_angle = false, qa0_cells = None, line_tension = false))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        qa0: f64,
+        kp: f64,
+        kv: f64,
+        ape_2d: bool,
+        small_angle: bool,
+        qa0_cells: Option<PyReadonlyArray1<'_, f64>>,
+        line_tension: bool,
+    ) -> PyResult<Self> {
+        let spec = ModelSpec {
+            kp,
+            kv,
+            qa0,
+            small_angle: small_angle.then(monolayer::scene::AngleSpec::default),
+            ape_2d,
+            qa0_cells: qa0_cells.map(|a| a.as_array().to_vec()),
+            line_tension,
+        };
         // Every range a scene checks, before any work: a model at h0 = 1 builds iff the
         // parameters are valid (the height is checked with the tissue).
         spec.build(1.0).map_err(state_err)?;
@@ -318,6 +366,32 @@ impl PyModel {
     #[getter]
     fn small_angle(&self) -> bool {
         self.spec.small_angle.is_some()
+    }
+
+    /// Each cell's own target shape index, if the model has them.
+    #[getter]
+    fn qa0_cells<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.spec.qa0_cells.as_ref().map(|q| PyArray1::from_slice(py, q))
+    }
+
+    /// Whether the junctions' line tensions act.
+    #[getter]
+    fn line_tension(&self) -> bool {
+        self.spec.line_tension
+    }
+
+    /// The energy of every cell per component (3D model): a dict of `(n_cells,)` arrays that sum
+    /// to the component energies (`lateral` half of each lateral face, `perimeter`, `volume`,
+    /// `line_tension` half of each junction's; the small-angle term is not per cell).
+    fn cell_energies<'py>(&self, py: Python<'py>, tissue: &PyTissue) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let energies = self.spec.cell_energies(&tissue.inner).map_err(state_err)?.ok_or_else(|| {
+            PyValueError::new_err("cell_energies: the 2D APE model's energies are not split by cell here")
+        })?;
+        let d = pyo3::types::PyDict::new(py);
+        for (name, w) in energies {
+            d.set_item(name, PyArray1::from_slice(py, &w))?;
+        }
+        Ok(d)
     }
 
     /// The scene `[model]` table this model is, as JSON.
@@ -533,14 +607,18 @@ fn export_vtu(tissue: &PyTissue, path: PathBuf, model: Option<&PyModel>, ascii: 
         return Err(PyValueError::new_err(format!("path {}: the file name must end in .vtu", path.display())));
     }
     monolayer::io_util::check_output_file("path", &path).map_err(py_err)?;
-    let params = model.and_then(|m| (!m.spec.ape_2d).then(|| m.spec.params()));
+    let energies = match model {
+        Some(m) => m.spec.cell_energies(&tissue.inner).map_err(state_err)?,
+        None => None,
+    };
+    let params = model.map(|m| &m.spec);
     let prov = monolayer::provenance::Provenance::new(
         "python export_vtu",
         serde_json::json!({"model": params, "source": "python"}),
     )
     .to_json();
     let encoding = if ascii { monolayer::vtk::Encoding::Ascii } else { monolayer::vtk::Encoding::Binary };
-    let doc = monolayer::vtk::vtu(&tissue.inner, params.as_ref(), &prov, None, encoding);
+    let doc = monolayer::vtk::vtu(&tissue.inner, energies.as_deref(), &prov, None, encoding);
     monolayer::io_util::write_atomic(&path, &doc).map_err(py_err)
 }
 

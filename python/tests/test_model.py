@@ -90,3 +90,49 @@ def test_a_model_follows_the_tissue_height() -> None:
     w_low, w_high = model.energy(low), model.energy(high)
     assert model.energy(low) == w_low and model.energy(high) == w_high and w_low != w_high
     assert ml.Model(qa0=3.9).energy(high) == w_high
+
+
+def test_a_mixed_tissue_with_line_tensions(jittered: ml.Tissue) -> None:
+    """Each cell its own q_a0 and each junction its own γ: the uniform case equals the scalar
+    model, the forces are minus the gradient, the per-cell energies sum to the components, and
+    arrays of the wrong length name the field."""
+    n = jittered.n_cells
+    uniform = ml.Model(qa0=3.9, qa0_cells=np.full(n, 3.9))
+    assert uniform.energy(jittered) == pytest.approx(ml.Model(qa0=3.9).energy(jittered), rel=1e-13)
+    assert np.allclose(uniform.forces(jittered), ml.Model(qa0=3.9).forces(jittered), rtol=0, atol=1e-11)
+    tissue = jittered.copy()
+    rng = np.random.default_rng(3)
+    tissue.junction_tensions = rng.normal(0.0, 0.3, len(tissue.junction_lengths()))
+    assert tissue.junction_tensions is not None
+    mixed = ml.Model(qa0=3.7, qa0_cells=np.where(np.arange(n) % 2 == 0, 3.6, 4.0), line_tension=True)
+    parts = dict(mixed.energies(tissue))
+    assert parts["line_tension"] == pytest.approx(
+        float(np.sum(tissue.junction_tensions * tissue.junction_lengths().sum(axis=1))), rel=1e-12
+    )
+    per_cell = mixed.cell_energies(tissue)
+    assert set(per_cell) == {"lateral", "perimeter", "volume", "line_tension"}
+    for name, w in per_cell.items():
+        assert len(w) == n and float(w.sum()) == pytest.approx(parts[name], rel=1e-10, abs=1e-12), name
+    forces = mixed.forces(tissue)
+    cols, h = tissue.columns, 1e-6
+    for i, k in zip(rng.integers(0, tissue.n_columns, 12), rng.integers(0, 4, 12)):
+        probe = tissue.copy()
+        plus, minus = cols.copy(), cols.copy()
+        plus[i, k] += h
+        minus[i, k] -= h
+        probe.set_columns(plus)
+        wp = mixed.energy(probe)
+        probe.set_columns(minus)
+        wm = mixed.energy(probe)
+        assert -(wp - wm) / (2 * h) == pytest.approx(forces[i, k], rel=1e-6, abs=1e-6)
+    # FIRE relaxes the mixed tissue (its force projected on the closing edges it holds: negative
+    # tensions close junctions), the scene's [model] carrying the arrays.
+    relaxed = ml.fire(tissue, mixed, ftol=1e-8)
+    assert relaxed.stages[-1]["max_force"] <= 1e-8
+    assert json.loads(mixed.to_json())["qa0_cells"][:2] == [3.6, 4.0]
+    with pytest.raises(ValueError, match="model.qa0_cells"):
+        ml.Model(qa0=3.9, qa0_cells=np.full(n - 1, 3.9)).energy(jittered)
+    with pytest.raises(ValueError, match="model.qa0_cells"):
+        ml.Model(qa0=3.9, qa0_cells=np.full(n, -1.0))
+    with pytest.raises(ValueError, match="junction_tensions"):
+        tissue.junction_tensions = np.zeros(3)

@@ -411,6 +411,8 @@ impl ParamArgs {
             qa0: self.qa0,
             small_angle: self.small_angle.then(monolayer::scene::AngleSpec::default),
             ape_2d: false,
+            qa0_cells: None,
+            line_tension: false,
         };
         Ok((spec.params(), spec.build(h0)?))
     }

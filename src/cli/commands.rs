@@ -112,7 +112,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 let cache = monolayer::cache::RunCache::new(cache);
                 writable_cache(&cache)?;
                 let tissue = cache.tissue(&scene.tissue, false)?;
-                let params = (!scene.model.ape_2d).then(|| scene.model.params());
+                let params = (!scene.model.ape_2d).then(|| scene.model.clone());
                 let key = monolayer::cache::RunCache::key(&scene);
                 let prov = Provenance::new("run --trajectory", json!({"scene": scene, "key": key})).to_json();
                 let mut frames = monolayer::vtk::Trajectory::new(&dir, every, params, prov)?;
@@ -556,7 +556,8 @@ pub fn export(a: ExportArgs) -> Result<()> {
         if let Some(p) = &params {
             p.validate()?;
         }
-        (tissue, params, json!({"state": path.display().to_string(), "model_from": model_from}))
+        let spec = params.map(monolayer::scene::ModelSpec::from_params);
+        (tissue, spec, json!({"state": path.display().to_string(), "model_from": model_from}))
     } else {
         if qa0.is_some() {
             bail!("--qa0, --kp and --kv apply to a state file: a run's scene (--scene, --key) supplies its own model");
@@ -579,7 +580,7 @@ pub fn export(a: ExportArgs) -> Result<()> {
             (None, Some(key)) => cache.get_by_key(&key)?,
             (None, None) => bail!("export needs a state file, --scene FILE or --key KEY"),
         };
-        let params = (!scene.model.ape_2d).then(|| scene.model.params());
+        let params = (!scene.model.ape_2d).then(|| scene.model.clone());
         let source = json!({"run": monolayer::cache::RunCache::key(&scene), "scene": scene});
         (result.state.into_computed_tissue()?, params, source)
     };
@@ -588,7 +589,11 @@ pub fn export(a: ExportArgs) -> Result<()> {
     }
     let prov = Provenance::new("export", json!({"source": source, "model": params})).to_json();
     let encoding = if ascii { monolayer::vtk::Encoding::Ascii } else { monolayer::vtk::Encoding::Binary };
-    let doc = monolayer::vtk::vtu(&tissue, params.as_ref(), &prov, None, encoding);
+    let energies = match &params {
+        Some(spec) => spec.cell_energies(&tissue)?,
+        None => None,
+    };
+    let doc = monolayer::vtk::vtu(&tissue, energies.as_deref(), &prov, None, encoding);
     monolayer::io_util::write_atomic(&output, &doc)?;
     eprintln!("{} cells; wrote {}", tissue.n_cells(), output.display());
     Ok(())
@@ -660,7 +665,12 @@ pub fn relax(a: RelaxArgs) -> Result<()> {
                         json!({"input": state.display().to_string(), "model": params.json(), "dt": dt, "t": t}),
                     )
                     .to_json();
-                    let mut frames = monolayer::vtk::Trajectory::new(dir, every, Some(model_params), prov)?;
+                    let mut frames = monolayer::vtk::Trajectory::new(
+                        dir,
+                        every,
+                        Some(monolayer::scene::ModelSpec::from_params(model_params)),
+                        prov,
+                    )?;
                     let mut stepper = dynamics::EulerStepper::new(&mut tissue, &mut model, &s, &mut *hook)?;
                     frames.frame(&tissue, 0, 0.0)?;
                     for i in 1..=s.steps() {

@@ -46,6 +46,7 @@ impl Procedure<'_> {
         if let Some(h0) = self.rescale_h0 {
             rescale_height(&mut tissue, h0)?;
         }
+        self.model.check_tissue(&tissue)?;
         // The 2D APE model acts on the apical layer; its basal layer is kept a copy (prisms).
         let prism = self.model.ape_2d;
         if prism {

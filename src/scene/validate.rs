@@ -129,6 +129,7 @@ impl Procedure<'_> {
         if let Some(h0) = self.rescale_h0 {
             crate::state::check_h0("rescale_h0", h0)?;
         }
+        self.model.validate_cells()?;
         // The parameters' own names, as the scene spells them.
         self.model.params().validate().map_err(|e| match e {
             StateError::OutOfRange { field, value, allowed } => StateError::OutOfRange {

@@ -95,6 +95,8 @@ impl MechanicsSweep {
                 qa0,
                 small_angle: None,
                 ape_2d: self.ape_2d,
+                qa0_cells: None,
+                line_tension: false,
             },
             stages: vec![
                 Stage {

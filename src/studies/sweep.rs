@@ -108,6 +108,8 @@ impl ShapeSweep {
                 qa0,
                 small_angle: self.small_angle.then_some(AngleSpec { k_alpha: 1.0, alpha0: 0.05, min_edge: 0.01 }),
                 ape_2d: self.ape_2d,
+                qa0_cells: None,
+                line_tension: false,
             },
             stages: vec![Stage {
                 integrator: Integrator::Euler { dt: 1e-3, time: relaxation_time(preset) },

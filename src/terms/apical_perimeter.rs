@@ -39,13 +39,43 @@ impl EnergyTerm for ApicalPerimeterElasticity {
     }
 
     fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
-        perimeter_block(c.pos, c.mask, grad, scratch, self.kp, self.p0)
+        perimeter_block(c.pos, c.mask, grad, scratch, self.kp, &[self.p0; LANES])
+    }
+}
+
+/// Apical perimeter elasticity with a target perimeter of each cell's own (a mixed tissue: each
+/// cell's `q_a0`), `w_p = Σ_c k_p (p_a,c − p_0,c)²`; the same kernel as
+/// [`ApicalPerimeterElasticity`], which it equals bit for bit when every target is the same.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CellPerimeterElasticity {
+    /// Modulus `k_p`.
+    pub kp: f64,
+    /// Target perimeter of every cell, by its index in the tissue (T1s keep cell indices).
+    pub p0: Vec<f64>,
+}
+
+impl EnergyTerm for CellPerimeterElasticity {
+    fn components(&self) -> &'static [Component] {
+        &[Component::Perimeter]
+    }
+
+    fn element(&self) -> Element {
+        Element::Cell
+    }
+
+    fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
+        // Padding lanes (masked out) take 0; a cell beyond the list (refused before a run) NaN.
+        let p0: Lane = std::array::from_fn(|l| match c.block.cells[l] {
+            u32::MAX => 0.0,
+            cell => self.p0.get(cell as usize).copied().unwrap_or(f64::NAN),
+        });
+        perimeter_block(c.pos, c.mask, grad, scratch, self.kp, &p0)
     }
 }
 
 simd_kernel! {
     /// Perimeter energy and gradient of one cell block; `unit` receives the edge unit vectors.
-    fn perimeter_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], unit: &mut [[Lane; 4]], kp: f64, p0: f64) -> Lane {
+    fn perimeter_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], unit: &mut [[Lane; 4]], kp: f64, p0: &Lane) -> Lane {
         let n = pos.len();
         let (grad, unit) = (&mut grad[..n], &mut unit[..n]);
         let mut p: Lane = [0.0; LANES];
@@ -64,7 +94,7 @@ simd_kernel! {
         let mut energy = [0.0; LANES];
         let mut f: Lane = [0.0; LANES];
         for l in 0..LANES {
-            let d = p[l] - p0;
+            let d = p[l] - p0[l];
             energy[l] = mask[l] * kp * d * d;
             f[l] = 2.0 * kp * d;
         }
@@ -76,5 +106,29 @@ simd_kernel! {
             }
         }
         energy
+    }
+}
+
+#[cfg(test)]
+mod cell_target_tests {
+    use super::*;
+    use crate::terms::Model;
+    use crate::{honeycomb, HoneycombSpec};
+
+    /// The same target for every cell is the scalar term, bit for bit; a cell's own target moves
+    /// only that cell's energy.
+    #[test]
+    fn per_cell_targets_reduce_to_the_scalar_term() {
+        let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0: 1.5, jitter: 0.05, seed: 2 }).unwrap();
+        let scalar = Model::new().with(ApicalPerimeterElasticity { kp: 10.0, p0: 3.1 }).evaluation(&t);
+        let mut p0 = vec![3.1; t.n_cells()];
+        let cells = Model::new().with(CellPerimeterElasticity { kp: 10.0, p0: p0.clone() }).evaluation(&t);
+        assert_eq!(scalar.total.to_bits(), cells.total.to_bits());
+        assert_eq!(scalar.gradient, cells.gradient);
+        p0[5] = 3.3;
+        let moved = Model::new().with(CellPerimeterElasticity { kp: 10.0, p0 }).evaluation(&t);
+        let p5 = crate::geometry::measure_cell(&t, 5).apical_perimeter;
+        let expected = cells.total - 10.0 * (p5 - 3.1).powi(2) + 10.0 * (p5 - 3.3).powi(2);
+        assert!((moved.total - expected).abs() < 1e-12, "{} vs {expected}", moved.total);
     }
 }

@@ -20,7 +20,7 @@ mod volume;
 mod workspace;
 
 pub use apical_area::ApicalAreaElasticity;
-pub use apical_perimeter::ApicalPerimeterElasticity;
+pub use apical_perimeter::{ApicalPerimeterElasticity, CellPerimeterElasticity};
 pub use apicobasal::ApicobasalKernel;
 pub use lateral::LateralTension;
 pub use line_tension::LineTension;

@@ -16,7 +16,15 @@ fn relax_scene(qa0: f64) -> Scene {
         seed: 1,
         tissue: TissueSource::Honeycomb { nx: 6, ny: 6, h0: 1.5, jitter: 0.05, seed: 2 },
         rescale_h0: None,
-        model: ModelSpec { kp: 10.0, kv: 100.0, qa0, small_angle: None, ape_2d: false },
+        model: ModelSpec {
+            kp: 10.0,
+            kv: 100.0,
+            qa0,
+            small_angle: None,
+            ape_2d: false,
+            qa0_cells: None,
+            line_tension: false,
+        },
         stages: vec![Stage {
             integrator: Integrator::Fire { ftol: 1e-9, max_steps: 100_000, allow_unconverged: false },
             t1: None,
@@ -475,4 +483,22 @@ fn the_scene_reference_is_current_and_its_defaults_are_applied() {
     }
     // Written out in full, the scene is the same scene: the same key.
     assert_eq!(RunCache::key(&Scene::from_toml(&canonical).unwrap()), RunCache::key(&minimal));
+}
+
+/// A scene's mixed tissue: one q_a0 per cell, checked against the tissue before any work.
+#[test]
+fn per_cell_targets_must_match_the_tissue() {
+    let base = "[tissue]\nkind = \"honeycomb\"\nnx = 4\nny = 4\nh0 = 1.5\njitter = 0.05\n\n[model]\nqa0 = 3.8\nline_tension = true\n\
+                QA\n\n[[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\n";
+    let cells = |n: usize| format!("qa0_cells = [{}]", vec!["3.9"; n].join(", "));
+    let ok = Scene::from_toml(&base.replace("QA", &cells(16))).unwrap();
+    let r = ok.run_from(ok.tissue.build().unwrap(), &mut monolayer::dynamics::Silent).unwrap();
+    let uniform = Scene::from_toml(&base.replace("QA", "").replace("qa0 = 3.8", "qa0 = 3.9")).unwrap();
+    let u = uniform.run_from(uniform.tissue.build().unwrap(), &mut monolayer::dynamics::Silent).unwrap();
+    assert!((r.energy - u.energy).abs() < 1e-9, "{} vs {}", r.energy, u.energy);
+    assert_ne!(RunCache::key(&ok), RunCache::key(&uniform));
+    let short = Scene::from_toml(&base.replace("QA", &cells(15))).unwrap();
+    let err =
+        format!("{:#}", short.run_from(short.tissue.build().unwrap(), &mut monolayer::dynamics::Silent).unwrap_err());
+    assert!(err.contains("model.qa0_cells = 15"), "{err}");
 }
