@@ -29,22 +29,27 @@ def test_forces_are_minus_the_gradient(jittered: ml.Tissue) -> None:
     """Central differences of the energy against the analytic forces, on 12 coordinates (every
     term's gradient is checked in the Rust suite; this checks the arrays' layout and sign)."""
     for model in (ml.Model(qa0=3.9), ml.Model(qa0=3.9, ape_2d=True)):
-        forces = model.forces(jittered)
-        h = 1e-6
-        cols = jittered.columns
-        rng = np.random.default_rng(7)
-        for i, k in zip(rng.integers(0, jittered.n_columns, 12), rng.integers(0, 4, 12)):
-            if model.ape_2d and k >= 2:
-                continue  # the 2D model has no basal energy
-            probe = jittered.copy()
-            plus, minus = cols.copy(), cols.copy()
-            plus[i, k] += h
-            minus[i, k] -= h
-            probe.set_columns(plus)
-            wp = model.energy(probe)
-            probe.set_columns(minus)
-            wm = model.energy(probe)
-            assert -(wp - wm) / (2 * h) == pytest.approx(forces[i, k], rel=1e-6, abs=1e-6)
+        check_forces(model, jittered, np.random.default_rng(7))
+
+
+def check_forces(model: ml.Model, tissue: ml.Tissue, rng: "np.random.Generator") -> None:
+    """The model's forces on 12 random coordinates against central differences of its energy
+    (the 2D model's basal coordinates carry no energy and are skipped)."""
+    forces = model.forces(tissue)
+    h = 1e-6
+    cols = tissue.columns
+    for i, k in zip(rng.integers(0, tissue.n_columns, 12), rng.integers(0, 4, 12)):
+        if model.ape_2d and k >= 2:
+            continue
+        probe = tissue.copy()
+        plus, minus = cols.copy(), cols.copy()
+        plus[i, k] += h
+        minus[i, k] -= h
+        probe.set_columns(plus)
+        wp = model.energy(probe)
+        probe.set_columns(minus)
+        wm = model.energy(probe)
+        assert -(wp - wm) / (2 * h) == pytest.approx(forces[i, k], rel=1e-6, abs=1e-6)
 
 
 def test_the_regular_honeycomb_is_an_equilibrium() -> None:
@@ -113,18 +118,7 @@ def test_a_mixed_tissue_with_line_tensions(jittered: ml.Tissue) -> None:
     assert set(per_cell) == {"lateral", "perimeter", "volume", "line_tension"}
     for name, w in per_cell.items():
         assert len(w) == n and float(w.sum()) == pytest.approx(parts[name], rel=1e-10, abs=1e-12), name
-    forces = mixed.forces(tissue)
-    cols, h = tissue.columns, 1e-6
-    for i, k in zip(rng.integers(0, tissue.n_columns, 12), rng.integers(0, 4, 12)):
-        probe = tissue.copy()
-        plus, minus = cols.copy(), cols.copy()
-        plus[i, k] += h
-        minus[i, k] -= h
-        probe.set_columns(plus)
-        wp = mixed.energy(probe)
-        probe.set_columns(minus)
-        wm = mixed.energy(probe)
-        assert -(wp - wm) / (2 * h) == pytest.approx(forces[i, k], rel=1e-6, abs=1e-6)
+    check_forces(mixed, tissue, rng)
     # FIRE relaxes the mixed tissue (its force projected on the closing edges it holds: negative
     # tensions close junctions), the scene's [model] carrying the arrays.
     relaxed = ml.fire(tissue, mixed, ftol=1e-8)
