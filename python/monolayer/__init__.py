@@ -83,7 +83,7 @@ class RunResult:
     record: Dict[str, Any]
     key: Optional[str] = None
     series: Optional[Dict[str, "np.ndarray[Any, Any]"]] = None
-    """With ``series_every``: the Euler stages' observables over time, one array per column
+    """With ``series_every``: the stages' observables over time (FIRE stages by iteration), one array per column
     (``stage, step, t, energy, energy_<component>…, max_force, qa_mean, qa_sd, qb_mean, qb_sd,
     rho, topology_changes``; docs/data.md), a row every ``series_every`` steps."""
 
@@ -161,7 +161,7 @@ def run(
 
     ``stages`` and ``protocol`` are a scene's ``[[stages]]`` and ``[protocol]`` tables as dicts
     (``docs/scenes.md``); ``seed`` seeds the T1 bookkeeping and the barrier draw. With
-    ``series_every`` > 0 the result's ``series`` holds the Euler stages' observables every that
+    ``series_every`` > 0 the result's ``series`` holds the stages' observables (FIRE: by iteration) every that
     many steps. The tissue passed in is not changed. Raises ``ValueError`` naming the field for
     out-of-range input.
     """

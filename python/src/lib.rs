@@ -446,7 +446,7 @@ impl PyModel {
 /// Runs `stages` (a JSON list of scene stages) and then `protocol` (a JSON scene protocol, or
 /// none) on a copy of `tissue` with `model`: the engine of every scene. Returns the final tissue,
 /// the run's result (the fields of a cached run, docs/data.md) and, with `every` > 0, the time
-/// series of its Euler stages as CSV text (a row every `every` steps; `monolayer run --series`).
+/// series of its stages as CSV text (a row every `every` steps; `monolayer run --series`).
 #[pyfunction]
 #[pyo3(signature = (tissue, model, stages, protocol = None, seed = 0, every = 0))]
 #[allow(clippy::type_complexity)]

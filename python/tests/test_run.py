@@ -289,3 +289,15 @@ def test_euler_with_noise_equals_the_cli_relax_and_the_disorder_generation(tmp_p
     assert py.series is not None and py.series["energy_line_tension"][-1] != 0.0
     with pytest.raises(ValueError, match="noise.sigma = -1"):
         ml.euler(start, model, sigma=-1.0)
+
+
+def test_a_fire_stage_records_its_iterations(jittered: ml.Tissue) -> None:
+    """`series_every` follows FIRE stages by iteration (FIRE's own time in `t`); the run's end is
+    the one without a series."""
+    stage = {"integrator": {"kind": "fire", "ftol": 1e-8}}
+    recorded = ml.run(jittered, ml.Model(qa0=3.9), [stage], series_every=50)
+    assert recorded.series is not None
+    steps = recorded.series["step"]
+    assert steps[0] == 0 and np.all(np.diff(steps) == 50)
+    assert np.all(recorded.series["stage"] == 0)
+    assert recorded.energy == ml.run(jittered, ml.Model(qa0=3.9), [stage]).energy

@@ -104,7 +104,7 @@ pub struct RunArgs {
     #[arg(long, conflicts_with_all = ["plan", "force"])]
     pub trajectory: Option<PathBuf>,
     /// Run one scene outside the cache and write observables over time to this CSV file: every
-    /// `--every` steps of its Euler stages, the energy (total and per component), max |F|, mean
+    /// `--every` steps (FIRE: iterations) of its stages, the energy (total and per component), max |F|, mean
     /// and sd of q_a and q_b, ρ and the topology edits so far (docs/data.md).
     #[arg(long, conflicts_with_all = ["plan", "force", "trajectory"])]
     pub series: Option<PathBuf>,

@@ -265,6 +265,8 @@ pub fn fire_watched(
     model.evaluate(tissue, &mut eval);
     apply_ties(&mut eval.gradient, &clusters);
     let mut fmax = check_finite("fire", &eval, 0, 0.0, s.dt_start)?;
+    observer.observe(0, 0.0, &eval);
+    observer.observe_tissue(0, 0.0, tissue);
     let (mut dt, mut alpha) = (s.dt_start, s.alpha_start);
     let (mut n_pos, mut n_neg) = (0u32, 0u32);
     let mut time = 0.0;
@@ -325,6 +327,7 @@ pub fn fire_watched(
         evaluations += 1;
         fmax = check_finite("fire", &eval, steps, time, dt)?;
         observer.observe(steps, time, &eval);
+        observer.observe_tissue(steps, time, tissue);
         if fmax > s.ftol && stop(steps, tissue) {
             return Ok(end(Termination::Stopped, model, &eval, steps, evaluations, time));
         }

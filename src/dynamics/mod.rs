@@ -149,6 +149,14 @@ pub trait Observer {
         let _ = (step, t, tissue);
     }
 
+    /// Whether the observer follows minimisers too: a scene's FIRE stages then call
+    /// [`Observer::observe`] and [`Observer::observe_tissue`] at every FIRE iteration (from 0,
+    /// counted on over the rounds that release and hold closing edges), with FIRE's own
+    /// (fictitious) time. Default: no (a FIRE stage reports its end only).
+    fn observes_minimisers(&self) -> bool {
+        false
+    }
+
     /// Called by a scene when attempt `attempt` (0, then one per Δt halving) of its stage
     /// `stage` starts: what an observer kept from an earlier attempt of the stage is void.
     fn stage_started(&mut self, stage: usize, attempt: u32) {

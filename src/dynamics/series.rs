@@ -38,7 +38,8 @@ pub struct SeriesRow {
     pub topology_changes: u64,
 }
 
-/// A time series recorded every `every` steps (steps 0, every, 2·every, … of each Euler stage).
+/// A time series recorded every `every` steps (steps 0, every, 2·every, … of each stage: Euler
+/// steps, or the FIRE iterations of a scene's FIRE stage, [`Observer::observes_minimisers`]).
 /// A stage the stability guard restarts with Δt halved drops the rows of its failed attempt.
 #[derive(Clone, Debug)]
 pub struct TimeSeries {
@@ -102,6 +103,10 @@ impl TimeSeries {
 }
 
 impl Observer for TimeSeries {
+    fn observes_minimisers(&self) -> bool {
+        true
+    }
+
     fn observe(&mut self, step: u64, t: f64, eval: &Evaluation) {
         if step.is_multiple_of(self.every) {
             // A stage's own last term (a noisy stage's line tensions) is 0 in the other stages.

@@ -8,11 +8,11 @@
 //! compares states relaxed alike.
 
 use crate::analysis::fit::HarmonicFit;
-use crate::dynamics::Integrator;
 use crate::dynamics::{
     euler, fire_watched, with_halvings, EulerSettings, FireSettings, Layer, NoHook, Prismatic, Silent, StabilityGuard,
     Termination, Tie, HALVINGS,
 };
+use crate::dynamics::{Integrator, Observer};
 use crate::state::Tissue;
 use crate::terms::Model;
 use rand::seq::index::sample;
@@ -142,6 +142,40 @@ pub fn relax_fixed_holding(
     how: &Integrator,
     prismatic: bool,
 ) -> anyhow::Result<(FixedRelaxation, FixedTermination, Vec<Tie>)> {
+    relax_fixed_observed(tissue, model, how, prismatic, &mut Silent)
+}
+
+/// An observer's view of FIRE rounds as one run: steps and time go on from round to round, and
+/// a later round's step 0 (the previous round's last state) is not seen twice.
+struct Rounds<'a> {
+    inner: &'a mut dyn Observer,
+    steps: u64,
+    time: f64,
+}
+
+impl Observer for Rounds<'_> {
+    fn observe(&mut self, step: u64, t: f64, eval: &crate::terms::Evaluation) {
+        if step > 0 || self.steps == 0 {
+            self.inner.observe(self.steps + step, self.time + t, eval);
+        }
+    }
+
+    fn observe_tissue(&mut self, step: u64, t: f64, tissue: &Tissue) {
+        if step > 0 || self.steps == 0 {
+            self.inner.observe_tissue(self.steps + step, self.time + t, tissue);
+        }
+    }
+}
+
+/// [`relax_fixed_holding`] with an observer of its FIRE iterations (an Euler relaxation is not
+/// observed).
+pub fn relax_fixed_observed(
+    tissue: &mut Tissue,
+    model: &mut Model,
+    how: &Integrator,
+    prismatic: bool,
+    observer: &mut dyn Observer,
+) -> anyhow::Result<(FixedRelaxation, FixedTermination, Vec<Tie>)> {
     let mut out = FixedRelaxation::default();
     let (ftol, max_steps) = match *how {
         Integrator::Euler { dt, time } => {
@@ -173,6 +207,7 @@ pub fn relax_fixed_holding(
     let mut ties: Vec<Tie> = Vec::new();
     let mut released: Vec<Tie> = Vec::new();
     let mut rounds = 0;
+    let mut seen = Rounds { inner: observer, steps: 0, time: 0.0 };
     while rounds < MAX_ROUNDS {
         // Watch for edges closing during the run, so that they are held when they get short
         // rather than after a whole stalled run (see `ClosingWatch`).
@@ -180,8 +215,12 @@ pub fn relax_fixed_holding(
         let run = {
             let (ties, released) = (&ties, &released);
             let mut stop = |step: u64, t: &Tissue| watch.check(step, t, ties, released, prismatic);
-            fire_watched(tissue, model, &settings, &mut Silent, ties, &mut stop)
+            fire_watched(tissue, model, &settings, &mut seen, ties, &mut stop)
         };
+        if let Ok(r) = &run {
+            seen.steps += r.report.steps;
+            seen.time += r.report.time;
+        }
         if prismatic {
             tissue.make_prismatic();
         }

@@ -4,7 +4,7 @@ use super::*;
 use crate::dynamics::{
     euler, with_halvings, EulerSettings, NoHook, Observer, Prismatic, StabilityGuard, StepHook, TissueDynamics,
 };
-use crate::protocols::mechanics::{relax_fixed_to_end, FixedRelaxation};
+use crate::protocols::mechanics::{relax_fixed_observed, relax_fixed_to_end, FixedRelaxation};
 
 impl Scene {
     /// Runs the scene from a given initial tissue (see [`crate::cache::RunCache`] for the cached,
@@ -102,7 +102,13 @@ impl Procedure<'_> {
                 Integrator::Fire { .. } => {
                     observer.stage_started(k, 0);
                     // Fixed-topology minimisation that handles closing edges (see relax_fixed).
-                    let (r, end) = relax_fixed_to_end(&mut tissue, &mut model, &st.integrator, prism)?;
+                    let (r, end) = if observer.observes_minimisers() {
+                        let (r, end, _) =
+                            relax_fixed_observed(&mut tissue, &mut model, &st.integrator, prism, observer)?;
+                        (r, end)
+                    } else {
+                        relax_fixed_to_end(&mut tissue, &mut model, &st.integrator, prism)?
+                    };
                     let r = match end.error() {
                         None => r,
                         Some(_) if st.integrator.allows_unconverged() => r,

@@ -373,7 +373,7 @@ fn nested_tables_refuse_unknown_fields_and_bad_values() {
 }
 
 #[test]
-fn a_time_series_records_every_euler_stage_at_its_interval() {
+fn a_time_series_records_every_stage_at_its_interval() {
     use monolayer::dynamics::TimeSeries;
     let mut scene = relax_scene(3.9);
     scene.stages = vec![
@@ -391,15 +391,23 @@ fn a_time_series_records_every_euler_stage_at_its_interval() {
     let names = scene.model.build(tissue.h0()).unwrap().term_names();
     let mut series = TimeSeries::new(250, names.clone());
     let r = scene.run_from(tissue.clone(), &mut series).unwrap();
-    // Steps 0, 250, …, 1000 of the Euler stage; the FIRE stage has no time and no rows.
-    let steps: Vec<u64> = series.rows().iter().map(|row| row.step).collect();
-    assert_eq!(steps, [0, 250, 500, 750, 1000]);
-    assert!(series.rows().iter().all(|row| row.stage == 0 && row.topology_changes == 0));
+    // Steps 0, 250, …, 1000 of the Euler stage, then the FIRE stage's iterations 0, 250, … (its
+    // own time); recording changes nothing of the run.
+    let euler: Vec<u64> = series.rows().iter().filter(|row| row.stage == 0).map(|row| row.step).collect();
+    assert_eq!(euler, [0, 250, 500, 750, 1000]);
+    let fire: Vec<u64> = series.rows().iter().filter(|row| row.stage == 1).map(|row| row.step).collect();
+    assert!(fire.len() >= 2 && fire[0] == 0, "{fire:?}");
+    assert!(fire.iter().enumerate().all(|(i, &s)| s == 250 * i as u64), "{fire:?}");
+    assert!((fire.len() as u64 - 1) * 250 <= r.stages[1].steps, "{fire:?} within {} iterations", r.stages[1].steps);
+    assert!(series.rows().iter().all(|row| row.topology_changes == 0));
+    assert_eq!(r, scene.run_from(tissue.clone(), &mut monolayer::dynamics::Silent).unwrap());
+    let (euler_rows, fire_rows): (Vec<_>, Vec<_>) = series.rows().iter().partition(|row| row.stage == 0);
+    assert_eq!(fire_rows[0].energy, euler_rows.last().unwrap().energy, "FIRE starts where Euler ended");
     // The first row is the initial state's energy; without noise the energy only falls; each
     // row's components sum to its total.
     let mut model = scene.model.build(tissue.h0()).unwrap();
     assert_eq!(series.rows()[0].energy, model.evaluation(&tissue).reported);
-    assert!(series.rows().windows(2).all(|w| w[1].energy <= w[0].energy));
+    assert!(euler_rows.windows(2).all(|w| w[1].energy <= w[0].energy));
     for row in series.rows() {
         assert_eq!(row.energies.len(), names.len());
         let sum: f64 = row.energies.iter().sum();
@@ -408,7 +416,7 @@ fn a_time_series_records_every_euler_stage_at_its_interval() {
     assert!(r.energy < series.rows()[4].energy);
     let csv = series.to_csv();
     assert!(csv.starts_with("stage,step,t,energy,energy_lateral,energy_perimeter,energy_volume,max_force,"));
-    assert_eq!(csv.lines().count(), 6);
+    assert_eq!(csv.lines().count(), 1 + series.rows().len());
 }
 
 /// A noisy Euler stage with T1s, from the regular honeycomb with k_p = 0, is the paper's disorder
