@@ -327,7 +327,6 @@ pub fn vtu(
     doc.text.push_str(">\n<UnstructuredGrid>\n<FieldData>\n");
     let prov = serde_json::to_string(provenance).unwrap_or_default();
     doc.string("provenance", &prov);
-    // Field data name their tuple count (VTK's reader assumes none otherwise).
     doc.field("box", &[bx.lx, bx.ly]);
     doc.field("h0", &[tissue.h0()]);
     if let Some(t) = time {
@@ -431,7 +430,28 @@ impl Document {
     }
 
     fn array(&mut self, ty: &str, name: &str, components: usize, values: Values<'_>) {
+        self.data(ty, name, None, components, &values);
+    }
+
+    /// A Float64 field-data array of one tuple.
+    fn field(&mut self, name: &str, values: &[f64]) {
+        self.data("Float64", name, Some(1), values.len(), &Values::F64(values));
+    }
+
+    /// A string array of one value (VTK's `String` type: the bytes, NUL-terminated).
+    fn string(&mut self, name: &str, value: &str) {
+        let mut bytes = value.as_bytes().to_vec();
+        bytes.push(0);
+        self.data("String", name, Some(1), 1, &Values::U8(&bytes));
+    }
+
+    /// One `DataArray`: inline text, or a reference into the appended block.
+    fn data(&mut self, ty: &str, name: &str, tuples: Option<usize>, components: usize, values: &Values<'_>) {
         let _ = write!(self.text, "<DataArray type=\"{ty}\" Name=\"{name}\"");
+        // Field data name their tuple count (VTK's reader assumes none otherwise).
+        if let Some(n) = tuples {
+            let _ = write!(self.text, " NumberOfTuples=\"{n}\"");
+        }
         if components > 1 {
             let _ = write!(self.text, " NumberOfComponents=\"{components}\"");
         }
@@ -442,41 +462,6 @@ impl Document {
             Encoding::Binary => {
                 let _ = writeln!(self.text, " format=\"appended\" offset=\"{}\"/>", self.appended.len());
                 self.append(&values.bytes());
-            }
-        }
-    }
-
-    /// A Float64 field-data array of one tuple.
-    fn field(&mut self, name: &str, values: &[f64]) {
-        let components = values.len();
-        let _ = write!(self.text, "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfTuples=\"1\"");
-        if components > 1 {
-            let _ = write!(self.text, " NumberOfComponents=\"{components}\"");
-        }
-        match self.encoding {
-            Encoding::Ascii => {
-                let _ =
-                    write!(self.text, " format=\"ascii\">\n{}\n</DataArray>\n", Values::F64(values).text(components));
-            }
-            Encoding::Binary => {
-                let _ = writeln!(self.text, " format=\"appended\" offset=\"{}\"/>", self.appended.len());
-                self.append(&Values::F64(values).bytes());
-            }
-        }
-    }
-
-    /// A string array of one value (VTK's `String` type: the bytes, NUL-terminated).
-    fn string(&mut self, name: &str, value: &str) {
-        let mut bytes = value.as_bytes().to_vec();
-        bytes.push(0);
-        let _ = write!(self.text, "<DataArray type=\"String\" Name=\"{name}\" NumberOfTuples=\"1\"");
-        match self.encoding {
-            Encoding::Ascii => {
-                let _ = write!(self.text, " format=\"ascii\">\n{}\n</DataArray>\n", Values::U8(&bytes).text(1));
-            }
-            Encoding::Binary => {
-                let _ = writeln!(self.text, " format=\"appended\" offset=\"{}\"/>", self.appended.len());
-                self.append(&bytes);
             }
         }
     }
