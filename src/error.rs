@@ -42,8 +42,10 @@ pub enum StateError {
         column: usize,
     },
     /// A directed edge used by two cells in the same direction.
-    #[error("cell {cell}: edge {from} -> {to} is traversed in the same direction by another cell (rings must all be counter-clockwise seen from +z)")]
+    #[error("cells {first} and {cell} both traverse edge {from} -> {to}: one of the two rings is out of order (rings must all be counter-clockwise seen from +z, so that the two cells of a junction traverse it in opposite directions)")]
     DuplicateEdge {
+        /// The cell that traversed the edge first.
+        first: usize,
         /// Cell index.
         cell: usize,
         /// First column.

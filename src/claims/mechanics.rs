@@ -7,7 +7,9 @@ use crate::analysis::statistics::{line_fit, relative_spread, SeedStats};
 use crate::observables::median;
 use crate::protocols::linear_response::LinearResponseResult;
 use crate::protocols::mechanics::ShearResult;
-use crate::studies::mech::{self, barrier_of, barrier_stats, MechanicsSweep, PerimeterCollapse, T1Relation};
+use crate::studies::mech::{
+    self, barrier_of, barrier_prefactor, barrier_stats, MechanicsSweep, PerimeterCollapse, T1Relation,
+};
 use crate::studies::rigidity::{classed_barriers, s0_of, Criterion, Transition, G_CELL_THRESHOLD};
 use crate::terms::Component;
 use anyhow::{Context, Result};
@@ -146,12 +148,7 @@ pub(super) fn claim_7(ev: &Evidence) -> Result<Checks> {
     for h0 in HEIGHTS {
         let (l0, w0) = (crate::units::l0(h0), crate::units::w0(h0));
         let b = barrier_of(ev.of(&MechanicsSweep { h0, ..MechanicsSweep::DISORDERED }.barrier(p, 3.95))?)?;
-        let pts: Vec<(f64, f64)> = b
-            .junctions
-            .iter()
-            .filter(|j| j.refused.is_none() && j.dw4 > 0.0 && j.length > 0.0)
-            .map(|j| (j.length / l0, j.dw4 / w0))
-            .collect();
+        let (pts, prefactor, prefactor_se) = barrier_prefactor(b, h0);
         c.push(Check::above(
             format!("junctions with δw > 0 at h0 = {h0} (3 needed for a slope)"),
             pts.len() as f64,
@@ -166,10 +163,8 @@ pub(super) fn claim_7(ev: &Evidence) -> Result<Checks> {
             (slope - 2.0).abs(),
             3.0 * se + 0.25,
         ));
-        let a: Vec<f64> = pts.iter().map(|&(l, d)| d / (l * l)).collect();
-        let m = crate::observables::MeanSd::of(a.iter().copied());
-        scaled.push((h0, m.mean, m.sd / (a.len() as f64).sqrt()));
-        raw.push(m.mean * w0 / (l0 * l0));
+        scaled.push((h0, prefactor, prefactor_se));
+        raw.push(prefactor * w0 / (l0 * l0));
     }
     for i in 0..scaled.len() {
         for j in i + 1..scaled.len() {

@@ -443,6 +443,13 @@ pub fn figure(a: FigureArgs) -> Result<()> {
             }
             let runs = runs_of(cache_only, jobs, force)?;
             let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
+            // Where the runs and the files go, said before any work (the defaults are relative).
+            let shown = |p: &std::path::Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+            eprintln!(
+                "{n} runs through the cache {}; figures into {}",
+                shown(cache.root()).display(),
+                shown(&output).display()
+            );
             let bar = Bar::runs(n as u64);
             for def in defs {
                 bar.bar.set_message(def.id);

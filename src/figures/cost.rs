@@ -2,7 +2,7 @@
 //! ([`crate::studies::cost`], docs/cost-study.md), the Pareto front, the presets and the Euler
 //! stability limits.
 
-use super::plot::{xy_panel, Axes, Curve, Style};
+use super::print::{draw_panel, entries, Mark, Panel, Series, Sheet, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Rendered};
 use crate::analysis::pareto::pareto_front;
 use crate::studies::cost::*;
@@ -33,26 +33,26 @@ pub(super) fn log_span(values: impl Iterator<Item = f64> + Clone, pad: f64, fall
 }
 
 /// The Pareto front of `(wall seconds, error)` points as a dashed curve in log₁₀ coordinates.
-pub(super) fn front_curve(points: &[(f64, f64)], labelled: bool) -> Curve {
+pub(super) fn front_curve(points: &[(f64, f64)], labelled: bool) -> Series {
     let log = |x: f64| x.max(1e-300).log10();
-    Curve {
-        label: if labelled { "Pareto front".into() } else { String::new() },
-        color: BLACK,
-        points: pareto_front(points).into_iter().map(|(x, y)| (log(x), log(y))).collect(),
-        style: Style::Dashed,
-    }
+    Series::new(
+        if labelled { "Pareto front".into() } else { String::new() },
+        BLACK,
+        Mark::DashedRule,
+        pareto_front(points).into_iter().map(|(x, y)| (log(x), log(y))).collect(),
+    )
 }
 
 /// A preset's point (`smoke` or `quick`) in log₁₀ coordinates, in the presets' colours.
-pub(super) fn preset_curve(name: &str, wall_seconds: f64, error: f64, labelled: bool) -> Curve {
+pub(super) fn preset_curve(name: &str, wall_seconds: f64, error: f64, labelled: bool) -> Series {
     let log = |x: f64| x.max(1e-300).log10();
-    Curve {
-        label: if labelled { format!("{name} preset") } else { String::new() },
-        color: if name == "quick" { RGBColor(220, 0, 120) } else { RGBColor(0, 170, 170) },
-        points: vec![(log(wall_seconds), log(error))],
-        style: Style::Points,
-    }
+    let color = if name == "quick" { RGBColor(220, 0, 120) } else { RGBColor(0, 170, 170) };
+    let label = if labelled { format!("{name} preset") } else { String::new() };
+    Series::new(label, color, Mark::Points, vec![(log(wall_seconds), log(error))])
 }
+
+/// A panel of a cost figure: title, x and y descriptions, x and y ranges, series.
+pub(super) type CostPanel = (String, String, String, (f64, f64), (f64, f64), Vec<Series>);
 
 const KNOB_COLORS: [RGBColor; 7] = [
     RGBColor(200, 60, 40),
@@ -114,14 +114,11 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
 
     let log = |x: f64| x.max(1e-300).log10();
-    let mut svg = String::new();
+    let mut panels: Vec<CostPanel> = Vec::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (2000, 1000)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((2, 4));
         let knob_names: Vec<&str> = knobs(preset).iter().map(|k| k.name).collect();
         let x_range = log_span(points.iter().map(|p| log(p.wall_seconds)), 0.2, (-2.0, 2.0));
-        for (k, (name, label)) in OBSERVABLES.iter().enumerate() {
+        for (k, (_, label)) in OBSERVABLES.iter().enumerate() {
             // An observable no knob changes (ρ at fixed topology) has no finite log error.
             let y_range = log_span(points.iter().map(|p| log(p.error[k])).filter(|y| *y > -299.0), 0.3, (-1.0, 0.0));
             let mut curves = Vec::new();
@@ -131,24 +128,24 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                     .filter(|p| p.knob == *kn && p.error[k] > 0.0)
                     .map(|p| (log(p.wall_seconds), log(p.error[k])))
                     .collect();
-                curves.push(Curve {
-                    label: if k == 0 { kn.to_string() } else { String::new() },
-                    color: KNOB_COLORS[i % KNOB_COLORS.len()],
-                    points: pts,
-                    style: Style::Line,
-                });
+                curves.push(Series::new(
+                    if k == 0 { kn.to_string() } else { String::new() },
+                    KNOB_COLORS[i % KNOB_COLORS.len()],
+                    Mark::Line,
+                    pts,
+                ));
             }
             let noise: Vec<(f64, f64)> = points
                 .iter()
                 .filter(|p| p.noise[k] > 0.0)
                 .map(|p| (log(p.wall_seconds), log(2.0 * p.noise[k])))
                 .collect();
-            curves.push(Curve {
-                label: if k == 0 { "2 × noise of the point".into() } else { String::new() },
-                color: RGBColor(180, 180, 180),
-                points: noise,
-                style: Style::Points,
-            });
+            curves.push(Series::new(
+                if k == 0 { "2 × noise of the point".into() } else { String::new() },
+                RGBColor(180, 180, 180),
+                Mark::Points,
+                noise,
+            ));
             let all: Vec<(f64, f64)> =
                 points.iter().filter(|p| p.against_study_reference).map(|p| (p.wall_seconds, p.error[k])).collect();
             curves.push(front_curve(&all, k == 0));
@@ -157,18 +154,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                     curves.push(preset_curve(pname, p.wall_seconds, p.error[k], true));
                 }
             }
-            let title = format!("{}   error of {label} ({} study)", (b'a' + k as u8) as char, preset.name());
-            let axes = Axes {
-                title: &title,
-                x_desc: "log₁₀ wall time per scene [s]",
-                y_desc: &format!("log₁₀ |Δ {name}|"),
+            let title = format!("error of {label}, {} study", preset.name());
+            panels.push((
+                title,
+                "log_{10} wall time per scene [s]".into(),
+                "log_{10} |error|".into(),
                 x_range,
                 y_range,
-                reference_lines: false,
-                legend: SeriesLabelPosition::LowerLeft,
-                log_y: false,
-            };
-            xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
+                curves,
+            ));
         }
         // Stability: the measured limit against 2/λ_max, one point per study scene (the CSV has
         // λ_max without the angle term too).
@@ -178,32 +172,26 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             .map(|(name, l)| (*name, (log(2.0 / l.lambda_max), log(l.measured))))
             .collect();
         let (lo, hi) = log_span(pts.iter().flat_map(|(_, p)| [p.0, p.1]), 0.2, (-4.0, 0.0));
-        let mut curves = vec![Curve {
-            label: "measured = 2/λ_max".into(),
-            color: BLACK,
-            points: vec![(lo, lo), (hi, hi)],
-            style: Style::Dashed,
-        }];
+        let mut curves = vec![Series::new("measured = 2/λ_{max}", BLACK, Mark::DashedRule, vec![(lo, lo), (hi, hi)])];
         for (i, (name, p)) in pts.iter().enumerate() {
-            curves.push(Curve {
-                label: name.to_string(),
-                color: KNOB_COLORS[i % KNOB_COLORS.len()],
-                points: vec![*p],
-                style: Style::Points,
-            });
+            curves.push(Series::new(name.to_string(), KNOB_COLORS[i % KNOB_COLORS.len()], Mark::Points, vec![*p]));
         }
-        let axes = Axes {
-            title: "g   Euler stability limit",
-            x_desc: "log₁₀ 2/λ_max (Lanczos)",
-            y_desc: "log₁₀ largest stable Δt (√2 ladder)",
-            x_range: (lo, hi),
-            y_range: (lo, hi),
-            reference_lines: false,
-            legend: SeriesLabelPosition::UpperLeft,
-            log_y: false,
-        };
-        xy_panel(&areas[N_OBSERVABLES], &axes, &curves).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
+        let title = "Euler stability limit".to_string();
+        let (xd, yd) = ("log_{10} 2/λ_{max} (Lanczos)".into(), "log_{10} largest stable Δt".into());
+        panels.push((title, xd, yd, (lo, hi), (lo, hi), curves));
     }
+    let legend = entries(panels.iter().flat_map(|p| &p.5), &[]);
+    let notes = vec![
+        "errors against the study's reference, over its seeds; the √2 ladder of Δt for the stability limit".into(),
+    ];
+    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 3.8, grid: (2, 4), legend, notes };
+    let letters = ["a", "b", "c", "d", "e", "f", "g", "h"];
+    let svg = sheet.render(|areas| {
+        for ((area, (title, xd, yd, xr, yr, series)), letter) in areas.iter().zip(&panels).zip(letters) {
+            let panel = Panel::new(letter, xd, yd, *xr, *yr).title(title);
+            draw_panel(area, &panel, series, &[]).map_err(plot_error)?;
+        }
+        Ok(())
+    })?;
     Ok(Rendered::tables(svg, [("", csv), ("stability", stability)]))
 }

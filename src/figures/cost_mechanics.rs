@@ -2,8 +2,8 @@
 //! relaxation knob of the mechanics cost study ([`crate::studies::cost_mechanics`],
 //! docs/cost-study.md), with the presets.
 
-use super::cost::{front_curve, log_span, preset_curve};
-use super::plot::{xy_panel, Axes, Curve, Style};
+use super::cost::{front_curve, log_span, preset_curve, CostPanel};
+use super::print::{draw_panel, entries, Mark, Panel, Series, Sheet, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Rendered};
 use crate::scene::Integrator;
 use crate::studies::cost_mechanics::*;
@@ -80,7 +80,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
     let mut terms = String::from("scene,relaxation,term,xi,dw_over_w0\n");
     let u = w0(1.5);
-    let mut term_curves: [Vec<Curve>; 2] = Default::default();
+    let mut term_curves: [Vec<Series>; 2] = Default::default();
     for (label, relax, color) in &shown {
         let scene = MechanicsSweep::DISORDERED.shear_with(&with_relax(&r, *relax), q);
         let sh = shear_of(inputs.result(&scene)?)?;
@@ -90,18 +90,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             for (x, y) in &pts {
                 writeln!(terms, "{qname},{},{name},{x},{y}", relax_label(relax))?;
             }
-            term_curves[slot].push(Curve { label: label.clone(), color: *color, points: pts, style: Style::Line });
+            term_curves[slot].push(Series::new(label.clone(), *color, Mark::Line, pts));
         }
     }
 
     let log = |x: f64| x.max(1e-300).log10();
-    let mut svg = String::new();
+    let mut panels: Vec<CostPanel> = Vec::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1500, 1000)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((2, 3));
         let x_range = log_span(points.iter().map(|p| log(p.wall_seconds)), 0.2, (-2.0, 2.0));
-        for (k, (name, label)) in OBSERVABLES.iter().enumerate() {
+        for (k, (_, label)) in OBSERVABLES.iter().enumerate() {
             // The reference's own size of the observable (RMS over scenes, seed mean): where an
             // error is above it, the observable is not resolved.
             let size =
@@ -121,32 +118,32 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                     .map(|p| (log(p.wall_seconds), log(p.error[k])))
                     .filter(|p| p.1 > -299.0)
                     .collect();
-                curves.push(Curve {
-                    label: if k == 0 { kn.name.to_string() } else { String::new() },
-                    color: KNOB_COLORS[i % KNOB_COLORS.len()],
-                    points: pts,
-                    style: Style::Line,
-                });
+                curves.push(Series::new(
+                    if k == 0 { kn.name.to_string() } else { String::new() },
+                    KNOB_COLORS[i % KNOB_COLORS.len()],
+                    Mark::Line,
+                    pts,
+                ));
             }
             if size > 0.0 {
-                curves.push(Curve {
-                    label: if k == 1 { "|reference value|".into() } else { String::new() },
-                    color: RGBColor(150, 150, 150),
-                    points: vec![(x_range.0, log(size)), (x_range.1, log(size))],
-                    style: Style::Dashed,
-                });
+                curves.push(Series::new(
+                    if k == 1 { "|reference value|".into() } else { String::new() },
+                    RGBColor(150, 150, 150),
+                    Mark::DashedRule,
+                    vec![(x_range.0, log(size)), (x_range.1, log(size))],
+                ));
             }
             let noise: Vec<(f64, f64)> = points
                 .iter()
                 .filter(|p| p.noise[k] > 0.0)
                 .map(|p| (log(p.wall_seconds), log(2.0 * p.noise[k])))
                 .collect();
-            curves.push(Curve {
-                label: if k == 1 && !noise.is_empty() { "2 × seed noise of a preset".into() } else { String::new() },
-                color: RGBColor(180, 180, 180),
-                points: noise,
-                style: Style::Points,
-            });
+            curves.push(Series::new(
+                if k == 1 && !noise.is_empty() { "2 × seed noise of a preset".into() } else { String::new() },
+                RGBColor(180, 180, 180),
+                Mark::Points,
+                noise,
+            ));
             let all: Vec<(f64, f64)> = points.iter().map(|p| (p.wall_seconds, p.error[k])).collect();
             curves.push(front_curve(&all, k == 0));
             for (pname, _) in preset_protocols(preset) {
@@ -154,41 +151,42 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                     curves.push(preset_curve(pname, p.wall_seconds, p.error[k], k == 0));
                 }
             }
-            let title = format!("{}   error of {label} ({} study)", (b'a' + k as u8) as char, preset.name());
-            let axes = Axes {
-                title: &title,
-                x_desc: "log₁₀ wall time per scene [s]",
-                y_desc: &format!("log₁₀ |Δ {name}|"),
+            let title = format!("error of {label}, {} study", preset.name());
+            panels.push((
+                title,
+                "log_{10} wall time per scene [s]".into(),
+                "log_{10} |error|".into(),
                 x_range,
                 y_range,
-                reference_lines: false,
-                legend: SeriesLabelPosition::LowerLeft,
-                log_y: false,
-            };
-            xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
+                curves,
+            ));
         }
         for (slot, name) in [Component::Perimeter, Component::Volume].map(Component::name).iter().enumerate() {
-            let curves = &term_curves[slot];
+            let curves = std::mem::take(&mut term_curves[slot]);
             let ys: Vec<f64> = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).collect();
             let (lo, hi) = (
                 ys.iter().copied().fold(f64::INFINITY, f64::min),
                 ys.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             );
             let pad = 0.05 * (hi - lo).max(1e-12);
-            let title = format!("{}   Δw of the {name} term, qₐ⁰ = {q}, seed 1", (b'e' + slot as u8) as char);
-            let axes = Axes {
-                title: &title,
-                x_desc: "ξ",
-                y_desc: "Δw/w₀",
-                x_range: (0.965, 1.035),
-                y_range: (lo - pad, hi + pad),
-                reference_lines: false,
-                legend: SeriesLabelPosition::UpperMiddle,
-                log_y: false,
-            };
-            xy_panel(&areas[4 + slot], &axes, curves).map_err(plot_error)?;
+            let title = format!("{name} term, q_a^0 = {q}, seed 1");
+            let y = format!("Δw_{}/w_0", if slot == 0 { "p" } else { "v" });
+            panels.push((title, "elongation ξ".into(), y, (0.965, 1.035), (lo - pad, hi + pad), curves));
         }
-        root.present().map_err(plot_error)?;
     }
+    let legend = entries(panels.iter().flat_map(|p| &p.5), &[]);
+    let notes = vec![
+        "a–d: errors against the study's reference, over its seeds; e, f: the per-term energy change of the shear"
+            .into(),
+    ];
+    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 4.4, grid: (2, 3), legend, notes };
+    let letters = ["a", "b", "c", "d", "e", "f"];
+    let svg = sheet.render(|areas| {
+        for ((area, (title, xd, yd, xr, yr, series)), letter) in areas.iter().zip(&panels).zip(letters) {
+            let panel = Panel::new(letter, xd, yd, *xr, *yr).title(title);
+            draw_panel(area, &panel, series, &[]).map_err(plot_error)?;
+        }
+        Ok(())
+    })?;
     Ok(Rendered::tables(svg, [("", csv), ("reference", references), ("terms", terms)]))
 }

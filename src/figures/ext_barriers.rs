@@ -8,7 +8,7 @@
 //! model and the largest 2D one; (c) every 2D barrier.
 
 use super::print::{
-    draw_panel, entries, layout, legend_strip, physical_size, pixels, strip_inches, Mark, Panel, Reference, Series,
+    draw_panel, entries, finish, layout, legend_strip, pixels, strip_inches, Mark, Panel, Reference, Series,
     TWO_COLUMNS,
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
@@ -96,7 +96,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             )?;
             pts.push((q, below));
         }
-        a.push(Series { label: label.into(), color, points: pts, errors: None, mark: Mark::Line });
+        a.push(Series {
+            label: label.into(),
+            color,
+            points: pts,
+            errors: None,
+            band: None,
+            radii: None,
+            mark: Mark::Line,
+        });
     }
     for (model, label, color, mark) in
         [("2d_ape", "2D", RGBColor(40, 40, 40), Mark::DashedHollow), ("3d", "3D", RGBColor(30, 140, 60), Mark::Line)]
@@ -123,6 +131,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             color,
             points: frac,
             errors: None,
+            band: None,
+            radii: None,
             mark,
         });
         med.push(Series {
@@ -130,6 +140,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             color,
             points: m,
             errors: None,
+            band: None,
+            radii: None,
             mark,
         });
         if model == "2d_ape" {
@@ -138,6 +150,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                 color: RGBColor(210, 70, 60),
                 points: top,
                 errors: None,
+                band: None,
+                radii: None,
                 mark: Mark::Hollow,
             });
         }
@@ -154,12 +168,14 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                 .map(|b| (b.qa0 + 0.008 * (k as f64 - 1.5), b.dw4.max(DRAW_FLOOR)))
                 .collect(),
             errors: None,
+            band: None,
+            radii: None,
             mark: Mark::Points,
         })
         .collect();
     let off = s0_offset(1.5, 10.0);
     let refs = || -> Vec<Reference> {
-        [(5, "s₀ = 3.81, pentagon", (4, 3)), (4, "s₀ = 4, square", (1, 3)), (3, "s₀ = 4.56, triangle", (8, 3))]
+        [(5, "s_0 = 3.81, pentagon", (4, 3)), (4, "s_0 = 4, square", (1, 3)), (3, "s_0 = 4.56, triangle", (8, 3))]
             .into_iter()
             .map(|(n, label, dash)| Reference {
                 x: regular_shape_index(n) + off,
@@ -183,8 +199,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[0],
             &Panel {
                 letter: "a",
-                x_desc: "target shape index qₐ⁰",
-                y_desc: "fraction of barriers below 10⁻³ w₀",
+                title: "",
+                x_desc: "target shape index q_a^0",
+                y_desc: "fraction of barriers below 10⁻³ w_0",
                 x_range: (q_lo, q_hi),
                 y_range: (-0.02, 1.25),
                 log_x: false,
@@ -199,8 +216,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[1],
             &Panel {
                 letter: "b",
-                x_desc: "target shape index qₐ⁰",
-                y_desc: "δw/w₀ (≤ 10⁻⁹ at 10⁻⁹)",
+                title: "",
+                x_desc: "target shape index q_a^0",
+                y_desc: "δw/w_0 (≤ 10⁻⁹ at 10⁻⁹)",
                 x_range: (q_lo, q_hi),
                 y_range: (DRAW_FLOOR / 3.0, top * 5.0),
                 log_x: false,
@@ -215,8 +233,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[2],
             &Panel {
                 letter: "c",
-                x_desc: "target shape index qₐ⁰",
-                y_desc: "2D barrier δw/w₀ (≤ 10⁻⁹ at 10⁻⁹)",
+                title: "",
+                x_desc: "target shape index q_a^0",
+                y_desc: "2D barrier δw/w_0 (≤ 10⁻⁹ at 10⁻⁹)",
                 x_range: (q_lo, q_hi),
                 y_range: (DRAW_FLOOR / 3.0, top * 5.0),
                 log_x: false,
@@ -230,5 +249,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         legend_strip(&strip, &legend, &[]).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok(Rendered::tables(physical_size(svg, size.0, size.1), [("junctions", junctions), ("summary", summary_csv)]))
+    Ok(Rendered::tables(finish(svg, size.0, size.1), [("junctions", junctions), ("summary", summary_csv)]))
 }

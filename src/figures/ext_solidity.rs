@@ -7,7 +7,7 @@
 
 use super::ext_transition::size_color;
 use super::print::{
-    draw_panel, entries, layout, legend_strip, physical_size, pixels, strip_inches, Mark, Panel, Series, TWO_COLUMNS,
+    draw_panel, entries, finish, layout, legend_strip, pixels, strip_inches, Mark, Panel, Series, TWO_COLUMNS,
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
@@ -98,6 +98,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             color: size_color(*side),
             points: st.grid_3d.iter().zip(&g).map(|(&q, s)| (q + dx, s.mean)).collect(),
             errors: Some(g.iter().map(|s| s.sd).collect()),
+            band: None,
+            radii: None,
             mark: if *ape { Mark::DashedHollow } else { Mark::Line },
         });
         if !ape {
@@ -108,6 +110,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                 color: size_color(*side),
                 points: st.grid_3d.iter().zip(&held).map(|(&q, s)| (q + dx, s.mean)).collect(),
                 errors: Some(held.iter().map(|s| s.sd).collect()),
+                band: None,
+                radii: None,
                 mark: Mark::Line,
             });
         }
@@ -129,10 +133,12 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                 .map(|(_, side, per_q)| ((side * side) as f64, stats(&per_q[k], &|p| p.g_per_cell)))
                 .collect();
             Series {
-                label: format!("3D, qₐ⁰ = {}", st.grid_3d[k]),
+                label: format!("3D, q_a^0 = {}", st.grid_3d[k]),
                 color,
                 points: pts.iter().map(|(n, s)| (*n, s.mean)).collect(),
                 errors: Some(pts.iter().map(|(_, s)| s.sd).collect()),
+                band: None,
+                radii: None,
                 mark: Mark::Line,
             }
         })
@@ -158,8 +164,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[0],
             &Panel {
                 letter: "a",
-                x_desc: "target shape index qₐ⁰",
-                y_desc: "G/(N w₀) (≤ 10⁻¹⁰ at 10⁻¹⁰)",
+                title: "",
+                x_desc: "target shape index q_a^0",
+                y_desc: "G/(N w_0) (≤ 10⁻¹⁰ at 10⁻¹⁰)",
                 x_range: (q_lo, q_hi),
                 y_range: (FLOOR / 3.0, g_max * 3.0),
                 log_x: false,
@@ -174,7 +181,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[1],
             &Panel {
                 letter: "b",
-                x_desc: "target shape index qₐ⁰",
+                title: "",
+                x_desc: "target shape index q_a^0",
                 y_desc: "held-edge constraints per cell (3D)",
                 x_range: (q_lo, q_hi),
                 y_range: (0.0, h_max * 1.3),
@@ -190,8 +198,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[2],
             &Panel {
                 letter: "c",
+                title: "",
                 x_desc: "cells N",
-                y_desc: "G/(N w₀) (3D)",
+                y_desc: "G/(N w_0) (3D)",
                 x_range: (n_lo, n_hi),
                 y_range: (0.0, c_max * 1.3),
                 log_x: false,
@@ -205,5 +214,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         legend_strip(&strip, &legend, &notes).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok(Rendered::one(physical_size(svg, size.0, size.1), csv))
+    Ok(Rendered::one(finish(svg, size.0, size.1), csv))
 }

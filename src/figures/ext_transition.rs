@@ -7,7 +7,7 @@
 //! quotes for later studies (Merkel et al. 2019 among them).
 
 use super::print::{
-    draw_panel, entries, layout, legend_strip, physical_size, pixels, strip_inches, Mark, Panel, Reference, Series,
+    draw_panel, entries, finish, layout, legend_strip, pixels, strip_inches, Mark, Panel, Reference, Series,
     TWO_COLUMNS,
 };
 use super::{plot_error, Adaptive, FigureDef, Preset, Rendered};
@@ -62,7 +62,7 @@ pub fn lighter(c: RGBColor) -> RGBColor {
 }
 
 /// The legend label of p0* = 3.81 (vertical in a, b; horizontal in c).
-const BI_LABEL: &str = "p₀* = 3.81 (Bi et al. 2015)";
+const BI_LABEL: &str = "p_0^* = 3.81 (Bi et al. 2015)";
 
 /// The literature's transition of the disordered 2D vertex model (Bi et al., Nat. Phys. 11,
 /// 1074 (2015)).
@@ -176,6 +176,8 @@ fn draw(
             color: size_color(side),
             points: relaxed.iter().map(|p| (p.s0, p.g_per_cell.max(floor))).collect(),
             errors: None,
+            band: None,
+            radii: None,
             mark: Mark::Hollow,
         });
         a.push(Series {
@@ -183,6 +185,8 @@ fn draw(
             color: size_color(side),
             points: creeping.iter().map(|p| (p.s0, p.g_per_cell.max(floor))).collect(),
             errors: None,
+            band: None,
+            radii: None,
             mark: Mark::Points,
         });
         b.push(Series {
@@ -190,6 +194,8 @@ fn draw(
             color: size_color(side),
             points: pts.iter().map(|p| (p.s0, p.floppy_modes as f64 / p.dof as f64)).collect(),
             errors: None,
+            band: None,
+            radii: None,
             mark: Mark::Hollow,
         });
     }
@@ -198,6 +204,8 @@ fn draw(
         color: RGBColor(120, 120, 120),
         points: vec![(lo, G_CELL_THRESHOLD), (hi, G_CELL_THRESHOLD)],
         errors: None,
+        band: None,
+        radii: None,
         mark: Mark::DashedRule,
     });
     let g_max = points.iter().map(|p| p.2.g_per_cell).fold(1.0, f64::max);
@@ -214,6 +222,8 @@ fn draw(
                 color: lighter(size_color(side)),
                 points: mine.iter().filter_map(|t| t.s0_star()).map(|s| (n_of(side) * shift, s)).collect(),
                 errors: None,
+                band: None,
+                radii: None,
                 mark: if k == 0 { Mark::Points } else { Mark::Hollow },
             });
         }
@@ -227,6 +237,8 @@ fn draw(
             color: BLACK,
             points: means.iter().map(|(n, s)| (*n, s.mean)).collect(),
             errors: Some(means.iter().map(|(_, s)| s.se).collect()),
+            band: None,
+            radii: None,
             mark: if k == 0 { Mark::Line } else { Mark::DashedHollow },
         });
     }
@@ -237,6 +249,8 @@ fn draw(
             color: if dash.0 == 4 { BLACK } else { RGBColor(100, 100, 100) },
             points: vec![(n_lo, y), (n_hi, y)],
             errors: None,
+            band: None,
+            radii: None,
             mark: if dash.0 == 4 { Mark::DashedRule } else { Mark::Rule },
         });
     }
@@ -248,7 +262,7 @@ fn draw(
         crate::protocols::linear_response::ROUNDS
     );
     let notes = [
-        "a, b: every state the bisections evaluated; G/(N w₀) ≤ 10⁻¹⁰ drawn at 10⁻¹⁰",
+        "a, b: every state the bisections evaluated; G/(N w_0) ≤ 10⁻¹⁰ drawn at 10⁻¹⁰",
         unrelaxed.as_str(),
         "c: one marker per tissue and criterion (filled: G, open: zero modes), offset in N for legibility",
     ];
@@ -263,8 +277,9 @@ fn draw(
             &panels[0],
             &Panel {
                 letter: "a",
-                x_desc: "target shape index s₀ (2D)",
-                y_desc: "G/(N w₀)",
+                title: "",
+                x_desc: "target shape index s_0 (2D)",
+                y_desc: "G/(N w_0)",
                 x_range: (lo, hi),
                 y_range: (floor / 3.0, g_max * 3.0),
                 log_x: false,
@@ -279,7 +294,8 @@ fn draw(
             &panels[1],
             &Panel {
                 letter: "b",
-                x_desc: "target shape index s₀ (2D)",
+                title: "",
+                x_desc: "target shape index s_0 (2D)",
                 y_desc: "zero modes / coordinates",
                 x_range: (lo, hi),
                 y_range: (0.0, f_max * 1.15),
@@ -295,8 +311,9 @@ fn draw(
             &panels[2],
             &Panel {
                 letter: "c",
+                title: "",
                 x_desc: "cells N",
-                y_desc: "transition s₀*",
+                y_desc: "transition s_0^*",
                 x_range: (n_lo, n_hi),
                 y_range: (s_lo, s_hi),
                 log_x: false,
@@ -310,5 +327,5 @@ fn draw(
         legend_strip(&strip, &legend, &notes).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok(physical_size(svg, size.0, size.1))
+    Ok(finish(svg, size.0, size.1))
 }

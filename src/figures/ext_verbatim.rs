@@ -12,7 +12,7 @@
 //! | `smoke` | the smoke protocol (Δt = 10⁻³, t = 2) | 2 |
 
 use super::print::{
-    draw_panel, entries, layout, legend_strip, physical_size, pixels, scientific, strip_inches, Mark, Panel, Series,
+    draw_panel, entries, finish, layout, legend_strip, pixels, scientific, strip_inches, Mark, Panel, Series,
     TWO_COLUMNS,
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
@@ -126,6 +126,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             color: euler,
             points: se.points.iter().map(|p| (p.xi, p.dw / u)).collect(),
             errors: None,
+            band: None,
+            radii: None,
             mark: Mark::Points,
         },
         Series {
@@ -133,17 +135,51 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             color: fire,
             points: sf.points.iter().map(|p| (p.xi, p.dw / u)).collect(),
             errors: None,
+            band: None,
+            radii: None,
             mark: Mark::Hollow,
         },
-        Series { label: "harmonic fits".into(), color: euler, points: fit_curve(se), errors: None, mark: Mark::Rule },
-        Series { label: String::new(), color: fire, points: fit_curve(sf), errors: None, mark: Mark::DashedRule },
+        Series {
+            label: "harmonic fits".into(),
+            color: euler,
+            points: fit_curve(se),
+            errors: None,
+            band: None,
+            radii: None,
+            mark: Mark::Rule,
+        },
+        Series {
+            label: String::new(),
+            color: fire,
+            points: fit_curve(sf),
+            errors: None,
+            band: None,
+            radii: None,
+            mark: Mark::DashedRule,
+        },
     ];
     let done = |b: &crate::protocols::mechanics::BarrierResult| -> Vec<(f64, f64)> {
         b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| (j.length / l, j.dw4 / u)).collect()
     };
     let b = vec![
-        Series { label: String::new(), color: euler, points: done(be), errors: None, mark: Mark::Points },
-        Series { label: String::new(), color: fire, points: done(bf), errors: None, mark: Mark::Hollow },
+        Series {
+            label: String::new(),
+            color: euler,
+            points: done(be),
+            errors: None,
+            band: None,
+            radii: None,
+            mark: Mark::Points,
+        },
+        Series {
+            label: String::new(),
+            color: fire,
+            points: done(bf),
+            errors: None,
+            band: None,
+            radii: None,
+            mark: Mark::Hollow,
+        },
     ];
     let range = |v: &[Series], k: usize| {
         let it = v.iter().flat_map(|s| s.points.iter().map(move |p| if k == 0 { p.0 } else { p.1 }));
@@ -164,8 +200,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[0],
             &Panel {
                 letter: "a",
+                title: "",
                 x_desc: "elongation ξ",
-                y_desc: "Δw/w₀",
+                y_desc: "Δw/w_0",
                 x_range: xa,
                 y_range: ya,
                 log_x: false,
@@ -181,8 +218,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &panels[1],
             &Panel {
                 letter: "b",
-                x_desc: "junction length l/l₀",
-                y_desc: "T1 barrier δw/w₀",
+                title: "",
+                x_desc: "junction length l/l_0",
+                y_desc: "T1 barrier δw/w_0",
                 x_range: xb,
                 y_range: (yb.0.min(0.0), yb.1),
                 log_x: false,
@@ -196,5 +234,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         legend_strip(&strip, &legend, &[]).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
-    Ok(Rendered::one(physical_size(svg, size.0, size.1), csv))
+    Ok(Rendered::one(finish(svg, size.0, size.1), csv))
 }

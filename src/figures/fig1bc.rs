@@ -28,14 +28,14 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let (scenes, results) = (inputs.scenes, inputs.results);
     let panels = QA0
         .iter()
         .zip(["b", "c"])
         .map(|(&q, letter)| {
             Ok(TilingPanel {
                 letter,
-                caption: format!("qₐ⁰ = {q} ({preset:?})"),
+                caption: format!("q_a^0 = {q}"),
                 result: at(scenes, results, q).context("missing run")?,
                 qa0: q,
             })

@@ -5,13 +5,13 @@
 //! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] over the shape grid (presets in
 //! [`crate::studies::sweep`]); the small-angle term is on for the disordered tissue only, as in the paper.
 
-use super::plot::{shape_index_panel, Band, APICAL, BASAL};
+use super::print::{draw_panel, entries, Area, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::{RunResult, Scene};
 use crate::studies::sweep::{chunks, grid, ShapeSweep};
 use crate::studies::RunSet;
 use anyhow::Result;
-use plotters::prelude::*;
+use plotters::prelude::BLACK;
 use std::fmt::Write;
 
 /// The registry entry.
@@ -50,6 +50,35 @@ pub(super) fn band_range<'a>(bands: impl Iterator<Item = &'a (f64, f64, f64)>) -
     ((lo - 0.05).min(3.6), (hi + 0.05).max(4.0))
 }
 
+/// The series of a shape-index panel (Fig. 1 d, e; S3; S4): the paper's thick `q = q_a^0`, and
+/// the apical and basal means with their standard deviation over cells as bands (the basal
+/// markers open and larger, so that a basal curve on the apical one stays visible).
+pub(super) fn shape_series(apical: &BandPoints, basal: &BandPoints, x: (f64, f64), y: (f64, f64)) -> Vec<Series> {
+    let (lo, hi) = (x.0.max(y.0), x.1.min(y.1));
+    let means = |b: &BandPoints| b.iter().map(|p| (p.0, p.1)).collect();
+    let sds = |b: &BandPoints| b.iter().map(|p| p.2).collect();
+    vec![
+        Series::new("q = q_a^0", BLACK, Mark::Thick, vec![(lo, lo), (hi, hi)]),
+        Series::new("apical q_a", APICAL, Mark::Line, means(apical)).band(sds(apical)),
+        Series::new("basal q_b", BASAL, Mark::LineHollow, means(basal)).band(sds(basal)),
+    ]
+}
+
+/// A shape-index panel: [`shape_series`] (and any `extra` series) with the paper's lines at 3.72
+/// and 3.81.
+pub(super) fn shape_panel(
+    area: &Area,
+    (letter, title): (&str, &str),
+    (x, y): ((f64, f64), (f64, f64)),
+    series: &[Series],
+) -> Result<()> {
+    let panel = Panel::new(letter, "target shape index q_a^0", "mean shape index", x, y).title(title);
+    draw_panel(area, &panel, series, &Reference::shape_lines()).map_err(plot_error)
+}
+
+/// The note under every shape-index figure.
+pub(super) const SHAPE_NOTE: &str = "lines: means over cells; bands: standard deviation over cells";
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
@@ -76,20 +105,19 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
     let y = band_range(panels.iter().flat_map(|(_, (a, b))| a.iter().chain(b)));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1200, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((1, 2));
-        for ((area, (label, (apical, basal))), letter) in areas.iter().zip(panels).zip(["d", "e"]) {
-            let bands = [
-                Band { label: "apical qₐ", color: APICAL, points: apical },
-                Band { label: "basal q_b", color: BASAL, points: basal },
-            ];
-            shape_index_panel(area, &format!("{letter}   {label} ({preset:?} preset)"), x, y, &bands)
-                .map_err(plot_error)?;
+    let series: Vec<Vec<Series>> = panels.iter().map(|(_, (a, b))| shape_series(a, b, x, y)).collect();
+    let sheet = Sheet {
+        width_in: TWO_COLUMNS,
+        panels_in: 2.7,
+        grid: (1, 2),
+        legend: entries(&series[0], &Reference::shape_lines()),
+        notes: vec![SHAPE_NOTE.into()],
+    };
+    let svg = sheet.render(|areas| {
+        for ((area, (label, _)), (letter, s)) in areas.iter().zip(&panels).zip(["d", "e"].into_iter().zip(&series)) {
+            shape_panel(area, (letter, &format!("{label} initial tissue")), (x, y), s)?;
         }
-        root.present().map_err(plot_error)?;
-    }
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

@@ -4,7 +4,7 @@
 //! Runs: [`ShapeSweep::DISORDERED`] over the shape grid at each height; the initial tissue is the
 //! h0 = 1.5 one rescaled in plane by `sqrt(1.5/h0)` (docs/model.md §4), and h0 = 1.5 is Fig. 1 d's sweep.
 
-use super::plot::{xy_panel, Axes, Curve, Style};
+use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, Sheet, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{chunks, grid, ShapeSweep};
@@ -23,6 +23,10 @@ pub const FIGURE: FigureDef = FigureDef {
     adaptive: None,
 };
 
+/// How each height's curve is drawn: the curves collapse onto each other, so each keeps a mark
+/// of its own that shows through the others.
+pub const HEIGHT_MARKS: [Mark; 3] = [Mark::Line, Mark::LineHollow, Mark::DashedHollow];
+
 /// The heights and their colours.
 pub const HEIGHTS: [(f64, RGBColor); 3] =
     [(1.0, RGBColor(230, 130, 20)), (1.5, RGBColor(30, 30, 30)), (2.0, RGBColor(20, 150, 150))];
@@ -40,7 +44,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let g = grid(preset);
     let mut csv = String::from("h0,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,inverted\n");
     let (mut apical, mut basal) = (Vec::new(), Vec::new());
-    for (&(h0, color), (sc, rs)) in HEIGHTS.iter().zip(chunks(scenes, results, g.len())) {
+    for ((&(h0, color), mark), (sc, rs)) in HEIGHTS.iter().zip(HEIGHT_MARKS).zip(chunks(scenes, results, g.len())) {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for (s, r) in sc.iter().zip(rs) {
             let (qa, qb) = (r.shape.qa, r.shape.qb);
@@ -52,46 +56,33 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             a.push((s.model.qa0, qa.mean));
             b.push((s.model.qa0, qb.mean));
         }
-        let label = format!("h₀ = {h0}");
-        apical.push(Curve { label: label.clone(), color, points: a, style: Style::Line });
-        basal.push(Curve { label, color, points: b, style: Style::Line });
+        let label = format!("h_0 = {h0}");
+        apical.push(Series::new(label.clone(), color, mark, a));
+        basal.push(Series::new(label, color, mark, b));
     }
     let ys = apical.iter().chain(&basal).flat_map(|c| c.points.iter().map(|p| p.1));
     let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
     let y = ((lo - 0.05).min(3.6), (hi + 0.05).max(4.0));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
-    let diagonal = |label: &str| Curve {
-        label: label.into(),
-        color: BLACK,
-        points: vec![(x.0.max(y.0), x.0.max(y.0)), (x.1.min(y.1), x.1.min(y.1))],
-        style: Style::Dashed,
-    };
-    apical.push(diagonal("q = qₐ⁰"));
-    basal.push(diagonal("q = qₐ⁰"));
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1200, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((1, 2));
-        let panels = [
-            ("f", "apical", "mean apical shape index qₐ", apical),
-            ("g", "basal", "mean basal shape index q_b", basal),
-        ];
-        for (area, (letter, side, y_desc, curves)) in areas.iter().zip(panels) {
-            let title = format!("{letter}   {side}, disordered ({preset:?} preset)");
-            let axes = Axes {
-                title: &title,
-                x_desc: "target shape index qₐ⁰",
-                y_desc,
-                x_range: x,
-                y_range: y,
-                reference_lines: true,
-                legend: SeriesLabelPosition::UpperLeft,
-                log_y: false,
-            };
-            xy_panel(area, &axes, &curves).map_err(plot_error)?;
-        }
-        root.present().map_err(plot_error)?;
+    let (d0, d1) = (x.0.max(y.0), x.1.min(y.1));
+    for v in [&mut apical, &mut basal] {
+        v.insert(0, Series::new("q = q_a^0", BLACK, Mark::Thick, vec![(d0, d0), (d1, d1)]));
     }
+    let refs = Reference::shape_lines();
+    let sheet = Sheet {
+        width_in: TWO_COLUMNS,
+        panels_in: 2.7,
+        grid: (1, 2),
+        legend: entries(&apical, &refs),
+        notes: vec!["disordered initial tissue; means over cells".into()],
+    };
+    let panels = [("f", "mean apical shape index q_a", &apical), ("g", "mean basal shape index q_b", &basal)];
+    let svg = sheet.render(|areas| {
+        for (area, (letter, y_desc, series)) in areas.iter().zip(panels) {
+            let panel = Panel::new(letter, "target shape index q_a^0", y_desc, x, y);
+            draw_panel(area, &panel, series, &refs).map_err(plot_error)?;
+        }
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

@@ -15,14 +15,14 @@
 //! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] (shared with Fig. 1 d, e) and the
 //! disordered sweep in the 2D model.
 
-use super::plot::{xy_panel, Axes, Curve, Style, APICAL, BASAL};
+use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{chunks, grid, ordered_ape_energy_per_cell, ShapeSweep};
 use crate::studies::RunSet;
 use crate::terms::ApeParams;
 use anyhow::Result;
-use plotters::prelude::*;
+use plotters::prelude::{RGBColor, BLACK};
 use std::fmt::Write;
 
 /// The registry entry.
@@ -79,60 +79,46 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
     rows.push(("ordered", ord));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1200, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((2, 2));
-        for (k, ((label, pts), letter)) in rows.iter().zip(["h", "i"]).enumerate() {
-            let two_d = if k == 0 { "2D APE + C (simulated)" } else { "2D APE + C (exact)" };
-            let curves = [
-                Curve {
-                    label: "3D model".into(),
-                    color: APICAL,
-                    points: pts.iter().map(|p| (p.0, p.1)).collect(),
-                    style: Style::Line,
-                },
-                Curve {
-                    label: two_d.into(),
-                    color: BASAL,
-                    points: pts.iter().map(|p| (p.0, p.2)).collect(),
-                    style: Style::Line,
-                },
-            ];
-            let ys = pts.iter().flat_map(|p| [p.1, p.2]);
-            let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
-            let pad = 0.05 * (hi - lo);
-            let title = format!("{letter}   {label} ({preset:?} preset)");
-            let axes = Axes {
-                title: &title,
-                x_desc: "target shape index qₐ⁰",
-                y_desc: "energy per cell w/N_c",
-                x_range: x,
-                y_range: (lo - pad, hi + pad),
-                reference_lines: true,
-                legend: SeriesLabelPosition::UpperRight,
-                log_y: false,
-            };
-            xy_panel(&areas[k], &axes, &curves).map_err(plot_error)?;
-            let diff: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1 - p.2)).collect();
-            let (dlo, dhi) = diff.iter().fold((0f64, 0f64), |(l, h), p| (l.min(p.1), h.max(p.1)));
-            let pad = 0.08 * (dhi - dlo).max(1e-3);
-            let curves = [Curve { label: "w₃D − w₂D".into(), color: BLACK, points: diff, style: Style::Line }];
-            let title = format!("{letter}   3D minus 2D");
-            let axes = Axes {
-                title: &title,
-                x_desc: "target shape index qₐ⁰",
-                y_desc: "(w₃D − w₂D)/N_c",
-                x_range: x,
-                y_range: (dlo - pad, dhi + pad),
-                reference_lines: true,
-                legend: SeriesLabelPosition::LowerRight,
-                log_y: false,
-            };
-            xy_panel(&areas[k + 2], &axes, &curves).map_err(plot_error)?;
-        }
-        root.present().map_err(plot_error)?;
+    let refs = Reference::shape_lines();
+    // Top row: both energies; bottom row: their difference (claim 4: never positive).
+    let mut top = Vec::new();
+    let mut bottom = Vec::new();
+    for (k, (_, pts)) in rows.iter().enumerate() {
+        let two_d = if k == 0 { "2D APE + C (simulated)" } else { "2D APE + C (exact)" };
+        top.push(vec![
+            Series::new("3D model", APICAL, Mark::Line, pts.iter().map(|p| (p.0, p.1)).collect()),
+            Series::new(two_d, BASAL, Mark::LineHollow, pts.iter().map(|p| (p.0, p.2)).collect()),
+        ]);
+        let diff = pts.iter().map(|p| (p.0, p.1 - p.2)).collect();
+        bottom.push(vec![
+            Series::new("", RGBColor(150, 150, 150), Mark::Rule, vec![(x.0, 0.0), (x.1, 0.0)]),
+            Series::new("(w_{3D} − w_{2D})/N_c", BLACK, Mark::Line, diff),
+        ]);
     }
+    let range = |v: &[Series], at_least: f64| {
+        let ys = v.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+        let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+        let pad = 0.06 * (hi - lo).max(at_least);
+        (lo - pad, hi + pad)
+    };
+    let sheet = Sheet {
+        width_in: TWO_COLUMNS,
+        panels_in: 4.6,
+        grid: (2, 2),
+        legend: entries(top.iter().flatten().chain(bottom.iter().flatten()), &refs),
+        notes: vec!["lower panels: 3D minus 2D per cell (never positive: claim 4); the 2D APE model with the matched parameters of Eq. (3), plus its constant C".into()],
+    };
+    let titles = ["disordered initial tissue", "ordered initial tissue"];
+    let svg = sheet.render(|areas| {
+        for (k, letter) in ["h", "i"].into_iter().enumerate() {
+            let panel =
+                Panel::new(letter, "target shape index q_a^0", "energy per cell w/N_c", x, range(&top[k], 1e-3))
+                    .title(titles[k]);
+            draw_panel(&areas[k], &panel, &top[k], &refs).map_err(plot_error)?;
+            let panel = Panel::new("", "target shape index q_a^0", "3D minus 2D, per cell", x, range(&bottom[k], 1e-3));
+            draw_panel(&areas[k + 2], &panel, &bottom[k], &refs).map_err(plot_error)?;
+        }
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

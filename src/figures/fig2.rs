@@ -5,13 +5,12 @@
 //!
 //! Runs: two scenes of [`ShapeSweep::DISORDERED`] (shared with Fig. 1 d).
 
-use super::plot::lewis_panel;
-use super::{lewis, plot_error, FigureDef, Preset, Rendered};
+use super::print::{entries, Sheet, TWO_COLUMNS};
+use super::{lewis, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{at, ShapeSweep};
 use crate::studies::RunSet;
 use anyhow::{Context, Result};
-use plotters::prelude::*;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -30,21 +29,20 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let (scenes, results) = (inputs.scenes, inputs.results);
     let mut csv = String::from(lewis::HEADER);
     let mut panels = Vec::new();
     for &q in &QA0 {
         panels.push((q, lewis::rows(&mut csv, q, at(scenes, results, q).context("missing run")?)?));
     }
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1100, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        for ((area, (q, series)), letter) in root.split_evenly((1, 2)).iter().zip(panels).zip(["a", "b"]) {
-            lewis_panel(area, &format!("{letter}   qₐ⁰ = {q}, disordered ({preset:?} preset)"), &series)
-                .map_err(plot_error)?;
+    let mut legend = entries(&panels[0].1 .0, &[]);
+    legend.extend(lewis::disc_entries());
+    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 2.7, grid: (1, 2), legend, notes: vec![lewis::NOTE.into()] };
+    let svg = sheet.render(|areas| {
+        for ((area, (q, series)), letter) in areas.iter().zip(&panels).zip(["a", "b"]) {
+            lewis::panel(area, letter, &lewis::title(*q, series.1), &series.0)?;
         }
-        root.present().map_err(plot_error)?;
-    }
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

@@ -6,10 +6,14 @@
 //! Runs: [`crate::studies::mech`] shear and barrier sweeps at three heights, and both in 2D. Lengths over
 //! `l0 = sqrt(2/(3√3 h0))`, energies over `w0 = l0 h0`, per height.
 
-use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
+use super::fig1fg::HEIGHT_MARKS;
+use super::print::{
+    draw_panel, entries, log_range, spans_decades, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, MODEL_2D,
+    TWO_COLUMNS,
+};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
-use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep};
+use crate::studies::mech::{barrier_of, barrier_prefactor, barrier_stats, grid, shear_of, MechanicsSweep};
 use crate::studies::sweep::chunks;
 use crate::studies::RunSet;
 use crate::units::{l0, w0};
@@ -52,9 +56,18 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 
 fn label(s: &MechanicsSweep) -> String {
     if s.ape_2d {
-        format!("2D APE, h₀ = {}", s.h0)
+        format!("2D APE, h_0 = {}", s.h0)
     } else {
-        format!("3D, h₀ = {}", s.h0)
+        format!("3D, h_0 = {}", s.h0)
+    }
+}
+
+/// A sweep's colour and mark: each height its own (their curves collapse), the 2D model dashed.
+fn style(s: &MechanicsSweep) -> (RGBColor, Mark) {
+    match HEIGHTS.iter().position(|h| h.0 == s.h0) {
+        _ if s.ape_2d => (MODEL_2D, Mark::DashedHollow),
+        Some(k) => (HEIGHTS[k].1, HEIGHT_MARKS[k]),
+        None => (BLACK, Mark::Line),
     }
 }
 
@@ -73,9 +86,6 @@ fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
     (lo - d, hi + d)
 }
 
-/// Title, x label, y label, x range (`(0, 0)`: from the data), curves, reference lines, legend.
-type Panel<'a> = (&'a str, &'a str, &'a str, (f64, f64), &'a [Curve], bool, SeriesLabelPosition);
-
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
     let g = grid(preset);
@@ -88,16 +98,17 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let mut csv_c = String::from("model,h0,qa0,l_over_l0,dw4_over_w0\n");
     let mut csv_d = String::from("model,h0,qa0,mean_dw4_over_w0,sd_dw4_over_w0\n");
     // (b) G/w0 and (a) Δw(ξ) at 3.95 for h0 = 1.5.
-    let mut moduli = Vec::new();
+    let mut moduli: Vec<Series> = Vec::new();
     let mut panel_a = (Vec::new(), Vec::new());
     for (s, (sc, rs)) in sw.iter().zip(shears) {
         let u = w0(s.h0);
-        let mut pts = Vec::new();
+        let (mut pts, mut se) = (Vec::new(), Vec::new());
         for (scene, r) in sc.iter().zip(*rs) {
             let sh = shear_of(r)?;
             let q = scene.model.qa0;
             writeln!(csv_b, "{},{},{q},{},{}", model(s), s.h0, sh.fit.g / u, sh.fit.se_g / u)?;
             pts.push((q, sh.fit.g / u));
+            se.push(sh.fit.se_g / u);
             if q == 3.95 && *s == MechanicsSweep::DISORDERED {
                 for p in &sh.points {
                     writeln!(csv_a, "{},{},{q},{},{}", model(s), s.h0, p.xi, p.dw / u)?;
@@ -112,100 +123,111 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                     .collect();
             }
         }
-        let color = if s.ape_2d { MODEL_2D } else { HEIGHTS.iter().find(|h| h.0 == s.h0).map_or(BLACK, |h| h.1) };
-        let style = if s.ape_2d { Style::Dashed } else { Style::Line };
-        moduli.push(Curve { label: label(s), color, points: pts, style });
+        let (color, mark) = style(s);
+        moduli.push(Series::new(label(s), color, mark, pts).errors(se));
     }
     // (c) δw/w0 vs l/l0 at 3.95, (d) mean ± sd vs q_a0 at h0 = 1.5 and 2D.
     let (mut scatter, mut means) = (Vec::new(), Vec::new());
+    let mut guide = None;
     for (s, (sc, rs)) in sw.iter().zip(barriers) {
         let (u, l) = (w0(s.h0), l0(s.h0));
-        let (mut m, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut m, mut sds) = (Vec::new(), Vec::new());
         for (scene, r) in sc.iter().zip(*rs) {
             let b = barrier_of(r)?;
             let q = scene.model.qa0;
             let (mean, sd) = barrier_stats(b, None);
             writeln!(csv_d, "{},{},{q},{},{}", model(s), s.h0, mean / u, sd / u)?;
             m.push((q, mean / u));
-            lo.push((q, (mean - sd) / u));
-            hi.push((q, (mean + sd) / u));
+            sds.push(sd / u);
             if q == 3.95 && !s.ape_2d {
                 let pts: Vec<(f64, f64)> =
                     b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| (j.length / l, j.dw4 / u)).collect();
                 for p in &pts {
                     writeln!(csv_c, "{},{},{q},{},{}", model(s), s.h0, p.0, p.1)?;
                 }
-                let color = HEIGHTS.iter().find(|h| h.0 == s.h0).map_or(BLACK, |h| h.1);
-                scatter.push(Curve { label: label(s), color, points: pts, style: Style::Points });
+                let color = style(s).0;
+                let mark = if s.h0 == 1.5 { Mark::Hollow } else { Mark::Points };
+                scatter.push(Series::new(label(s), color, mark, pts));
+                if *s == MechanicsSweep::DISORDERED {
+                    guide = Some(barrier_prefactor(b, s.h0).1);
+                }
             }
         }
         if s.h0 == 1.5 {
             let (color, name) = if s.ape_2d { (MODEL_2D, "2D APE") } else { (APICAL, "3D") };
-            means.push(Curve { label: format!("{name} mean"), color, points: m, style: Style::Line });
-            means.push(Curve { label: format!("{name} ± sd"), color, points: lo, style: Style::Dashed });
-            means.push(Curve { label: String::new(), color, points: hi, style: Style::Dashed });
+            let mark = if s.ape_2d { Mark::LineHollow } else { Mark::Line };
+            means.push(Series::new(format!("{name}, h_0 = 1.5, mean"), color, mark, m).band(sds));
         }
+    }
+    // Claim 7: δw roughly quadratic in l; the guide is the claim's prefactor at h0 = 1.5.
+    if let Some(a) = guide {
+        let hi = scatter.iter().flat_map(|s| s.points.iter().map(|p| p.0)).fold(0.0, f64::max);
+        let curve = (0..=40).map(|k| hi * k as f64 / 40.0).map(|x| (x, a * x * x)).collect();
+        let grey = RGBColor(120, 120, 120);
+        scatter.push(Series::new(
+            format!("{a:.3} (l/l_0)^2 (h_0 = 1.5 mean prefactor)"),
+            grey,
+            Mark::DashedRule,
+            curve,
+        ));
     }
     let x = (g[0] - 0.05, g[g.len() - 1] + 0.05);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1200, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((2, 2));
-        let a = [
-            Curve { label: "relaxed, fixed topology".into(), color: BASAL, points: panel_a.0, style: Style::Points },
-            Curve { label: "harmonic fit".into(), color: APICAL, points: panel_a.1, style: Style::Dashed },
-        ];
-        let panels: [Panel; 4] = [
-            (
-                "a   pure shear, qₐ⁰ = 3.95, h₀ = 1.5",
-                "elongation ξ",
-                "Δw/w₀",
-                (0.965, 1.035),
-                &a,
-                false,
-                SeriesLabelPosition::UpperMiddle,
-            ),
-            ("b   shear modulus", "target shape index qₐ⁰", "G/w₀", x, &moduli, true, SeriesLabelPosition::LowerLeft),
-            (
-                "c   T1 barriers, qₐ⁰ = 3.95",
-                "junction length l/l₀",
-                "δw/w₀",
-                (0.0, 0.0),
-                &scatter,
-                false,
-                SeriesLabelPosition::UpperLeft,
-            ),
-            (
-                "d   mean T1 barrier, h₀ = 1.5",
-                "target shape index qₐ⁰",
-                "δw/w₀",
-                x,
-                &means,
-                true,
-                SeriesLabelPosition::UpperRight,
-            ),
-        ];
-        // G and the mean barrier span decades between the 3D and the 2D model (2D G ~ 10⁻⁸ w0
-        // against 3D ~ 300 w0 at 3.95): log axes for panels b and d.
-        for (k, (area, (title, xd, yd, xr, curves, refs, legend))) in areas.iter().zip(panels).enumerate() {
-            let pts = || curves.iter().flat_map(|c| c.points.iter().copied());
-            let log_y = (k == 1 || k == 3) && spans_decades(pts().map(|p| p.1));
-            let xr = if xr == (0.0, 0.0) { range(pts().map(|p| p.0), 0.08) } else { xr };
-            let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1).chain([0.0]), 0.1) };
-            let axes = Axes {
-                title: &format!("{title} ({preset:?})"),
-                x_desc: xd,
-                y_desc: yd,
-                x_range: xr,
-                y_range: yr,
-                reference_lines: refs,
-                legend,
-                log_y,
-            };
-            xy_panel(area, &axes, curves).map_err(plot_error)?;
-        }
-        root.present().map_err(plot_error)?;
+    let a = vec![
+        Series::new("relaxed at fixed topology", BASAL, Mark::Points, panel_a.0),
+        Series::new("harmonic fit", APICAL, Mark::DashedRule, panel_a.1),
+    ];
+    // G and the mean barrier span decades between the 3D and the 2D model (2D G ~ 10⁻⁸ w0
+    // against 3D ~ 300 w0 at 3.95): log axes for panels b and d.
+    let frame = |series: &[Series], log: bool, x: Option<(f64, f64)>| {
+        let pts = || series.iter().flat_map(|c| c.points.iter().copied());
+        let log_y = log && spans_decades(pts().map(|p| p.1));
+        let xr = x.unwrap_or_else(|| range(pts().map(|p| p.0), 0.08));
+        let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1).chain([0.0]), 0.1) };
+        (xr, yr, log_y)
+    };
+    let q = "target shape index q_a^0";
+    let panels = [
+        (
+            "a",
+            "pure shear, q_a^0 = 3.95, h_0 = 1.5",
+            "elongation ξ",
+            "Δw/w_0",
+            frame(&a, false, Some((0.965, 1.035))),
+            &a,
+            false,
+        ),
+        ("b", "shear modulus", q, "G/w_0", frame(&moduli, true, Some(x)), &moduli, true),
+        (
+            "c",
+            "T1 barriers, q_a^0 = 3.95",
+            "junction length l/l_0",
+            "δw/w_0",
+            frame(&scatter, false, None),
+            &scatter,
+            false,
+        ),
+        ("d", "mean T1 barrier", q, "mean δw/w_0", frame(&means, true, Some(x)), &means, true),
+    ];
+    let refs = Reference::shape_lines();
+    let dropped = means
+        .iter()
+        .flat_map(|s| s.points.iter().zip(s.band.iter().flatten()))
+        .filter(|(p, b)| p.1 - *b <= 0.0)
+        .count();
+    let mut notes = vec![
+        "b: bars: standard error of the harmonic fit; d: bands: standard deviation over the junctions".to_string(),
+    ];
+    if dropped > 0 && panels[3].4 .2 {
+        notes.push(format!("d: at {dropped} points mean − sd ≤ 0: the band is cut at the log axis's floor"));
     }
+    let legend = entries(a.iter().chain(&moduli).chain(&scatter).chain(&means), &refs);
+    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 5.0, grid: (2, 2), legend, notes };
+    let svg = sheet.render(|areas| {
+        for (area, (letter, title, xd, yd, (xr, yr, log_y), series, refs_on)) in areas.iter().zip(panels) {
+            let panel = Panel::new(letter, xd, yd, xr, yr).title(title).log_y(log_y);
+            draw_panel(area, &panel, series, if refs_on { &refs } else { &[] }).map_err(plot_error)?;
+        }
+        Ok(())
+    })?;
     Ok(Rendered::tables(svg, [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)]))
 }

@@ -27,12 +27,12 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, results) = (inputs.preset, inputs.results);
+    let results = inputs.results;
     let panels: Vec<TilingPanel> = results
         .iter()
         .zip([("a", "without"), ("b", "with")])
         .map(|(result, (letter, what))| {
-            let caption = format!("{what} angle term, {} overlapping ({preset:?})", result.self_overlapping);
+            let caption = format!("{what} small-angle term: {} self-overlapping", result.self_overlapping);
             TilingPanel { letter, caption, result, qa0: 3.95 }
         })
         .collect();

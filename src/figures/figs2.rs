@@ -35,13 +35,13 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, results) = (inputs.preset, inputs.results);
+    let results = inputs.results;
     let panels: Vec<TilingPanel> = PANELS
         .iter()
         .zip(results)
         .map(|(&(letter, what, _, q), result)| TilingPanel {
             letter,
-            caption: format!("{what}, qₐ⁰ = {q} ({preset:?})"),
+            caption: format!("{what}, q_a^0 = {q}"),
             result,
             qa0: q,
         })

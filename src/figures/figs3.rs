@@ -4,14 +4,13 @@
 //! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] with each k_p over the coarse
 //! grid ([`crate::studies::sweep::coarse_grid`]: every 0.5 plus 3.72, 3.81, 3.95 at `quick`).
 
-use super::fig1de::{band_range, bands};
-use super::plot::{shape_index_panel, Band, APICAL, BASAL};
-use super::{plot_error, FigureDef, Preset, Rendered};
+use super::fig1de::{band_range, bands, shape_panel, shape_series, SHAPE_NOTE};
+use super::print::{entries, Reference, Series, Sheet, TWO_COLUMNS};
+use super::{FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{chunks, coarse_grid, ShapeSweep};
 use crate::studies::RunSet;
 use anyhow::Result;
-use plotters::prelude::*;
 use std::fmt::Write;
 
 /// The registry entry.
@@ -57,21 +56,20 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
     let y = band_range(panels.iter().flat_map(|(_, _, (a, b))| a.iter().chain(b)));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1800, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let letters = ["a", "b", "c", "d", "e", "f", "g", "h"];
-        for ((area, (label, kp, (apical, basal))), letter) in root.split_evenly((2, 4)).iter().zip(panels).zip(letters)
-        {
-            let bands = [
-                Band { label: "apical qₐ", color: APICAL, points: apical },
-                Band { label: "basal q_b", color: BASAL, points: basal },
-            ];
-            shape_index_panel(area, &format!("{letter}   kₚ = {kp}, {label} ({preset:?})"), x, y, &bands)
-                .map_err(plot_error)?;
+    let series: Vec<Vec<Series>> = panels.iter().map(|(_, _, (a, b))| shape_series(a, b, x, y)).collect();
+    let sheet = Sheet {
+        width_in: TWO_COLUMNS,
+        panels_in: 4.2,
+        grid: (2, 4),
+        legend: entries(&series[0], &Reference::shape_lines()),
+        notes: vec![format!("a–d: disordered, e–h: ordered initial tissue; {SHAPE_NOTE}")],
+    };
+    let letters = ["a", "b", "c", "d", "e", "f", "g", "h"];
+    let svg = sheet.render(|areas| {
+        for (((area, (_, kp, _)), s), letter) in areas.iter().zip(&panels).zip(&series).zip(letters) {
+            shape_panel(area, (letter, &format!("k_p = {kp}")), (x, y), s)?;
         }
-        root.present().map_err(plot_error)?;
-    }
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

@@ -14,14 +14,14 @@
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] with each σ over the coarse grid.
 
-use super::fig1de::{band_range, bands};
-use super::plot::{shape_index_panel, Band, APICAL, BASAL};
-use super::{plot_error, FigureDef, Preset, Rendered};
+use super::fig1de::{band_range, bands, shape_panel, shape_series, SHAPE_NOTE};
+use super::print::{entries, Mark, Reference, Series, Sheet, TWO_COLUMNS};
+use super::{FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{chunks, coarse_grid, ShapeSweep};
 use crate::studies::RunSet;
 use anyhow::Result;
-use plotters::prelude::*;
+use plotters::prelude::BLACK;
 use std::fmt::Write;
 
 /// The registry entry.
@@ -59,7 +59,13 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let mut panels = Vec::new();
     for (&(_, sigma), (sc, rs)) in levels(preset).iter().zip(chunks(scenes, results, g.len())) {
         let rho0 = rs[0].initial.rho;
-        let inverted = rs.iter().filter(|r| r.shape.inverted > 0).count();
+        // Runs with inverted cells (left out of the means) are marked on the panel.
+        let inverted: Vec<(f64, f64)> = sc
+            .iter()
+            .zip(rs)
+            .filter(|(_, r)| r.shape.inverted > 0)
+            .map(|(s, r)| (s.model.qa0, r.shape.qb.mean))
+            .collect();
         for (s, r) in sc.iter().zip(rs) {
             let (qa, qb) = (r.shape.qa, r.shape.qb);
             writeln!(
@@ -72,25 +78,33 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     }
     let y = band_range(panels.iter().flat_map(|(_, _, _, (a, b))| a.iter().chain(b)));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1500, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        for ((area, (sigma, rho0, inverted, (apical, basal))), letter) in
-            root.split_evenly((1, 3)).iter().zip(panels).zip(["a", "b", "c"])
-        {
-            let bands = [
-                Band { label: "apical qₐ", color: APICAL, points: apical },
-                Band { label: "basal q_b", color: BASAL, points: basal },
-            ];
-            let mut title = format!("{letter}   ρ = {rho0:.3} (σ = {sigma}, {preset:?})");
-            if inverted > 0 {
-                // Say so on the panel: those cells are left out of the means (CSV column).
-                title.push_str(&format!(", inverted cells at {inverted} qₐ⁰"));
+    let series: Vec<Vec<Series>> = panels
+        .iter()
+        .map(|(_, _, inverted, (a, b))| {
+            let mut v = shape_series(a, b, x, y);
+            if !inverted.is_empty() {
+                let label = "run with inverted cells (left out of its means)";
+                v.push(Series::new(label, BLACK, Mark::Hollow, inverted.clone()));
             }
-            shape_index_panel(area, &title, x, y, &bands).map_err(plot_error)?;
+            v
+        })
+        .collect();
+    let targets = levels(preset);
+    let sheet = Sheet {
+        width_in: TWO_COLUMNS,
+        panels_in: 2.5,
+        grid: (1, 3),
+        legend: entries(series.iter().flatten(), &Reference::shape_lines()),
+        notes: vec![format!(
+            "ρ: initial fraction of non-hexagonal cells as measured (target ρ ≈ {}, {}, {}); {SHAPE_NOTE}",
+            targets[0].0, targets[1].0, targets[2].0
+        )],
+    };
+    let svg = sheet.render(|areas| {
+        for (((area, (sigma, rho0, _, _)), s), letter) in areas.iter().zip(&panels).zip(&series).zip(["a", "b", "c"]) {
+            shape_panel(area, (letter, &format!("ρ = {rho0:.2} (σ = {sigma})")), (x, y), s)?;
         }
-        root.present().map_err(plot_error)?;
-    }
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

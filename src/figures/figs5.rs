@@ -1,17 +1,17 @@
 //! Fig. S5: (a) the Lewis law at q_a0 = 3.81, where the mean areas barely depend on n; (b) the
 //! fitted n0 of the apical and basal sides vs q_a0 (the paper: apical n0 ≈ 2 near q_a0 ≈ 2.1
-//! and ≈ 3 near 1.5). n0 diverges where the law is flat; panel b shows `−2 ≤ n0 ≤ 14` above and
-//! the fitted slope `1/(6 − n0)`, which stays finite, below; the CSV has every value.
+//! and ≈ 3 near 1.5). n0 diverges where the law is flat; panel b shows `−2 ≤ n0 ≤ 14` and panel
+//! c (not in the paper) the fitted slope `1/(6 − n0)`, which stays finite; the CSV has every value.
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] over the shape grid (Fig. 1 d's sweep).
 
-use super::plot::{lewis_panel, xy_panel, Axes, Curve, Style, APICAL, BASAL};
+use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, TWO_COLUMNS};
 use super::{lewis, plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::{grid, ShapeSweep};
 use crate::studies::RunSet;
 use anyhow::{Context, Result};
-use plotters::prelude::*;
+use plotters::prelude::RGBColor;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -34,12 +34,12 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let (mut apical, mut basal) = (Vec::new(), Vec::new());
     for (s, r) in scenes.iter().zip(results) {
         let q = s.model.qa0;
-        let series = lewis::rows(&mut csv, q, r)?;
+        let (series, n0) = lewis::rows(&mut csv, q, r)?;
         let (a, b) = lewis::laws(r)?;
         apical.push((q, a.n0, a.slope));
         basal.push((q, b.n0, b.slope));
         if q == 3.81 {
-            panel_a = Some(series);
+            panel_a = Some((series, n0));
         }
     }
     let panel_a = panel_a.context("the sweep has no run at q_a0 = 3.81")?;
@@ -50,59 +50,33 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let slopes = |v: &[(f64, f64, f64)]| -> Vec<(f64, f64)> { v.iter().map(|p| (p.0, p.2)).collect() };
     let g = grid(preset);
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
-    let curves = [
-        Curve { label: "apical n₀".into(), color: APICAL, points: keep(&apical), style: Style::Line },
-        Curve { label: "basal n₀".into(), color: BASAL, points: keep(&basal), style: Style::Line },
-        Curve {
-            label: "n₀ = 2, 3".into(),
-            color: RGBColor(120, 120, 120),
-            points: vec![(x.0, 2.0), (x.1, 2.0)],
-            style: Style::Dashed,
-        },
-        Curve {
-            label: String::new(),
-            color: RGBColor(120, 120, 120),
-            points: vec![(x.0, 3.0), (x.1, 3.0)],
-            style: Style::Dashed,
-        },
+    let grey = RGBColor(120, 120, 120);
+    let n0 = vec![
+        Series::new("", APICAL, Mark::Line, keep(&apical)),
+        Series::new("", BASAL, Mark::Line, keep(&basal)),
+        Series::new("n_0 = 2 and 3", grey, Mark::DashedRule, vec![(x.0, 2.0), (x.1, 2.0)]),
+        Series::new("", grey, Mark::DashedRule, vec![(x.0, 3.0), (x.1, 3.0)]),
     ];
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1100, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let areas = root.split_evenly((1, 2));
-        lewis_panel(&areas[0], &format!("a   qₐ⁰ = 3.81, disordered ({preset:?} preset)"), &panel_a)
-            .map_err(plot_error)?;
-        let (top, bottom) = areas[1].split_vertically(250);
-        let axes = Axes {
-            title: "b   Lewis-law n₀ (outside the range: omitted)",
-            x_desc: "target shape index qₐ⁰",
-            y_desc: "n₀",
-            x_range: x,
-            y_range: (lo, hi),
-            reference_lines: true,
-            legend: SeriesLabelPosition::UpperRight,
-            log_y: false,
-        };
-        xy_panel(&top, &axes, &curves).map_err(plot_error)?;
-        let s = [
-            Curve { label: "apical".into(), color: APICAL, points: slopes(&apical), style: Style::Line },
-            Curve { label: "basal".into(), color: BASAL, points: slopes(&basal), style: Style::Line },
-        ];
-        let (slo, shi) = apical.iter().chain(&basal).fold((0f64, 0f64), |(l, h), p| (l.min(p.2), h.max(p.2)));
-        let pad = 0.1 * (shi - slo).max(1e-3);
-        let axes = Axes {
-            title: "fitted slope 1/(6 − n₀)",
-            x_desc: "target shape index qₐ⁰",
-            y_desc: "slope",
-            x_range: x,
-            y_range: (slo - pad, shi + pad),
-            reference_lines: true,
-            legend: SeriesLabelPosition::UpperRight,
-            log_y: false,
-        };
-        xy_panel(&bottom, &axes, &s).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
+    let slope =
+        vec![Series::new("", APICAL, Mark::Line, slopes(&apical)), Series::new("", BASAL, Mark::Line, slopes(&basal))];
+    let (slo, shi) = apical.iter().chain(&basal).fold((0f64, 0f64), |(l, h), p| (l.min(p.2), h.max(p.2)));
+    let pad = 0.1 * (shi - slo).max(1e-3);
+    let refs = Reference::shape_lines();
+    let mut legend = entries(panel_a.0.iter().chain(&n0), &refs);
+    legend.extend(lewis::disc_entries());
+    let omitted = apical.iter().chain(&basal).filter(|p| !(lo..=hi).contains(&p.1)).count();
+    let notes = vec![
+        lewis::NOTE.into(),
+        format!("b: n_0 outside −2 … 14 not drawn ({omitted} values, where the law is flat and n_0 diverges); c: the fitted slope 1/(6 − n_0), which stays finite (not in the paper)"),
+    ];
+    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 2.6, grid: (1, 3), legend, notes };
+    let svg = sheet.render(|areas| {
+        lewis::panel(&areas[0], "a", &lewis::title(3.81, panel_a.1), &panel_a.0)?;
+        let b = Panel::new("b", "target shape index q_a^0", "Lewis-law n_0", x, (lo, hi));
+        draw_panel(&areas[1], &b, &n0, &refs).map_err(plot_error)?;
+        let c = Panel::new("c", "target shape index q_a^0", "fitted slope 1/(6 − n_0)", x, (slo - pad, shi + pad));
+        draw_panel(&areas[2], &c, &slope, &refs).map_err(plot_error)?;
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

@@ -13,8 +13,12 @@
 //!   (d) (docs/model.md §8 claim 9).
 //! - S10: the ordered tissue's G (a) and mean δw (b) vs q_a0 (claim 10).
 
+use super::fig1fg::HEIGHT_MARKS;
 use super::fig3::{sweeps, HEIGHTS};
-use super::plot::{log_range, spans_decades, xy_panel, Axes, Curve, Style, APICAL, BASAL, MODEL_2D};
+use super::print::{
+    draw_panel, entries, log_range, spans_decades, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, MODEL_2D,
+    TWO_COLUMNS,
+};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::protocols::mechanics::{BarrierResult, ShearResult};
 use crate::scene::{RunResult, Scene};
@@ -112,9 +116,27 @@ fn color_of(s: &MechanicsSweep) -> RGBColor {
 
 fn name_of(s: &MechanicsSweep) -> String {
     if s.ape_2d {
-        format!("2D APE, h₀ = {}", s.h0)
+        format!("2D APE, h_0 = {}", s.h0)
     } else {
-        format!("3D, h₀ = {}", s.h0)
+        format!("3D, h_0 = {}", s.h0)
+    }
+}
+
+/// How a sweep's curve is drawn: each height with a mark of its own, as in Fig. 1 f, g, since
+/// the heights' curves collapse; the 2D model dashed.
+fn mark_of(s: &MechanicsSweep) -> Mark {
+    if s.ape_2d {
+        Mark::DashedHollow
+    } else {
+        HEIGHTS.iter().position(|h| h.0 == s.h0).map_or(Mark::Line, |k| HEIGHT_MARKS[k])
+    }
+}
+
+/// A scatter's mark per sweep: filled and open alternating.
+fn points_of(s: &MechanicsSweep) -> Mark {
+    match HEIGHTS.iter().position(|h| h.0 == s.h0) {
+        Some(1) => Mark::Hollow,
+        _ => Mark::Points,
     }
 }
 
@@ -126,20 +148,27 @@ fn range(values: impl Iterator<Item = f64>, with_zero: bool) -> (f64, f64) {
     (lo - d, hi + d)
 }
 
-/// One panel of a figure: title, axis labels, curves, the 3.72/3.81 reference lines, legend.
-struct Panel {
+/// One panel of a figure: letter, title, axis labels, series, whether it draws the 3.72/3.81
+/// lines, and whether its y axis is logarithmic where the values span decades.
+struct Plot {
+    letter: &'static str,
     title: String,
-    x: &'static str,
-    y: &'static str,
-    curves: Vec<Curve>,
+    x: String,
+    y: String,
+    series: Vec<Series>,
     refs: bool,
-    legend: SeriesLabelPosition,
     log_y: bool,
 }
 
-impl Panel {
-    fn new(title: String, x: &'static str, y: &'static str, curves: Vec<Curve>, refs: bool) -> Self {
-        Self { title, x, y, curves, refs, legend: SeriesLabelPosition::UpperRight, log_y: false }
+impl Plot {
+    fn new(
+        letter: &'static str,
+        title: impl Into<String>,
+        (x, y): (&str, impl Into<String>),
+        series: Vec<Series>,
+        refs: bool,
+    ) -> Self {
+        Self { letter, title: title.into(), x: x.into(), y: y.into(), series, refs, log_y: false }
     }
 
     /// A log y axis where the values span decades (moduli and mean barriers across the
@@ -147,43 +176,50 @@ impl Panel {
     fn log(self) -> Self {
         Self { log_y: true, ..self }
     }
-
-    fn legend(self, legend: SeriesLabelPosition) -> Self {
-        Self { legend, ..self }
-    }
 }
 
-/// Draws `panels` on a grid of `rows × cols`.
-fn draw(size: (u32, u32), rows: usize, cols: usize, preset: Preset, panels: Vec<Panel>) -> Result<String> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        for (area, p) in root.split_evenly((rows, cols)).iter().zip(panels) {
-            let pts = || p.curves.iter().flat_map(|c| c.points.iter().copied());
-            let xr = range(pts().map(|p| p.0), false);
-            let log_y = p.log_y && spans_decades(pts().map(|p| p.1));
-            let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1), true) };
-            let xr = if p.refs { (xr.0.min(3.7), xr.1.max(3.85)) } else { xr };
-            let title = format!("{} ({preset:?})", p.title);
-            let axes = Axes {
-                title: &title,
-                x_desc: p.x,
-                y_desc: p.y,
-                x_range: xr,
-                y_range: yr,
-                reference_lines: p.refs,
-                legend: p.legend,
-                log_y,
-            };
-            xy_panel(area, &axes, &p.curves).map_err(plot_error)?;
+/// Draws `panels` on a grid of `rows × cols` across the two-column width, `panels_in` high,
+/// with one legend below and the `notes`; a log panel's values ≤ 0 (not drawable) are counted
+/// in a note.
+fn draw(panels_in: f64, (rows, cols): (usize, usize), panels: Vec<Plot>, mut notes: Vec<String>) -> Result<String> {
+    let mut frames = Vec::new();
+    for p in &panels {
+        let pts = || p.series.iter().flat_map(|c| c.points.iter().copied());
+        let xr = range(pts().map(|p| p.0), false);
+        let log_y = p.log_y && spans_decades(pts().map(|p| p.1));
+        let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1), true) };
+        let xr = if p.refs { (xr.0.min(3.7), xr.1.max(3.85)) } else { xr };
+        let dropped = if log_y { pts().filter(|q| q.1 <= 0.0).count() } else { 0 };
+        if dropped > 0 {
+            notes.push(format!("{}: {dropped} values ≤ 0 not drawn on the log axis (in the CSV)", p.letter));
         }
-        root.present().map_err(plot_error)?;
+        frames.push((xr, yr, log_y));
     }
-    Ok(svg)
+    let refs = Reference::shape_lines();
+    let with_refs = panels.iter().any(|p| p.refs);
+    let legend = entries(panels.iter().flat_map(|p| &p.series), if with_refs { &refs } else { &[] });
+    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in, grid: (rows, cols), legend, notes };
+    sheet.render(|areas| {
+        for ((area, p), (xr, yr, log_y)) in areas.iter().zip(&panels).zip(frames) {
+            let panel = Panel::new(p.letter, &p.x, &p.y, xr, yr).title(&p.title).log_y(log_y);
+            draw_panel(area, &panel, &p.series, if p.refs { &refs } else { &[] }).map_err(plot_error)?;
+        }
+        Ok(())
+    })
 }
 
 const LETTERS: [&str; 9] = ["a", "b", "c", "d", "e", "f", "g", "h", "i"];
+
+/// The paper's symbol of a term's part of a quantity: `G_a`, `G_p`, `G_v` for the lateral
+/// (area), perimeter and volume terms (Fig. S6, S8), other terms by name.
+fn symbol(term: &str) -> String {
+    match term {
+        t if t == Component::Lateral.name() => "a".into(),
+        t if t == Component::Perimeter.name() => "p".into(),
+        t if t == Component::Volume.name() => "v".into(),
+        t => format!("{{{}}}", t.replace('_', " ")),
+    }
+}
 
 fn render_s6(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
@@ -194,7 +230,7 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
     let mut csv_dw = String::from("model,h0,qa0,term,xi,dw_over_w0\n");
     let mut csv_g = String::from("model,h0,qa0,term,g_over_w0,g_se_over_w0\n");
     let mut panels = Vec::new();
-    let mut letter = LETTERS.iter();
+    let mut letter = LETTERS.into_iter();
     for q in [3.6, 3.95] {
         let sh = m.shear[k][m.at(q)?];
         for (t, term) in terms.iter().enumerate() {
@@ -207,28 +243,41 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
                 .map(|i| 0.97 + 0.001 * i as f64)
                 .map(|xi| (xi, (f.g * (xi - f.xi0).powi(2) / 2.0 + f.w_tilde) / u))
                 .collect();
-            let curves = vec![
-                Curve { label: "relaxed".into(), color: BASAL, points: pts, style: Style::Points },
-                Curve { label: "harmonic fit".into(), color: APICAL, points: fit, style: Style::Dashed },
+            let series = vec![
+                Series::new("relaxed at fixed topology (h_0 = 1.5)", BASAL, Mark::Points, pts),
+                Series::new("harmonic fit", APICAL, Mark::DashedRule, fit),
             ];
-            let title = format!("{}   {term}, qₐ⁰ = {q}", letter.next().expect("9 panels"));
-            panels.push(Panel::new(title, "elongation ξ", "Δw/w₀", curves, false));
+            let sym = symbol(term);
+            let l = letter.next().expect("9 panels");
+            panels.push(Plot::new(
+                l,
+                format!("{term}, q_a^0 = {q}"),
+                ("elongation ξ", format!("Δw_{sym}/w_0")),
+                series,
+                false,
+            ));
         }
     }
     for (t, term) in terms.iter().enumerate() {
-        let mut curves = Vec::new();
+        let mut series = Vec::new();
         for (s, sh) in m.sweeps.iter().zip(&m.shear).filter(|(s, _)| !s.ape_2d) {
             let u = w0(s.h0);
             let pts: Vec<(f64, f64)> = m.grid.iter().zip(sh).map(|(&q, r)| (q, r.term_fits[t].g / u)).collect();
             for ((q, g), r) in pts.iter().zip(sh) {
                 writeln!(csv_g, "3d,{},{q},{term},{g},{}", s.h0, r.term_fits[t].se_g / u)?;
             }
-            curves.push(Curve { label: name_of(s), color: color_of(s), points: pts, style: Style::Line });
+            let se = sh.iter().map(|r| r.term_fits[t].se_g / u).collect();
+            series.push(Series::new(name_of(s), color_of(s), mark_of(s), pts).errors(se));
         }
-        let title = format!("{}   G of the {term} term", letter.next().expect("9 panels"));
-        panels.push(Panel::new(title, "target shape index qₐ⁰", "G/w₀", curves, true).log());
+        let sym = symbol(term);
+        let l = letter.next().expect("9 panels");
+        panels.push(
+            Plot::new(l, format!("{term} term"), ("target shape index q_a^0", format!("G_{sym}/w_0")), series, true)
+                .log(),
+        );
     }
-    let svg = draw((1500, 1200), 3, 3, preset, panels)?;
+    let notes = vec!["bars: standard error of the harmonic fit".into()];
+    let svg = draw(6.3, (3, 3), panels, notes)?;
     Ok(Rendered::tables(svg, [("dw", csv_dw), ("modulus", csv_g)]))
 }
 
@@ -255,7 +304,7 @@ fn render_s7(inputs: &RunSet) -> Result<Rendered> {
     for (k, (s, b)) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d).enumerate() {
         let lateral = barrier_of(&results[split + k])?;
         let color = color_of(s);
-        for (model, r, style) in [("3d", b[i], Style::Points), ("lateral", lateral, Style::Hollow)] {
+        for (model, r, mark) in [("3d", b[i], Mark::Points), ("lateral", lateral, Mark::Hollow)] {
             let rel = T1Relation::of(r, s.h0)?;
             for (p, j) in rel.points.iter().zip(r.junctions.iter().filter(|j| j.refused.is_none())) {
                 writeln!(csv, "{model},{},{},{},{},{},{}", s.h0, p[0], p[2], p[1], j.dw4 / w0(s.h0), p[3])?;
@@ -263,34 +312,28 @@ fn render_s7(inputs: &RunSet) -> Result<Rendered> {
             }
             let label = match model {
                 "3d" => name_of(s),
-                _ => format!("k_p = 0 (lateral tension), h₀ = {}", s.h0),
+                _ => format!("k_p = 0 (lateral tension), h_0 = {}", s.h0),
             };
             let pts = |f: fn(&[f64; 4]) -> (f64, f64)| rel.points.iter().map(f).collect();
-            energy.push(Curve { label: label.clone(), color, points: pts(|p| (p[0], p[2])), style });
-            length.push(Curve { label: label.clone(), color, points: pts(|p| (p[0], p[1])), style });
-            relation.push(Curve { label, color, points: pts(|p| (p[3], p[2])), style });
+            energy.push(Series::new(label.clone(), color, mark, pts(|p| (p[0], p[2]))));
+            length.push(Series::new(label.clone(), color, mark, pts(|p| (p[0], p[1]))));
+            relation.push(Series::new(label, color, mark, pts(|p| (p[3], p[2]))));
         }
     }
-    relation.push(Curve {
-        label: "w′ − w = Ā(l² − l′²)".into(),
-        color: BLACK,
-        points: vec![(span.0, span.0), (span.1, span.1)],
-        style: Style::Dashed,
-    });
+    relation.push(Series::new(
+        "w′ − w = Ā(l^2 − l′^2)",
+        BLACK,
+        Mark::DashedRule,
+        vec![(span.0, span.0), (span.1, span.1)],
+    ));
     let panels = vec![
-        Panel::new("a   after the T1, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "(w′ − w)/w₀", energy, false)
-            .legend(SeriesLabelPosition::UpperLeft),
-        Panel::new("b   new junction, qₐ⁰ = 3.95".to_string(), "junction length l/l₀", "l′/l₀", length, false),
-        Panel::new(
-            "c   the relation, Ā = ⟨δw/l²⟩ per run".to_string(),
-            "Ā(l² − l′²)/w₀",
-            "(w′ − w)/w₀",
-            relation,
-            false,
-        )
-        .legend(SeriesLabelPosition::UpperLeft),
+        Plot::new("a", "after the T1, q_a^0 = 3.95", ("junction length l/l_0", "(w′ − w)/w_0"), energy, false),
+        Plot::new("b", "new junction, q_a^0 = 3.95", ("junction length l/l_0", "l′/l_0"), length, false),
+        Plot::new("c", "the relation, Ā = ⟨δw/l^2⟩ per run", ("Ā(l^2 − l′^2)/w_0", "(w′ − w)/w_0"), relation, false),
     ];
-    Ok(Rendered::one(draw((1800, 600), 1, 3, preset, panels)?, csv))
+    let notes =
+        vec!["l, l′: the junction's length before and after the T1; w, w′: the energies before and after".into()];
+    Ok(Rendered::one(draw(2.5, (1, 3), panels, notes)?, csv))
 }
 
 fn render_s8(inputs: &RunSet) -> Result<Rendered> {
@@ -302,7 +345,7 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
     let mut csv_b = String::from("model,h0,qa0,term,l_over_l0,dw4_over_w0\n");
     let mut csv_m = String::from("model,h0,qa0,term,mean_dw4_over_w0,sd_dw4_over_w0\n");
     let mut panels = Vec::new();
-    let mut letter = LETTERS.iter();
+    let mut letter = LETTERS.into_iter();
     for q in [3.6, 3.95] {
         let b = m.barrier[k][m.at(q)?];
         for (t, term) in terms.iter().enumerate() {
@@ -315,9 +358,10 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
             for p in &pts {
                 writeln!(csv_b, "3d,1.5,{q},{term},{},{}", p.0, p.1)?;
             }
-            let curves = vec![Curve { label: "junctions".into(), color: BASAL, points: pts, style: Style::Points }];
-            let title = format!("{}   δw of the {term} term, qₐ⁰ = {q}", letter.next().expect("9 panels"));
-            panels.push(Panel::new(title, "junction length l/l₀", "δw/w₀", curves, false));
+            let series = vec![Series::new("junctions (h_0 = 1.5)", BASAL, Mark::Points, pts)];
+            let l = letter.next().expect("9 panels");
+            let y = format!("δw_{}/w_0", symbol(term));
+            panels.push(Plot::new(l, format!("{term}, q_a^0 = {q}"), ("junction length l/l_0", y), series, false));
         }
     }
     for (t, term) in terms.iter().enumerate() {
@@ -337,18 +381,16 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
                 writeln!(csv_m, "3d,{},{},{term},{},{}", s.h0, p.0, p.1, p.2)?;
             }
             let points = pts.iter().map(|p| (p.0, p.1)).collect();
-            curves.push(Curve { label: name_of(s), color: color_of(s), points, style: Style::Line });
+            let sd = pts.iter().map(|p| p.2).collect();
+            curves.push(Series::new(name_of(s), color_of(s), mark_of(s), points).band(sd));
         }
-        let title = format!("{}   mean δw of the {term} term", letter.next().expect("9 panels"));
-        // The lateral and volume means peak at the transition, under an upper-right legend.
-        let legend = if term == Component::Perimeter.name() {
-            SeriesLabelPosition::UpperRight
-        } else {
-            SeriesLabelPosition::LowerLeft
-        };
-        panels.push(Panel::new(title, "target shape index qₐ⁰", "δw/w₀", curves, true).legend(legend).log());
+        let l = letter.next().expect("9 panels");
+        let y = format!("mean δw_{}/w_0", symbol(term));
+        panels.push(Plot::new(l, format!("{term} term"), ("target shape index q_a^0", y), curves, true).log());
     }
-    let svg = draw((1500, 1200), 3, 3, preset, panels)?;
+    let notes =
+        vec!["g–i: bands: standard deviation over the junctions (on the log axis, clipped at its floor)".into()];
+    let svg = draw(6.3, (3, 3), panels, notes)?;
     Ok(Rendered::tables(svg, [("barrier", csv_b), ("mean", csv_m)]))
 }
 
@@ -387,20 +429,21 @@ fn render_s9(inputs: &RunSet) -> Result<Rendered> {
         for (q, y) in &bs {
             writeln!(csv_d, "{h0},{q},{y}")?;
         }
-        dw.push(Curve { label: label.clone(), color, points: a, style: Style::Line });
-        g_curves.push(Curve { label: label.clone(), color, points: gs, style: Style::Line });
-        dj.push(Curve { label: label.clone(), color, points: c, style: Style::Points });
-        b_curves.push(Curve { label, color, points: bs, style: Style::Line });
+        let mark = mark_of(s);
+        dw.push(Series::new(label.clone(), color, mark, a));
+        g_curves.push(Series::new(label.clone(), color, mark, gs));
+        dj.push(Series::new(label.clone(), color, points_of(s), c));
+        b_curves.push(Series::new(label, color, mark, bs));
     }
+    let q = "target shape index q_a^0";
     let panels = vec![
-        Panel::new("a   h₀ Δw_p, qₐ⁰ = 3.6".to_string(), "elongation ξ", "h₀ Δw_p", dw, false)
-            .legend(SeriesLabelPosition::UpperMiddle),
-        Panel::new("b   h₀ (G_p − G_p(4))".to_string(), "target shape index qₐ⁰", "h₀ ΔG_p", g_curves, true),
-        Panel::new("c   h₀ δw_p, qₐ⁰ = 3.6".to_string(), "junction length l/l₀", "h₀ δw_p", dj, false)
-            .legend(SeriesLabelPosition::UpperLeft),
-        Panel::new("d   h₀ (⟨δw_p⟩ − ⟨δw_p⟩(4))".to_string(), "target shape index qₐ⁰", "h₀ Δ⟨δw_p⟩", b_curves, true),
+        Plot::new("a", "q_a^0 = 3.6", ("elongation ξ", "h_0 Δw_p"), dw, false),
+        Plot::new("b", "h_0 [G_p − G_p(q_a^0 = 4)]", (q, "h_0 ΔG_p"), g_curves, true),
+        Plot::new("c", "q_a^0 = 3.6", ("junction length l/l_0", "h_0 δw_p"), dj, false),
+        Plot::new("d", "h_0 [⟨δw_p⟩ − ⟨δw_p⟩(q_a^0 = 4)]", (q, "h_0 Δ⟨δw_p⟩"), b_curves, true),
     ];
-    let svg = draw((1200, 1040), 2, 2, preset, panels)?;
+    let notes = vec!["perimeter parts times h_0 in the model's energy unit (not over w_0): they collapse".into()];
+    let svg = draw(4.8, (2, 2), panels, notes)?;
     Ok(Rendered::tables(svg, [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)]))
 }
 
@@ -415,30 +458,35 @@ fn render_s10(inputs: &RunSet) -> Result<Rendered> {
     let m = Mech::of(preset, scenes, results, vec![MechanicsSweep::ORDERED])?;
     let u = w0(1.5);
     let mut csv = String::from("qa0,g_over_w0,g_se_over_w0,mean_dw_over_w0,sd_dw_over_w0\n");
-    let (mut g, mut b) = (Vec::new(), Vec::new());
+    let (mut g, mut g_se, mut b, mut b_sd) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for ((&q, sh), br) in m.grid.iter().zip(&m.shear[0]).zip(&m.barrier[0]) {
         let (mean, sd) = barrier_stats(br, None);
         writeln!(csv, "{q},{},{},{},{}", sh.fit.g / u, sh.fit.se_g / u, mean / u, sd / u)?;
         g.push((q, sh.fit.g / u));
+        g_se.push(sh.fit.se_g / u);
         b.push((q, mean / u));
+        b_sd.push(sd / u);
     }
+    let q = "target shape index q_a^0";
     let panels = vec![
-        Panel::new(
-            "a   shear modulus, ordered".to_string(),
-            "target shape index qₐ⁰",
-            "G/w₀",
-            vec![Curve { label: "3D, h₀ = 1.5".into(), color: APICAL, points: g, style: Style::Line }],
+        Plot::new(
+            "a",
+            "shear modulus",
+            (q, "G/w_0"),
+            vec![Series::new("3D, h_0 = 1.5, ordered initial tissue", APICAL, Mark::Line, g).errors(g_se)],
             true,
         )
         .log(),
-        Panel::new(
-            "b   mean T1 barrier, ordered".to_string(),
-            "target shape index qₐ⁰",
-            "δw/w₀",
-            vec![Curve { label: "3D, h₀ = 1.5".into(), color: APICAL, points: b, style: Style::Line }],
+        Plot::new(
+            "b",
+            "mean T1 barrier",
+            (q, "mean δw/w_0"),
+            vec![Series::new("3D, h_0 = 1.5, ordered initial tissue", APICAL, Mark::Line, b).band(b_sd)],
             true,
         )
         .log(),
     ];
-    Ok(Rendered::one(draw((1200, 520), 1, 2, preset, panels)?, csv))
+    let notes =
+        vec!["a: bars: standard error of the harmonic fit; b: band: standard deviation over the junctions".into()];
+    Ok(Rendered::one(draw(2.6, (1, 2), panels, notes)?, csv))
 }

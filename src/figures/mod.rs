@@ -41,7 +41,6 @@ pub mod figs4;
 pub mod figs5;
 pub mod figs_mech;
 mod lewis;
-mod plot;
 pub mod print;
 mod tilings;
 

@@ -1,12 +1,11 @@
 //! Shared rendering of the tiling figures (Fig. 1 b, c; S1; S2): for each panel the apical
 //! (top) and basal (bottom) plane of the relaxed tissue, cells coloured by side count.
 
-use super::plot::{side_legend, tiling_panel, tiling_window, Layer};
 use super::plot_error;
+use super::print::{side_entries, tiling_panel, tiling_window, Layer, Sheet, TWO_COLUMNS};
 use super::Rendered;
 use crate::scene::RunResult;
 use anyhow::Result;
-use plotters::prelude::*;
 use std::fmt::Write;
 
 /// One panel: its letter, its caption, and the run it shows.
@@ -57,23 +56,25 @@ pub fn render(panels: &[TilingPanel]) -> Result<Rendered> {
         tissues.push(r.state.clone().into_computed_tissue()?);
     }
     let (w, h) = tiling_window(&tissues[0]);
-    let col_w = 420u32;
-    let tile_h = (col_w as f64 * h / w).round() as u32;
-    let mut svg = String::new();
-    {
-        let size = (col_w * panels.len() as u32, 2 * (tile_h + 30) + 40);
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let (body, legend) = root.split_vertically(size.1 - 40);
-        let cols = body.split_evenly((1, panels.len()));
-        for ((col, p), t) in cols.iter().zip(panels).zip(&tissues) {
-            let (top, bottom) = col.split_vertically(tile_h + 30);
-            tiling_panel(&top, &format!("{}  {} — apical", p.letter, p.caption), t, Layer::Apical, (w, h))
+    // Columns of a two-column figure (at most 2.3 in each), apical above basal.
+    let col_in = (TWO_COLUMNS / panels.len() as f64).min(2.3);
+    let tile_in = col_in * h / w + 0.22;
+    let overlaps = panels.iter().any(|p| p.result.self_overlapping > 0);
+    let sheet = Sheet {
+        width_in: col_in * panels.len() as f64,
+        panels_in: 2.0 * tile_in,
+        grid: (2, panels.len()),
+        legend: side_entries(tissues.iter().flat_map(|t| (0..t.n_cells()).map(|c| t.cell_points(c).count())), overlaps),
+        notes: vec!["cells coloured by their number of sides n; a part of the periodic tissue".into()],
+    };
+    let svg = sheet.render(|areas| {
+        let (top, bottom) = areas.split_at(panels.len());
+        for (((a, b), p), t) in top.iter().zip(bottom).zip(panels).zip(&tissues) {
+            tiling_panel(a, p.letter, &format!("{}: apical", p.caption), t, Layer::Apical, (w, h))
                 .map_err(plot_error)?;
-            tiling_panel(&bottom, "basal", t, Layer::Basal, (w, h)).map_err(plot_error)?;
+            tiling_panel(b, "", "basal", t, Layer::Basal, (w, h)).map_err(plot_error)?;
         }
-        side_legend(&legend).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
+        Ok(())
+    })?;
     Ok(Rendered::one(svg, csv))
 }

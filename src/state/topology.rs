@@ -185,8 +185,10 @@ impl Topology {
             for k in 0..ring.len() {
                 let (col, next) = (ring[k], ring[(k + 1) % ring.len()]);
                 let b = bucket_start[col as usize] as usize..fill[col as usize] as usize;
-                if directed[b].iter().any(|&(to, _)| to == next) {
-                    return Err(StateError::DuplicateEdge { cell: c, from: col as usize, to: next as usize });
+                if let Some(&(_, entry)) = directed[b].iter().find(|&&(to, _)| to == next) {
+                    // The ring entry's cell: the last ring that starts at or before it.
+                    let first = topo.ring_start.partition_point(|&s| s <= entry) - 1;
+                    return Err(StateError::DuplicateEdge { first, cell: c, from: col as usize, to: next as usize });
                 }
                 directed[fill[col as usize] as usize] = (next, (start + k) as u32);
                 fill[col as usize] += 1;

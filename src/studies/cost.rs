@@ -233,12 +233,12 @@ pub const N_OBSERVABLES: usize = 6;
 /// law is almost flat, `s → 0`, and n0 = 6 − 1/s diverges, so an error in n0 would measure
 /// nothing but its distance from the flat law.
 pub const OBSERVABLES: [(&str, &str); N_OBSERVABLES] = [
-    ("qa", "mean qₐ"),
+    ("qa", "mean q_a"),
     ("qb", "mean q_b"),
-    ("rho", "non-hexagonal fraction ρ"),
-    ("w", "energy per cell w/N"),
-    ("lewis_a", "apical Lewis slope 1/(6 − n₀)"),
-    ("lewis_b", "basal Lewis slope 1/(6 − n₀)"),
+    ("rho", "ρ"),
+    ("w", "w/N_c"),
+    ("lewis_a", "apical Lewis slope"),
+    ("lewis_b", "basal Lewis slope"),
 ];
 
 /// The observables of a run; a Lewis slope is NaN on a tissue of hexagons only (no law).

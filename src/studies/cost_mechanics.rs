@@ -171,7 +171,7 @@ pub fn scenes(preset: Preset) -> Vec<Scene> {
 
 /// The observables: name, label.
 pub const OBSERVABLES: [(&str, &str); 4] =
-    [("G", "G/w₀"), ("G_p", "perimeter part G_p/w₀"), ("G_v", "volume part G_v/w₀"), ("dw", "mean δw/w₀")];
+    [("G", "G/w_0"), ("G_p", "G_p/w_0"), ("G_v", "G_v/w_0"), ("dw", "mean δw/w_0")];
 
 /// The position of a component among a shear result's terms, or an error naming it.
 pub fn term(sh: &ShearResult, c: Component) -> Result<usize> {

@@ -301,6 +301,23 @@ pub fn barrier_stats(b: &crate::protocols::mechanics::BarrierResult, term: Optio
     (m.mean, m.sd)
 }
 
+/// The rescaled barrier points `(l/l0, δw/w0)` at height `h0` of the junctions whose T1 was
+/// carried out with a positive barrier, and the mean and standard error of their quadratic
+/// prefactor `δw/w0 ÷ (l/l0)²` (claim 7; the `Ā (l/l0)²` guide of Fig. 3 c).
+pub fn barrier_prefactor(b: &crate::protocols::mechanics::BarrierResult, h0: f64) -> (Vec<(f64, f64)>, f64, f64) {
+    let (l0, w0) = (crate::units::l0(h0), crate::units::w0(h0));
+    let pts: Vec<(f64, f64)> = b
+        .junctions
+        .iter()
+        .filter(|j| j.refused.is_none() && j.dw4 > 0.0 && j.length > 0.0)
+        .map(|j| (j.length / l0, j.dw4 / w0))
+        .collect();
+    let a: Vec<f64> = pts.iter().map(|&(l, d)| d / (l * l)).collect();
+    let m = crate::observables::MeanSd::of(a.iter().copied());
+    let se = m.sd / (a.len() as f64).sqrt();
+    (pts, m.mean, se)
+}
+
 /// The relations of the lateral-tension model after a completed T1 (Fig. S7, docs/model.md §8 claim 8)
 /// in one T1-barrier run, lengths over l0 and energies over w0.
 ///

@@ -106,7 +106,15 @@ fn state_cases(dir: &Path) -> Vec<Case> {
                 let c = v["cells"][0].clone();
                 v["cells"].as_array_mut().unwrap().push(c);
             }),
-            vec!["traversed in the same direction by another cell"],
+            vec!["cells 0 and ", "both traverse edge"],
+        ),
+        (
+            "two entries of a ring swapped",
+            edit(&|v| {
+                let ring = v["cells"][0].as_array_mut().unwrap();
+                ring.swap(1, 2);
+            }),
+            vec!["cells 0 and ", "both traverse edge", "one of the two rings is out of order"],
         ),
         ("basal point far away", edit(&|v| v["columns"][4] = json!([1e6, 0.5, 1e6, 0.5])), vec!["column 4: basal x_b"]),
         ("tilted column", edit(&|v| v["columns"][6][1] = json!(-40.0)), vec!["column 6: the apical point", "along y"]),

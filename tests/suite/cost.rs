@@ -37,6 +37,7 @@ fn smoke_study_trends_are_monotone_and_the_stability_limit_matches_the_hessian()
     let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
     let inputs = RunSet { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
     let pts = points(&inputs).unwrap();
+    super::figures::assert_prints(def.id, &(def.render)(&inputs).unwrap().svg);
     let names: Vec<&str> = knobs(Preset::Smoke).iter().map(|k| k.name).collect();
     assert_eq!(names, ["Euler Δt (t = 20)", "relaxation time", "FIRE tolerance"]);
     // q_a, q_b and the energy per cell (ρ cannot change at fixed topology: its error is 0), and
@@ -109,6 +110,7 @@ fn smoke_mechanics_study_errors_fall_with_relaxation_time_and_fire_tolerance() {
     let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
     let inputs = RunSet { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
     let (pts, reference) = cm::points(&inputs).unwrap();
+    super::figures::assert_prints(def.id, &(def.render)(&inputs).unwrap().svg);
     let g = reference.values[0][0][0];
     assert!(g > 100.0, "G/w0 at 3.95 is of order 300 (Fig. 3b): {g}");
     assert!(reference.diagnostics.0 <= 1e-10, "the reference is converged: {}", reference.diagnostics.0);

@@ -35,32 +35,50 @@ fn rounded_csv(csv: &str) -> String {
 }
 
 /// Every figure at smoke: SVG and CSV written with provenance, golden values of its data (one
-/// insta snapshot per figure in `golden/`), and a second build served wholly from the cache.
+/// insta snapshot per figure in `golden/`), a second build served wholly from the cache; and each
+/// prints ([`assert_prints`]).
 #[test]
-fn every_figure_at_smoke_matches_its_golden_values() {
+fn every_figure_at_smoke_matches_its_golden_values_and_prints() {
     let defs: Vec<&FigureDef> = FIGURES.iter().collect();
-    smoke_goldens(&defs, "smoke");
+    let out = smoke_goldens(&defs, "smoke");
+    for def in defs {
+        assert_prints(def.id, &std::fs::read_to_string(out.join(format!("{}.svg", def.id))).unwrap());
+    }
 }
 
 /// The extension figures at smoke (the adaptive bisection's rounds included), as
-/// [`every_figure_at_smoke_matches_its_golden_values`]; and each prints at its physical size
-/// with no text below 7 pt.
+/// [`every_figure_at_smoke_matches_its_golden_values_and_prints`].
 #[test]
 fn every_extension_figure_at_smoke_matches_its_golden_values_and_prints() {
     let defs: Vec<&FigureDef> = EXTRA.iter().filter(|d| d.id.starts_with("ext_")).collect();
     assert_eq!(defs.len(), 4);
     let out = smoke_goldens(&defs, "smoke-extensions");
     for def in defs {
-        let svg = std::fs::read_to_string(out.join(format!("{}.svg", def.id))).unwrap();
-        let sizes = monolayer::figures::print::font_sizes_pt(&svg)
-            .unwrap_or_else(|| panic!("{}: the SVG states no physical size", def.id));
-        assert!(!sizes.is_empty(), "{}: no text", def.id);
-        let smallest = sizes.iter().cloned().fold(f64::INFINITY, f64::min);
-        assert!(smallest >= 7.0 - 1e-9, "{}: text at {smallest:.2} pt", def.id);
+        assert_prints(def.id, &std::fs::read_to_string(out.join(format!("{}.svg", def.id))).unwrap());
     }
 }
 
-/// The golden values of `defs` at smoke (see [`every_figure_at_smoke_matches_its_golden_values`]),
+/// A figure prints: the SVG states its physical size, one or two journal columns wide, its text
+/// is at least 7 pt at that size, and every sub- or superscript of its notation was set as one
+/// (no `_` or `^` left in a text).
+pub(crate) fn assert_prints(id: &str, svg: &str) {
+    let head = &svg[..svg.find('>').unwrap_or(0)];
+    let width: f64 = head
+        .split("width=\"")
+        .nth(1)
+        .and_then(|w| w.split("in\"").next())
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("{id}: the SVG states no physical width in inches: {head}"));
+    assert!((3.3..=7.0 + 1e-9).contains(&width), "{id}: {width} in wide, not a journal's one or two columns");
+    let sizes = monolayer::figures::print::font_sizes_pt(svg).unwrap_or_else(|| panic!("{id}: no physical size"));
+    assert!(!sizes.is_empty(), "{id}: no text");
+    let smallest = sizes.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(smallest >= 7.0 - 1e-9, "{id}: text at {smallest:.2} pt");
+    let raw = monolayer::figures::print::raw_scripts(svg);
+    assert!(raw.is_empty(), "{id}: texts outside the notation: {raw:?}");
+}
+
+/// The golden values of `defs` at smoke (see [`every_figure_at_smoke_matches_its_golden_values_and_prints`]),
 /// built in a folder of their own under `what`; the folder of the figures.
 fn smoke_goldens(defs: &[&FigureDef], what: &str) -> std::path::PathBuf {
     let dir = shared_dir(what);
