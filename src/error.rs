@@ -150,6 +150,25 @@ pub enum StateError {
         /// The allowed range, in words.
         allowed: &'static str,
     },
+    /// An optional term's parameter outside its allowed range (`field` is its path,
+    /// `model.terms.TERM.PARAMETER`).
+    #[error("{field} = {} is out of range: {allowed}", shown(*value))]
+    TermOutOfRange {
+        /// The parameter's path as the user writes it.
+        field: String,
+        /// Value given.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// An optional term or parameter that does not exist, or a required parameter left out.
+    #[error("{field}: {problem}")]
+    TermField {
+        /// The path as the user writes it (`model.terms.TERM[.PARAMETER]`).
+        field: String,
+        /// What is wrong and what is allowed.
+        problem: String,
+    },
     /// A per-junction array whose length does not match the junction count.
     #[error("{field} has {len} entries, the tissue has {expected} junctions")]
     JunctionDataLength {

@@ -35,8 +35,8 @@ use std::ops::Range;
 pub enum Job {
     /// A disorder tissue shared by the scenes that start from it.
     Tissue(TissueSource),
-    /// A scene run.
-    Run(Scene),
+    /// A scene run (boxed: a scene is several times a tissue source's size).
+    Run(Box<Scene>),
 }
 
 /// FIRE has no fixed length: its cost estimate assumes this many evaluations per minimisation
@@ -261,7 +261,7 @@ impl Plan {
                     }
                     TissueSource::Relaxed { scene } => {
                         let l = scene_level(scene);
-                        visit(Job::Run((**scene).clone()), l, regime, cache, all, seen, lines)
+                        visit(Job::Run(scene.clone()), l, regime, cache, all, seen, lines)
                     }
                     TissueSource::Honeycomb { .. } | TissueSource::State { .. } => {}
                 }
@@ -269,7 +269,7 @@ impl Plan {
             lines.push(PlanLine { level, job, regime });
         }
         for (s, regime) in scenes {
-            visit(Job::Run(s.clone()), scene_level(s), *regime, cache, all, &mut seen, &mut lines);
+            visit(Job::Run(Box::new(s.clone())), scene_level(s), *regime, cache, all, &mut seen, &mut lines);
         }
         lines.sort_by_key(|l| l.level);
         Self { lines }
@@ -363,7 +363,7 @@ impl Plan {
                 "run" => {
                     let s: Scene = serde_json::from_str(json).with_context(ctx)?;
                     s.validate().with_context(ctx)?;
-                    Job::Run(s)
+                    Job::Run(Box::new(s))
                 }
                 other => bail!("{}: kind {other:?}, allowed: tissue, run", ctx()),
             };
@@ -417,7 +417,7 @@ pub fn known_scenes(defs: &[&FigureDef], claims: bool, preset: Preset, cache: &R
 /// Work (cell-evaluations) of a run next to a transition and of the preparations its tissue
 /// comes from (each midpoint has its own; shared disorder tissues are counted with `scenes`).
 fn near_transition_work(scene: &Scene) -> f64 {
-    let own = Job::Run(scene.clone()).work_in(Regime::NearTransition);
+    let own = Job::Run(Box::new(scene.clone())).work_in(Regime::NearTransition);
     match &scene.tissue {
         TissueSource::Relaxed { scene } => own + near_transition_work(scene),
         _ => own,
@@ -449,7 +449,7 @@ pub fn calibrate(cache: &RunCache) -> Option<f64> {
         .timed_runs()
         .into_iter()
         .filter_map(|(scene, w)| {
-            let work = Job::Run(scene).work();
+            let work = Job::Run(Box::new(scene)).work();
             (w >= 1.0 && work > 0.0).then(|| w / work)
         })
         .collect();

@@ -84,7 +84,11 @@ class Model:
         small_angle: bool = False,
         qa0_cells: Optional[npt.ArrayLike] = None,
         line_tension: bool = False,
+        terms: Optional[Dict[str, Dict[str, float]]] = None,
     ) -> None: ...
+    @property
+    def terms(self) -> Dict[str, Dict[str, float]]:
+        """The optional terms enabled, each with every parameter (defaults filled in)."""
     @property
     def qa0_cells(self) -> Optional[npt.NDArray[np.float64]]:
         """Each cell's own target shape index, if the model has them."""

@@ -310,9 +310,11 @@ impl PyModel {
     /// shape index `qa0`, perimeter modulus `kp` and volume modulus `kv`; `small_angle` adds the
     /// auxiliary small-angle repulsion with its default parameters; `qa0_cells` (one value per
     /// cell) gives every cell its own target (a mixed tissue; 3D only); `line_tension` adds
-    /// the tissue's junction tensions `Σ γ (l_a + l_b)`.
+    /// the tissue's junction tensions `Σ γ (l_a + l_b)`; `terms` enables optional terms by name
+    /// with their parameters (`{"basal_perimeter": {"kpb": 10.0, "qb0": 3.8}}`, as a scene's
+    /// `[model.terms]`; left-out parameters take their defaults).
     #[new]
-    #[pyo3(signature = (qa0, kp = 10.0, kv = 100.0, ape_2d = false, small_angle = false, qa0_cells = None, line_tension = false))]
+    #[pyo3(signature = (qa0, kp = 10.0, kv = 100.0, ape_2d = false, small_angle = false, qa0_cells = None, line_tension = false, terms = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         qa0: f64,
@@ -322,7 +324,9 @@ impl PyModel {
         small_angle: bool,
         qa0_cells: Option<PyReadonlyArray1<'_, f64>>,
         line_tension: bool,
+        terms: Option<std::collections::BTreeMap<String, std::collections::BTreeMap<String, f64>>>,
     ) -> PyResult<Self> {
+        let terms = monolayer::terms::catalog::with_defaults(terms.unwrap_or_default());
         let spec = ModelSpec {
             kp,
             kv,
@@ -331,6 +335,7 @@ impl PyModel {
             ape_2d,
             qa0_cells: qa0_cells.map(|a| a.as_array().to_vec()),
             line_tension,
+            terms,
         };
         // Every range a scene checks, before any work: a model at h0 = 1 builds iff the
         // parameters are valid (the height is checked with the tissue).
@@ -378,6 +383,12 @@ impl PyModel {
     #[getter]
     fn line_tension(&self) -> bool {
         self.spec.line_tension
+    }
+
+    /// The optional terms enabled, each with every parameter (defaults filled in).
+    #[getter]
+    fn terms(&self) -> std::collections::BTreeMap<String, std::collections::BTreeMap<String, f64>> {
+        self.spec.terms.clone()
     }
 
     /// The energy of every cell per component (3D model): a dict of `(n_cells,)` arrays that sum

@@ -130,3 +130,27 @@ def test_a_mixed_tissue_with_line_tensions(jittered: ml.Tissue) -> None:
         ml.Model(qa0=3.9, qa0_cells=np.full(n, -1.0))
     with pytest.raises(ValueError, match="junction_tensions"):
         tissue.junction_tensions = np.zeros(3)
+
+
+def test_an_optional_term_by_name(tmp_path: Path, cli, jittered: ml.Tissue) -> None:  # type: ignore[no-untyped-def]
+    """The basal perimeter term enabled by name: its energy is Σ k_pb (p_b − q_b0/√h0)² of the
+    tissue's geometry, equal to the CLI's ``energy --term`` bit for bit, its forces minus the
+    gradient, its per-cell energies summing to it; defaults are filled in and bad values name
+    the field."""
+    model = ml.Model(qa0=3.9, terms={"basal_perimeter": {"qb0": 3.6}})
+    assert model.terms == {"basal_perimeter": {"kpb": 10.0, "qb0": 3.6}}
+    parts = dict(model.energies(jittered))
+    p_b = jittered.cell_geometry()["basal_perimeter"]
+    expected = float(np.sum(10.0 * (p_b - 3.6 / math.sqrt(jittered.h0)) ** 2))
+    assert parts["basal_perimeter"] == pytest.approx(expected, rel=1e-12)
+    per_cell = model.cell_energies(jittered)
+    assert float(per_cell["basal_perimeter"].sum()) == pytest.approx(expected, rel=1e-12)
+    check_forces(model, jittered, np.random.default_rng(11))
+    path = tmp_path / "t.json"
+    jittered.save(path)
+    out = json.loads(cli("energy", path, "--qa0", 3.9, "--term", "basal_perimeter:qb0=3.6", "--json"))
+    assert out["basal_perimeter"] == parts["basal_perimeter"] and out["total"] == model.energy(jittered)
+    with pytest.raises(ValueError, match="model.terms.basal_perimeter.qb0"):
+        ml.Model(qa0=3.9, terms={"basal_perimeter": {"kpb": 1.0}})
+    with pytest.raises(ValueError, match="model.terms.basal_tension"):
+        ml.Model(qa0=3.9, terms={"basal_tension": {}})

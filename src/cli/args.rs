@@ -387,7 +387,7 @@ pub struct BuildArgs {
     pub cache_only: bool,
 }
 
-#[derive(Args, Clone, Copy)]
+#[derive(Args, Clone)]
 pub struct ParamArgs {
     /// Apical perimeter modulus k_p.
     #[arg(long, allow_negative_numbers = true, default_value_t = monolayer::terms::PAPER_KP)]
@@ -401,10 +401,36 @@ pub struct ParamArgs {
     /// Add the small-angle repulsion (k_α = 1, α0 = 0.05); acts in the dynamics, never reported.
     #[arg(long)]
     pub small_angle: bool,
+    /// Add an optional term, `NAME` or `NAME:PARAM=VALUE,...` (`basal_perimeter:kpb=10,qb0=3.8`;
+    /// `monolayer scene --reference` lists the terms); left-out parameters take their defaults.
+    #[arg(long = "term", value_name = "TERM", value_parser = parse_term)]
+    pub terms: Vec<(String, std::collections::BTreeMap<String, f64>)>,
+}
+
+/// One `--term NAME[:PARAM=VALUE,...]`; the names and ranges are checked with the model.
+fn parse_term(s: &str) -> Result<(String, std::collections::BTreeMap<String, f64>), String> {
+    let (name, rest) = s.split_once(':').unwrap_or((s, ""));
+    if name.is_empty() {
+        return Err("a term needs a name, as in basal_perimeter:kpb=10,qb0=3.8".into());
+    }
+    let mut params = std::collections::BTreeMap::new();
+    for pair in rest.split(',').filter(|p| !p.is_empty()) {
+        let (k, v) = pair.split_once('=').ok_or_else(|| format!("{pair:?}: a parameter is PARAM=VALUE"))?;
+        let v: f64 = v.trim().parse().map_err(|_| format!("{k} = {v:?}: not a number"))?;
+        if params.insert(k.trim().to_string(), v).is_some() {
+            return Err(format!("{k} is given twice"));
+        }
+    }
+    Ok((name.to_string(), params))
 }
 
 impl ParamArgs {
     pub fn model(&self, h0: f64) -> Result<(MonolayerParams, Model)> {
+        for (i, (name, _)) in self.terms.iter().enumerate() {
+            if self.terms[..i].iter().any(|(n, _)| n == name) {
+                anyhow::bail!("--term {name} is given twice (give each term once, with all its parameters)");
+            }
+        }
         let spec = monolayer::scene::ModelSpec {
             kp: self.kp,
             kv: self.kv,
@@ -413,12 +439,22 @@ impl ParamArgs {
             ape_2d: false,
             qa0_cells: None,
             line_tension: false,
+            terms: self.term_table(),
         };
         Ok((spec.params(), spec.build(h0)?))
     }
 
+    /// The `--term` options as a `[model.terms]` table, defaults filled in.
+    fn term_table(&self) -> monolayer::terms::catalog::TermTable {
+        monolayer::terms::catalog::with_defaults(self.terms.iter().cloned().collect())
+    }
+
     pub fn json(&self) -> serde_json::Value {
-        json!({"kp": self.kp, "kv": self.kv, "qa0": self.qa0, "small_angle": self.small_angle})
+        let mut m = json!({"kp": self.kp, "kv": self.kv, "qa0": self.qa0, "small_angle": self.small_angle});
+        if !self.terms.is_empty() {
+            m["terms"] = json!(self.term_table());
+        }
+        m
     }
 }
 

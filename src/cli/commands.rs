@@ -552,18 +552,19 @@ pub fn export(a: ExportArgs) -> Result<()> {
     let (tissue, params, source) = if let Some(path) = state {
         let (tissue, prov) = monolayer::state::load_state_with_provenance(&path)?;
         // Without --qa0, the model `relax` recorded in the state's provenance, if it did.
-        let (params, model_from) = match (qa0, prov.as_ref().and_then(recorded_model)) {
+        let (spec, model_from) = match (qa0, prov.as_ref().and_then(recorded_model)) {
             (Some(qa0), _) => {
                 let d = MonolayerParams::default();
-                (Some(MonolayerParams { kp: kp.unwrap_or(d.kp), kv: kv.unwrap_or(d.kv), qa0 }), "command line")
+                let p = MonolayerParams { kp: kp.unwrap_or(d.kp), kv: kv.unwrap_or(d.kv), qa0 };
+                (Some(monolayer::scene::ModelSpec::from_params(p)), "command line")
             }
             (None, Some(recorded)) => (Some(recorded), "state provenance"),
             (None, None) => (None, "none"),
         };
-        if let Some(p) = &params {
-            p.validate()?;
+        if let Some(spec) = &spec {
+            spec.params().validate()?;
+            spec.optional_terms()?;
         }
-        let spec = params.map(monolayer::scene::ModelSpec::from_params);
         (tissue, spec, json!({"state": path.display().to_string(), "model_from": model_from}))
     } else {
         if qa0.is_some() {
@@ -831,12 +832,12 @@ fn plan_comments(
 /// defaults included, so that no output hides the q_a0 it assumed).
 fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, params: &ParamArgs, as_json: bool) -> Result<()> {
     let shape = ShapeSummary::of(t);
-    use monolayer::terms::Component;
-    let terms = [Component::Lateral, Component::Perimeter, Component::Volume];
+    // Every reported component of the model's terms, in the model's order.
+    let terms = model.reported_energies(eval);
     if as_json {
         let mut out = serde_json::Map::new();
-        for c in terms {
-            out.insert(c.name().into(), json!(model.term_energy(eval, c)));
+        for (name, e) in &terms {
+            out.insert(name.clone(), json!(e));
         }
         out.insert("total".into(), json!(eval.reported));
         out.insert("mean_qa".into(), json!(shape.qa.mean));
@@ -847,8 +848,8 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, params: &ParamArgs
         out.insert("model".into(), params.json());
         println!("{}", serde_json::to_string(&out)?);
     } else {
-        for c in terms {
-            println!("{:<10} {:.12}", c.name(), model.term_energy(eval, c));
+        for (name, e) in &terms {
+            println!("{name:<10} {e:.12}");
         }
         println!("{:<10} {:.12}", "total", eval.reported);
         println!("{:<10} {:.6}", "mean_qa", shape.qa.mean);
@@ -881,10 +882,15 @@ fn writable_cache(cache: &monolayer::cache::RunCache) -> Result<()> {
     Ok(())
 }
 
-/// The 3D model a state's provenance records (`relax` writes `parameters.model` with k_p, k_V and
-/// q_a0), if it records one.
-fn recorded_model(provenance: &serde_json::Value) -> Option<MonolayerParams> {
+/// The 3D model a state's provenance records (`relax` writes `parameters.model` with k_p, k_V,
+/// q_a0 and its optional terms), if it records one.
+fn recorded_model(provenance: &serde_json::Value) -> Option<monolayer::scene::ModelSpec> {
     let m = provenance.get("parameters")?.get("model")?;
     let get = |k: &str| m.get(k).and_then(serde_json::Value::as_f64);
-    Some(MonolayerParams { kp: get("kp")?, kv: get("kv")?, qa0: get("qa0")? })
+    let mut spec =
+        monolayer::scene::ModelSpec::from_params(MonolayerParams { kp: get("kp")?, kv: get("kv")?, qa0: get("qa0")? });
+    if let Some(terms) = m.get("terms") {
+        spec.terms = monolayer::terms::catalog::with_defaults(serde_json::from_value(terms.clone()).ok()?);
+    }
+    Some(spec)
 }

@@ -180,18 +180,22 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         let (xd, yd) = ("log_{10} 2/λ_{max} (Lanczos)".into(), "log_{10} largest stable Δt".into());
         panels.push((title, xd, yd, (lo, hi), (lo, hi), curves));
     }
+    let note = "errors against the study's reference, over its seeds; the √2 ladder of Δt for the stability limit";
+    let svg = draw(&panels, 3.8, (2, 4), note)?;
+    Ok(Rendered::tables(svg, [("", csv), ("stability", stability)]))
+}
+
+/// A cost figure: its panels (lettered in order) on a `grid` across the two-column width,
+/// `panels_in` high, one legend and the `note` below.
+pub(super) fn draw(panels: &[CostPanel], panels_in: f64, grid: (usize, usize), note: &str) -> Result<String> {
     let legend = entries(panels.iter().flat_map(|p| &p.5), &[]);
-    let notes = vec![
-        "errors against the study's reference, over its seeds; the √2 ladder of Δt for the stability limit".into(),
-    ];
-    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 3.8, grid: (2, 4), legend, notes };
-    let letters = ["a", "b", "c", "d", "e", "f", "g", "h"];
-    let svg = sheet.render(|areas| {
-        for ((area, (title, xd, yd, xr, yr, series)), letter) in areas.iter().zip(&panels).zip(letters) {
+    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in, grid, legend, notes: vec![note.into()] };
+    let letters = ["a", "b", "c", "d", "e", "f", "g", "h", "i"];
+    sheet.render(|areas| {
+        for ((area, (title, xd, yd, xr, yr, series)), letter) in areas.iter().zip(panels).zip(letters) {
             let panel = Panel::new(letter, xd, yd, *xr, *yr).title(title);
             draw_panel(area, &panel, series, &[]).map_err(plot_error)?;
         }
         Ok(())
-    })?;
-    Ok(Rendered::tables(svg, [("", csv), ("stability", stability)]))
+    })
 }

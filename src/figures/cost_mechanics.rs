@@ -3,8 +3,8 @@
 //! docs/cost-study.md), with the presets.
 
 use super::cost::{front_curve, log_span, preset_curve, CostPanel};
-use super::print::{draw_panel, entries, Mark, Panel, Series, Sheet, TWO_COLUMNS};
-use super::{plot_error, FigureDef, Rendered};
+use super::print::{Mark, Series};
+use super::{FigureDef, Rendered};
 use crate::scene::Integrator;
 use crate::studies::cost_mechanics::*;
 use crate::studies::mech::{shear_of, MechanicsSweep};
@@ -174,19 +174,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             panels.push((title, "elongation ξ".into(), y, (0.965, 1.035), (lo - pad, hi + pad), curves));
         }
     }
-    let legend = entries(panels.iter().flat_map(|p| &p.5), &[]);
-    let notes = vec![
-        "a–d: errors against the study's reference, over its seeds; e, f: the per-term energy change of the shear"
-            .into(),
-    ];
-    let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 4.4, grid: (2, 3), legend, notes };
-    let letters = ["a", "b", "c", "d", "e", "f"];
-    let svg = sheet.render(|areas| {
-        for ((area, (title, xd, yd, xr, yr, series)), letter) in areas.iter().zip(&panels).zip(letters) {
-            let panel = Panel::new(letter, xd, yd, *xr, *yr).title(title);
-            draw_panel(area, &panel, series, &[]).map_err(plot_error)?;
-        }
-        Ok(())
-    })?;
+    let note =
+        "a–d: errors against the study's reference, over its seeds; e, f: the per-term energy change of the shear";
+    let svg = super::cost::draw(&panels, 4.4, (2, 3), note)?;
     Ok(Rendered::tables(svg, [("", csv), ("reference", references), ("terms", terms)]))
 }

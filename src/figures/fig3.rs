@@ -24,7 +24,7 @@ use std::fmt::Write;
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig3",
-    about: "Fig. 3: pure-shear Δw at 3.95 (a), G vs q_a0 (b), T1 barriers vs l at 3.95 (c), mean barrier vs q_a0 (d); 3D and 2D",
+    about: "Fig. 3: pure-shear Δw at 3.95 (a), G vs q_a0 (b), T1 barriers vs l at 3.95 (c), mean barrier vs q_a0 (d); b, d beside the 2D APE model",
     scenes,
     render,
     timed: false,
@@ -182,7 +182,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         let pts = || series.iter().flat_map(|c| c.points.iter().copied());
         let log_y = log && spans_decades(pts().map(|p| p.1));
         let xr = x.unwrap_or_else(|| range(pts().map(|p| p.0), 0.08));
-        let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1).chain([0.0]), 0.1) };
+        let ys: Vec<f64> = series.iter().flat_map(Series::y_extent).collect();
+        let yr = if log_y { log_range(ys.into_iter()) } else { range(ys.into_iter().chain([0.0]), 0.1) };
         (xr, yr, log_y)
     };
     let q = "target shape index q_a^0";

@@ -187,7 +187,8 @@ fn draw(panels_in: f64, (rows, cols): (usize, usize), panels: Vec<Plot>, mut not
         let pts = || p.series.iter().flat_map(|c| c.points.iter().copied());
         let xr = range(pts().map(|p| p.0), false);
         let log_y = p.log_y && spans_decades(pts().map(|p| p.1));
-        let yr = if log_y { log_range(pts().map(|p| p.1)) } else { range(pts().map(|p| p.1), true) };
+        let ys: Vec<f64> = p.series.iter().flat_map(Series::y_extent).collect();
+        let yr = if log_y { log_range(ys.into_iter()) } else { range(ys.into_iter(), true) };
         let xr = if p.refs { (xr.0.min(3.7), xr.1.max(3.85)) } else { xr };
         let dropped = if log_y { pts().filter(|q| q.1 <= 0.0).count() } else { 0 };
         if dropped > 0 {
@@ -388,8 +389,7 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
         let y = format!("mean δw_{}/w_0", symbol(term));
         panels.push(Plot::new(l, format!("{term} term"), ("target shape index q_a^0", y), curves, true).log());
     }
-    let notes =
-        vec!["g–i: bands: standard deviation over the junctions (on the log axis, clipped at its floor)".into()];
+    let notes = vec!["g–i: bands: standard deviation over the junctions".into()];
     let svg = draw(6.3, (3, 3), panels, notes)?;
     Ok(Rendered::tables(svg, [("barrier", csv_b), ("mean", csv_m)]))
 }

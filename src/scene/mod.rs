@@ -33,9 +33,11 @@ use crate::error::StateError;
 use crate::observables::{self_overlapping_cells, ShapeSummary};
 use crate::protocols::{generate_disorder, rescale_height, DisorderSpec};
 use crate::state::{honeycomb, HoneycombSpec, StateFile, Tissue};
+use crate::terms::catalog::{self, TermTable};
 use crate::terms::{ApeParams, Model, MonolayerParams, SmallAngleRepulsion};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Where a scene's tissue comes from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -220,12 +222,31 @@ pub struct ModelSpec {
     /// = no energy) to the energy in every stage.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub line_tension: bool,
+    /// Optional terms by name, each a table of its parameters (`[model.terms.basal_perimeter]`;
+    /// the section *Optional terms* lists them); left-out parameters take their defaults. 3D
+    /// model only.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty", deserialize_with = "terms_with_defaults")]
+    pub terms: TermTable,
+}
+
+/// Reads `[model.terms]` with every left-out parameter at its default (the canonical form).
+fn terms_with_defaults<'de, D: serde::Deserializer<'de>>(d: D) -> Result<TermTable, D::Error> {
+    Ok(catalog::with_defaults(TermTable::deserialize(d)?))
 }
 
 impl ModelSpec {
     /// The 3D model of these parameters, no other term.
     pub fn from_params(p: MonolayerParams) -> Self {
-        Self { kp: p.kp, kv: p.kv, qa0: p.qa0, small_angle: None, ape_2d: false, qa0_cells: None, line_tension: false }
+        Self {
+            kp: p.kp,
+            kv: p.kv,
+            qa0: p.qa0,
+            small_angle: None,
+            ape_2d: false,
+            qa0_cells: None,
+            line_tension: false,
+            terms: TermTable::new(),
+        }
     }
 
     /// The 3D model's parameters (k_p, k_V, q_a0).
@@ -263,7 +284,22 @@ impl ModelSpec {
         if let Some(a) = self.small_angle {
             m = m.with(SmallAngleRepulsion::new(a.k_alpha, a.alpha0, a.min_edge));
         }
+        for (term, values) in self.optional_terms()? {
+            m.push(term.build(&values, h0));
+        }
         Ok(m)
+    }
+
+    /// The enabled optional terms with their checked values (none with `ape_2d`).
+    pub fn optional_terms(&self) -> Result<Vec<(&'static dyn catalog::DescribedTerm, catalog::Values)>, StateError> {
+        let terms = catalog::resolve(&self.terms)?;
+        if let (true, Some((term, _))) = (self.ape_2d, terms.first()) {
+            return Err(StateError::TermField {
+                field: format!("model.terms.{}", term.name()),
+                problem: "absent with ape_2d (optional terms are for the 3D model)".into(),
+            });
+        }
+        Ok(terms)
     }
 
     fn validate_cells(&self) -> Result<(), StateError> {
@@ -342,6 +378,9 @@ impl ModelSpec {
                 }
             }
             out.push((Component::LineTension.name(), w));
+        }
+        for (term, values) in self.optional_terms()? {
+            out.push((term.name(), term.cell_energies(&values, h0, &cells)));
         }
         Ok(Some(out))
     }
@@ -608,8 +647,9 @@ impl Scene {
             Some(Protocol::T1Barrier { junctions, .. }) => format!(", T1 barriers of {junctions} junctions"),
             Some(Protocol::LinearResponse { .. }) => ", linear response".to_string(),
         };
+        let terms: String = m.terms.keys().map(|t| format!(", {t}")).collect();
         format!(
-            "{tissue}, h0 {}, kp {}, kv {}, qa0 {}{}{}{protocol}",
+            "{tissue}, h0 {}, kp {}, kv {}, qa0 {}{}{}{terms}{protocol}",
             self.rescale_h0.map_or("as generated".into(), |h| h.to_string()),
             m.kp,
             m.kv,

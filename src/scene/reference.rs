@@ -55,6 +55,7 @@ pub fn markdown() -> String {
             fields(&mut out, def);
         }
     }
+    out.push_str(&crate::terms::catalog::reference());
     out.push_str(
         "\n## Sweep (`[sweep]`)\n\n\
          Any field above, named by its dotted path (`model.qa0`, `tissue.seed`, \
@@ -126,6 +127,7 @@ fn type_of(p: &Value) -> String {
         Some("boolean") => "boolean".into(),
         Some("string") => "string".into(),
         Some("array") => format!("list of {}", type_of(&p["items"])),
+        Some("object") => "table".into(),
         _ => "value".into(),
     }
 }

@@ -130,6 +130,7 @@ impl Procedure<'_> {
             crate::state::check_h0("rescale_h0", h0)?;
         }
         self.model.validate_cells()?;
+        self.model.optional_terms()?;
         // The parameters' own names, as the scene spells them.
         self.model.params().validate().map_err(|e| match e {
             StateError::OutOfRange { field, value, allowed } => StateError::OutOfRange {

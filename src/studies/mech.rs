@@ -97,6 +97,7 @@ impl MechanicsSweep {
                 ape_2d: self.ape_2d,
                 qa0_cells: None,
                 line_tension: false,
+                terms: Default::default(),
             },
             stages: vec![
                 Stage {

@@ -110,6 +110,7 @@ impl ShapeSweep {
                 ape_2d: self.ape_2d,
                 qa0_cells: None,
                 line_tension: false,
+                terms: Default::default(),
             },
             stages: vec![Stage {
                 integrator: Integrator::Euler { dt: 1e-3, time: relaxation_time(preset) },

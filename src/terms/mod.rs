@@ -9,21 +9,22 @@
 //! `tests/suite/gradients.rs`.
 
 mod apical_area;
-mod apical_perimeter;
 mod apicobasal;
 #[cfg(target_arch = "x86_64")]
 mod apicobasal_x86;
+pub mod catalog;
 mod lateral;
 mod line_tension;
+mod perimeter;
 mod small_angle;
 mod volume;
 mod workspace;
 
 pub use apical_area::ApicalAreaElasticity;
-pub use apical_perimeter::{ApicalPerimeterElasticity, CellPerimeterElasticity};
 pub use apicobasal::ApicobasalKernel;
 pub use lateral::LateralTension;
 pub use line_tension::LineTension;
+pub use perimeter::{ApicalPerimeterElasticity, BasalPerimeter, BasalPerimeterElasticity, CellPerimeterElasticity};
 pub use small_angle::SmallAngleRepulsion;
 pub use volume::VolumeElasticity;
 pub use workspace::{jslot, CellRows, Element, JunctionBlock, Lane, Workspace};
@@ -48,10 +49,13 @@ pub enum Component {
     Area,
     /// Junction line tension of the disorder protocol.
     LineTension,
+    /// Basal perimeter elasticity `Σ k_pb (p_b − p_b0)²` (an optional term).
+    BasalPerimeter,
 }
 
 impl Component {
-    /// The key in outputs: `lateral`, `perimeter`, `volume`, `small_angle`, `area`, `line_tension`.
+    /// The key in outputs: `lateral`, `perimeter`, `volume`, `small_angle`, `area`,
+    /// `line_tension`, `basal_perimeter`.
     pub fn name(self) -> &'static str {
         match self {
             Component::Lateral => "lateral",
@@ -60,6 +64,7 @@ impl Component {
             Component::SmallAngle => "small_angle",
             Component::Area => "area",
             Component::LineTension => "line_tension",
+            Component::BasalPerimeter => "basal_perimeter",
         }
     }
 }

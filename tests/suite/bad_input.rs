@@ -210,6 +210,42 @@ fn cli_cases(dir: &Path) -> Vec<Case> {
         case("relax: negative qa0", &format!("relax {s} --qa0 -1 -o {{out}}"), 1, &["qa0 = -1 is out of range"]),
         case("relax: negative kp", &format!("relax {s} --kp -1 -o {{out}}"), 1, &["kp = -1 is out of range"]),
         case("relax: kv NaN", &format!("relax {s} --kv NaN -o {{out}}"), 1, &["kv = NaN is out of range"]),
+        case(
+            "energy: unknown term",
+            &format!("energy {s} --term elastic_basal"),
+            1,
+            &["model.terms.elastic_basal", "basal_perimeter"],
+        ),
+        case(
+            "energy: term parameter without value",
+            &format!("energy {s} --term basal_perimeter:qb0"),
+            2,
+            &["PARAM=VALUE"],
+        ),
+        case(
+            "energy: term parameter as text",
+            &format!("energy {s} --term basal_perimeter:qb0=x"),
+            2,
+            &["not a number"],
+        ),
+        case(
+            "energy: term without its required parameter",
+            &format!("energy {s} --term basal_perimeter:kpb=1"),
+            1,
+            &["model.terms.basal_perimeter.qb0: required"],
+        ),
+        case(
+            "energy: term twice",
+            &format!("energy {s} --term basal_perimeter:qb0=3.8 --term basal_perimeter:qb0=3.9"),
+            1,
+            &["--term basal_perimeter is given twice"],
+        ),
+        case(
+            "relax: term parameter out of range",
+            &format!("relax {s} --term basal_perimeter:qb0=-1 -o {{out}}"),
+            1,
+            &["model.terms.basal_perimeter.qb0 = -1 is out of range", "0 to 100"],
+        ),
         case("relax: every 0", &format!("relax {s} --trajectory {{dir}}/tr --every 0 -o {{out}}"), 1, &["--every 0"]),
         case(
             "relax: FIRE trajectory",
@@ -363,6 +399,31 @@ fn scene_cases(dir: &Path) -> Vec<Case> {
         ("negative qa0", base.replace("qa0 = 3.0", "qa0 = -3.0"), vec!["qa0 = -3 is out of range"]),
         ("kp inf", base.replace("qa0 = 3.0", "qa0 = 3.0\nkp = inf"), vec!["kp = inf is out of range"]),
         ("model unknown field", base.replace("qa0 = 3.0", "qa0 = 3.0\nka = 1.0"), vec!["unknown field `ka`"]),
+        (
+            "unknown optional term",
+            base.replace("qa0 = 3.0", "qa0 = 3.0\nterms = { elastic_basal = {} }"),
+            vec!["model.terms.elastic_basal: the optional terms are basal_perimeter"],
+        ),
+        (
+            "optional term's unknown parameter",
+            base.replace("qa0 = 3.0", "qa0 = 3.0\nterms = { basal_perimeter = { qb0 = 3.8, kb = 1.0 } }"),
+            vec!["model.terms.basal_perimeter.kb: not a parameter", "kpb, qb0"],
+        ),
+        (
+            "optional term without its required parameter",
+            base.replace("qa0 = 3.0", "qa0 = 3.0\nterms = { basal_perimeter = { kpb = 1.0 } }"),
+            vec!["model.terms.basal_perimeter.qb0: required"],
+        ),
+        (
+            "optional term's modulus inf",
+            base.replace("qa0 = 3.0", "qa0 = 3.0\nterms = { basal_perimeter = { kpb = inf, qb0 = 3.8 } }"),
+            vec!["model.terms.basal_perimeter.kpb = inf is out of range", "0 to 1e6"],
+        ),
+        (
+            "optional term with the 2D model",
+            base.replace("qa0 = 3.0", "qa0 = 3.0\nape_2d = true\nterms = { basal_perimeter = { qb0 = 3.8 } }"),
+            vec!["model.terms.basal_perimeter: absent with ape_2d"],
+        ),
         (
             "no stages",
             base.replace("[[stages]]\nintegrator = { kind = \"fire\", ftol = 1e-8 }\n", ""),

@@ -315,7 +315,7 @@ fn plans_calibrate_from_the_recorded_wall_times() {
     let mut rates: Vec<f64> = timed
         .into_iter()
         .filter_map(|(s, w)| {
-            let work = Job::Run(s).work();
+            let work = Job::Run(Box::new(s)).work();
             (w >= 1.0 && work > 0.0).then(|| w / work)
         })
         .collect();
@@ -340,11 +340,11 @@ fn bisection_midpoints_are_costed_next_to_the_transition() {
     let cells = 144.0;
     let typical = (max_steps.min(monolayer::plan::FIRE_EVALUATIONS) + LINEAR_RESPONSE_EVALUATIONS) as f64 * cells;
     let near = (NEAR_TRANSITION_POLISH_BUDGETS * max_steps + LINEAR_RESPONSE_EVALUATIONS) as f64 * cells;
-    assert_eq!(Job::Run(lr.clone()).work(), typical);
-    assert_eq!(Job::Run(lr.clone()).work_in(Regime::NearTransition), near);
+    assert_eq!(Job::Run(Box::new(lr.clone())).work(), typical);
+    assert_eq!(Job::Run(Box::new(lr.clone())).work_in(Regime::NearTransition), near);
     // The preparation's FIRE stage at its budget, its Euler stage as it is.
-    let prep_near = Job::Run((**prep).clone()).work_in(Regime::NearTransition);
-    assert!(prep_near > Job::Run((**prep).clone()).work());
+    let prep_near = Job::Run(prep.clone()).work_in(Regime::NearTransition);
+    assert!(prep_near > Job::Run(prep.clone()).work());
     // From an empty cache: every expected midpoint with its preparation.
     let def = figure("ext_transition_2d").unwrap();
     let expected = study.expected_midpoints();
@@ -353,8 +353,8 @@ fn bisection_midpoints_are_costed_next_to_the_transition() {
         .iter()
         .map(|s| {
             let TissueSource::Relaxed { scene } = &s.tissue else { unreachable!() };
-            Job::Run(s.clone()).work_in(Regime::NearTransition)
-                + Job::Run((**scene).clone()).work_in(Regime::NearTransition)
+            Job::Run(Box::new(s.clone())).work_in(Regime::NearTransition)
+                + Job::Run(scene.clone()).work_in(Regime::NearTransition)
         })
         .sum();
     assert_eq!(monolayer::plan::adaptive_work(&[def], false, Preset::Quick), by_hand);

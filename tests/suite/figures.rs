@@ -203,6 +203,56 @@ fn the_committed_figures_are_the_papers_scale() {
     }
 }
 
+/// Every committed figure's runs are still found in the cache by their keys: the scene keys its
+/// CSV's provenance records are the keys the code gives its scenes now (for an adaptive figure,
+/// whose bisection adds rounds, the code's first scenes are among them). A change to a scene
+/// type that alters its canonical TOML (a new field without a default left out of it) changes
+/// every key and would recompute every run; this test names the figure it hits first.
+#[test]
+fn every_committed_figure_is_found_in_the_cache_by_its_keys() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (mut checked, mut stale) = (0, Vec::new());
+    for (preset, dir) in [(Preset::Converged, "figures"), (Preset::Quick, "figures/quick")] {
+        for def in FIGURES.iter().chain(EXTRA) {
+            let folder = root.join(dir);
+            let csv = std::fs::read_dir(&folder)
+                .unwrap()
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| {
+                    let name = p.file_name().unwrap().to_string_lossy().to_string();
+                    name == format!("{}.csv", def.id)
+                        || name.starts_with(&format!("{}_", def.id)) && name.ends_with(".csv")
+                })
+                .min();
+            let Some(csv) = csv else { continue };
+            let text = std::fs::read_to_string(&csv).unwrap();
+            let header: String =
+                text.lines().take_while(|l| l.starts_with('#')).map(|l| l.trim_start_matches('#')).collect();
+            let prov: serde_json::Value = serde_json::from_str(&header).unwrap();
+            let recorded: std::collections::BTreeSet<String> = prov["parameters"]["scene_keys"]
+                .as_array()
+                .unwrap_or_else(|| panic!("{}: no scene keys", csv.display()))
+                .iter()
+                .map(|k| k.as_str().unwrap().to_string())
+                .collect();
+            let now: std::collections::BTreeSet<String> = (def.scenes)(preset).iter().map(RunCache::key).collect();
+            let found = if def.adaptive.is_some() { now.is_subset(&recorded) } else { now == recorded };
+            if !found {
+                let missing = now.difference(&recorded).count();
+                stale.push(format!(
+                    "{dir}/{}: {missing} of its {} runs have keys the committed build lacks",
+                    def.id,
+                    now.len()
+                ));
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2 * FIGURES.len(), "{checked} committed figures checked");
+    assert!(stale.is_empty(), "committed figures whose runs the code would not find by key:\n{}", stale.join("\n"));
+}
+
 /// Every committed data table (`figures/`, `figures/*/`) is one rectangular table with named,
 /// distinct columns, none of them a generic `x`/`y`, and every column is documented in
 /// docs/data.md in the section that names the file.

@@ -36,6 +36,12 @@ fn apical_perimeter_gradient() {
 }
 
 #[test]
+fn basal_perimeter_gradient() {
+    check(BasalPerimeterElasticity { kpb: 10.0, p0: 2.0 });
+    check(BasalPerimeterElasticity { kpb: 0.01, p0: 4.0 });
+}
+
+#[test]
 fn volume_gradient() {
     check(VolumeElasticity { kv: 100.0, v0: 1.0 });
 }
@@ -111,5 +117,19 @@ fn full_model_gradient() {
         let model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.9 }, t.h0());
         let worst = common::model_gradient_error(model, &t, 1e-6);
         assert!(worst <= TOL, "full model: {name}: {worst:.3e}");
+    }
+}
+
+/// The 3D model with the optional basal perimeter term, as a scene builds it.
+#[test]
+fn full_model_with_an_optional_term_gradient() {
+    for (name, t) in tissues() {
+        let mut spec =
+            monolayer::scene::ModelSpec::from_params(MonolayerParams { qa0: 3.9, ..MonolayerParams::default() });
+        spec.terms.insert("basal_perimeter".into(), [("kpb".into(), 5.0), ("qb0".into(), 3.5)].into());
+        let model = spec.build(t.h0()).unwrap();
+        assert!(model.term_names().contains(&"basal_perimeter"));
+        let worst = common::model_gradient_error(model, &t, 1e-6);
+        assert!(worst <= TOL, "full model with basal perimeter: {name}: {worst:.3e}");
     }
 }

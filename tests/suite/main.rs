@@ -20,6 +20,7 @@ mod gradients;
 mod hard_cases;
 mod linear_response;
 mod mechanics;
+mod optional_terms;
 mod properties;
 mod scenes;
 mod state_files;

@@ -24,6 +24,7 @@ fn relax_scene(qa0: f64) -> Scene {
             ape_2d: false,
             qa0_cells: None,
             line_tension: false,
+            terms: Default::default(),
         },
         stages: vec![Stage {
             integrator: Integrator::Fire { ftol: 1e-9, max_steps: 100_000, allow_unconverged: false },

@@ -70,6 +70,16 @@ impl Series {
         self
     }
 
+    /// Every y the series draws: its points, and the ends of its bars and band (for a panel's
+    /// range, so that no band is cut at the top).
+    pub fn y_extent(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = self.points.iter().map(|p| p.1).collect();
+        for spread in [&self.errors, &self.band].into_iter().flatten() {
+            v.extend(self.points.iter().zip(spread).flat_map(|(p, e)| [p.1 - e, p.1 + e]));
+        }
+        v
+    }
+
     /// With disc markers of these radii.
     pub fn radii(mut self, radii: Vec<f64>) -> Self {
         self.radii = Some(radii);

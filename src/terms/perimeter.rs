@@ -1,8 +1,16 @@
-//! Apical perimeter elasticity: `w_p = Σ_cells k_p (p_a − p_a0)²`.
+//! Perimeter elasticity: apical `w_p = Σ_cells k_p (p_a − p_a0)²` (the model's actomyosin term)
+//! and the optional basal one `Σ_cells k_pb (p_b − p_b0)²`, on one kernel.
 
+use super::catalog::{DescribedTerm, Parameter, Values};
 use super::{CellRows, Component, Element, EnergyTerm, Lane};
+use crate::geometry::CellGeometry;
 use crate::simd_kernel;
 use crate::state::LANES;
+
+/// The rows of a cell block a perimeter is measured on: `x, y` of the apical ring (0, 1) or of
+/// the basal ring (2, 3).
+const APICAL: usize = 0;
+const BASAL: usize = 2;
 
 /// Apical perimeter elasticity (docs/model.md §2), the actomyosin term.
 ///
@@ -39,7 +47,7 @@ impl EnergyTerm for ApicalPerimeterElasticity {
     }
 
     fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
-        perimeter_block(c.pos, c.mask, grad, scratch, self.kp, &[self.p0; LANES])
+        perimeter_block(c.pos, c.mask, grad, scratch, APICAL, self.kp, &[self.p0; LANES])
     }
 }
 
@@ -69,21 +77,109 @@ impl EnergyTerm for CellPerimeterElasticity {
             u32::MAX => 0.0,
             cell => self.p0.get(cell as usize).copied().unwrap_or(f64::NAN),
         });
-        perimeter_block(c.pos, c.mask, grad, scratch, self.kp, &p0)
+        perimeter_block(c.pos, c.mask, grad, scratch, APICAL, self.kp, &p0)
+    }
+}
+
+/// Basal perimeter elasticity `w_pb = Σ_cells k_pb (p_b − p_b0)²`: the basal ring's own
+/// contractility, which the paper's model leaves to the lateral tension (an optional term,
+/// `[model.terms.basal_perimeter]`, off unless a scene enables it). The same kernel as
+/// [`ApicalPerimeterElasticity`] on the basal rows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BasalPerimeterElasticity {
+    /// Modulus `k_pb`.
+    pub kpb: f64,
+    /// Target basal perimeter `p_b0`.
+    pub p0: f64,
+}
+
+impl EnergyTerm for BasalPerimeterElasticity {
+    fn components(&self) -> &'static [Component] {
+        &[Component::BasalPerimeter]
+    }
+
+    fn element(&self) -> Element {
+        Element::Cell
+    }
+
+    fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
+        perimeter_block(c.pos, c.mask, grad, scratch, BASAL, self.kpb, &[self.p0; LANES])
+    }
+}
+
+/// [`BasalPerimeterElasticity`] as a scene enables it: modulus `kpb` and target basal shape
+/// index `qb0`, the target perimeter `p_b0 = q_b0 / sqrt(h0)` (a right prism's basal area is
+/// `1/h0`, as its apical one).
+#[derive(Clone, Copy, Debug)]
+pub struct BasalPerimeter;
+
+impl BasalPerimeter {
+    fn target(values: &Values, h0: f64) -> f64 {
+        values.get("qb0") / h0.sqrt()
+    }
+}
+
+impl DescribedTerm for BasalPerimeter {
+    fn name(&self) -> &'static str {
+        Component::BasalPerimeter.name()
+    }
+
+    fn meaning(&self) -> &'static str {
+        "Basal perimeter elasticity `w_pb = Σ_cells k_pb (p_b − p_b0)²` with `p_b0 = q_b0 / sqrt(h0)`: \
+         a contractile basal ring of its own, beside the lateral tension that the paper's model \
+         gives the basal side."
+    }
+
+    fn component(&self) -> Component {
+        Component::BasalPerimeter
+    }
+
+    fn parameters(&self) -> &'static [Parameter] {
+        &[
+            Parameter {
+                name: "kpb",
+                meaning: "basal perimeter modulus k_pb (the paper's apical k_p by default)",
+                unit: "energy",
+                default: Some(super::PAPER_KP),
+                min: 0.0,
+                max: super::MAX_MODULUS,
+                allowed: "a number from 0 to 1e6",
+            },
+            Parameter {
+                name: "qb0",
+                meaning: "target basal shape index q_b0",
+                unit: "dimensionless",
+                default: None,
+                min: 0.0,
+                max: super::MAX_QA0,
+                allowed: "a number from 0 to 100 (the regular hexagon's is 3.72)",
+            },
+        ]
+    }
+
+    fn build(&self, values: &Values, h0: f64) -> Box<dyn EnergyTerm> {
+        Box::new(BasalPerimeterElasticity { kpb: values.get("kpb"), p0: Self::target(values, h0) })
+    }
+
+    fn cell_energies(&self, values: &Values, h0: f64, cells: &[CellGeometry]) -> Vec<f64> {
+        let (kpb, p0) = (values.get("kpb"), Self::target(values, h0));
+        cells.iter().map(|g| kpb * (g.basal_perimeter - p0).powi(2)).collect()
     }
 }
 
 simd_kernel! {
-    /// Perimeter energy and gradient of one cell block; `unit` receives the edge unit vectors.
-    fn perimeter_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], unit: &mut [[Lane; 4]], kp: f64, p0: &Lane) -> Lane {
+    /// Perimeter energy and gradient of one cell block, of the ring in rows `x = layer`,
+    /// `y = layer + 1`; `unit` receives the edge unit vectors.
+    fn perimeter_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], unit: &mut [[Lane; 4]], layer: usize, kp: f64, p0: &Lane) -> Lane {
+        let (x, y) = (layer, layer + 1);
         let n = pos.len();
         let (grad, unit) = (&mut grad[..n], &mut unit[..n]);
         let mut p: Lane = [0.0; LANES];
         for k in 0..n {
             let kn = if k + 1 == n { 0 } else { k + 1 };
             for l in 0..LANES {
-                let dx = pos[kn][0][l] - pos[k][0][l];
-                let dy = pos[kn][1][l] - pos[k][1][l];
+                let dx = pos[kn][x][l] - pos[k][x][l];
+                let dy = pos[kn][y][l] - pos[k][y][l];
                 let len = (dx * dx + dy * dy).sqrt();
                 let inv = 1.0 / len.max(f64::MIN_POSITIVE);
                 unit[k][0][l] = dx * inv;
@@ -101,8 +197,8 @@ simd_kernel! {
         for k in 0..n {
             let kp = if k == 0 { n - 1 } else { k - 1 };
             for l in 0..LANES {
-                grad[k][0][l] += f[l] * (unit[kp][0][l] - unit[k][0][l]);
-                grad[k][1][l] += f[l] * (unit[kp][1][l] - unit[k][1][l]);
+                grad[k][x][l] += f[l] * (unit[kp][0][l] - unit[k][0][l]);
+                grad[k][y][l] += f[l] * (unit[kp][1][l] - unit[k][1][l]);
             }
         }
         energy
