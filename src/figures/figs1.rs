@@ -32,7 +32,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         .iter()
         .zip([("a", "without"), ("b", "with")])
         .map(|(result, (letter, what))| {
-            let caption = format!("{what} small-angle term: {} self-overlapping", result.self_overlapping);
+            let caption = format!("{what} small-angle term");
             TilingPanel { letter, caption, result, qa0: 3.95 }
         })
         .collect();

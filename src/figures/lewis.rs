@@ -67,7 +67,7 @@ pub fn rows(csv: &mut String, qa0: f64, r: &RunResult) -> Result<(Vec<Series>, [
 /// A panel title: its q_a0, and the two fitted n0 where they are finite numbers a reader can
 /// use (where the law is flat, n0 runs off to ±∞ and the CSV holds it).
 pub fn title(qa0: f64, [a, b]: [f64; 2]) -> String {
-    if a.abs() < 20.0 && b.abs() < 20.0 {
+    if a.abs() < 50.0 && b.abs() < 50.0 {
         format!("q_a^0 = {qa0}; n_0 = {a:.1}, {b:.1}").replace('-', "−")
     } else {
         format!("q_a^0 = {qa0}")

@@ -65,7 +65,13 @@ pub fn render(panels: &[TilingPanel]) -> Result<Rendered> {
         panels_in: 2.0 * tile_in,
         grid: (2, panels.len()),
         legend: side_entries(tissues.iter().flat_map(|t| (0..t.n_cells()).map(|c| t.cell_points(c).count())), overlaps),
-        notes: vec!["cells coloured by their number of sides n; a part of the periodic tissue".into()],
+        notes: std::iter::once("cells coloured by their number of sides n; a part of the periodic tissue".to_string())
+            .chain(overlaps.then(|| {
+                let counts: Vec<String> =
+                    panels.iter().map(|p| format!("{} {}", p.letter, p.result.self_overlapping)).collect();
+                format!("self-overlapping apical polygons in the whole tissue: {}", counts.join(", "))
+            }))
+            .collect(),
     };
     let svg = sheet.render(|areas| {
         let (top, bottom) = areas.split_at(panels.len());

@@ -5,6 +5,7 @@ use crate::dynamics::{
     euler, with_halvings, EulerSettings, NoHook, Observer, Prismatic, StabilityGuard, StepHook, TissueDynamics,
 };
 use crate::protocols::mechanics::{relax_fixed_observed, relax_fixed_to_end, FixedRelaxation};
+use crate::terms::Model;
 
 impl Scene {
     /// Runs the scene from a given initial tissue (see [`crate::cache::RunCache`] for the cached,

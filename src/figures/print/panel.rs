@@ -344,7 +344,7 @@ pub fn draw_panel<DB: DrawingBackend>(
     let y_area = 28 + (0.55 * TICK_PT / 72.0 * DPI * y_chars as f64).ceil() as u32;
     let mut builder = ChartBuilder::on(area);
     builder
-        .margin_top(20)
+        .margin_top(26)
         .margin_right(8)
         .margin_left(4)
         .margin_bottom(2)
@@ -440,20 +440,25 @@ where
         let filled = matches!(s.mark, Mark::Line | Mark::Points);
         let style = if filled { color.filled() } else { color.stroke_width(1) };
         let radius = if filled { 2 } else { 3 };
-        match s.mark {
-            Mark::Line | Mark::LineHollow | Mark::Rule => {
-                chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(1)))?;
+        // A line leaves the frame where it crosses it (on linear axes; on a log axis, points it
+        // cannot show are dropped), so that a fit running past the data's range is still drawn.
+        let runs = if p.log_x || p.log_y { vec![pts.clone()] } else { clipped(&s.points, (x0, x1), (y0, y1)) };
+        for run in runs {
+            match s.mark {
+                Mark::Line | Mark::LineHollow | Mark::Rule => {
+                    chart.draw_series(LineSeries::new(run, color.stroke_width(1)))?;
+                }
+                Mark::Thick => {
+                    chart.draw_series(LineSeries::new(run, color.stroke_width(3)))?;
+                }
+                Mark::DashedHollow => {
+                    chart.draw_series(DashedLineSeries::new(run, 5, 3, color.stroke_width(1)))?;
+                }
+                Mark::DashedRule => {
+                    chart.draw_series(DashedLineSeries::new(run, 4, 3, color.stroke_width(1)))?;
+                }
+                Mark::Points | Mark::Hollow => {}
             }
-            Mark::Thick => {
-                chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(3)))?;
-            }
-            Mark::DashedHollow => {
-                chart.draw_series(DashedLineSeries::new(pts.clone(), 5, 3, color.stroke_width(1)))?;
-            }
-            Mark::DashedRule => {
-                chart.draw_series(DashedLineSeries::new(pts.clone(), 4, 3, color.stroke_width(1)))?;
-            }
-            Mark::Points | Mark::Hollow => {}
         }
         if let Some(radii) = &s.radii {
             let discs = s.points.iter().zip(radii).filter(|(q, _)| inside(q));
@@ -525,5 +530,60 @@ mod tests {
         let labels: Vec<String> = ticks.iter().map(|&v| linear_label(v, 3e-4, scale)).collect();
         assert_eq!(labels, ["−1", "−0.5", "0", "0.5", "1", "1.5", "2"]);
         assert_eq!(scaled_desc("G_v/w_0", scale), "G_v/w_0 (10⁻⁴)");
+    }
+}
+
+/// A polyline clipped to the rectangle `x × y` (Liang–Barsky on each segment): the pieces that
+/// lie inside, each a run of points, broken where the line leaves the rectangle.
+fn clipped(points: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut open = false;
+    for w in points.windows(2) {
+        let ((ax, ay), (bx, by)) = (w[0], w[1]);
+        let (dx, dy) = (bx - ax, by - ay);
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        let mut keep = true;
+        for (p, q) in [(-dx, ax - x.0), (dx, x.1 - ax), (-dy, ay - y.0), (dy, y.1 - ay)] {
+            if p == 0.0 {
+                keep &= q >= 0.0;
+            } else if p < 0.0 {
+                t0 = t0.max(q / p);
+            } else {
+                t1 = t1.min(q / p);
+            }
+        }
+        if !keep || t0 > t1 {
+            open = false;
+            continue;
+        }
+        let (start, end) = ((ax + t0 * dx, ay + t0 * dy), (ax + t1 * dx, ay + t1 * dy));
+        if !(open && t0 == 0.0) {
+            runs.push(vec![start]);
+        }
+        runs.last_mut().expect("a run was opened").push(end);
+        open = t1 == 1.0;
+    }
+    runs
+}
+
+#[cfg(test)]
+mod clip_tests {
+    use super::clipped;
+
+    /// A line crossing the frame is cut at its edges; one inside is kept whole; one outside gone.
+    #[test]
+    fn lines_are_cut_where_they_leave_the_frame() {
+        let frame = ((0.0, 10.0), (0.0, 1.0));
+        let cut = clipped(&[(0.0, 1.5), (10.0, -0.5)], frame.0, frame.1);
+        assert_eq!(cut.len(), 1);
+        let [(x0, y0), (x1, y1)] = [cut[0][0], cut[0][1]];
+        assert!((x0 - 2.5).abs() < 1e-12 && (y0 - 1.0).abs() < 1e-12, "{x0} {y0}");
+        assert!((x1 - 7.5).abs() < 1e-12 && y1.abs() < 1e-12, "{x1} {y1}");
+        let whole = clipped(&[(1.0, 0.5), (2.0, 0.6), (3.0, 0.4)], frame.0, frame.1);
+        assert_eq!(whole, vec![vec![(1.0, 0.5), (2.0, 0.6), (3.0, 0.4)]]);
+        assert!(clipped(&[(1.0, 2.0), (2.0, 3.0)], frame.0, frame.1).is_empty());
+        // Out and back in: two runs.
+        let two = clipped(&[(1.0, 0.5), (2.0, 1.5), (3.0, 0.5)], frame.0, frame.1);
+        assert_eq!(two.len(), 2);
     }
 }
