@@ -84,10 +84,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let mut top = Vec::new();
     let mut bottom = Vec::new();
     for (k, (_, pts)) in rows.iter().enumerate() {
-        let two_d = if k == 0 { "2D APE + C (simulated)" } else { "2D APE + C (exact)" };
+        // The exact 2D energy (the ordered honeycomb's, computed) dashed beside the simulated one.
+        let (two_d, mark) = if k == 0 {
+            ("2D APE + C (simulated)", Mark::LineHollow)
+        } else {
+            ("2D APE + C (exact)", Mark::DashedHollow)
+        };
         top.push(vec![
             Series::new("3D model", APICAL, Mark::Line, pts.iter().map(|p| (p.0, p.1)).collect()),
-            Series::new(two_d, BASAL, Mark::LineHollow, pts.iter().map(|p| (p.0, p.2)).collect()),
+            Series::new(two_d, BASAL, mark, pts.iter().map(|p| (p.0, p.2)).collect()),
         ]);
         let diff = pts.iter().map(|p| (p.0, p.1 - p.2)).collect();
         bottom.push(vec![

@@ -62,20 +62,33 @@ fn every_extension_figure_at_smoke_matches_its_golden_values_and_prints() {
 /// is at least 7 pt at that size, and every sub- or superscript of its notation was set as one
 /// (no `_` or `^` left in a text).
 pub(crate) fn assert_prints(id: &str, svg: &str) {
+    if let Err(fault) = print_fault(svg) {
+        panic!("{id}: {fault}");
+    }
+}
+
+/// Why an SVG does not print, if it does not.
+fn print_fault(svg: &str) -> Result<(), String> {
     let head = &svg[..svg.find('>').unwrap_or(0)];
     let width: f64 = head
         .split("width=\"")
         .nth(1)
         .and_then(|w| w.split("in\"").next())
         .and_then(|w| w.parse().ok())
-        .unwrap_or_else(|| panic!("{id}: the SVG states no physical width in inches: {head}"));
-    assert!((3.3..=7.0 + 1e-9).contains(&width), "{id}: {width} in wide, not a journal's one or two columns");
-    let sizes = monolayer::figures::print::font_sizes_pt(svg).unwrap_or_else(|| panic!("{id}: no physical size"));
-    assert!(!sizes.is_empty(), "{id}: no text");
+        .ok_or_else(|| format!("the SVG states no physical width in inches: {head}"))?;
+    if !(3.3..=7.0 + 1e-9).contains(&width) {
+        return Err(format!("{width} in wide, not a journal's one or two columns"));
+    }
+    let sizes = monolayer::figures::print::font_sizes_pt(svg).ok_or("no physical size")?;
     let smallest = sizes.iter().cloned().fold(f64::INFINITY, f64::min);
-    assert!(smallest >= 7.0 - 1e-9, "{id}: text at {smallest:.2} pt");
+    if sizes.is_empty() || smallest < 7.0 - 1e-9 {
+        return Err(format!("text at {smallest:.2} pt ({} texts)", sizes.len()));
+    }
     let raw = monolayer::figures::print::raw_scripts(svg);
-    assert!(raw.is_empty(), "{id}: texts outside the notation: {raw:?}");
+    if !raw.is_empty() {
+        return Err(format!("texts outside the notation: {raw:?}"));
+    }
+    Ok(())
 }
 
 /// The golden values of `defs` at smoke (see [`every_figure_at_smoke_matches_its_golden_values_and_prints`]),
@@ -200,6 +213,56 @@ fn the_committed_figures_are_the_papers_scale() {
         assert_eq!(preset, "converged", "figures/{}.csv was built at {preset}", def.id);
         assert!(wall > 0.0, "figures/{}.csv records no wall time", def.id);
         assert!(root.join("figures").join(format!("{}.svg", def.id)).is_file(), "figures/{}.svg", def.id);
+    }
+}
+
+/// The committed SVGs drawn before `figures/print/` whose runs are too long to recompute in one
+/// session (the extension studies; the cost studies at quick, about 3 core-hours; Fig. S3 at
+/// converged, 1.1 core-hours): re-rendered from the cache by `monolayer figure ID --cache-only`
+/// once it holds their runs. The test below requires that exactly these fail the print check.
+const DRAWN_BEFORE_PRINT: &[&str] = &[
+    "figures/ext_barriers_2d.svg",
+    "figures/ext_solidity_3d.svg",
+    "figures/ext_transition_2d.svg",
+    "figures/ext_verbatim.svg",
+    "figures/figS3.svg",
+    "figures/quick/cost.svg",
+    "figures/quick/cost_mechanics.svg",
+    "figures/quick/ext_barriers_2d.svg",
+    "figures/quick/ext_solidity_3d.svg",
+    "figures/quick/ext_transition_2d.svg",
+    "figures/quick/ext_verbatim.svg",
+];
+
+/// Every committed SVG prints (a physical width of one or two columns, text at 7 pt or more at
+/// that size, the notation set as sub- and superscripts), but those listed in
+/// [`DRAWN_BEFORE_PRINT`], each of which must still fail (so that the list stays true).
+#[test]
+fn every_committed_svg_prints_but_those_listed_as_drawn_before() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut svgs = Vec::new();
+    for dir in ["figures", "figures/quick", "figures/smoke", "figures/paper"] {
+        let Ok(entries) = std::fs::read_dir(root.join(dir)) else { continue };
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().to_string();
+            if name.ends_with(".svg") {
+                svgs.push(format!("{dir}/{name}"));
+            }
+        }
+    }
+    svgs.sort();
+    assert!(svgs.len() >= 2 * FIGURES.len(), "{} committed SVGs", svgs.len());
+    for path in &svgs {
+        let svg = std::fs::read_to_string(root.join(path)).unwrap();
+        let prints = print_fault(&svg);
+        match (DRAWN_BEFORE_PRINT.contains(&path.as_str()), prints.is_ok()) {
+            (false, false) => panic!("{path} does not print: {}", prints.unwrap_err()),
+            (true, true) => panic!("{path} prints now: take it off DRAWN_BEFORE_PRINT"),
+            _ => {}
+        }
+    }
+    for listed in DRAWN_BEFORE_PRINT {
+        assert!(svgs.iter().any(|s| s == listed), "{listed} is listed but not committed");
     }
 }
 
