@@ -217,22 +217,11 @@ fn the_committed_figures_are_the_papers_scale() {
 }
 
 /// The committed SVGs drawn before `figures/print/` whose runs are too long to recompute in one
-/// session (the extension studies; the cost studies at quick, about 3 core-hours; Fig. S3 at
-/// converged, 1.1 core-hours): re-rendered from the cache by `monolayer figure ID --cache-only`
-/// once it holds their runs. The test below requires that exactly these fail the print check.
-const DRAWN_BEFORE_PRINT: &[&str] = &[
-    "figures/ext_barriers_2d.svg",
-    "figures/ext_solidity_3d.svg",
-    "figures/ext_transition_2d.svg",
-    "figures/ext_verbatim.svg",
-    "figures/figS3.svg",
-    "figures/quick/cost.svg",
-    "figures/quick/cost_mechanics.svg",
-    "figures/quick/ext_barriers_2d.svg",
-    "figures/quick/ext_solidity_3d.svg",
-    "figures/quick/ext_transition_2d.svg",
-    "figures/quick/ext_verbatim.svg",
-];
+/// session here (the cost studies at quick, about 3 core-hours; Fig. S3 at converged, 1.1): they
+/// are re-rendered from a cache by `monolayer figure ID --cache-only` once it holds their runs.
+/// The test below requires that exactly these fail the print check.
+const DRAWN_BEFORE_PRINT: &[&str] =
+    &["figures/figS3.svg", "figures/quick/cost.svg", "figures/quick/cost_mechanics.svg"];
 
 /// Every committed SVG prints (a physical width of one or two columns, text at 7 pt or more at
 /// that size, the notation set as sub- and superscripts), but those listed in
@@ -252,15 +241,17 @@ fn every_committed_svg_prints_but_those_listed_as_drawn_before() {
     }
     svgs.sort();
     assert!(svgs.len() >= 2 * FIGURES.len(), "{} committed SVGs", svgs.len());
+    let mut faults = Vec::new();
     for path in &svgs {
         let svg = std::fs::read_to_string(root.join(path)).unwrap();
         let prints = print_fault(&svg);
-        match (DRAWN_BEFORE_PRINT.contains(&path.as_str()), prints.is_ok()) {
-            (false, false) => panic!("{path} does not print: {}", prints.unwrap_err()),
-            (true, true) => panic!("{path} prints now: take it off DRAWN_BEFORE_PRINT"),
+        match (DRAWN_BEFORE_PRINT.contains(&path.as_str()), prints) {
+            (false, Err(fault)) => faults.push(format!("{path} does not print: {fault}")),
+            (true, Ok(())) => faults.push(format!("{path} prints now: take it off DRAWN_BEFORE_PRINT")),
             _ => {}
         }
     }
+    assert!(faults.is_empty(), "{}", faults.join("\n"));
     for listed in DRAWN_BEFORE_PRINT {
         assert!(svgs.iter().any(|s| s == listed), "{listed} is listed but not committed");
     }
