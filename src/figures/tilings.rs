@@ -60,18 +60,18 @@ pub fn render(panels: &[TilingPanel]) -> Result<Rendered> {
     let col_in = (TWO_COLUMNS / panels.len() as f64).min(2.3);
     let tile_in = col_in * h / w + 0.22;
     let overlaps = panels.iter().any(|p| p.result.self_overlapping > 0);
+    let mut notes = vec!["cells coloured by their number of sides n; a part of the periodic tissue".to_string()];
+    if overlaps {
+        let counts: Vec<String> =
+            panels.iter().map(|p| format!("{} {}", p.letter, p.result.self_overlapping)).collect();
+        notes.push(format!("self-overlapping apical polygons in the whole tissue: {}", counts.join(", ")));
+    }
     let sheet = Sheet {
         width_in: col_in * panels.len() as f64,
         panels_in: 2.0 * tile_in,
         grid: (2, panels.len()),
         legend: side_entries(tissues.iter().flat_map(|t| (0..t.n_cells()).map(|c| t.cell_points(c).count())), overlaps),
-        notes: std::iter::once("cells coloured by their number of sides n; a part of the periodic tissue".to_string())
-            .chain(overlaps.then(|| {
-                let counts: Vec<String> =
-                    panels.iter().map(|p| format!("{} {}", p.letter, p.result.self_overlapping)).collect();
-                format!("self-overlapping apical polygons in the whole tissue: {}", counts.join(", "))
-            }))
-            .collect(),
+        notes,
     };
     let svg = sheet.render(|areas| {
         let (top, bottom) = areas.split_at(panels.len());

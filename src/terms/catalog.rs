@@ -52,12 +52,14 @@ impl Values {
 
 /// An energy term that a scene enables by name.
 pub trait DescribedTerm: std::fmt::Debug + Sync {
-    /// Its name under `[model.terms]`, also the key of its energy in outputs.
-    fn name(&self) -> &'static str;
-    /// Its energy in the paper's notation, with what it stands for.
-    fn meaning(&self) -> &'static str;
     /// The energy component it reports.
     fn component(&self) -> Component;
+    /// Its name under `[model.terms]`: its component's key in outputs.
+    fn name(&self) -> &'static str {
+        self.component().name()
+    }
+    /// Its energy in the paper's notation, with what it stands for.
+    fn meaning(&self) -> &'static str;
     /// Its parameters.
     fn parameters(&self) -> &'static [Parameter];
     /// The term at tissue height `h0`.

@@ -156,12 +156,10 @@ impl MonolayerParams {
     /// `q_a0` in [0, [`MAX_QA0`]], so that every energy of a valid state is finite.
     pub fn validate(&self) -> Result<(), crate::error::StateError> {
         use crate::error::StateError::OutOfRange;
-        const MODULUS: &str = "a number from 0 to 1e6";
-        const SHAPE: &str = "a number from 0 to 100 (the regular hexagon's is 3.72)";
         for (field, value, max, allowed) in [
-            ("kp", self.kp, MAX_MODULUS, MODULUS),
-            ("kv", self.kv, MAX_MODULUS, MODULUS),
-            ("qa0", self.qa0, MAX_QA0, SHAPE),
+            ("kp", self.kp, MAX_MODULUS, MODULUS_ALLOWED),
+            ("kv", self.kv, MAX_MODULUS, MODULUS_ALLOWED),
+            ("qa0", self.qa0, MAX_QA0, SHAPE_ALLOWED),
         ] {
             if !(value.is_finite() && (0.0..=max).contains(&value)) {
                 return Err(OutOfRange { field, value, allowed });
@@ -174,6 +172,12 @@ impl MonolayerParams {
 /// The largest modulus `k_p` or `k_V` a model accepts: 10⁴ times the paper's `k_V` = 100; a
 /// stiffer term makes any explicit step that resolves the others unstable.
 pub const MAX_MODULUS: f64 = 1e6;
+
+/// A modulus's allowed range in words (0 to [`MAX_MODULUS`]), for messages.
+pub const MODULUS_ALLOWED: &str = "a number from 0 to 1e6";
+
+/// A target shape index's allowed range in words (0 to [`MAX_QA0`]), for messages.
+pub const SHAPE_ALLOWED: &str = "a number from 0 to 100 (the regular hexagon's is 3.72)";
 
 /// The largest target shape index `q_a0` a model accepts: a perimeter 100 times the square root of
 /// the area (the regular hexagon's is 3.72, the paper's grid ends at 4.0).

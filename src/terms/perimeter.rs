@@ -120,10 +120,6 @@ impl BasalPerimeter {
 }
 
 impl DescribedTerm for BasalPerimeter {
-    fn name(&self) -> &'static str {
-        Component::BasalPerimeter.name()
-    }
-
     fn meaning(&self) -> &'static str {
         "Basal perimeter elasticity `w_pb = Σ_cells k_pb (p_b − p_b0)²` with `p_b0 = q_b0 / sqrt(h0)`: \
          a contractile basal ring of its own, beside the lateral tension that the paper's model \
@@ -143,7 +139,7 @@ impl DescribedTerm for BasalPerimeter {
                 default: Some(super::PAPER_KP),
                 min: 0.0,
                 max: super::MAX_MODULUS,
-                allowed: "a number from 0 to 1e6",
+                allowed: super::MODULUS_ALLOWED,
             },
             Parameter {
                 name: "qb0",
@@ -152,7 +148,7 @@ impl DescribedTerm for BasalPerimeter {
                 default: None,
                 min: 0.0,
                 max: super::MAX_QA0,
-                allowed: "a number from 0 to 100 (the regular hexagon's is 3.72)",
+                allowed: super::SHAPE_ALLOWED,
             },
         ]
     }
@@ -171,7 +167,9 @@ simd_kernel! {
     /// Perimeter energy and gradient of one cell block, of the ring in rows `x = layer`,
     /// `y = layer + 1`; `unit` receives the edge unit vectors.
     fn perimeter_block(pos: &[[Lane; 4]], mask: &Lane, grad: &mut [[Lane; 4]], unit: &mut [[Lane; 4]], layer: usize, kp: f64, p0: &Lane) -> Lane {
-        let (x, y) = (layer, layer + 1);
+        // At most 2, so that the row indices are in bounds without a check in the loops.
+        let x = layer.min(BASAL);
+        let y = x + 1;
         let n = pos.len();
         let (grad, unit) = (&mut grad[..n], &mut unit[..n]);
         let mut p: Lane = [0.0; LANES];
