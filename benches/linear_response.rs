@@ -7,8 +7,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use monolayer::analysis::hessian::{held_edges, hessian, HessianSettings, Motions};
 use monolayer::analysis::linear_response::{linear_response, LinearResponseSettings};
+use monolayer::dynamics::relax_fixed;
 use monolayer::dynamics::Integrator;
-use monolayer::protocols::mechanics::relax_fixed;
 use monolayer::terms::{Model, MonolayerParams};
 use monolayer::{honeycomb, HoneycombSpec};
 use std::hint::black_box;

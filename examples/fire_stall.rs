@@ -13,7 +13,7 @@
 //! `cargo run --release --example fire_stall [QA0]`
 
 use monolayer::cache::RunCache;
-use monolayer::protocols::mechanics::relax_fixed;
+use monolayer::dynamics::relax_fixed;
 use monolayer::scene::Integrator;
 use monolayer::studies::mech::MechanicsSweep;
 use monolayer::studies::Preset;

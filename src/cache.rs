@@ -34,7 +34,7 @@ use std::path::{Path, PathBuf};
 ///   longer than the T1 threshold in its reference state.
 pub const PHYSICS_VERSION: u32 = 5;
 
-/// Version of FIRE's fixed-topology handling ([`crate::protocols::mechanics::relax_fixed`]),
+/// Version of FIRE's fixed-topology handling ([`crate::dynamics::relax_fixed`]),
 /// part of the key of every scene that minimises with FIRE (and only of those, so that a change
 /// here does not invalidate the Euler runs): 2 since mid-height edges are held as well; 3 since
 /// closing edges are held while FIRE runs instead of after a stalled run.

@@ -1,5 +1,5 @@
 //! `monolayer`: the command-line front end of the suite. This file is the dispatcher: the
-//! arguments of each command are in `cli/args.rs`, what each command does in `cli/commands.rs`,
+//! arguments of each command are in `cli/args.rs`, what each command does in `cli/commands/`,
 //! progress reporting in `cli/progress.rs`.
 
 mod cli;

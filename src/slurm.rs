@@ -292,6 +292,23 @@ pub fn write_scripts(
     std::fs::create_dir_all(&logs)?;
     crate::io_util::write_atomic(&plan_path, plan.to_text(comments).as_bytes())?;
     let chunks = chunks(plan, o);
+    let assemble = assembly_command(&dir, targets, preset, o);
+    crate::io_util::write_atomic(&sbatch, array_script(plan, comments, &plan_path, &logs, o).as_bytes())?;
+    let u = submit_script(comments, &chunks, &sbatch, &logs, &assemble, o);
+    crate::io_util::write_atomic(&submit, u.as_bytes())?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        for p in [&sbatch, &submit] {
+            std::fs::set_permissions(p, std::fs::Permissions::from_mode(0o755))?;
+        }
+    }
+    Ok(SlurmFiles { plan: plan_path, sbatch, submit, assemble, chunks })
+}
+
+/// The assembly that runs after the array: the figures and the claims report from the cache,
+/// and one table of the scene files' runs.
+fn assembly_command(dir: &Path, targets: &Assembly, preset: &str, o: &SlurmOptions) -> String {
     let mut steps = Vec::new();
     if !targets.figures.is_empty() {
         steps.push(format!(
@@ -321,11 +338,13 @@ pub fn write_scripts(
             quote(&dir.join("table.csv"))
         ));
     }
-    let assemble = steps.join(" && ");
+    steps.join(" && ")
+}
 
-    // The array script. Its own #SBATCH --array covers the whole plan, so `sbatch array.sbatch`
-    // alone is correct too (a task computes a missing dependency itself), only less efficient than
-    // submit.sh when the plan has several levels.
+/// The array script: one plan line per task. Its own `#SBATCH --array` covers the whole plan, so
+/// `sbatch array.sbatch` alone is correct too (a task computes a missing dependency itself), only
+/// less efficient than submit.sh when the plan has several levels.
+fn array_script(plan: &Plan, comments: &[String], plan_path: &Path, logs: &Path, o: &SlurmOptions) -> String {
     let mut s = String::from("#!/bin/bash\n");
     for c in comments {
         let _ = writeln!(s, "# {c}");
@@ -357,12 +376,22 @@ pub fn write_scripts(
         s,
         "exec {} run --plan {} --index \"$index\" --cache {}",
         quote(&o.binary),
-        quote(&plan_path),
+        quote(plan_path),
         quote(&o.cache)
     );
-    crate::io_util::write_atomic(&sbatch, s.as_bytes())?;
+    s
+}
 
-    // The submission script.
+/// The submission script: the plan's levels in order, each after the previous one succeeded,
+/// then the assembly.
+fn submit_script(
+    comments: &[String],
+    chunks: &[ArrayChunk],
+    sbatch: &Path,
+    logs: &Path,
+    assemble: &str,
+    o: &SlurmOptions,
+) -> String {
     let mut u = String::from("#!/bin/bash\n");
     for c in comments {
         let _ = writeln!(u, "# {c}");
@@ -373,7 +402,7 @@ pub fn write_scripts(
     let _ = writeln!(u, "submit() {{ local id; id=$(sbatch --parsable \"$@\"); echo \"${{id%%;*}}\"; }}");
     let _ = writeln!(u, "after=\"\"");
     let mut level = None;
-    for c in &chunks {
+    for c in chunks {
         if level != Some(c.level) {
             if level.is_some() {
                 let _ = writeln!(u, "after=\"$this\"");
@@ -390,7 +419,7 @@ pub fn write_scripts(
             o.max_parallel,
             c.time,
             c.offset,
-            quote(&sbatch)
+            quote(sbatch)
         );
         let _ = writeln!(u, "echo \"level {} lines {}-{}: job $id\"", c.level, c.offset, c.offset + c.tasks - 1);
         let _ = writeln!(u, "this=\"${{this:+$this:}}$id\"");
@@ -401,7 +430,7 @@ pub fn write_scripts(
     let mut opts = format!(
         "--job-name=monolayer-assemble --time=00:30:00 --mem={} --output={}/assemble-%j.out --chdir={}",
         o.mem,
-        quote(&logs),
+        quote(logs),
         quote(&o.workdir)
     );
     if let Some(p) = &o.partition {
@@ -413,18 +442,10 @@ pub fn write_scripts(
     let _ = writeln!(
         u,
         "id=$(submit {opts} ${{after:+--dependency=afterok:$after --kill-on-invalid-dep=yes}} --wrap {})",
-        shell_single(&assemble)
+        shell_single(assemble)
     );
     let _ = writeln!(u, "echo \"assembly: job $id\"");
-    crate::io_util::write_atomic(&submit, u.as_bytes())?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        for p in [&sbatch, &submit] {
-            std::fs::set_permissions(p, std::fs::Permissions::from_mode(0o755))?;
-        }
-    }
-    Ok(SlurmFiles { plan: plan_path, sbatch, submit, assemble, chunks })
+    u
 }
 
 fn shell_single(s: &str) -> String {

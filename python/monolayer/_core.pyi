@@ -1,4 +1,4 @@
-"""Type stubs of the compiled engine ``monolayer._core`` (python/src/lib.rs)."""
+"""Type stubs of the compiled engine ``monolayer._core`` (python/src/)."""
 
 from os import PathLike
 from typing import Any, Dict, List, Optional, Tuple, Union

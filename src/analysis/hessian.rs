@@ -5,7 +5,7 @@
 //! **Motions.** A vertex column has an apical and a basal point, each moving in the plane. Two
 //! things tie points to others. The 2D APE model keeps the basal layer a copy of the apical one.
 //! And a *held edge* ([`Tie`], left by the fixed-topology relaxation of
-//! [`crate::protocols::mechanics::relax_fixed`]) keeps the offset between its two points: an
+//! [`crate::dynamics::relax_fixed`]) keeps the offset between its two points: an
 //! edge whose energy minimum is the cusp at zero length, where the energy rises linearly as the
 //! edge opens. For small deformations such an edge is a bilateral constraint (no infinitesimal
 //! strain opens it; FIRE releases a tie the force pulls open), so the linear response is that of
@@ -32,8 +32,8 @@ use faer::sparse::{SparseColMat, Triplet};
 use std::collections::BTreeMap;
 
 /// An edge shorter than this is taken to be held ([`held_edges`]): the fixed-topology relaxation
-/// holds closing edges at [`crate::protocols::mechanics::HELD`] = 10⁻⁹, and an edge it leaves
-/// open ends longer than [`crate::protocols::mechanics::CLOSING`] or is held.
+/// holds closing edges at [`crate::dynamics::HELD`] = 10⁻⁹, and an edge it leaves
+/// open ends longer than [`crate::dynamics::CLOSING`] or is held.
 pub const HELD_DETECTED: f64 = 1e-6;
 
 /// The held edges of a state, counted by kind.

@@ -73,27 +73,7 @@ pub fn report_markdown(
     );
     s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for c in claims {
-        let (what, measured, bound) = c
-            .tightest()
-            .map_or(("-".into(), "-".into(), "-".into()), |t| (cell(&t.what), short(t.measured), t.criterion()));
-        let verdict = match c.verdict() {
-            "fails" => "**fails**".to_string(),
-            v => v.to_string(),
-        };
-        let beyond = if c.beyond.is_empty() {
-            "-".to_string()
-        } else if c.findings().next().is_none() {
-            format!("holds ({})", tally(&c.beyond))
-        } else {
-            format!("findings ({})", tally(&c.beyond))
-        };
-        s.push_str(&format!(
-            "| {} | {} | {} | {verdict} ({}) | {what} | {measured} | {bound} | {beyond} |\n",
-            c.number,
-            c.statement,
-            c.figures,
-            tally(&c.checks)
-        ));
+        s.push_str(&claim_row(c));
     }
     if claims.iter().any(|c| c.not_evaluated.is_some()) {
         s.push_str(&format!("\n## Claims the `{}` preset cannot evaluate\n\n", preset.name()));
@@ -112,53 +92,86 @@ pub fn report_markdown(
         rows(&mut s, claims.iter().flat_map(|c| c.findings().map(move |k| (c.number, k))));
     }
     if !transitions.is_empty() {
-        s.push_str("\n## The 2D APE model's rigidity transition\n\n");
-        s.push_str(&format!(
-            "Bisection in q_a0 on the linear-response G (solid while G/(N w0) > {:e}) and on the zero modes of the \
-             Hessian (solid while it has none but the translations), on the disordered mechanics tissues (144 cells, \
-             h0 = 1.5) of seeds {SEEDS:?}, reported in the 2D model's own target shape index s0 = q_a0 − \
-             h0^(3/2)/(4 k_p). The literature's value for the disordered 2D vertex model is p0* ≈ 3.81 (Bi et al. \
-             2015); later studies place it between 3.8 and 3.9. The same bisection on tissues of 144 to 1024 cells \
-             is the extension figure `ext_transition_2d`.\n\n",
-            crate::studies::rigidity::G_CELL_THRESHOLD
-        ));
-        s.push_str("| seed | criterion | solid at s0 | floppy at s0 | s0* | states evaluated |\n| --- | --- | --- | --- | --- | --- |\n");
-        let opt = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{:.4}", s0_of(v)));
-        for t in transitions {
-            s.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} |\n",
-                t.seed,
-                t.criterion.name(),
-                opt(t.solid),
-                opt(t.floppy),
-                t.s0_star().map_or("outside the bracket".into(), |v| format!(
-                    "{v:.4} ± {:.4}",
-                    t.half_width().unwrap_or(f64::NAN)
-                )),
-                t.evaluated.len()
-            ));
-        }
-        for c in Criterion::ALL {
-            let v: Vec<f64> = transitions.iter().filter(|t| t.criterion == c).filter_map(Transition::s0_star).collect();
-            if !v.is_empty() {
-                let st = crate::analysis::statistics::SeedStats::of(v);
-                s.push_str(&format!(
-                    "\nOn {}: s0* = {:.4} (mean of {}; seed-to-seed sd {:.4}, se {:.4}), q_a0* = {:.4}.",
-                    c.name(),
-                    st.mean,
-                    st.values.len(),
-                    st.sd,
-                    st.se,
-                    st.mean + crate::studies::rigidity::s0_offset(1.5, 10.0)
-                ));
-            }
-        }
-        s.push('\n');
+        s.push_str(&transitions_section(transitions));
     }
     s.push_str(&format!(
         "\n## Provenance\n\n```json\n{}\n```\n",
         serde_json::to_string_pretty(provenance).unwrap_or_default()
     ));
+    s
+}
+
+/// A claim's row of the report's table.
+fn claim_row(c: &Claim) -> String {
+    let (what, measured, bound) = c
+        .tightest()
+        .map_or(("-".into(), "-".into(), "-".into()), |t| (cell(&t.what), short(t.measured), t.criterion()));
+    let verdict = match c.verdict() {
+        "fails" => "**fails**".to_string(),
+        v => v.to_string(),
+    };
+    let beyond = if c.beyond.is_empty() {
+        "-".to_string()
+    } else if c.findings().next().is_none() {
+        format!("holds ({})", tally(&c.beyond))
+    } else {
+        format!("findings ({})", tally(&c.beyond))
+    };
+    format!(
+        "| {} | {} | {} | {verdict} ({}) | {what} | {measured} | {bound} | {beyond} |\n",
+        c.number,
+        c.statement,
+        c.figures,
+        tally(&c.checks)
+    )
+}
+
+/// The report's section on the 2D model's rigidity transition: the bisections per seed and
+/// criterion, and their seed statistics.
+fn transitions_section(transitions: &[Transition]) -> String {
+    let mut s = String::new();
+    s.push_str("\n## The 2D APE model's rigidity transition\n\n");
+    s.push_str(&format!(
+        "Bisection in q_a0 on the linear-response G (solid while G/(N w0) > {:e}) and on the zero modes of the \
+         Hessian (solid while it has none but the translations), on the disordered mechanics tissues (144 cells, \
+         h0 = 1.5) of seeds {SEEDS:?}, reported in the 2D model's own target shape index s0 = q_a0 − \
+         h0^(3/2)/(4 k_p). The literature's value for the disordered 2D vertex model is p0* ≈ 3.81 (Bi et al. \
+         2015); later studies place it between 3.8 and 3.9. The same bisection on tissues of 144 to 1024 cells \
+         is the extension figure `ext_transition_2d`.\n\n",
+        crate::studies::rigidity::G_CELL_THRESHOLD
+    ));
+    s.push_str("| seed | criterion | solid at s0 | floppy at s0 | s0* | states evaluated |\n| --- | --- | --- | --- | --- | --- |\n");
+    let opt = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{:.4}", s0_of(v)));
+    for t in transitions {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            t.seed,
+            t.criterion.name(),
+            opt(t.solid),
+            opt(t.floppy),
+            t.s0_star().map_or("outside the bracket".into(), |v| format!(
+                "{v:.4} ± {:.4}",
+                t.half_width().unwrap_or(f64::NAN)
+            )),
+            t.evaluated.len()
+        ));
+    }
+    for c in Criterion::ALL {
+        let v: Vec<f64> = transitions.iter().filter(|t| t.criterion == c).filter_map(Transition::s0_star).collect();
+        if !v.is_empty() {
+            let st = crate::analysis::statistics::SeedStats::of(v);
+            s.push_str(&format!(
+                "\nOn {}: s0* = {:.4} (mean of {}; seed-to-seed sd {:.4}, se {:.4}), q_a0* = {:.4}.",
+                c.name(),
+                st.mean,
+                st.values.len(),
+                st.sd,
+                st.se,
+                st.mean + crate::studies::rigidity::s0_offset(1.5, 10.0)
+            ));
+        }
+    }
+    s.push('\n');
     s
 }
 

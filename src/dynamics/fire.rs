@@ -90,7 +90,7 @@ pub fn fire(
 
 /// A held junction edge: a linear constraint that keeps the offset between two columns' points
 /// fixed while the rest of the tissue relaxes (see
-/// [`crate::protocols::mechanics::relax_fixed`]).
+/// [`crate::dynamics::relax_fixed`]).
 ///
 /// - [`Layer::Apical`]: the apical points move as one (a closed apical edge);
 /// - [`Layer::Basal`]: the basal points move as one (a closed basal edge);

@@ -7,15 +7,22 @@
 
 mod euler;
 mod fire;
+mod fixed;
 mod integrator;
 mod series;
+mod t1_scan;
 mod tissue_dynamics;
 
 pub use euler::{euler, with_halvings, EulerSettings, EulerStepper, StabilityGuard, HALVINGS, MAX_EULER_STEPS};
 pub use fire::{fire, fire_tied, fire_watched, FireRun, FireSettings, Layer, Termination, Tie};
+pub use fixed::{
+    relax_fixed, relax_fixed_holding, relax_fixed_observed, relax_fixed_to_end, FixedRelaxation, FixedTermination,
+    CLOSING, HELD, MAX_ROUNDS,
+};
 pub use integrator::Integrator;
 pub use series::{SeriesRow, TimeSeries};
-pub use tissue_dynamics::{junction_edge_lengths, junction_lengths, LineTensionNoise, T1Settings, TissueDynamics};
+pub use t1_scan::{junction_edge_lengths, junction_lengths};
+pub use tissue_dynamics::{LineTensionNoise, T1Settings, TissueDynamics};
 
 use crate::error::DynamicsError;
 use crate::state::Tissue;
@@ -66,7 +73,7 @@ pub struct RelaxReport {
     pub max_force: f64,
     /// Topology events reported by the step hook (merges and resolutions of 4-fold columns);
     /// for FIRE stages of a scene, the closing edges held closed (see
-    /// [`crate::protocols::mechanics::relax_fixed`]).
+    /// [`crate::dynamics::relax_fixed`]).
     pub events: u64,
     /// The Euler time step used (`None` for FIRE).
     #[serde(default)]
@@ -166,6 +173,57 @@ pub trait Observer {
     /// Called by a scene when its stage `stage` has ended, with the tissue it hands on.
     fn stage_ended(&mut self, stage: usize, tissue: &Tissue) {
         let _ = (stage, tissue);
+    }
+}
+
+/// Two observers attached to one run (a progress bar and a trajectory writer, say): each call
+/// goes to the first, then to the second; nest pairs for more.
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn observe(&mut self, step: u64, t: f64, eval: &Evaluation) {
+        self.0.observe(step, t, eval);
+        self.1.observe(step, t, eval);
+    }
+
+    fn observe_tissue(&mut self, step: u64, t: f64, tissue: &Tissue) {
+        self.0.observe_tissue(step, t, tissue);
+        self.1.observe_tissue(step, t, tissue);
+    }
+
+    fn observes_minimisers(&self) -> bool {
+        self.0.observes_minimisers() || self.1.observes_minimisers()
+    }
+
+    fn stage_started(&mut self, stage: usize, attempt: u32) {
+        self.0.stage_started(stage, attempt);
+        self.1.stage_started(stage, attempt);
+    }
+
+    fn stage_ended(&mut self, stage: usize, tissue: &Tissue) {
+        self.0.stage_ended(stage, tissue);
+        self.1.stage_ended(stage, tissue);
+    }
+}
+
+/// An observer lent to a run.
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn observe(&mut self, step: u64, t: f64, eval: &Evaluation) {
+        (**self).observe(step, t, eval);
+    }
+
+    fn observe_tissue(&mut self, step: u64, t: f64, tissue: &Tissue) {
+        (**self).observe_tissue(step, t, tissue);
+    }
+
+    fn observes_minimisers(&self) -> bool {
+        (**self).observes_minimisers()
+    }
+
+    fn stage_started(&mut self, stage: usize, attempt: u32) {
+        (**self).stage_started(stage, attempt);
+    }
+
+    fn stage_ended(&mut self, stage: usize, tissue: &Tissue) {
+        (**self).stage_ended(stage, tissue);
     }
 }
 

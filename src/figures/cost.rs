@@ -64,16 +64,16 @@ const KNOB_COLORS: [RGBColor; 7] = [
     RGBColor(90, 90, 90),
 ];
 
-fn render(inputs: &RunSet) -> Result<Rendered> {
+/// The cost table: one row per study point (errors and noise per observable), then each knob's
+/// reference with its wall time.
+fn cost_table(inputs: &RunSet, points: &[Point]) -> Result<String> {
     let preset = inputs.preset;
-    let points = points(inputs)?;
-    let limits = stability_limits(inputs)?;
     let mut csv = String::from("knob,protocol,against_study_reference,wall_seconds,halved_runs,fire_residual");
     for (name, _) in OBSERVABLES {
         csv.push_str(&format!(",err_{name},noise_{name}"));
     }
     csv.push('\n');
-    for p in &points {
+    for p in points {
         csv.push_str(&format!(
             "{},{},{},{},{},{}",
             p.knob,
@@ -97,10 +97,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             ",".repeat(2 * N_OBSERVABLES)
         ));
     }
+    Ok(csv)
+}
+
+/// The Euler stability table: per study scene the measured limit beside `2/λ_max`.
+fn stability_table(limits: &[(&'static str, crate::analysis::stability::StabilityLimit)]) -> String {
     let mut stability = String::from(
         "scene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge,lanczos_steps\n",
     );
-    for (name, l) in &limits {
+    for (name, l) in limits {
         stability.push_str(&format!(
             "{name},{},{},{},{},{},{},{}\n",
             l.measured,
@@ -113,6 +118,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         ));
     }
 
+    stability
+}
+
+fn render(inputs: &RunSet) -> Result<Rendered> {
+    let preset = inputs.preset;
+    let points = points(inputs)?;
+    let limits = stability_limits(inputs)?;
+    let csv = cost_table(inputs, &points)?;
+    let stability = stability_table(&limits);
     let log = |x: f64| x.max(1e-300).log10();
     let mut panels: Vec<CostPanel> = Vec::new();
     {

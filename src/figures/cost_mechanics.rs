@@ -27,16 +27,16 @@ pub const FIGURE: FigureDef = FigureDef {
 
 const KNOB_COLORS: [RGBColor; 3] = [RGBColor(200, 60, 40), RGBColor(40, 90, 200), RGBColor(60, 150, 70)];
 
-fn render(inputs: &RunSet) -> Result<Rendered> {
+/// The cost table (one row per study point, then the reference) and the reference's values per
+/// scene and seed.
+fn tables(preset: crate::studies::Preset, points: &[Point], refm: &Measured) -> Result<(String, String)> {
     use std::fmt::Write as _;
-    let preset = inputs.preset;
-    let (points, refm) = points(inputs)?;
     let mut csv = String::from("knob,relaxation,wall_seconds,max_residual_force");
     for (name, _) in OBSERVABLES {
         write!(csv, ",err_{name},noise_{name}")?;
     }
     csv.push('\n');
-    for p in &points {
+    for p in points {
         write!(csv, "{},{},{},{}", p.knob, relax_label(&p.protocol.relax), p.wall_seconds, p.diagnostics.0)?;
         for k in 0..4 {
             write!(csv, ",{},{}", p.error[k], p.noise[k])?;
@@ -65,10 +65,16 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
     }
 
+    Ok((csv, references))
+}
+
+/// Δw_p(ξ) and Δw_v(ξ) of scene `qname` (q_a0 = `q`) for panels e and f, with their table.
+fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(String, [Vec<Series>; 2])> {
+    use std::fmt::Write as _;
+    let preset = inputs.preset;
     // Δw_p(ξ) and Δw_v(ξ) at the largest q_a0, seed 1: the reference, and on its tissue quick's
     // relaxation, the paper's relaxation time and a loose FIRE tolerance (those of them the
     // study preset has).
-    let (qname, q) = *study_scenes(preset).last().context("no study scene")?;
     let r = reference(preset);
     let mut shown: Vec<(String, Integrator, RGBColor)> = vec![("reference".into(), r.relax, BLACK)];
     let wanted = [euler(1e-3, 50.0), euler(1e-3, 1000.0), fire(1e-4)];
@@ -94,6 +100,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
     }
 
+    Ok((terms, term_curves))
+}
+
+fn render(inputs: &RunSet) -> Result<Rendered> {
+    let preset = inputs.preset;
+    let (points, refm) = points(inputs)?;
+    let (csv, references) = tables(preset, &points, &refm)?;
+    let (qname, q) = *study_scenes(preset).last().context("no study scene")?;
+    let (terms, mut term_curves) = term_series(inputs, qname, q)?;
     let log = |x: f64| x.max(1e-300).log10();
     let mut panels: Vec<CostPanel> = Vec::new();
     {

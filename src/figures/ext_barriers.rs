@@ -57,20 +57,85 @@ fn summary(v: &mut [f64]) -> (f64, f64, f64, f64, f64) {
     (q(0.5), q(0.25), q(0.75), below, v[v.len() - 1])
 }
 
-fn render(inputs: &RunSet) -> Result<Rendered> {
-    let st = RigidityStudy::of(inputs.preset);
-    let mut all: Vec<ClassedBarrier> = Vec::new();
-    for (s, r) in inputs.scenes.iter().zip(inputs.results) {
-        all.extend(classed_barriers(s, r)?);
-    }
+/// One row per classed barrier.
+fn junction_table(all: &[ClassedBarrier]) -> Result<String> {
     let mut junctions = String::from("model,seed,qa0,s0,junction,sides_0,sides_1,formed,formed_index,dw4_over_w0\n");
-    for b in &all {
+    for b in all {
         writeln!(
             junctions,
             "{},{},{},{},{},{},{},{},{},{}",
             b.model, b.seed, b.qa0, b.s0, b.junction, b.sides[0], b.sides[1], b.formed, b.formed_index, b.dw4
         )?;
     }
+    Ok(junctions)
+}
+
+/// The three panels (a: fractions below the floor, b: medians and the 2D largest, c: every 2D
+/// barrier by class) over the q_a0 `grid`, up to `top`, with the reference lines and the legend.
+fn draw(grid: &[f64], top: f64, [a, med, c]: [&[Series]; 3], refs: &dyn Fn() -> Vec<Reference>) -> Result<String> {
+    let (q_lo, q_hi) = (grid[0] - 0.05, grid[grid.len() - 1] + 0.08);
+    let legend = entries(a.iter().chain(med), &refs());
+    let strip = strip_inches(&legend, &[], TWO_COLUMNS);
+    let size = (TWO_COLUMNS, 2.4 + strip);
+    let mut svg = String::new();
+    {
+        let (w, h) = pixels(size.0, size.1);
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
+        draw_panel(
+            &panels[0],
+            &Panel::new(
+                "a",
+                "target shape index q_a^0",
+                "fraction of barriers below 10⁻³ w_0",
+                (q_lo, q_hi),
+                (-0.02, 1.25),
+            ),
+            a,
+            &[],
+        )
+        .map_err(plot_error)?;
+        draw_panel(
+            &panels[1],
+            &Panel::new(
+                "b",
+                "target shape index q_a^0",
+                "δw/w_0 (≤ 10⁻⁹ at 10⁻⁹)",
+                (q_lo, q_hi),
+                (DRAW_FLOOR / 3.0, top * 5.0),
+            )
+            .log_y(true),
+            med,
+            &refs(),
+        )
+        .map_err(plot_error)?;
+        draw_panel(
+            &panels[2],
+            &Panel::new(
+                "c",
+                "target shape index q_a^0",
+                "2D barrier δw/w_0 (≤ 10⁻⁹ at 10⁻⁹)",
+                (q_lo, q_hi),
+                (DRAW_FLOOR / 3.0, top * 5.0),
+            )
+            .log_y(true),
+            c,
+            &refs(),
+        )
+        .map_err(plot_error)?;
+        legend_strip(&strip, &legend, &[]).map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(finish(svg, size.0, size.1))
+}
+
+fn render(inputs: &RunSet) -> Result<Rendered> {
+    let st = RigidityStudy::of(inputs.preset);
+    let mut all: Vec<ClassedBarrier> = Vec::new();
+    for (s, r) in inputs.scenes.iter().zip(inputs.results) {
+        all.extend(classed_barriers(s, r)?);
+    }
+    let junctions = junction_table(&all)?;
     let grid = st.barrier_grid();
     let mut summary_csv = String::from("model,qa0,s0,formed,barriers,median,q1,q3,fraction_below_floor,largest\n");
     let of = |model: &str, q: f64, lo: usize, hi: usize| -> Vec<f64> {
@@ -96,15 +161,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             )?;
             pts.push((q, below));
         }
-        a.push(Series {
-            label: label.into(),
-            color,
-            points: pts,
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Line,
-        });
+        a.push(Series::new(label, color, Mark::Line, pts));
     }
     for (model, label, color, mark) in
         [("2d_ape", "2D", RGBColor(40, 40, 40), Mark::DashedHollow), ("3d", "3D", RGBColor(30, 140, 60), Mark::Line)]
@@ -126,51 +183,25 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             m.push((q, md.max(DRAW_FLOOR)));
             top.push((q, largest.max(DRAW_FLOOR)));
         }
-        a.push(Series {
-            label: format!("{label}, every junction (a, b: median)"),
-            color,
-            points: frac,
-            errors: None,
-            band: None,
-            radii: None,
-            mark,
-        });
-        med.push(Series {
-            label: format!("{label}, every junction (a, b: median)"),
-            color,
-            points: m,
-            errors: None,
-            band: None,
-            radii: None,
-            mark,
-        });
+        a.push(Series::new(format!("{label}, every junction (a, b: median)"), color, mark, frac));
+        med.push(Series::new(format!("{label}, every junction (a, b: median)"), color, mark, m));
         if model == "2d_ape" {
-            med.push(Series {
-                label: "2D: the largest barrier (b)".into(),
-                color: RGBColor(210, 70, 60),
-                points: top,
-                errors: None,
-                band: None,
-                radii: None,
-                mark: Mark::Hollow,
-            });
+            med.push(Series::new("2D: the largest barrier (b)", RGBColor(210, 70, 60), Mark::Hollow, top));
         }
     }
     let c: Vec<Series> = CLASSES
         .iter()
         .enumerate()
-        .map(|(k, &(_, _, lo, hi, color))| Series {
-            label: String::new(),
-            color,
-            points: all
-                .iter()
-                .filter(|b| b.model == "2d_ape" && b.formed >= lo && b.formed <= hi && b.dw4.is_finite())
-                .map(|b| (b.qa0 + 0.008 * (k as f64 - 1.5), b.dw4.max(DRAW_FLOOR)))
-                .collect(),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Points,
+        .map(|(k, &(_, _, lo, hi, color))| {
+            Series::new(
+                String::new(),
+                color,
+                Mark::Points,
+                all.iter()
+                    .filter(|b| b.model == "2d_ape" && b.formed >= lo && b.formed <= hi && b.dw4.is_finite())
+                    .map(|b| (b.qa0 + 0.008 * (k as f64 - 1.5), b.dw4.max(DRAW_FLOOR)))
+                    .collect(),
+            )
         })
         .collect();
     let off = s0_offset(1.5, 10.0);
@@ -185,69 +216,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             })
             .collect()
     };
-    let (q_lo, q_hi) = (grid[0] - 0.05, grid[grid.len() - 1] + 0.08);
     let top = all.iter().map(|b| b.dw4).filter(|x| x.is_finite()).fold(1.0, f64::max);
-    let legend = entries(a.iter().chain(&med), &refs());
-    let strip = strip_inches(&legend, &[], TWO_COLUMNS);
-    let size = (TWO_COLUMNS, 2.4 + strip);
-    let mut svg = String::new();
-    {
-        let (w, h) = pixels(size.0, size.1);
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
-        draw_panel(
-            &panels[0],
-            &Panel {
-                letter: "a",
-                title: "",
-                x_desc: "target shape index q_a^0",
-                y_desc: "fraction of barriers below 10⁻³ w_0",
-                x_range: (q_lo, q_hi),
-                y_range: (-0.02, 1.25),
-                log_x: false,
-                log_y: false,
-                legend: None,
-            },
-            &a,
-            &[],
-        )
-        .map_err(plot_error)?;
-        draw_panel(
-            &panels[1],
-            &Panel {
-                letter: "b",
-                title: "",
-                x_desc: "target shape index q_a^0",
-                y_desc: "δw/w_0 (≤ 10⁻⁹ at 10⁻⁹)",
-                x_range: (q_lo, q_hi),
-                y_range: (DRAW_FLOOR / 3.0, top * 5.0),
-                log_x: false,
-                log_y: true,
-                legend: None,
-            },
-            &med,
-            &refs(),
-        )
-        .map_err(plot_error)?;
-        draw_panel(
-            &panels[2],
-            &Panel {
-                letter: "c",
-                title: "",
-                x_desc: "target shape index q_a^0",
-                y_desc: "2D barrier δw/w_0 (≤ 10⁻⁹ at 10⁻⁹)",
-                x_range: (q_lo, q_hi),
-                y_range: (DRAW_FLOOR / 3.0, top * 5.0),
-                log_x: false,
-                log_y: true,
-                legend: None,
-            },
-            &c,
-            &refs(),
-        )
-        .map_err(plot_error)?;
-        legend_strip(&strip, &legend, &[]).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(Rendered::tables(finish(svg, size.0, size.1), [("junctions", junctions), ("summary", summary_csv)]))
+    let svg = draw(&grid, top, [&a, &med, &c], &refs)?;
+    Ok(Rendered::tables(svg, [("junctions", junctions), ("summary", summary_csv)]))
 }

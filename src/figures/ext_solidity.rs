@@ -36,8 +36,10 @@ fn scenes(preset: Preset) -> Vec<Scene> {
 /// G/(N w0) values below this are drawn at it (a floppy state's G is rounding).
 const FLOOR: f64 = 1e-10;
 
-fn render(inputs: &RunSet) -> Result<Rendered> {
-    let st = RigidityStudy::of(inputs.preset);
+/// The rows of the per-tissue points: per (model, side) the points over seeds at each q_a0, and
+/// the table of them.
+#[allow(clippy::type_complexity)]
+fn response_rows(inputs: &RunSet, st: &RigidityStudy) -> Result<(String, Vec<(bool, usize, Vec<Vec<Point>>)>)> {
     let mut csv = String::from(
         "model,side,cells,seed,qa0,s0,g_over_w0,g_per_cell_over_w0,floppy_modes,negative_modes,dof,constraints,held_apical,held_basal,held_mid,collapsed,residual_force,solve\n",
     );
@@ -82,6 +84,67 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             rows.push((ape, side, per_q));
         }
     }
+    Ok((csv, rows))
+}
+
+/// The three panels (a: G per cell, b: held-edge constraints per cell, c: G per cell against N)
+/// and the legend.
+fn draw(st: &RigidityStudy, [a, b, c]: [&[Series]; 3]) -> Result<String> {
+    let q_lo = st.grid_3d[0] - 0.05;
+    let q_hi = st.grid_3d[st.grid_3d.len() - 1] + 0.05;
+    let g_max = a.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(1.0, f64::max);
+    let h_max = b.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(0.05, f64::max);
+    let c_max = c.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(0.1, f64::max);
+    let (n_lo, n_hi) = (0.0, (st.sides[st.sides.len() - 1].pow(2)) as f64 * 1.15);
+    let legend = entries(a.iter().chain(c), &[]);
+    let notes = [
+        "a, b: mean ± sd over the tissues, the sizes side by side; b: the held edges' independent constraints per cell",
+    ];
+    let strip = strip_inches(&legend, &notes, TWO_COLUMNS);
+    let size = (TWO_COLUMNS, 2.4 + strip);
+    let mut svg = String::new();
+    {
+        let (w, h) = pixels(size.0, size.1);
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
+        draw_panel(
+            &panels[0],
+            &Panel::new(
+                "a",
+                "target shape index q_a^0",
+                "G/(N w_0) (≤ 10⁻¹⁰ at 10⁻¹⁰)",
+                (q_lo, q_hi),
+                (FLOOR / 3.0, g_max * 3.0),
+            )
+            .log_y(true),
+            a,
+            &[],
+        )
+        .map_err(plot_error)?;
+        draw_panel(
+            &panels[1],
+            &Panel::new(
+                "b",
+                "target shape index q_a^0",
+                "held-edge constraints per cell (3D)",
+                (q_lo, q_hi),
+                (0.0, h_max * 1.3),
+            ),
+            b,
+            &[],
+        )
+        .map_err(plot_error)?;
+        draw_panel(&panels[2], &Panel::new("c", "cells N", "G/(N w_0) (3D)", (n_lo, n_hi), (0.0, c_max * 1.3)), c, &[])
+            .map_err(plot_error)?;
+        legend_strip(&strip, &legend, &notes).map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(finish(svg, size.0, size.1))
+}
+
+fn render(inputs: &RunSet) -> Result<Rendered> {
+    let st = RigidityStudy::of(inputs.preset);
+    let (csv, rows) = response_rows(inputs, &st)?;
     let stats = |v: &[Point], f: &dyn Fn(&Point) -> f64| SeedStats::of(v.iter().map(f).collect());
     let (mut a, mut b) = (Vec::new(), Vec::new());
     // Sizes side by side at each q_a0 (their curves would hide each other).
@@ -93,27 +156,27 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         let dx = offset(*side);
         let g: Vec<SeedStats> = per_q.iter().map(|v| stats(v, &|p| p.g_per_cell.max(FLOOR))).collect();
         let label = format!("{} N = {}", if *ape { "2D," } else { "3D," }, side * side);
-        a.push(Series {
-            label: label.clone(),
-            color: size_color(*side),
-            points: st.grid_3d.iter().zip(&g).map(|(&q, s)| (q + dx, s.mean)).collect(),
-            errors: Some(g.iter().map(|s| s.sd).collect()),
-            band: None,
-            radii: None,
-            mark: if *ape { Mark::DashedHollow } else { Mark::Line },
-        });
+        a.push(
+            Series::new(
+                label.clone(),
+                size_color(*side),
+                if *ape { Mark::DashedHollow } else { Mark::Line },
+                st.grid_3d.iter().zip(&g).map(|(&q, s)| (q + dx, s.mean)).collect(),
+            )
+            .errors(g.iter().map(|s| s.sd).collect()),
+        );
         if !ape {
             let held: Vec<SeedStats> =
                 per_q.iter().map(|v| stats(v, &|p| p.constraints as f64 / p.cells as f64)).collect();
-            b.push(Series {
-                label: String::new(),
-                color: size_color(*side),
-                points: st.grid_3d.iter().zip(&held).map(|(&q, s)| (q + dx, s.mean)).collect(),
-                errors: Some(held.iter().map(|s| s.sd).collect()),
-                band: None,
-                radii: None,
-                mark: Mark::Line,
-            });
+            b.push(
+                Series::new(
+                    String::new(),
+                    size_color(*side),
+                    Mark::Line,
+                    st.grid_3d.iter().zip(&held).map(|(&q, s)| (q + dx, s.mean)).collect(),
+                )
+                .errors(held.iter().map(|s| s.sd).collect()),
+            );
         }
     }
     let picks: Vec<usize> = {
@@ -143,76 +206,6 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             }
         })
         .collect();
-    let q_lo = st.grid_3d[0] - 0.05;
-    let q_hi = st.grid_3d[st.grid_3d.len() - 1] + 0.05;
-    let g_max = a.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(1.0, f64::max);
-    let h_max = b.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(0.05, f64::max);
-    let c_max = c.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(0.1, f64::max);
-    let (n_lo, n_hi) = (0.0, (st.sides[st.sides.len() - 1].pow(2)) as f64 * 1.15);
-    let legend = entries(a.iter().chain(&c), &[]);
-    let notes = [
-        "a, b: mean ± sd over the tissues, the sizes side by side; b: the held edges' independent constraints per cell",
-    ];
-    let strip = strip_inches(&legend, &notes, TWO_COLUMNS);
-    let size = (TWO_COLUMNS, 2.4 + strip);
-    let mut svg = String::new();
-    {
-        let (w, h) = pixels(size.0, size.1);
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
-        draw_panel(
-            &panels[0],
-            &Panel {
-                letter: "a",
-                title: "",
-                x_desc: "target shape index q_a^0",
-                y_desc: "G/(N w_0) (≤ 10⁻¹⁰ at 10⁻¹⁰)",
-                x_range: (q_lo, q_hi),
-                y_range: (FLOOR / 3.0, g_max * 3.0),
-                log_x: false,
-                log_y: true,
-                legend: None,
-            },
-            &a,
-            &[],
-        )
-        .map_err(plot_error)?;
-        draw_panel(
-            &panels[1],
-            &Panel {
-                letter: "b",
-                title: "",
-                x_desc: "target shape index q_a^0",
-                y_desc: "held-edge constraints per cell (3D)",
-                x_range: (q_lo, q_hi),
-                y_range: (0.0, h_max * 1.3),
-                log_x: false,
-                log_y: false,
-                legend: None,
-            },
-            &b,
-            &[],
-        )
-        .map_err(plot_error)?;
-        draw_panel(
-            &panels[2],
-            &Panel {
-                letter: "c",
-                title: "",
-                x_desc: "cells N",
-                y_desc: "G/(N w_0) (3D)",
-                x_range: (n_lo, n_hi),
-                y_range: (0.0, c_max * 1.3),
-                log_x: false,
-                log_y: false,
-                legend: None,
-            },
-            &c,
-            &[],
-        )
-        .map_err(plot_error)?;
-        legend_strip(&strip, &legend, &notes).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(Rendered::one(finish(svg, size.0, size.1), csv))
+    let svg = draw(&st, [&a, &b, &c])?;
+    Ok(Rendered::one(svg, csv))
 }

@@ -155,6 +155,49 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
 /// Width and height of the figure's panels in inches (the legend strip below them adds its own).
 const SIZE: (f64, f64) = (TWO_COLUMNS, 2.4);
 
+/// Panel c: s0* per tissue and criterion, the size means ± se, and the literature's lines; with
+/// the panel's range of N.
+fn transition_series(st: &RigidityStudy, ts: &[Transition]) -> (Vec<Series>, (f64, f64)) {
+    let n_of = |side: usize| (side * side) as f64;
+    let mut c = Vec::new();
+    for (k, crit) in Criterion::ALL.iter().enumerate() {
+        let shift = if k == 0 { 0.985 } else { 1.015 };
+        for &side in &st.sides {
+            let mine: Vec<&Transition> = ts.iter().filter(|t| t.side == side && t.criterion == *crit).collect();
+            c.push(Series::new(
+                "",
+                lighter(size_color(side)),
+                if k == 0 { Mark::Points } else { Mark::Hollow },
+                mine.iter().filter_map(|t| t.s0_star()).map(|s| (n_of(side) * shift, s)).collect(),
+            ));
+        }
+        let means: Vec<(f64, SeedStats)> =
+            st.sides.iter().filter_map(|&side| size_stats(ts, side, *crit).map(|s| (n_of(side) * shift, s))).collect();
+        c.push(
+            Series::new(
+                match crit {
+                    Criterion::Modulus => "G > 0: mean ± se",
+                    Criterion::ZeroModes => "no zero modes: mean ± se",
+                },
+                BLACK,
+                if k == 0 { Mark::Line } else { Mark::DashedHollow },
+                means.iter().map(|(n, s)| (*n, s.mean)).collect(),
+            )
+            .errors(means.iter().map(|(_, s)| s.se).collect()),
+        );
+    }
+    let (n_lo, n_hi) = (0.0, n_of(*st.sides.last().unwrap_or(&12)) * 1.15);
+    for (y, label, dash) in [(P0_STAR_BI, BI_LABEL, (4, 3)), (3.9, "3.9: the upper end of later 2D studies", (0, 0))] {
+        c.push(Series::new(
+            label,
+            if dash.0 == 4 { BLACK } else { RGBColor(100, 100, 100) },
+            if dash.0 == 4 { Mark::DashedRule } else { Mark::Rule },
+            vec![(n_lo, y), (n_hi, y)],
+        ));
+    }
+    (c, (n_lo, n_hi))
+}
+
 fn draw(
     st: &RigidityStudy,
     ts: &[Transition],
@@ -171,89 +214,35 @@ fn draw(
         let label = format!("N = {}", side * side);
         let (relaxed, creeping): (Vec<&crate::studies::rigidity::Point>, Vec<_>) =
             pts.iter().partition(|p| p.relaxed());
-        a.push(Series {
-            label: label.clone(),
-            color: size_color(side),
-            points: relaxed.iter().map(|p| (p.s0, p.g_per_cell.max(floor))).collect(),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Hollow,
-        });
-        a.push(Series {
-            label: String::new(),
-            color: size_color(side),
-            points: creeping.iter().map(|p| (p.s0, p.g_per_cell.max(floor))).collect(),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Points,
-        });
-        b.push(Series {
-            label: String::new(),
-            color: size_color(side),
-            points: pts.iter().map(|p| (p.s0, p.floppy_modes as f64 / p.dof as f64)).collect(),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Hollow,
-        });
+        a.push(Series::new(
+            label.clone(),
+            size_color(side),
+            Mark::Hollow,
+            relaxed.iter().map(|p| (p.s0, p.g_per_cell.max(floor))).collect(),
+        ));
+        a.push(Series::new(
+            "",
+            size_color(side),
+            Mark::Points,
+            creeping.iter().map(|p| (p.s0, p.g_per_cell.max(floor))).collect(),
+        ));
+        b.push(Series::new(
+            "",
+            size_color(side),
+            Mark::Hollow,
+            pts.iter().map(|p| (p.s0, p.floppy_modes as f64 / p.dof as f64)).collect(),
+        ));
     }
-    a.push(Series {
-        label: "solid threshold".into(),
-        color: RGBColor(120, 120, 120),
-        points: vec![(lo, G_CELL_THRESHOLD), (hi, G_CELL_THRESHOLD)],
-        errors: None,
-        band: None,
-        radii: None,
-        mark: Mark::DashedRule,
-    });
+    a.push(Series::new(
+        "solid threshold",
+        RGBColor(120, 120, 120),
+        Mark::DashedRule,
+        vec![(lo, G_CELL_THRESHOLD), (hi, G_CELL_THRESHOLD)],
+    ));
     let g_max = points.iter().map(|p| p.2.g_per_cell).fold(1.0, f64::max);
     let f_max = points.iter().map(|p| p.2.floppy_modes as f64 / p.2.dof as f64).fold(0.05, f64::max);
     // (c) s0* per tissue and the size means.
-    let n_of = |side: usize| (side * side) as f64;
-    let mut c = Vec::new();
-    for (k, crit) in Criterion::ALL.iter().enumerate() {
-        let shift = if k == 0 { 0.985 } else { 1.015 };
-        for &side in &st.sides {
-            let mine: Vec<&Transition> = ts.iter().filter(|t| t.side == side && t.criterion == *crit).collect();
-            c.push(Series {
-                label: String::new(),
-                color: lighter(size_color(side)),
-                points: mine.iter().filter_map(|t| t.s0_star()).map(|s| (n_of(side) * shift, s)).collect(),
-                errors: None,
-                band: None,
-                radii: None,
-                mark: if k == 0 { Mark::Points } else { Mark::Hollow },
-            });
-        }
-        let means: Vec<(f64, SeedStats)> =
-            st.sides.iter().filter_map(|&side| size_stats(ts, side, *crit).map(|s| (n_of(side) * shift, s))).collect();
-        c.push(Series {
-            label: match crit {
-                Criterion::Modulus => "G > 0: mean ± se".into(),
-                Criterion::ZeroModes => "no zero modes: mean ± se".into(),
-            },
-            color: BLACK,
-            points: means.iter().map(|(n, s)| (*n, s.mean)).collect(),
-            errors: Some(means.iter().map(|(_, s)| s.se).collect()),
-            band: None,
-            radii: None,
-            mark: if k == 0 { Mark::Line } else { Mark::DashedHollow },
-        });
-    }
-    let (n_lo, n_hi) = (0.0, n_of(*st.sides.last().unwrap_or(&12)) * 1.15);
-    for (y, label, dash) in [(P0_STAR_BI, BI_LABEL, (4, 3)), (3.9, "3.9: the upper end of later 2D studies", (0, 0))] {
-        c.push(Series {
-            label: label.into(),
-            color: if dash.0 == 4 { BLACK } else { RGBColor(100, 100, 100) },
-            points: vec![(n_lo, y), (n_hi, y)],
-            errors: None,
-            band: None,
-            radii: None,
-            mark: if dash.0 == 4 { Mark::DashedRule } else { Mark::Rule },
-        });
-    }
+    let (c, (n_lo, n_hi)) = transition_series(st, ts);
     let s_vals = ts.iter().filter_map(Transition::s0_star);
     let (s_lo, s_hi) = s_vals.fold((3.78f64, 3.92f64), |(l, h), v| (l.min(v - 0.01), h.max(v + 0.01)));
     let legend = entries(a.iter().chain(&c), &[bi()]);
@@ -275,55 +264,21 @@ fn draw(
         let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
         draw_panel(
             &panels[0],
-            &Panel {
-                letter: "a",
-                title: "",
-                x_desc: "target shape index s_0 (2D)",
-                y_desc: "G/(N w_0)",
-                x_range: (lo, hi),
-                y_range: (floor / 3.0, g_max * 3.0),
-                log_x: false,
-                log_y: true,
-                legend: None,
-            },
+            &Panel::new("a", "target shape index s_0 (2D)", "G/(N w_0)", (lo, hi), (floor / 3.0, g_max * 3.0))
+                .log_y(true),
             &a,
             &[bi()],
         )
         .map_err(plot_error)?;
         draw_panel(
             &panels[1],
-            &Panel {
-                letter: "b",
-                title: "",
-                x_desc: "target shape index s_0 (2D)",
-                y_desc: "zero modes / coordinates",
-                x_range: (lo, hi),
-                y_range: (0.0, f_max * 1.15),
-                log_x: false,
-                log_y: false,
-                legend: None,
-            },
+            &Panel::new("b", "target shape index s_0 (2D)", "zero modes / coordinates", (lo, hi), (0.0, f_max * 1.15)),
             &b,
             &[bi()],
         )
         .map_err(plot_error)?;
-        draw_panel(
-            &panels[2],
-            &Panel {
-                letter: "c",
-                title: "",
-                x_desc: "cells N",
-                y_desc: "transition s_0^*",
-                x_range: (n_lo, n_hi),
-                y_range: (s_lo, s_hi),
-                log_x: false,
-                log_y: false,
-                legend: None,
-            },
-            &c,
-            &[],
-        )
-        .map_err(plot_error)?;
+        draw_panel(&panels[2], &Panel::new("c", "cells N", "transition s_0^*", (n_lo, n_hi), (s_lo, s_hi)), &c, &[])
+            .map_err(plot_error)?;
         legend_strip(&strip, &legend, &notes).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }

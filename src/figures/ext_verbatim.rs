@@ -121,66 +121,20 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         Integrator::Fire { .. } => "FIRE".to_string(),
     };
     let a = vec![
-        Series {
-            label: euler_label,
-            color: euler,
-            points: se.points.iter().map(|p| (p.xi, p.dw / u)).collect(),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Points,
-        },
-        Series {
-            label: "FIRE to max|F| ≤ 10⁻⁶, held edges".into(),
-            color: fire,
-            points: sf.points.iter().map(|p| (p.xi, p.dw / u)).collect(),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Hollow,
-        },
-        Series {
-            label: "harmonic fits".into(),
-            color: euler,
-            points: fit_curve(se),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Rule,
-        },
-        Series {
-            label: String::new(),
-            color: fire,
-            points: fit_curve(sf),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::DashedRule,
-        },
+        Series::new(euler_label, euler, Mark::Points, se.points.iter().map(|p| (p.xi, p.dw / u)).collect()),
+        Series::new(
+            "FIRE to max|F| ≤ 10⁻⁶, held edges",
+            fire,
+            Mark::Hollow,
+            sf.points.iter().map(|p| (p.xi, p.dw / u)).collect(),
+        ),
+        Series::new("harmonic fits", euler, Mark::Rule, fit_curve(se)),
+        Series::new("", fire, Mark::DashedRule, fit_curve(sf)),
     ];
     let done = |b: &crate::protocols::mechanics::BarrierResult| -> Vec<(f64, f64)> {
         b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| (j.length / l, j.dw4 / u)).collect()
     };
-    let b = vec![
-        Series {
-            label: String::new(),
-            color: euler,
-            points: done(be),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Points,
-        },
-        Series {
-            label: String::new(),
-            color: fire,
-            points: done(bf),
-            errors: None,
-            band: None,
-            radii: None,
-            mark: Mark::Hollow,
-        },
-    ];
+    let b = vec![Series::new("", euler, Mark::Points, done(be)), Series::new("", fire, Mark::Hollow, done(bf))];
     let range = |v: &[Series], k: usize| {
         let it = v.iter().flat_map(|s| s.points.iter().map(move |p| if k == 0 { p.0 } else { p.1 }));
         let (lo, hi) = it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
@@ -196,37 +150,11 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
         let (panels, strip) = layout(&root, 2, strip).map_err(plot_error)?;
         let (xa, ya) = (range(&a, 0), range(&a, 1));
-        draw_panel(
-            &panels[0],
-            &Panel {
-                letter: "a",
-                title: "",
-                x_desc: "elongation ξ",
-                y_desc: "Δw/w_0",
-                x_range: xa,
-                y_range: ya,
-                log_x: false,
-                log_y: false,
-                legend: None,
-            },
-            &a,
-            &[],
-        )
-        .map_err(plot_error)?;
+        draw_panel(&panels[0], &Panel::new("a", "elongation ξ", "Δw/w_0", xa, ya), &a, &[]).map_err(plot_error)?;
         let (xb, yb) = (range(&b, 0), range(&b, 1));
         draw_panel(
             &panels[1],
-            &Panel {
-                letter: "b",
-                title: "",
-                x_desc: "junction length l/l_0",
-                y_desc: "T1 barrier δw/w_0",
-                x_range: xb,
-                y_range: (yb.0.min(0.0), yb.1),
-                log_x: false,
-                log_y: false,
-                legend: None,
-            },
+            &Panel::new("b", "junction length l/l_0", "T1 barrier δw/w_0", xb, (yb.0.min(0.0), yb.1)),
             &b,
             &[],
         )

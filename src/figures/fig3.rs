@@ -12,7 +12,7 @@ use super::print::{
     TWO_COLUMNS,
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
-use crate::scene::Scene;
+use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_prefactor, barrier_stats, grid, shear_of, MechanicsSweep};
 use crate::studies::sweep::chunks;
 use crate::studies::RunSet;
@@ -86,20 +86,32 @@ fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
     (lo - d, hi + d)
 }
 
-fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let g = grid(preset);
-    let sw = sweeps();
-    let parts = chunks(scenes, results, g.len());
-    let (shears, barriers) = parts.split_at(sw.len());
+/// Panels a and b: Δw(ξ) at 3.95 for h0 = 1.5 with its fit, G/w0 per sweep; and their tables.
+struct Shears {
+    moduli: Vec<Series>,
+    /// The relaxed Δw(ξ) and the fit's curve.
+    pure_shear: [Vec<(f64, f64)>; 2],
+    csv_a: String,
+    csv_b: String,
+}
+
+/// Panels c and d: the barriers against length at 3.95 (with claim 7's guide), the mean ± sd
+/// against q_a0 at h0 = 1.5; and their tables.
+struct Barriers {
+    scatter: Vec<Series>,
+    means: Vec<Series>,
+    csv_c: String,
+    csv_d: String,
+}
+
+/// The shear sweeps' series (panels a, b).
+fn shear_series(sw: &[MechanicsSweep], shears: &[(&[Scene], &[RunResult])]) -> Result<Shears> {
     // One table per panel (docs/data.md).
     let mut csv_a = String::from("model,h0,qa0,xi,dw_over_w0\n");
     let mut csv_b = String::from("model,h0,qa0,g_over_w0,g_se_over_w0\n");
-    let mut csv_c = String::from("model,h0,qa0,l_over_l0,dw4_over_w0\n");
-    let mut csv_d = String::from("model,h0,qa0,mean_dw4_over_w0,sd_dw4_over_w0\n");
     // (b) G/w0 and (a) Δw(ξ) at 3.95 for h0 = 1.5.
     let mut moduli: Vec<Series> = Vec::new();
-    let mut panel_a = (Vec::new(), Vec::new());
+    let mut pure_shear = [Vec::new(), Vec::new()];
     for (s, (sc, rs)) in sw.iter().zip(shears) {
         let u = w0(s.h0);
         let (mut pts, mut se) = (Vec::new(), Vec::new());
@@ -112,10 +124,10 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             if q == 3.95 && *s == MechanicsSweep::DISORDERED {
                 for p in &sh.points {
                     writeln!(csv_a, "{},{},{q},{},{}", model(s), s.h0, p.xi, p.dw / u)?;
-                    panel_a.0.push((p.xi, p.dw / u));
+                    pure_shear[0].push((p.xi, p.dw / u));
                 }
                 let f = sh.fit;
-                panel_a.1 = (0..=60)
+                pure_shear[1] = (0..=60)
                     .map(|k| {
                         let xi = 0.97 + 0.001 * k as f64;
                         (xi, (f.g * (xi - f.xi0).powi(2) / 2.0 + f.w_tilde) / u)
@@ -126,6 +138,13 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         let (color, mark) = style(s);
         moduli.push(Series::new(label(s), color, mark, pts).errors(se));
     }
+    Ok(Shears { moduli, pure_shear, csv_a, csv_b })
+}
+
+/// The barrier sweeps' series (panels c, d).
+fn barrier_series(sw: &[MechanicsSweep], barriers: &[(&[Scene], &[RunResult])]) -> Result<Barriers> {
+    let mut csv_c = String::from("model,h0,qa0,l_over_l0,dw4_over_w0\n");
+    let mut csv_d = String::from("model,h0,qa0,mean_dw4_over_w0,sd_dw4_over_w0\n");
     // (c) δw/w0 vs l/l0 at 3.95, (d) mean ± sd vs q_a0 at h0 = 1.5 and 2D.
     let (mut scatter, mut means) = (Vec::new(), Vec::new());
     let mut guide = None;
@@ -171,10 +190,22 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             curve,
         ));
     }
+    Ok(Barriers { scatter, means, csv_c, csv_d })
+}
+
+fn render(inputs: &RunSet) -> Result<Rendered> {
+    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let g = grid(preset);
+    let sw = sweeps();
+    let parts = chunks(scenes, results, g.len());
+    let (shears, barriers) = parts.split_at(sw.len());
+    let Shears { moduli, pure_shear, csv_a, csv_b } = shear_series(&sw, shears)?;
+    let Barriers { scatter, means, csv_c, csv_d } = barrier_series(&sw, barriers)?;
+    let [relaxed, fit] = pure_shear;
     let x = (g[0] - 0.05, g[g.len() - 1] + 0.05);
     let a = vec![
-        Series::new("relaxed at fixed topology", BASAL, Mark::Points, panel_a.0),
-        Series::new("harmonic fit", APICAL, Mark::DashedRule, panel_a.1),
+        Series::new("relaxed at fixed topology", BASAL, Mark::Points, relaxed),
+        Series::new("harmonic fit", APICAL, Mark::DashedRule, fit),
     ];
     // G and the mean barrier span decades between the 3D and the 2D model (2D G ~ 10⁻⁸ w0
     // against 3D ~ 300 w0 at 3.95): log axes for panels b and d.

@@ -13,9 +13,10 @@
 //! over again from there (holding edges as they close), then Newton, for up to [`ROUNDS`]
 //! rounds.
 
-use super::mechanics::{relax_fixed, term_energies, FixedRelaxation, CLOSING};
+use super::mechanics::term_energies;
 use crate::analysis::hessian::{held_edges, hessian, shortest_open_edge, HessianSettings, Motions};
 use crate::analysis::linear_response::{linear_response, newton_step, LinearResponse, LinearResponseSettings};
+use crate::dynamics::{relax_fixed, FixedRelaxation, CLOSING};
 use crate::dynamics::{Integrator, Tie};
 use crate::state::Tissue;
 use crate::terms::Model;

@@ -4,7 +4,7 @@ use super::*;
 use crate::dynamics::{
     euler, with_halvings, EulerSettings, NoHook, Observer, Prismatic, StabilityGuard, StepHook, TissueDynamics,
 };
-use crate::protocols::mechanics::{relax_fixed_observed, relax_fixed_to_end, FixedRelaxation};
+use crate::dynamics::{relax_fixed_observed, relax_fixed_to_end, FixedRelaxation};
 use crate::terms::Model;
 
 impl Scene {
@@ -56,89 +56,13 @@ impl Procedure<'_> {
         let initial = ShapeSummary::of(&tissue);
         let mut model = model(tissue.h0())?;
         let mut reports = Vec::new();
-        let (mut t1_count, mut four_fold) = (0, 0);
+        let mut topology = TopologyEvents::default();
         for (k, st) in self.stages.iter().enumerate() {
             let report = match st.integrator {
                 Integrator::Euler { dt, time } => {
-                    // Line tensions act while a noisy stage runs, and only then.
-                    if st.noise.is_some() {
-                        model.push(Box::new(crate::terms::LineTension));
-                    }
-                    let start = tissue.clone();
-                    let mut attempt = 0;
-                    let ((r, dynamics), _) = with_halvings(dt, st.halvings, |dt| {
-                        observer.stage_started(k, attempt);
-                        attempt += 1;
-                        tissue = start.clone();
-                        let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
-                        let mut dynamics = (st.t1.is_some() || st.noise.is_some())
-                            .then(|| TissueDynamics::new(st.t1, st.noise, self.seed));
-                        let mut frozen = NoHook;
-                        let hook: &mut dyn StepHook = match dynamics.as_mut() {
-                            Some(d) => d,
-                            None => &mut frozen,
-                        };
-                        let r = if prism {
-                            euler(&mut tissue, &mut model, &s, &mut Prismatic(hook), observer)
-                        } else {
-                            euler(&mut tissue, &mut model, &s, hook, observer)
-                        }?;
-                        Ok((r, dynamics))
-                    })?;
-                    if st.noise.is_some() {
-                        model.pop();
-                    }
-                    if let Some(mut d) = dynamics {
-                        t1_count += d.t1_count();
-                        if st.resolve_four_fold {
-                            d.resolve_all(&mut tissue)?;
-                        } else {
-                            four_fold = d.four_fold().len();
-                        }
-                    }
-                    // The next stage starts from what a state file would reload.
-                    tissue.canonicalize();
-                    r
+                    self.euler_stage(k, st, (dt, time), &mut tissue, &mut model, observer, &mut topology)?
                 }
-                Integrator::Fire { .. } => {
-                    observer.stage_started(k, 0);
-                    // Fixed-topology minimisation that handles closing edges (see relax_fixed).
-                    let (r, end) = if observer.observes_minimisers() {
-                        let (r, end, _) =
-                            relax_fixed_observed(&mut tissue, &mut model, &st.integrator, prism, observer)?;
-                        (r, end)
-                    } else {
-                        relax_fixed_to_end(&mut tissue, &mut model, &st.integrator, prism)?
-                    };
-                    let r = match end.error() {
-                        None => r,
-                        Some(_) if st.integrator.allows_unconverged() => r,
-                        // A stage that accepts an unconverged end reports the state reached:
-                        // its whole force and the step budget spent.
-                        Some(_) if st.allow_unconverged => {
-                            let max_force = model.evaluation(&tissue).max_force();
-                            let steps = match st.integrator {
-                                Integrator::Fire { max_steps, .. } => max_steps,
-                                Integrator::Euler { .. } => 0,
-                            };
-                            FixedRelaxation { max_force, steps, ..Default::default() }
-                        }
-                        Some(e) => return Err(e),
-                    };
-                    let eval = model.evaluation(&tissue);
-                    let events = (r.collapsed + r.tied) as u64;
-                    // The force that counts is the projected one (see FixedRelaxation::max_force).
-                    let report = crate::dynamics::report(
-                        crate::dynamics::IntegratorKind::Fire,
-                        &model,
-                        &eval,
-                        r.steps,
-                        r.steps + 1,
-                        0.0,
-                        events,
-                    );
-                    RelaxReport { max_force: r.max_force, ..report }
-                }
+                Integrator::Fire { .. } => fire_stage(k, st, &mut tissue, &mut model, prism, observer)?,
             };
             if prism {
                 tissue.make_prismatic();
@@ -146,18 +70,8 @@ impl Procedure<'_> {
             observer.stage_ended(k, &tissue);
             reports.push(report);
         }
-        let measurement = match self.protocol {
-            None => None,
-            Some(Protocol::PureShear { strains, relax }) => Some(Measurement::PureShear(
-                crate::protocols::mechanics::pure_shear(&tissue, &mut model, strains, relax, prism)?,
-            )),
-            Some(Protocol::T1Barrier { junctions, seed, relax }) => Some(Measurement::T1Barrier(
-                crate::protocols::mechanics::t1_barriers(&tissue, &mut model, *junctions, *seed, relax, prism)?,
-            )),
-            Some(Protocol::LinearResponse { relax }) => Some(Measurement::LinearResponse(
-                crate::protocols::linear_response::measure_linear_response(&tissue, &mut model, relax, prism)?,
-            )),
-        };
+        let measurement = self.measure(&tissue, &mut model)?;
+        let TopologyEvents { t1_count, four_fold } = topology;
         let eval = model.evaluation(&tissue);
         let energies = model.reported_energies(&eval);
         Ok(RunResult {
@@ -173,4 +87,127 @@ impl Procedure<'_> {
             measurement,
         })
     }
+}
+
+/// The T1s of a scene's Euler stages, and the 4-fold columns its last such stage left.
+#[derive(Default)]
+struct TopologyEvents {
+    t1_count: u64,
+    four_fold: usize,
+}
+
+impl Procedure<'_> {
+    /// Euler stage `k` for `time` at `dt` (halved on the stability guard, each attempt from the
+    /// stage's start), with its T1s and noise; the tissue it ends with canonicalised, as a state
+    /// file would reload it.
+    #[allow(clippy::too_many_arguments)]
+    fn euler_stage(
+        &self,
+        k: usize,
+        st: &Stage,
+        (dt, time): (f64, f64),
+        tissue: &mut Tissue,
+        model: &mut Model,
+        observer: &mut dyn Observer,
+        topology: &mut TopologyEvents,
+    ) -> Result<RelaxReport> {
+        let prism = self.model.ape_2d;
+        // Line tensions act while a noisy stage runs, and only then.
+        if st.noise.is_some() {
+            model.push(Box::new(crate::terms::LineTension));
+        }
+        let start = tissue.clone();
+        let mut attempt = 0;
+        let ((r, dynamics), _) = with_halvings(dt, st.halvings, |dt| {
+            observer.stage_started(k, attempt);
+            attempt += 1;
+            *tissue = start.clone();
+            let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
+            let mut dynamics =
+                (st.t1.is_some() || st.noise.is_some()).then(|| TissueDynamics::new(st.t1, st.noise, self.seed));
+            let mut frozen = NoHook;
+            let hook: &mut dyn StepHook = match dynamics.as_mut() {
+                Some(d) => d,
+                None => &mut frozen,
+            };
+            let r = if prism {
+                euler(tissue, model, &s, &mut Prismatic(hook), observer)
+            } else {
+                euler(tissue, model, &s, hook, observer)
+            }?;
+            Ok((r, dynamics))
+        })?;
+        if st.noise.is_some() {
+            model.pop();
+        }
+        if let Some(mut d) = dynamics {
+            topology.t1_count += d.t1_count();
+            if st.resolve_four_fold {
+                d.resolve_all(tissue)?;
+            } else {
+                topology.four_fold = d.four_fold().len();
+            }
+        }
+        // The next stage starts from what a state file would reload.
+        tissue.canonicalize();
+        Ok(r)
+    }
+
+    /// The scene's protocol on its final tissue, if it has one.
+    fn measure(&self, tissue: &Tissue, model: &mut Model) -> Result<Option<Measurement>> {
+        let prism = self.model.ape_2d;
+        Ok(match self.protocol {
+            None => None,
+            Some(Protocol::PureShear { strains, relax }) => Some(Measurement::PureShear(
+                crate::protocols::mechanics::pure_shear(tissue, model, strains, relax, prism)?,
+            )),
+            Some(Protocol::T1Barrier { junctions, seed, relax }) => Some(Measurement::T1Barrier(
+                crate::protocols::mechanics::t1_barriers(tissue, model, *junctions, *seed, relax, prism)?,
+            )),
+            Some(Protocol::LinearResponse { relax }) => Some(Measurement::LinearResponse(
+                crate::protocols::linear_response::measure_linear_response(tissue, model, relax, prism)?,
+            )),
+        })
+    }
+}
+
+/// FIRE stage `k`: fixed-topology minimisation that holds closing edges
+/// ([`crate::dynamics::relax_fixed`]); an unconverged end is an error unless the stage or its
+/// integrator accepts it.
+fn fire_stage(
+    k: usize,
+    st: &Stage,
+    tissue: &mut Tissue,
+    model: &mut Model,
+    prism: bool,
+    observer: &mut dyn Observer,
+) -> Result<RelaxReport> {
+    observer.stage_started(k, 0);
+    let (r, end) = if observer.observes_minimisers() {
+        let (r, end, _) = relax_fixed_observed(tissue, model, &st.integrator, prism, observer)?;
+        (r, end)
+    } else {
+        relax_fixed_to_end(tissue, model, &st.integrator, prism)?
+    };
+    let r = match end.error() {
+        None => r,
+        Some(_) if st.integrator.allows_unconverged() => r,
+        // A stage that accepts an unconverged end reports the state reached: its whole force and
+        // the step budget spent.
+        Some(_) if st.allow_unconverged => {
+            let max_force = model.evaluation(tissue).max_force();
+            let steps = match st.integrator {
+                Integrator::Fire { max_steps, .. } => max_steps,
+                Integrator::Euler { .. } => 0,
+            };
+            FixedRelaxation { max_force, steps, ..Default::default() }
+        }
+        Some(e) => return Err(e),
+    };
+    let eval = model.evaluation(tissue);
+    let events = (r.collapsed + r.tied) as u64;
+    // The force that counts is the projected one (see FixedRelaxation::max_force).
+    let report =
+        crate::dynamics::report(crate::dynamics::IntegratorKind::Fire, model, &eval, r.steps, r.steps + 1, 0.0, events);
+    Ok(RelaxReport { max_force: r.max_force, ..report })
 }

@@ -44,7 +44,39 @@ impl Procedure<'_> {
                 allowed: "at least one stage (or a protocol)",
             });
         }
-        let relax = match self.protocol {
+        if let Some(relax) = self.validate_protocol()? {
+            integrator_settings(relax)?;
+        }
+        if let Some(a) = &self.model.small_angle {
+            a.validate()?;
+        }
+        for st in self.stages {
+            validate_stage(st)?;
+        }
+        if let Some(h0) = self.rescale_h0 {
+            crate::state::check_h0("rescale_h0", h0)?;
+        }
+        self.model.validate_cells()?;
+        self.model.optional_terms()?;
+        // The parameters' own names, as the scene spells them.
+        self.model.params().validate().map_err(|e| match e {
+            StateError::OutOfRange { field, value, allowed } => StateError::OutOfRange {
+                field: match field {
+                    "kp" => "model.kp",
+                    "kv" => "model.kv",
+                    "qa0" => "model.qa0",
+                    other => other,
+                },
+                value,
+                allowed,
+            },
+            other => other,
+        })
+    }
+
+    /// Checks the protocol's own fields; returns the integrator it relaxes with, if any.
+    fn validate_protocol(&self) -> Result<Option<&Integrator>, StateError> {
+        Ok(match self.protocol {
             Some(Protocol::PureShear { strains, relax }) => {
                 if strains.len() < 3 || strains.iter().any(|x| !(x.is_finite() && *x > 0.5 && *x < 2.0)) {
                     return Err(StateError::OutOfRange {
@@ -75,75 +107,50 @@ impl Procedure<'_> {
             }
             Some(Protocol::LinearResponse { relax }) => Some(relax),
             None => None,
-        };
-        if let Some(relax) = relax {
-            match *relax {
-                Integrator::Euler { dt, time } => {
-                    EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
-                }
-                Integrator::Fire { ftol, max_steps, .. } => {
-                    FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?
-                }
-            }
-        }
-        if let Some(a) = &self.model.small_angle {
-            a.validate()?;
-        }
-        for st in self.stages {
-            if let Some(t1) = &st.t1 {
-                t1.validate()?;
-            }
-            if let Some(noise) = &st.noise {
-                noise.validate()?;
-                if matches!(st.integrator, Integrator::Fire { .. }) {
-                    return Err(StateError::OutOfRange {
-                        field: "stages.noise",
-                        value: noise.sigma,
-                        allowed: "absent for FIRE stages (noise needs a time: use an Euler stage)",
-                    });
-                }
-            }
-            if st.halvings > MAX_HALVINGS {
-                return Err(StateError::OutOfRange {
-                    field: "stages.halvings",
-                    value: st.halvings as f64,
-                    allowed: "0 to 20 (Δt / 2^20 is below any useful step)",
-                });
-            }
-            match st.integrator {
-                Integrator::Euler { dt, time } => {
-                    EulerSettings { dt, time, guard: StabilityGuard::default() }.validate()?
-                }
-                Integrator::Fire { ftol, max_steps, .. } => {
-                    FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()?;
-                    if st.t1.is_some() {
-                        return Err(StateError::OutOfRange {
-                            field: "stages.t1",
-                            value: 1.0,
-                            allowed: "absent for FIRE stages (a minimiser has no trajectory for T1s)",
-                        });
-                    }
-                }
-            }
-        }
-        if let Some(h0) = self.rescale_h0 {
-            crate::state::check_h0("rescale_h0", h0)?;
-        }
-        self.model.validate_cells()?;
-        self.model.optional_terms()?;
-        // The parameters' own names, as the scene spells them.
-        self.model.params().validate().map_err(|e| match e {
-            StateError::OutOfRange { field, value, allowed } => StateError::OutOfRange {
-                field: match field {
-                    "kp" => "model.kp",
-                    "kv" => "model.kv",
-                    "qa0" => "model.qa0",
-                    other => other,
-                },
-                value,
-                allowed,
-            },
-            other => other,
         })
     }
+}
+
+/// Checks an integrator's settings (Euler's Δt and time, FIRE's tolerance and budget).
+fn integrator_settings(integrator: &Integrator) -> Result<(), StateError> {
+    match *integrator {
+        Integrator::Euler { dt, time } => EulerSettings { dt, time, guard: StabilityGuard::default() }.validate(),
+        Integrator::Fire { ftol, max_steps, .. } => {
+            FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()
+        }
+    }
+}
+
+/// Checks one stage: its integrator, T1s, noise and halvings, and that FIRE stages have neither
+/// T1s nor noise.
+fn validate_stage(st: &Stage) -> Result<(), StateError> {
+    if let Some(t1) = &st.t1 {
+        t1.validate()?;
+    }
+    if let Some(noise) = &st.noise {
+        noise.validate()?;
+        if matches!(st.integrator, Integrator::Fire { .. }) {
+            return Err(StateError::OutOfRange {
+                field: "stages.noise",
+                value: noise.sigma,
+                allowed: "absent for FIRE stages (noise needs a time: use an Euler stage)",
+            });
+        }
+    }
+    if st.halvings > MAX_HALVINGS {
+        return Err(StateError::OutOfRange {
+            field: "stages.halvings",
+            value: st.halvings as f64,
+            allowed: "0 to 20 (Δt / 2^20 is below any useful step)",
+        });
+    }
+    integrator_settings(&st.integrator)?;
+    if matches!(st.integrator, Integrator::Fire { .. }) && st.t1.is_some() {
+        return Err(StateError::OutOfRange {
+            field: "stages.t1",
+            value: 1.0,
+            allowed: "absent for FIRE stages (a minimiser has no trajectory for T1s)",
+        });
+    }
+    Ok(())
 }

@@ -127,6 +127,24 @@ pub struct CellBlock {
     pub cells: [u32; LANES],
 }
 
+/// The cells at every column (its out-degree in the directed edge set), the rings checked for at
+/// least 3 columns, each an index below `n_cols`.
+fn column_degrees(cells: &[Vec<u32>], n_cols: usize) -> Result<Vec<u32>, StateError> {
+    let mut degree = vec![0u32; n_cols];
+    for (c, ring) in cells.iter().enumerate() {
+        if ring.len() < 3 {
+            return Err(StateError::ShortRing { cell: c, len: ring.len() });
+        }
+        for &col in ring {
+            if col as usize >= n_cols {
+                return Err(StateError::ColumnOutOfRange { cell: c, column: col as usize, n_columns: n_cols });
+            }
+            degree[col as usize] += 1;
+        }
+    }
+    Ok(degree)
+}
+
 impl Topology {
     /// Builds the junction list and ring images from the cells' rings.
     ///
@@ -150,19 +168,7 @@ impl Topology {
             ring_side: vec![0; total],
             ..Topology::default()
         };
-        // Validate, and count the cells at every column (its out-degree in the directed edge set).
-        let mut degree = vec![0u32; n_cols];
-        for (c, ring) in cells.iter().enumerate() {
-            if ring.len() < 3 {
-                return Err(StateError::ShortRing { cell: c, len: ring.len() });
-            }
-            for &col in ring {
-                if col as usize >= n_cols {
-                    return Err(StateError::ColumnOutOfRange { cell: c, column: col as usize, n_columns: n_cols });
-                }
-                degree[col as usize] += 1;
-            }
-        }
+        let degree = column_degrees(cells, n_cols)?;
         // Directed edges in flat buckets by start column (CSR): (to, flat ring entry). Columns have
         // a handful of edges, so a scan of the bucket is the fastest exact lookup.
         let mut bucket_start = Vec::with_capacity(n_cols + 1);

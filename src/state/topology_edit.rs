@@ -82,53 +82,8 @@ impl Topology {
         let mut gone: Vec<u32> = old.iter().filter(|&&(k, _)| !wanted(k)).map(|&(_, j)| j).collect();
         gone.sort_unstable_by(|a, b| b.cmp(a));
         let mut edit = JunctionEdit { removed: Vec::with_capacity(gone.len()), created: 0 };
-        for r in gone {
-            old.retain(|&(_, s)| s != r);
-            let last = self.junctions.len() as u32 - 1;
-            if r != last {
-                self.move_junction(last as usize, r as usize);
-                for entry in &mut old {
-                    if entry.1 == last {
-                        entry.1 = r;
-                    }
-                }
-            }
-            self.clear_junction_lane(last as usize);
-            self.junctions.pop();
-            self.junction_entry.pop();
-            if self.junctions.len() == LANES * (self.junction_lanes.len() - 1) {
-                self.junction_lanes.pop();
-            }
-            edit.removed.push(r);
-        }
-        // The edited rings, written afresh (moved to the end of the flat arrays if they outgrew
-        // their room), walked for images and reference points.
-        for &c in edited {
-            let c = c as usize;
-            for e in self.ring(c) {
-                self.column_degree[self.ring_col[e] as usize] -= 1;
-                self.ring_junction[e] = u32::MAX;
-                self.ring_side[e] = 0;
-            }
-            let ring = &cells[c];
-            if ring.len() > self.ring_cap[c] as usize {
-                let (start, cap) = (self.ring_col.len(), ring.len() + 2);
-                self.ring_col.resize(start + cap, 0);
-                self.ring_image.resize(start + cap, [0; 2]);
-                self.ring_shift.resize(start + cap, [0.0; 2]);
-                self.ring_junction.resize(start + cap, u32::MAX);
-                self.ring_side.resize(start + cap, 0);
-                self.ring_start[c] = start as u32;
-                self.ring_cap[c] = cap as u32;
-            }
-            self.ring_len[c] = ring.len() as u32;
-            let s = self.ring_start[c] as usize;
-            self.ring_col[s..s + ring.len()].copy_from_slice(ring);
-            for &col in ring {
-                self.column_degree[col as usize] += 1;
-            }
-            self.walk_ring(bx, columns, c).expect("checked");
-        }
+        self.remove_junctions(gone, &mut old, &mut edit);
+        self.rewrite_rings(bx, columns, cells, edited);
         // Every edge of an edited ring: the renamed old junction, or a new one.
         let mut touched: Vec<u32> = Vec::with_capacity(old.len() + 2);
         for &c in edited {
@@ -192,6 +147,61 @@ impl Topology {
             self.write_cell_rows(c as usize);
         }
         Ok(edit)
+    }
+
+    /// Removes junctions `gone` (in decreasing order), each by moving the last junction into its
+    /// place, renaming it in `old` too; records them in `edit`.
+    fn remove_junctions(&mut self, gone: Vec<u32>, old: &mut Vec<((u32, u32), u32)>, edit: &mut JunctionEdit) {
+        for r in gone {
+            old.retain(|&(_, s)| s != r);
+            let last = self.junctions.len() as u32 - 1;
+            if r != last {
+                self.move_junction(last as usize, r as usize);
+                for entry in old.iter_mut() {
+                    if entry.1 == last {
+                        entry.1 = r;
+                    }
+                }
+            }
+            self.clear_junction_lane(last as usize);
+            self.junctions.pop();
+            self.junction_entry.pop();
+            if self.junctions.len() == LANES * (self.junction_lanes.len() - 1) {
+                self.junction_lanes.pop();
+            }
+            edit.removed.push(r);
+        }
+    }
+
+    /// The edited rings written afresh (moved to the end of the flat arrays if they outgrew
+    /// their room), walked for images and reference points; their entries' junctions cleared.
+    fn rewrite_rings(&mut self, bx: &PeriodicBox, columns: &[[f64; 4]], cells: &[Vec<u32>], edited: &[u32]) {
+        for &c in edited {
+            let c = c as usize;
+            for e in self.ring(c) {
+                self.column_degree[self.ring_col[e] as usize] -= 1;
+                self.ring_junction[e] = u32::MAX;
+                self.ring_side[e] = 0;
+            }
+            let ring = &cells[c];
+            if ring.len() > self.ring_cap[c] as usize {
+                let (start, cap) = (self.ring_col.len(), ring.len() + 2);
+                self.ring_col.resize(start + cap, 0);
+                self.ring_image.resize(start + cap, [0; 2]);
+                self.ring_shift.resize(start + cap, [0.0; 2]);
+                self.ring_junction.resize(start + cap, u32::MAX);
+                self.ring_side.resize(start + cap, 0);
+                self.ring_start[c] = start as u32;
+                self.ring_cap[c] = cap as u32;
+            }
+            self.ring_len[c] = ring.len() as u32;
+            let s = self.ring_start[c] as usize;
+            self.ring_col[s..s + ring.len()].copy_from_slice(ring);
+            for &col in ring {
+                self.column_degree[col as usize] += 1;
+            }
+            self.walk_ring(bx, columns, c).expect("checked");
+        }
     }
 
     /// Validates an edit (see [`Topology::edit_cells`]) without changing anything: every edited
@@ -336,6 +346,14 @@ impl Topology {
         if fresh.column_degree != self.column_degree {
             return Err("column degrees differ from a compile".into());
         }
+        self.verify_junctions(&fresh)?;
+        self.verify_cells(&fresh)?;
+        self.verify_cell_lanes()
+    }
+
+    /// [`Topology::verify`]'s junctions: the same as a compile's, their entries, frames and lanes,
+    /// and the padding lanes empty.
+    fn verify_junctions(&self, fresh: &Topology) -> Result<(), String> {
         let mut by_pair = std::collections::HashMap::new();
         for (i, j) in fresh.junctions.iter().enumerate() {
             by_pair.insert(j.cols, i);
@@ -400,6 +418,12 @@ impl Topology {
         {
             return Err(format!("side stride {} too small", self.side_stride));
         }
+        Ok(())
+    }
+
+    /// [`Topology::verify`]'s cells: rings as a compile's, reference points finite, and each
+    /// cell's block rows its ring.
+    fn verify_cells(&self, fresh: &Topology) -> Result<(), String> {
         for c in 0..self.n_cells() {
             let (mine, theirs) = (self.ring(c), fresh.ring(c));
             if mine.len() != theirs.len() {
@@ -433,6 +457,12 @@ impl Topology {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// [`Topology::verify`]'s cell blocks: padding lanes empty and listed as free, every occupied
+    /// lane recorded by its cell.
+    fn verify_cell_lanes(&self) -> Result<(), String> {
         let dummy = self.column_degree.len() as u32;
         let mut lanes_used = 0;
         for (b, block) in self.cell_blocks.iter().enumerate() {

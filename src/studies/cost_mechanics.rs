@@ -8,7 +8,7 @@
 //! accuracy" at large q_a0, Fig. S6 h, i), and the mean barrier δw, all over w0.
 //!
 //! The *reference* is the exact fixed-topology minimum, found by FIRE to max |F| ≤ 10⁻¹⁰ with
-//! closing edges held ([`crate::protocols::mechanics::relax_fixed`]), on the paper's preparation
+//! closing edges held ([`crate::dynamics::relax_fixed`]), on the paper's preparation
 //! with the shape study's Δt (disorder t_d = 1000, the T1 stage Euler Δt = 10⁻³ for t = 1000,
 //! then Euler at fixed topology for t = 1000), over three seeds. The paper's own relaxation,
 //! Euler for t = 1000 per stage, is a point of the relaxation-time knob: Euler converges slowly

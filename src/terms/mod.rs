@@ -10,8 +10,6 @@
 
 mod apical_area;
 mod apicobasal;
-#[cfg(target_arch = "x86_64")]
-mod apicobasal_x86;
 pub mod catalog;
 mod lateral;
 mod line_tension;

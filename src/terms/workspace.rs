@@ -9,6 +9,7 @@
 //! gathered.
 
 use crate::state::{CellBlock, Tissue, LANES};
+use std::any::Any;
 
 /// One value per lane.
 pub type Lane = [f64; LANES];
@@ -76,7 +77,7 @@ pub struct CellRows<'a> {
 }
 
 /// Reusable per-block buffers.
-#[derive(Debug, Default)]
+#[derive(Default)]
 pub struct Workspace {
     rows: Vec<[Lane; 4]>,
     row_grad: Vec<[Lane; 4]>,
@@ -84,8 +85,18 @@ pub struct Workspace {
     apical: Vec<[Lane; 2]>,
     /// Per-row scratch for the cell terms (edge unit vectors and the like).
     pub(crate) scratch: Vec<[Lane; 4]>,
-    /// Buffers of the fused kernel.
-    pub(crate) fused: super::apicobasal::FusedBuffers,
+    /// Buffers a term keeps between evaluations, one of each type ([`Workspace::buffers_of`]).
+    term_buffers: Vec<Box<dyn Any + Send + Sync>>,
+}
+
+impl std::fmt::Debug for Workspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workspace")
+            .field("rows", &self.rows.len())
+            .field("scratch", &self.scratch.len())
+            .field("term_buffers", &self.term_buffers.len())
+            .finish()
+    }
 }
 
 /// Gathers junction block `index` (junctions `js`) of the tissue.
@@ -133,6 +144,19 @@ pub(crate) fn scatter_junctions(js: &[crate::state::Junction], g: &[Lane; 8], gr
 }
 
 impl Workspace {
+    /// The buffers of type `T` a term keeps between evaluations (created empty on first use), so
+    /// that each term owns the layout of its scratch and the workspace knows none of them.
+    pub(crate) fn buffers_of<T: Default + Send + Sync + 'static>(&mut self) -> &mut T {
+        let slot = match self.term_buffers.iter().position(|b| b.is::<T>()) {
+            Some(slot) => slot,
+            None => {
+                self.term_buffers.push(Box::new(T::default()));
+                self.term_buffers.len() - 1
+            }
+        };
+        self.term_buffers[slot].downcast_mut().expect("the slot was found or made for T")
+    }
+
     /// Gathers cell block `block` and zeroes its row gradient; returns the lane mask.
     ///
     /// Coordinates are taken relative to each lane cell's first basal point, so that cells far

@@ -9,8 +9,9 @@ use monolayer::analysis::linear_response::{
     eigenvalues_below, linear_response, median_diagonal, LinearResponse, LinearResponseSettings, Solve,
 };
 use monolayer::dynamics::Integrator;
+use monolayer::dynamics::{relax_fixed, FixedRelaxation};
 use monolayer::protocols::linear_response::{newton_polish, NEWTON_FTOL};
-use monolayer::protocols::mechanics::{pure_shear, relax_fixed, FixedRelaxation};
+use monolayer::protocols::mechanics::pure_shear;
 use monolayer::protocols::{generate_disorder, DisorderSpec};
 use monolayer::state::{honeycomb, HoneycombSpec, Tissue};
 use monolayer::terms::{ApeParams, Model, MonolayerParams};
@@ -85,7 +86,7 @@ fn response(t: &Tissue, m: &mut Model, ape: bool) -> LinearResponse {
 /// held on both sides, is implied rather than listed).
 #[test]
 fn held_edges_are_found_as_the_relaxation_left_them() {
-    use monolayer::protocols::mechanics::relax_fixed_holding;
+    use monolayer::dynamics::relax_fixed_holding;
     use rand::{Rng, SeedableRng};
     for (ape, qa0) in [(false, 3.6), (false, 3.95), (true, 3.6)] {
         let mut t = tissue().clone();

@@ -136,8 +136,8 @@ fn fire_holds_closing_edges_while_it_runs() {
 /// integrator allows an unconverged end, when it returns the same state and report.
 #[test]
 fn an_unconverged_fixed_relaxation_is_a_termination_and_an_error_only_when_not_allowed() {
+    use monolayer::dynamics::{relax_fixed, relax_fixed_to_end, FixedTermination};
     use monolayer::error::DynamicsError;
-    use monolayer::protocols::mechanics::{relax_fixed, relax_fixed_to_end, FixedTermination};
     let start = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0: 1.5, jitter: 0.05, seed: 4 }).unwrap();
     let mut model = Model::monolayer(&MonolayerParams { kp: 10.0, kv: 100.0, qa0: 3.6 }, 1.5);
     let strict = Integrator::Fire { ftol: 1e-9, max_steps: 20, allow_unconverged: false };

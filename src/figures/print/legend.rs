@@ -1,6 +1,6 @@
 //! Legends: keys drawn as their series are, in a strip of their own below a figure's panels.
 
-use super::panel::{Reference, Series};
+use super::series::{Mark, Reference, Series, BAND_ALPHA};
 use super::{font, DPI, LABEL_PT};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -64,7 +64,7 @@ fn banded_key<'a, DB: DrawingBackend + 'a>(
     // The band's shade and the swatch: two rectangles always (the type is fixed), empty if unused.
     let (fill, outline) = match (key, band) {
         (Key::Swatch, _) => ((color.filled(), 6), (BLACK.stroke_width(1), 6)),
-        (_, true) => ((color.mix(super::panel::BAND_ALPHA).filled(), 5), (WHITE.mix(0.0).stroke_width(0), 0)),
+        (_, true) => ((color.mix(BAND_ALPHA).filled(), 5), (WHITE.mix(0.0).stroke_width(0), 0)),
         _ => ((WHITE.mix(0.0).filled(), 0), (WHITE.mix(0.0).stroke_width(0), 0)),
     };
     let square = |(style, r): (ShapeStyle, i32)| {
@@ -193,4 +193,29 @@ fn wrapped(notes: &[&str], width_in: f64) -> Vec<String> {
         lines.push(line);
     }
     lines
+}
+
+impl Series {
+    /// Its legend entry.
+    pub fn entry(&self) -> Entry {
+        let (key, marker) = match self.mark {
+            Mark::Line => (Key::Solid, Some(true)),
+            Mark::LineHollow => (Key::Solid, Some(false)),
+            Mark::DashedHollow => (Key::Dashed(5, 3), Some(false)),
+            Mark::Points => (Key::None, Some(true)),
+            Mark::Hollow => (Key::None, Some(false)),
+            Mark::Rule => (Key::Solid, None),
+            Mark::Thick => (Key::Thick, None),
+            Mark::DashedRule => (Key::Dashed(4, 3), None),
+        };
+        Entry { label: self.label.clone(), color: self.color, key, marker, band: self.band.is_some() }
+    }
+}
+
+impl Reference {
+    /// Its legend entry.
+    pub fn entry(&self) -> Entry {
+        let key = if self.dash.0 == 0 { Key::Solid } else { Key::Dashed(self.dash.0, self.dash.1) };
+        Entry { label: self.label.clone(), color: self.color, key, marker: None, band: false }
+    }
 }

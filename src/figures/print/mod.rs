@@ -18,12 +18,12 @@
 
 mod legend;
 mod panel;
+mod series;
 mod tiling;
 
 pub use legend::{entries, legend_strip, strip_inches, Entry, Key};
-pub use panel::{
-    draw_panel, log_range, nice_ticks, power_of_ten, scientific, spans_decades, Mark, Panel, Reference, Series,
-};
+pub use panel::{draw_panel, log_range, nice_ticks, power_of_ten, scientific, spans_decades, Panel};
+pub use series::{Mark, Reference, Series};
 pub use tiling::{side_color, side_entries, tiling_panel, tiling_window, Layer};
 
 use plotters::coord::Shift;

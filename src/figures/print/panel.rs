@@ -1,121 +1,13 @@
 //! One panel: its frame, ticks, letter and title, reference lines, series with bands and bars.
 
-use super::legend::{legend_key, Key};
+use super::legend::legend_key;
+use super::series::{Mark, Reference, Series, BAND_ALPHA};
 use super::{font, mesh_font, DPI, LABEL_PT, LETTER_PT, TICK_PT};
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, KeyPointWeight, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
-
-/// Opacity of a band's shade (three bands on each other stay readable).
-pub(super) const BAND_ALPHA: f64 = 0.18;
-
-/// How a [`Series`] is drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mark {
-    /// Solid line with filled markers.
-    Line,
-    /// Solid line with open markers, larger than [`Mark::Line`]'s: a curve that may lie on
-    /// another stays visible around it.
-    LineHollow,
-    /// Dashed line with open markers.
-    DashedHollow,
-    /// Filled markers only.
-    Points,
-    /// Open markers only.
-    Hollow,
-    /// A solid line without markers (a reference curve).
-    Rule,
-    /// A thick solid line without markers (the paper's `q = q_a^0`).
-    Thick,
-    /// A dashed line without markers (a reference curve).
-    DashedRule,
-}
-
-/// One data series of a [`Panel`].
-pub struct Series {
-    /// Legend label (empty: not in the legend).
-    pub label: String,
-    /// Colour.
-    pub color: RGBColor,
-    /// `(x, y)`.
-    pub points: Vec<(f64, f64)>,
-    /// Symmetric error bars in y, one per point, if any (variation over tissues, fit errors).
-    pub errors: Option<Vec<f64>>,
-    /// A shaded band `y ± band` around the points, if any (spread over cells or junctions).
-    pub band: Option<Vec<f64>>,
-    /// Markers as translucent discs of these radii (pixels), one per point, if any: disc areas
-    /// that encode a frequency (the Lewis law), keyed by [`super::Key::Disc`] entries.
-    pub radii: Option<Vec<f64>>,
-    /// How it is drawn.
-    pub mark: Mark,
-}
-
-impl Series {
-    /// A series without bars or band.
-    pub fn new(label: impl Into<String>, color: RGBColor, mark: Mark, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), color, points, errors: None, band: None, radii: None, mark }
-    }
-
-    /// With error bars.
-    pub fn errors(mut self, errors: Vec<f64>) -> Self {
-        self.errors = Some(errors);
-        self
-    }
-
-    /// With a shaded band.
-    pub fn band(mut self, band: Vec<f64>) -> Self {
-        self.band = Some(band);
-        self
-    }
-
-    /// Every y the series draws: its points, and the ends of its bars and band (for a panel's
-    /// range, so that no band is cut at the top).
-    pub fn y_extent(&self) -> Vec<f64> {
-        let mut v: Vec<f64> = self.points.iter().map(|p| p.1).collect();
-        for spread in [&self.errors, &self.band].into_iter().flatten() {
-            v.extend(self.points.iter().zip(spread).flat_map(|(p, e)| [p.1 - e, p.1 + e]));
-        }
-        v
-    }
-
-    /// With disc markers of these radii.
-    pub fn radii(mut self, radii: Vec<f64>) -> Self {
-        self.radii = Some(radii);
-        self
-    }
-}
-
-/// A vertical reference line, in the legend with its label.
-pub struct Reference {
-    /// Where.
-    pub x: f64,
-    /// Legend label.
-    pub label: String,
-    /// Dash and gap lengths in pixels (`(0, 0)`: solid).
-    pub dash: (u32, u32),
-    /// Colour.
-    pub color: RGBColor,
-}
-
-impl Reference {
-    /// The paper's dashed line at `q_a^0 = 3.72`, the regular hexagon's shape index.
-    pub fn hexagon() -> Self {
-        Self { x: 3.72, label: "q_a^0 = 3.72 (hexagon)".into(), dash: (6, 4), color: BLACK }
-    }
-
-    /// The paper's dotted line at `q_a^0 = 3.81`, the regular pentagon's shape index and the 2D
-    /// model's rigidity transition (Bi et al. 2015).
-    pub fn pentagon() -> Self {
-        Self { x: 3.81, label: "q_a^0 = 3.81 (pentagon)".into(), dash: (2, 3), color: BLACK }
-    }
-
-    /// Both of the paper's lines, as every shape-index panel draws them.
-    pub fn shape_lines() -> Vec<Self> {
-        vec![Self::hexagon(), Self::pentagon()]
-    }
-}
 
 /// A panel's frame: its letter, title, axes and legend.
 pub struct Panel<'a> {
@@ -383,6 +275,36 @@ pub fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The shaded bands of `series`, clipped to the frame (on a log axis at its floor).
+fn draw_bands<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    p: &Panel,
+    series: &[Series],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let ((x0, x1), (y0, y1)) = (p.x_range, p.y_range);
+    for s in series {
+        if let Some(band) = &s.band {
+            let clip = |y: f64| y.clamp(y0, y1);
+            let pts: Vec<(f64, f64, f64)> = s
+                .points
+                .iter()
+                .zip(band)
+                .filter(|(q, _)| q.0 >= x0 && q.0 <= x1)
+                .map(|(q, b)| (q.0, q.1, *b))
+                .collect();
+            let mut poly: Vec<(f64, f64)> = pts.iter().map(|&(x, m, b)| (x, clip(m + b))).collect();
+            poly.extend(pts.iter().rev().map(|&(x, m, b)| (x, clip(m - b))));
+            chart.draw_series(std::iter::once(Polygon::new(poly, s.color.mix(BAND_ALPHA).filled())))?;
+        }
+    }
+    Ok(())
+}
+
 /// The reference lines, bands, series and legend of [`draw_panel`] on any pair of axes.
 fn draw_series<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
@@ -410,22 +332,8 @@ where
     let inside = |&(x, y): &(f64, f64)| {
         x >= x0 && x <= x1 && y >= y0 && y <= y1 && (!p.log_y || y > 0.0) && (!p.log_x || x > 0.0)
     };
-    // Bands first, under every line; clipped to the frame (on a log axis at its floor).
-    for s in series {
-        if let Some(band) = &s.band {
-            let clip = |y: f64| y.clamp(y0, y1);
-            let pts: Vec<(f64, f64, f64)> = s
-                .points
-                .iter()
-                .zip(band)
-                .filter(|(q, _)| q.0 >= x0 && q.0 <= x1)
-                .map(|(q, b)| (q.0, q.1, *b))
-                .collect();
-            let mut poly: Vec<(f64, f64)> = pts.iter().map(|&(x, m, b)| (x, clip(m + b))).collect();
-            poly.extend(pts.iter().rev().map(|&(x, m, b)| (x, clip(m - b))));
-            chart.draw_series(std::iter::once(Polygon::new(poly, s.color.mix(BAND_ALPHA).filled())))?;
-        }
-    }
+    // Bands first, under every line.
+    draw_bands(chart, p, series)?;
     for s in series {
         let color = s.color;
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|q| inside(q)).collect();
@@ -487,31 +395,6 @@ where
             .draw()?;
     }
     Ok(())
-}
-
-impl Series {
-    /// Its legend entry.
-    pub fn entry(&self) -> super::Entry {
-        let (key, marker) = match self.mark {
-            Mark::Line => (Key::Solid, Some(true)),
-            Mark::LineHollow => (Key::Solid, Some(false)),
-            Mark::DashedHollow => (Key::Dashed(5, 3), Some(false)),
-            Mark::Points => (Key::None, Some(true)),
-            Mark::Hollow => (Key::None, Some(false)),
-            Mark::Rule => (Key::Solid, None),
-            Mark::Thick => (Key::Thick, None),
-            Mark::DashedRule => (Key::Dashed(4, 3), None),
-        };
-        super::Entry { label: self.label.clone(), color: self.color, key, marker, band: self.band.is_some() }
-    }
-}
-
-impl Reference {
-    /// Its legend entry.
-    pub fn entry(&self) -> super::Entry {
-        let key = if self.dash.0 == 0 { Key::Solid } else { Key::Dashed(self.dash.0, self.dash.1) };
-        super::Entry { label: self.label.clone(), color: self.color, key, marker: None, band: false }
-    }
 }
 
 #[cfg(test)]

@@ -20,10 +20,11 @@
 //! - a junction block's gradient is transposed in registers so that each junction adds its two
 //!   columns' four components with one 256-bit add each, in junction order as before.
 
-use super::apicobasal::{lengths_and_volumes_lanes, perimeter_and_volume_gradients};
-use super::lateral::{face_gradient, face_roots, weights_from_roots};
-use super::Lane;
+use super::buffers::FusedBuffers;
+use super::lanes::{lengths_and_volumes_lanes, perimeter_and_volume_gradients};
 use crate::state::{JunctionLanes, Topology, LANES};
+use crate::terms::lateral::{face_gradient, face_roots, weights_from_roots};
+use crate::terms::Lane;
 use std::arch::x86_64::*;
 
 /// How an instruction set moves a block's data between memory and lanes. Every method is a
@@ -69,7 +70,7 @@ unsafe fn pass_one<M: Movers>(
     roots: &mut [[Lane; 4]],
     (alpha, tension): (f64, f64),
 ) -> Lane {
-    use super::jslot::*;
+    use crate::terms::jslot::*;
     assert_eq!(cols.len(), topo.column_degree.len(), "columns and topology disagree");
     let base: *const f64 = cols.as_ptr().cast();
     let mut lateral = [0.0; LANES];
@@ -184,7 +185,7 @@ pub(super) struct Passes<'a> {
     /// Their topology.
     pub topo: &'a Topology,
     /// The kernel's buffers.
-    pub buf: &'a mut super::apicobasal::FusedBuffers,
+    pub buf: &'a mut FusedBuffers,
     /// `α = h0²/4` and the lateral tension.
     pub faces: (f64, f64),
     /// `k_p`, `p_0`.
@@ -333,7 +334,7 @@ impl Movers for Avx512 {
 
     #[inline(always)]
     unsafe fn scatter(gbase: *mut f64, jl: &JunctionLanes, g: &[Lane; 8]) {
-        use super::jslot::*;
+        use crate::terms::jslot::*;
         // Transpose rows (P_ax, P_ay, P_bx, P_by, Q_ax, Q_ay, Q_bx, Q_by) × lanes into one
         // vector per lane: its low half is column P's gradient, its high half column Q's.
         let r = [
@@ -489,7 +490,7 @@ impl Movers for Avx2 {
 
     #[inline(always)]
     unsafe fn scatter(gbase: *mut f64, jl: &JunctionLanes, g: &[Lane; 8]) {
-        use super::jslot::*;
+        use crate::terms::jslot::*;
         let n = jl.mask.count_ones() as usize;
         for h in [0, 4] {
             // Per lane: column P's gradient, and column Q's.
