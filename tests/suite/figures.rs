@@ -217,11 +217,10 @@ fn the_committed_figures_are_the_papers_scale() {
 }
 
 /// The committed SVGs drawn before `figures/print/` whose runs are too long to recompute in one
-/// session here (the cost studies at quick, about 3 core-hours; Fig. S3 at converged, 1.1): they
-/// are re-rendered from a cache by `monolayer figure ID --cache-only` once it holds their runs.
-/// The test below requires that exactly these fail the print check.
-const DRAWN_BEFORE_PRINT: &[&str] =
-    &["figures/figS3.svg", "figures/quick/cost.svg", "figures/quick/cost_mechanics.svg"];
+/// session here (the cost studies at quick, about 3 core-hours): they are re-rendered from a
+/// cache by `monolayer figure ID --cache-only` once it holds their runs. The test below requires
+/// that exactly these fail the print check.
+const DRAWN_BEFORE_PRINT: &[&str] = &["figures/quick/cost.svg", "figures/quick/cost_mechanics.svg"];
 
 /// Every committed SVG prints (a physical width of one or two columns, text at 7 pt or more at
 /// that size, the notation set as sub- and superscripts), but those listed in
