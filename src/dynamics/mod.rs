@@ -279,3 +279,53 @@ pub(crate) fn report(
         dt: None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{honeycomb, HoneycombSpec};
+
+    /// Records what it is told, as `(name, call, step)`, into a shared log.
+    struct Log<'a>(&'static str, &'a std::cell::RefCell<Vec<(&'static str, &'static str, u64)>>, bool);
+
+    impl Observer for Log<'_> {
+        fn observe(&mut self, step: u64, _: f64, _: &Evaluation) {
+            self.1.borrow_mut().push((self.0, "observe", step));
+        }
+        fn observe_tissue(&mut self, step: u64, _: f64, _: &Tissue) {
+            self.1.borrow_mut().push((self.0, "tissue", step));
+        }
+        fn observes_minimisers(&self) -> bool {
+            self.2
+        }
+        fn stage_started(&mut self, stage: usize, _: u32) {
+            self.1.borrow_mut().push((self.0, "started", stage as u64));
+        }
+        fn stage_ended(&mut self, stage: usize, _: &Tissue) {
+            self.1.borrow_mut().push((self.0, "ended", stage as u64));
+        }
+    }
+
+    /// A pair of observers (one of them lent) hears every call of an Euler run, the first before
+    /// the second, and follows minimisers when either does.
+    #[test]
+    fn a_pair_of_observers_hears_every_call_in_order() {
+        let mut t = honeycomb(&HoneycombSpec { nx: 4, ny: 4, h0: 1.5, jitter: 0.05, seed: 1 }).unwrap();
+        let mut model = crate::terms::Model::monolayer(&crate::terms::MonolayerParams::default(), t.h0());
+        let log = std::cell::RefCell::new(Vec::new());
+        let mut second = Log("b", &log, false);
+        let mut pair = (Log("a", &log, false), &mut second);
+        assert!(!pair.observes_minimisers());
+        let s = EulerSettings { dt: 1e-3, time: 3e-3, guard: StabilityGuard::default() };
+        euler(&mut t, &mut model, &s, &mut NoHook, &mut pair).unwrap();
+        pair.stage_ended(0, &t);
+        let calls = log.borrow().clone();
+        let mut want = Vec::new();
+        for step in 0..=3 {
+            want.extend([("a", "observe", step), ("b", "observe", step), ("a", "tissue", step), ("b", "tissue", step)]);
+        }
+        want.extend([("a", "ended", 0), ("b", "ended", 0)]);
+        assert_eq!(calls, want);
+        assert!((Log("a", &log, false), Log("b", &log, true)).observes_minimisers());
+    }
+}

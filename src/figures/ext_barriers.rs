@@ -7,10 +7,8 @@
 //! [`BARRIER_FLOOR`] w0 per q_a0, the 2D ones by formed polygon; (b) the median barrier of each
 //! model and the largest 2D one; (c) every 2D barrier.
 
-use super::print::{
-    draw_panel, entries, finish, layout, legend_strip, pixels, strip_inches, Mark, Panel, Reference, Series,
-    TWO_COLUMNS,
-};
+use super::print::row_figure;
+use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::rigidity::{classed_barriers, regular_shape_index, s0_offset, ClassedBarrier, RigidityStudy};
@@ -75,13 +73,7 @@ fn junction_table(all: &[ClassedBarrier]) -> Result<String> {
 fn draw(grid: &[f64], top: f64, [a, med, c]: [&[Series]; 3], refs: &dyn Fn() -> Vec<Reference>) -> Result<String> {
     let (q_lo, q_hi) = (grid[0] - 0.05, grid[grid.len() - 1] + 0.08);
     let legend = entries(a.iter().chain(med), &refs());
-    let strip = strip_inches(&legend, &[], TWO_COLUMNS);
-    let size = (TWO_COLUMNS, 2.4 + strip);
-    let mut svg = String::new();
-    {
-        let (w, h) = pixels(size.0, size.1);
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
+    let svg = row_figure(TWO_COLUMNS, 2.4, 3, &legend, &[], |panels| {
         draw_panel(
             &panels[0],
             &Panel::new(
@@ -123,10 +115,9 @@ fn draw(grid: &[f64], top: f64, [a, med, c]: [&[Series]; 3], refs: &dyn Fn() -> 
             &refs(),
         )
         .map_err(plot_error)?;
-        legend_strip(&strip, &legend, &[]).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(finish(svg, size.0, size.1))
+        Ok(())
+    })?;
+    Ok(svg)
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

@@ -6,9 +6,8 @@
 //! q_a0: if it fell with N, a large tissue would be floppy.
 
 use super::ext_transition::size_color;
-use super::print::{
-    draw_panel, entries, finish, layout, legend_strip, pixels, strip_inches, Mark, Panel, Series, TWO_COLUMNS,
-};
+use super::print::row_figure;
+use super::print::{draw_panel, entries, Mark, Panel, Series, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
 use crate::scene::Scene;
@@ -100,13 +99,7 @@ fn draw(st: &RigidityStudy, [a, b, c]: [&[Series]; 3]) -> Result<String> {
     let notes = [
         "a, b: mean ± sd over the tissues, the sizes side by side; b: the held edges' independent constraints per cell",
     ];
-    let strip = strip_inches(&legend, &notes, TWO_COLUMNS);
-    let size = (TWO_COLUMNS, 2.4 + strip);
-    let mut svg = String::new();
-    {
-        let (w, h) = pixels(size.0, size.1);
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
+    let svg = row_figure(TWO_COLUMNS, 2.4, 3, &legend, &notes, |panels| {
         draw_panel(
             &panels[0],
             &Panel::new(
@@ -136,10 +129,9 @@ fn draw(st: &RigidityStudy, [a, b, c]: [&[Series]; 3]) -> Result<String> {
         .map_err(plot_error)?;
         draw_panel(&panels[2], &Panel::new("c", "cells N", "G/(N w_0) (3D)", (n_lo, n_hi), (0.0, c_max * 1.3)), c, &[])
             .map_err(plot_error)?;
-        legend_strip(&strip, &legend, &notes).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(finish(svg, size.0, size.1))
+        Ok(())
+    })?;
+    Ok(svg)
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

@@ -6,10 +6,8 @@
 //! per size, beside the literature's p0* ≈ 3.81 (Bi et al. 2015) and the 3.8–3.9 the paper
 //! quotes for later studies (Merkel et al. 2019 among them).
 
-use super::print::{
-    draw_panel, entries, finish, layout, legend_strip, pixels, strip_inches, Mark, Panel, Reference, Series,
-    TWO_COLUMNS,
-};
+use super::print::row_figure;
+use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, TWO_COLUMNS};
 use super::{plot_error, Adaptive, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
 use crate::scene::{RunResult, Scene};
@@ -255,13 +253,7 @@ fn draw(
         unrelaxed.as_str(),
         "c: one marker per tissue and criterion (filled: G, open: zero modes), offset in N for legibility",
     ];
-    let strip = strip_inches(&legend, &notes, SIZE.0);
-    let size = (SIZE.0, SIZE.1 + strip);
-    let mut svg = String::new();
-    {
-        let (w, h) = pixels(size.0, size.1);
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        let (panels, strip) = layout(&root, 3, strip).map_err(plot_error)?;
+    let svg = row_figure(SIZE.0, SIZE.1, 3, &legend, &notes, |panels| {
         draw_panel(
             &panels[0],
             &Panel::new("a", "target shape index s_0 (2D)", "G/(N w_0)", (lo, hi), (floor / 3.0, g_max * 3.0))
@@ -279,8 +271,7 @@ fn draw(
         .map_err(plot_error)?;
         draw_panel(&panels[2], &Panel::new("c", "cells N", "transition s_0^*", (n_lo, n_hi), (s_lo, s_hi)), &c, &[])
             .map_err(plot_error)?;
-        legend_strip(&strip, &legend, &notes).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(finish(svg, size.0, size.1))
+        Ok(())
+    })?;
+    Ok(svg)
 }

@@ -11,10 +11,8 @@
 //! | `quick` | Δt = 10⁻⁴, t = 100 | 4 |
 //! | `smoke` | the smoke protocol (Δt = 10⁻³, t = 2) | 2 |
 
-use super::print::{
-    draw_panel, entries, finish, layout, legend_strip, pixels, scientific, strip_inches, Mark, Panel, Series,
-    TWO_COLUMNS,
-};
+use super::print::row_figure;
+use super::print::{draw_panel, entries, scientific, Mark, Panel, Series, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::dynamics::Integrator;
 use crate::scene::Scene;
@@ -142,13 +140,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         (lo - pad, hi + pad)
     };
     let legend = entries(&a, &[]);
-    let strip = strip_inches(&legend, &[], TWO_COLUMNS);
-    let size = (TWO_COLUMNS, 2.3 + strip);
-    let mut svg = String::new();
-    {
-        let (w, h) = pixels(size.0, size.1);
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        let (panels, strip) = layout(&root, 2, strip).map_err(plot_error)?;
+    let svg = row_figure(TWO_COLUMNS, 2.3, 2, &legend, &[], |panels| {
         let (xa, ya) = (range(&a, 0), range(&a, 1));
         draw_panel(&panels[0], &Panel::new("a", "elongation ξ", "Δw/w_0", xa, ya), &a, &[]).map_err(plot_error)?;
         let (xb, yb) = (range(&b, 0), range(&b, 1));
@@ -159,8 +151,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             &[],
         )
         .map_err(plot_error)?;
-        legend_strip(&strip, &legend, &[]).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(Rendered::one(finish(svg, size.0, size.1), csv))
+        Ok(())
+    })?;
+    Ok(Rendered::one(svg, csv))
 }

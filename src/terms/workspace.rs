@@ -248,3 +248,19 @@ pub(crate) fn lane_total(v: &Lane) -> f64 {
     }
     w[0]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A term's buffers persist between calls, one per type, each created empty on first use.
+    #[test]
+    fn each_type_of_buffers_is_kept_apart_and_persists() {
+        let mut ws = Workspace::default();
+        ws.buffers_of::<Vec<f64>>().push(1.5);
+        ws.buffers_of::<Vec<u32>>().extend([7, 8]);
+        assert_eq!(ws.buffers_of::<Vec<f64>>(), &vec![1.5]);
+        assert_eq!(ws.buffers_of::<Vec<u32>>(), &vec![7, 8]);
+        assert_eq!(ws.term_buffers.len(), 2);
+    }
+}

@@ -184,6 +184,29 @@ pub fn layout<DB: DrawingBackend>(
     Ok((top.split_evenly((1, panels)), strip))
 }
 
+/// A figure of `n` panels side by side, `panels_in` high across `width_in`, above the legend
+/// strip of `legend` and `notes`: `draw` gets the panel areas and draws them.
+pub fn row_figure(
+    width_in: f64,
+    panels_in: f64,
+    n: usize,
+    legend: &[Entry],
+    notes: &[&str],
+    draw: impl FnOnce(&[Area]) -> anyhow::Result<()>,
+) -> anyhow::Result<String> {
+    let strip = strip_inches(legend, notes, width_in);
+    let height = panels_in + strip;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, pixels(width_in, height)).into_drawing_area();
+        let (panels, strip) = layout(&root, n, strip).map_err(super::plot_error)?;
+        draw(&panels)?;
+        legend_strip(&strip, legend, notes).map_err(super::plot_error)?;
+        root.present().map_err(super::plot_error)?;
+    }
+    Ok(finish(svg, width_in, height))
+}
+
 /// Every `font-size` in an SVG, in points at its physical width (`None` if the document states
 /// no physical width in inches).
 pub fn font_sizes_pt(svg: &str) -> Option<Vec<f64>> {
