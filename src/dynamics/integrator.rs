@@ -31,6 +31,18 @@ pub enum Integrator {
 }
 
 impl Integrator {
+    /// Checks the settings (Euler's Δt and time, FIRE's tolerance and budget), naming the field.
+    pub fn validate(&self) -> Result<(), crate::error::StateError> {
+        match *self {
+            Integrator::Euler { dt, time } => {
+                super::EulerSettings { dt, time, guard: super::StabilityGuard::default() }.validate()
+            }
+            Integrator::Fire { ftol, max_steps, .. } => {
+                super::FireSettings { ftol, max_steps, ..super::FireSettings::default() }.validate()
+            }
+        }
+    }
+
     /// Whether a fixed-topology relaxation with this integrator may end short of its tolerance
     /// (FIRE's `allow_unconverged`; Euler runs for its time and always ends).
     pub fn allows_unconverged(&self) -> bool {

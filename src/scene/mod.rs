@@ -29,7 +29,7 @@ mod run;
 pub mod sweep;
 mod validate;
 
-use crate::dynamics::{FireSettings, RelaxReport, T1Settings};
+use crate::dynamics::{RelaxReport, T1Settings};
 use crate::error::StateError;
 use crate::observables::{self_overlapping_cells, ShapeSummary};
 use crate::protocols::{generate_disorder, rescale_height, DisorderSpec};

@@ -62,7 +62,7 @@ impl Procedure<'_> {
                 Integrator::Euler { dt, time } => {
                     self.euler_stage(k, st, (dt, time), &mut tissue, &mut model, observer, &mut topology)?
                 }
-                Integrator::Fire { .. } => fire_stage(k, st, &mut tissue, &mut model, prism, observer)?,
+                Integrator::Fire { .. } => self.fire_stage(k, st, &mut tissue, &mut model, observer)?,
             };
             if prism {
                 tissue.make_prismatic();
@@ -153,6 +153,55 @@ impl Procedure<'_> {
         Ok(r)
     }
 
+    /// FIRE stage `k`: fixed-topology minimisation that holds closing edges
+    /// ([`crate::dynamics::relax_fixed`]); an unconverged end is an error unless the stage or its
+    /// integrator accepts it.
+    fn fire_stage(
+        &self,
+        k: usize,
+        st: &Stage,
+        tissue: &mut Tissue,
+        model: &mut Model,
+        observer: &mut dyn Observer,
+    ) -> Result<RelaxReport> {
+        let prism = self.model.ape_2d;
+        observer.stage_started(k, 0);
+        let (r, end) = if observer.observes_minimisers() {
+            let (r, end, _) = relax_fixed_observed(tissue, model, &st.integrator, prism, observer)?;
+            (r, end)
+        } else {
+            relax_fixed_to_end(tissue, model, &st.integrator, prism)?
+        };
+        let r = match end.error() {
+            None => r,
+            Some(_) if st.integrator.allows_unconverged() => r,
+            // A stage that accepts an unconverged end reports the state reached: its whole force and
+            // the step budget spent.
+            Some(_) if st.allow_unconverged => {
+                let max_force = model.evaluation(tissue).max_force();
+                let steps = match st.integrator {
+                    Integrator::Fire { max_steps, .. } => max_steps,
+                    Integrator::Euler { .. } => 0,
+                };
+                FixedRelaxation { max_force, steps, ..Default::default() }
+            }
+            Some(e) => return Err(e),
+        };
+        let eval = model.evaluation(tissue);
+        let events = (r.collapsed + r.tied) as u64;
+        // The force that counts is the projected one (see FixedRelaxation::max_force).
+        let report = crate::dynamics::report(
+            crate::dynamics::IntegratorKind::Fire,
+            model,
+            &eval,
+            r.steps,
+            r.steps + 1,
+            0.0,
+            events,
+        );
+        Ok(RelaxReport { max_force: r.max_force, ..report })
+    }
+
     /// The scene's protocol on its final tissue, if it has one.
     fn measure(&self, tissue: &Tissue, model: &mut Model) -> Result<Option<Measurement>> {
         let prism = self.model.ape_2d;
@@ -169,45 +218,4 @@ impl Procedure<'_> {
             )),
         })
     }
-}
-
-/// FIRE stage `k`: fixed-topology minimisation that holds closing edges
-/// ([`crate::dynamics::relax_fixed`]); an unconverged end is an error unless the stage or its
-/// integrator accepts it.
-fn fire_stage(
-    k: usize,
-    st: &Stage,
-    tissue: &mut Tissue,
-    model: &mut Model,
-    prism: bool,
-    observer: &mut dyn Observer,
-) -> Result<RelaxReport> {
-    observer.stage_started(k, 0);
-    let (r, end) = if observer.observes_minimisers() {
-        let (r, end, _) = relax_fixed_observed(tissue, model, &st.integrator, prism, observer)?;
-        (r, end)
-    } else {
-        relax_fixed_to_end(tissue, model, &st.integrator, prism)?
-    };
-    let r = match end.error() {
-        None => r,
-        Some(_) if st.integrator.allows_unconverged() => r,
-        // A stage that accepts an unconverged end reports the state reached: its whole force and
-        // the step budget spent.
-        Some(_) if st.allow_unconverged => {
-            let max_force = model.evaluation(tissue).max_force();
-            let steps = match st.integrator {
-                Integrator::Fire { max_steps, .. } => max_steps,
-                Integrator::Euler { .. } => 0,
-            };
-            FixedRelaxation { max_force, steps, ..Default::default() }
-        }
-        Some(e) => return Err(e),
-    };
-    let eval = model.evaluation(tissue);
-    let events = (r.collapsed + r.tied) as u64;
-    // The force that counts is the projected one (see FixedRelaxation::max_force).
-    let report =
-        crate::dynamics::report(crate::dynamics::IntegratorKind::Fire, model, &eval, r.steps, r.steps + 1, 0.0, events);
-    Ok(RelaxReport { max_force: r.max_force, ..report })
 }

@@ -1,7 +1,6 @@
 //! A scene's ranges that serde cannot check, each error naming its field.
 
 use super::*;
-use crate::dynamics::{EulerSettings, StabilityGuard};
 
 impl Scene {
     /// Checks ranges that serde cannot, naming the field: the tissue source's and the
@@ -45,7 +44,7 @@ impl Procedure<'_> {
             });
         }
         if let Some(relax) = self.validate_protocol()? {
-            integrator_settings(relax)?;
+            relax.validate()?;
         }
         if let Some(a) = &self.model.small_angle {
             a.validate()?;
@@ -111,16 +110,6 @@ impl Procedure<'_> {
     }
 }
 
-/// Checks an integrator's settings (Euler's Δt and time, FIRE's tolerance and budget).
-fn integrator_settings(integrator: &Integrator) -> Result<(), StateError> {
-    match *integrator {
-        Integrator::Euler { dt, time } => EulerSettings { dt, time, guard: StabilityGuard::default() }.validate(),
-        Integrator::Fire { ftol, max_steps, .. } => {
-            FireSettings { ftol, max_steps, ..FireSettings::default() }.validate()
-        }
-    }
-}
-
 /// Checks one stage: its integrator, T1s, noise and halvings, and that FIRE stages have neither
 /// T1s nor noise.
 fn validate_stage(st: &Stage) -> Result<(), StateError> {
@@ -144,7 +133,7 @@ fn validate_stage(st: &Stage) -> Result<(), StateError> {
             allowed: "0 to 20 (Δt / 2^20 is below any useful step)",
         });
     }
-    integrator_settings(&st.integrator)?;
+    st.integrator.validate()?;
     if matches!(st.integrator, Integrator::Fire { .. }) && st.t1.is_some() {
         return Err(StateError::OutOfRange {
             field: "stages.t1",
