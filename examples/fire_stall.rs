@@ -13,7 +13,7 @@
 //! `cargo run --release --example fire_stall [QA0]`
 
 use monolayer::cache::RunCache;
-use monolayer::dynamics::relax_fixed;
+use monolayer::dynamics::{relax_fixed, Constraint};
 use monolayer::scene::Integrator;
 use monolayer::studies::mech::MechanicsSweep;
 use monolayer::studies::Preset;
@@ -27,12 +27,12 @@ fn main() -> anyhow::Result<()> {
     let mut model = scene.model.build(tissue.h0())?;
     let start = tissue.clone();
     let how = Integrator::Fire { ftol: 1e-8, max_steps: 200_000, allow_unconverged: true };
-    let r = relax_fixed(&mut tissue, &mut model, &how, false)?;
+    let r = relax_fixed(&mut tissue, &mut model, &how, Constraint::Free)?;
     println!("FIRE: {} steps, max |F| = {:.4e}, tied edges {}", r.steps, r.max_force, r.tied);
     let w_fire = model.evaluation(&tissue).total;
     for time in [50.0, 1000.0] {
         let mut e = start.clone();
-        relax_fixed(&mut e, &mut model, &Integrator::Euler { dt: 1e-3, time }, false)?;
+        relax_fixed(&mut e, &mut model, &Integrator::Euler { dt: 1e-3, time }, Constraint::Free)?;
         println!("Euler t = {time}: w − w_FIRE = {:+.4e}", model.evaluation(&e).total - w_fire);
     }
     let e = model.evaluation(&tissue);

@@ -154,8 +154,8 @@ impl PyModel {
             PyValueError::new_err("cell_energies: the 2D APE model's energies are not split by cell here")
         })?;
         let d = pyo3::types::PyDict::new(py);
-        for (name, w) in energies {
-            d.set_item(name, PyArray1::from_slice(py, &w))?;
+        for (component, w) in energies {
+            d.set_item(component.name(), PyArray1::from_slice(py, &w))?;
         }
         Ok(d)
     }
@@ -167,7 +167,9 @@ impl PyModel {
 
     /// The names of the energy components the model reports, in order.
     fn components(&self, tissue: &PyTissue) -> PyResult<Vec<String>> {
-        self.with_evaluation(&tissue.inner, |m, e| m.reported_energies(e).into_iter().map(|(k, _)| k).collect())
+        self.with_evaluation(&tissue.inner, |m, e| {
+            m.reported_energies(e).components().map(|c| c.name().to_string()).collect()
+        })
     }
 
     /// The reported energy w of the tissue (the small-angle guard excluded, docs/model.md §2).
@@ -177,7 +179,7 @@ impl PyModel {
 
     /// The reported energy per component, as a dict.
     fn energies(&self, tissue: &PyTissue) -> PyResult<Vec<(String, f64)>> {
-        self.with_evaluation(&tissue.inner, |m, e| m.reported_energies(e))
+        self.with_evaluation(&tissue.inner, |m, e| named(&m.reported_energies(e)))
     }
 
     /// The forces −∂w/∂(x_a, y_a, x_b, y_b) on every vertex column, an `(n_columns, 4)` array
@@ -193,7 +195,8 @@ impl PyModel {
         py: Python<'py>,
         tissue: &PyTissue,
     ) -> PyResult<(f64, Vec<(String, f64)>, Bound<'py, PyArray2<f64>>)> {
-        let ((w, parts), forces) = self.evaluate_into_array(py, tissue, |m, e| (e.reported, m.reported_energies(e)))?;
+        let ((w, parts), forces) =
+            self.evaluate_into_array(py, tissue, |m, e| (e.reported, named(&m.reported_energies(e))))?;
         Ok((w, parts, forces))
     }
 
@@ -207,4 +210,9 @@ impl PyModel {
             if self.spec.small_angle.is_some() { "True" } else { "False" }
         )
     }
+}
+
+/// Energies keyed by their components' names, as Python reads them.
+fn named(energies: &monolayer::terms::Energies) -> Vec<(String, f64)> {
+    energies.iter().map(|(c, e)| (c.name().to_string(), e)).collect()
 }

@@ -36,6 +36,7 @@
 //! classes (docs/findings.md).
 
 use super::hessian::{hessian, shear_derivatives, HeldEdges, HessianSettings, Motions};
+use crate::dynamics::Constraint;
 use crate::dynamics::Tie;
 use crate::state::Tissue;
 use crate::terms::Model;
@@ -142,15 +143,15 @@ pub struct LinearResponse {
 }
 
 /// The linear response of `tissue` (relaxed at fixed topology with the edges of `ties` held;
-/// `prismatic` for the 2D APE model, whose basal layer copies the apical one) under `model`.
+/// `Constraint::Prismatic` for the 2D APE model, whose basal layer copies the apical one) under `model`.
 pub fn linear_response(
     tissue: &Tissue,
     model: &mut Model,
     ties: &[Tie],
-    prismatic: bool,
+    constraint: Constraint,
     s: &LinearResponseSettings,
 ) -> anyhow::Result<LinearResponse> {
-    let motions = Motions::new(tissue, ties, prismatic);
+    let motions = Motions::new(tissue, ties, constraint);
     anyhow::ensure!(motions.free_points() >= 2, "the state has no free points to relax");
     let residual_force = motions.max_force(&model.evaluation(tissue).gradient);
     let k = hessian(tissue, model, &motions, &s.hessian);

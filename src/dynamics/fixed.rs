@@ -3,7 +3,7 @@
 //! state, docs/model.md §5).
 
 use super::{
-    euler, fire_watched, with_halvings, EulerSettings, FireSettings, Integrator, Layer, NoHook, Observer, Prismatic,
+    fire_watched, Constraint, EulerSettings, EulerStage, EulerStageRun, FireSettings, Integrator, Layer, Observer,
     Silent, StabilityGuard, Termination, Tie, HALVINGS,
 };
 use crate::state::Tissue;
@@ -39,7 +39,7 @@ pub struct FixedRelaxation {
     pub opening: f64,
 }
 
-/// A fixed-topology relaxation. `prismatic` keeps the basal layer a copy of the apical one
+/// A fixed-topology relaxation. `Constraint::Prismatic` keeps the basal layer a copy of the apical one
 /// (2D APE model).
 ///
 /// **Closing edges (FIRE).** At fixed topology an edge that "wants" to vanish has its energy
@@ -66,9 +66,9 @@ pub fn relax_fixed(
     tissue: &mut Tissue,
     model: &mut Model,
     how: &Integrator,
-    prismatic: bool,
+    constraint: Constraint,
 ) -> anyhow::Result<FixedRelaxation> {
-    let (relaxation, termination) = relax_fixed_to_end(tissue, model, how, prismatic)?;
+    let (relaxation, termination) = relax_fixed_to_end(tissue, model, how, constraint)?;
     match termination.error() {
         Some(e) if !how.allows_unconverged() => Err(e),
         _ => Ok(relaxation),
@@ -120,9 +120,9 @@ pub fn relax_fixed_to_end(
     tissue: &mut Tissue,
     model: &mut Model,
     how: &Integrator,
-    prismatic: bool,
+    constraint: Constraint,
 ) -> anyhow::Result<(FixedRelaxation, FixedTermination)> {
-    relax_fixed_holding(tissue, model, how, prismatic).map(|(r, end, _)| (r, end))
+    relax_fixed_holding(tissue, model, how, constraint).map(|(r, end, _)| (r, end))
 }
 
 /// [`relax_fixed_to_end`] that also returns the edges held at the end (none for Euler).
@@ -130,9 +130,9 @@ pub fn relax_fixed_holding(
     tissue: &mut Tissue,
     model: &mut Model,
     how: &Integrator,
-    prismatic: bool,
+    constraint: Constraint,
 ) -> anyhow::Result<(FixedRelaxation, FixedTermination, Vec<Tie>)> {
-    relax_fixed_observed(tissue, model, how, prismatic, &mut Silent)
+    relax_fixed_observed(tissue, model, how, constraint, &mut Silent)
 }
 
 /// An observer's view of FIRE rounds as one run: steps and time go on from round to round, and
@@ -163,7 +163,7 @@ pub fn relax_fixed_observed(
     tissue: &mut Tissue,
     model: &mut Model,
     how: &Integrator,
-    prismatic: bool,
+    constraint: Constraint,
     observer: &mut dyn Observer,
 ) -> anyhow::Result<(FixedRelaxation, FixedTermination, Vec<Tie>)> {
     let mut out = FixedRelaxation::default();
@@ -174,20 +174,9 @@ pub fn relax_fixed_observed(
             // new junction closes again), which is not an instability: the energy-rise check is
             // off, the step-size and finiteness checks stay. A step that is too large restarts
             // with Δt halved (up to [`HALVINGS`] times), as in scene stages.
-            let start = tissue.clone();
-            let (r, dt_used) = with_halvings(dt, HALVINGS, |dt| {
-                *tissue = start.clone();
-                let guard = StabilityGuard { max_rise: 0.0, ..StabilityGuard::default() };
-                let s = EulerSettings { dt, time, guard };
-                if prismatic {
-                    euler(tissue, model, &s, &mut Prismatic(NoHook), &mut Silent)
-                } else {
-                    euler(tissue, model, &s, &mut NoHook, &mut Silent)
-                }
-            })?;
-            if prismatic {
-                tissue.make_prismatic();
-            }
+            let guard = StabilityGuard { max_rise: 0.0, ..StabilityGuard::default() };
+            let stage = EulerStage::fixed(EulerSettings { dt, time, guard }, HALVINGS, constraint);
+            let EulerStageRun { report: r, dt: dt_used, .. } = stage.run(tissue, model, &mut Silent)?;
             let relaxation = FixedRelaxation { max_force: r.max_force, steps: r.steps, dt: Some(dt_used), ..out };
             return Ok((relaxation, FixedTermination::Converged, Vec::new()));
         }
@@ -204,16 +193,14 @@ pub fn relax_fixed_observed(
         let mut watch = ClosingWatch::default();
         let run = {
             let (ties, released) = (&ties, &released);
-            let mut stop = |step: u64, t: &Tissue| watch.check(step, t, ties, released, prismatic);
+            let mut stop = |step: u64, t: &Tissue| watch.check(step, t, ties, released, constraint);
             fire_watched(tissue, model, &settings, &mut seen, ties, &mut stop)
         };
         if let Ok(r) = &run {
             seen.steps += r.report.steps;
             seen.time += r.report.time;
         }
-        if prismatic {
-            tissue.make_prismatic();
-        }
+        constraint.apply(tissue);
         let run = run?;
         let report = &run.report;
         match run.termination {
@@ -236,12 +223,12 @@ pub fn relax_fixed_observed(
                 // Not a round: every such stop holds at least one more edge, and released
                 // edges are not watched, so this happens a bounded number of times.
                 out.steps += report.steps;
-                close_short_edges(tissue, &mut ties, prismatic, Some(&watch.closing));
+                close_short_edges(tissue, &mut ties, constraint, Some(&watch.closing));
             }
             Termination::StepLimit | Termination::Stalled | Termination::Stopped => {
                 rounds += 1;
                 out.steps += report.steps;
-                if close_short_edges(tissue, &mut ties, prismatic, None) == 0 {
+                if close_short_edges(tissue, &mut ties, constraint, None) == 0 {
                     let end = FixedTermination::NotConverged { steps: report.steps, max_force: report.max_force, ftol };
                     return Ok((FixedRelaxation { max_force: report.max_force, ..held(out, &ties) }, end, ties));
                 }
@@ -270,11 +257,11 @@ struct ClosingWatch {
 }
 
 impl ClosingWatch {
-    fn check(&mut self, step: u64, t: &Tissue, ties: &[Tie], released: &[Tie], prismatic: bool) -> bool {
+    fn check(&mut self, step: u64, t: &Tissue, ties: &[Tie], released: &[Tie], constraint: Constraint) -> bool {
         if !step.is_multiple_of(WATCH_EVERY) {
             return false;
         }
-        let now: Vec<(Tie, f64)> = short_edges(t, ties, prismatic)
+        let now: Vec<(Tie, f64)> = short_edges(t, ties, constraint)
             .into_iter()
             .filter(|e| !released.contains(&e.0))
             .map(|e| (e.0, e.2))
@@ -355,9 +342,9 @@ fn opening_ties(tissue: &Tissue, model: &mut Model, ties: &[Tie], ftol: f64) -> 
 /// column by the same amount, which keeps the apical and basal lengths' difference; it is only
 /// closed where neither of its junction's edges is held (if one is, the other layer closing is
 /// the same event and has its own check).
-fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool, only: Option<&[Tie]>) -> usize {
+fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, constraint: Constraint, only: Option<&[Tie]>) -> usize {
     let mut fresh = 0;
-    for (tie, s, _) in short_edges(tissue, ties, prismatic) {
+    for (tie, s, _) in short_edges(tissue, ties, constraint) {
         if only.is_some_and(|o| !o.contains(&tie)) {
             continue;
         }
@@ -385,16 +372,14 @@ fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, prismatic: bool, 
         ties.push(tie);
         fresh += 1;
     }
-    if prismatic {
-        tissue.make_prismatic();
-    }
+    constraint.apply(tissue);
     fresh
 }
 
 /// The edges shorter than [`CLOSING`] that no tie holds, with their junction's periodic shift
-/// and length: apical and basal (the apical only when `prismatic`) and mid-height, the latter
+/// and length: apical and basal (the apical only when prismatic) and mid-height, the latter
 /// only where neither layer of its junction is held.
-fn short_edges(tissue: &Tissue, ties: &[Tie], prismatic: bool) -> Vec<(Tie, [f64; 2], f64)> {
+fn short_edges(tissue: &Tissue, ties: &[Tie], constraint: Constraint) -> Vec<(Tie, [f64; 2], f64)> {
     let lengths = crate::dynamics::junction_edge_lengths(tissue);
     let mut out = Vec::new();
     for (j, [la, lb]) in tissue.topology().junctions.iter().zip(lengths) {
@@ -404,7 +389,7 @@ fn short_edges(tissue: &Tissue, ties: &[Tie], prismatic: bool) -> Vec<(Tie, [f64
             m[0].hypot(m[1])
         };
         for (layer, l) in [(Layer::Apical, la), (Layer::Basal, lb), (Layer::Mid, mid)] {
-            if prismatic && layer != Layer::Apical {
+            if constraint.is_prismatic() && layer != Layer::Apical {
                 continue; // the basal layer of the 2D model is a copy
             }
             let tie = Tie { cols: pair, layer };

@@ -10,6 +10,7 @@ mod fire;
 mod fixed;
 mod integrator;
 mod series;
+mod stage;
 mod t1_scan;
 mod tissue_dynamics;
 
@@ -21,12 +22,13 @@ pub use fixed::{
 };
 pub use integrator::Integrator;
 pub use series::{SeriesRow, TimeSeries};
+pub use stage::{Constraint, EulerStage, EulerStageRun};
 pub use t1_scan::{junction_edge_lengths, junction_lengths};
 pub use tissue_dynamics::{LineTensionNoise, T1Settings, TissueDynamics};
 
 use crate::error::DynamicsError;
 use crate::state::Tissue;
-use crate::terms::Evaluation;
+use crate::terms::{Energies, Evaluation};
 
 /// Which integrator a relaxation ran (written `"euler"` or `"fire"`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -68,7 +70,7 @@ pub struct RelaxReport {
     /// Reported energy at the end (auxiliary terms excluded).
     pub energy: f64,
     /// Energy per term at the end, in the model's order.
-    pub term_energies: Vec<(String, f64)>,
+    pub term_energies: Energies,
     /// Largest in-plane force on a point at the end.
     pub max_force: f64,
     /// Topology events reported by the step hook (merges and resolutions of 4-fold columns);
@@ -268,12 +270,7 @@ pub(crate) fn report(
         evaluations,
         time,
         energy: eval.reported,
-        term_energies: model
-            .term_names()
-            .into_iter()
-            .map(String::from)
-            .zip(eval.term_energies.iter().copied())
-            .collect(),
+        term_energies: model.energies(eval),
         max_force: eval.max_force(),
         events,
         dt: None,
@@ -327,5 +324,48 @@ mod tests {
         want.extend([("a", "ended", 0), ("b", "ended", 0)]);
         assert_eq!(calls, want);
         assert!((Log("a", &log, false), Log("b", &log, true)).observes_minimisers());
+    }
+
+    /// An Euler stage with noise adds the line tension term for its duration only, runs the same
+    /// bits as the integrator called by hand with the same hook, tells its observer of each
+    /// attempt, and leaves a prismatic tissue prismatic.
+    #[test]
+    fn an_euler_stage_is_the_integrator_with_its_term_hook_and_constraint() {
+        let start = honeycomb(&HoneycombSpec { nx: 4, ny: 4, h0: 1.5, jitter: 0.05, seed: 1 }).unwrap();
+        let params = crate::terms::MonolayerParams::default();
+        let noise = LineTensionNoise { sigma: 0.3, tau: 1.0 };
+        let settings = EulerSettings { dt: 1e-3, time: 0.05, guard: StabilityGuard::default() };
+        let stage = EulerStage {
+            index: 2,
+            settings,
+            t1: Some(T1Settings::default()),
+            noise: Some(noise),
+            seed: 7,
+            halvings: 3,
+            constraint: Constraint::Free,
+        };
+        let mut model = crate::terms::Model::monolayer(&params, start.h0());
+        let components = model.components().to_vec();
+        let log = std::cell::RefCell::new(Vec::new());
+        let mut t = start.clone();
+        let run = stage.run(&mut t, &mut model, &mut Log("s", &log, false)).unwrap();
+        assert_eq!(model.components(), components.as_slice(), "the noise's term is gone after the stage");
+        assert!(run.report.term_energies.get(crate::terms::Component::LineTension).is_some());
+        assert_eq!(log.borrow()[0], ("s", "started", 2));
+        assert_eq!(run.dt, 1e-3);
+
+        let mut by_hand = start.clone();
+        let mut m = crate::terms::Model::monolayer(&params, start.h0()).with(crate::terms::LineTension);
+        let mut hook = TissueDynamics::new(Some(T1Settings::default()), Some(noise), 7);
+        let r = euler(&mut by_hand, &mut m, &settings, &mut hook, &mut Silent).unwrap();
+        assert_eq!(r, run.report);
+        assert_eq!(by_hand.columns(), t.columns());
+
+        let mut prism = start.clone();
+        prism.make_prismatic();
+        let mut m = crate::terms::Model::monolayer(&params, start.h0());
+        let fixed = EulerStage::fixed(settings, 0, Constraint::Prismatic);
+        fixed.run(&mut prism, &mut m, &mut Silent).unwrap();
+        assert!(prism.columns().iter().all(|c| c[0] == c[2] && c[1] == c[3]), "the basal layer follows the apical one");
     }
 }

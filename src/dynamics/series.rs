@@ -5,7 +5,7 @@
 use super::Observer;
 use crate::observables::ShapeSummary;
 use crate::state::Tissue;
-use crate::terms::Evaluation;
+use crate::terms::{Component, Evaluation};
 use std::fmt::Write as _;
 
 /// One row of a [`TimeSeries`].
@@ -44,7 +44,7 @@ pub struct SeriesRow {
 #[derive(Clone, Debug)]
 pub struct TimeSeries {
     every: u64,
-    components: Vec<&'static str>,
+    components: Vec<Component>,
     stage: usize,
     stage_rows: usize,
     first_revision: Option<u64>,
@@ -57,7 +57,7 @@ impl TimeSeries {
     /// A recorder every `every` steps (at least 1) of a model with these energy components
     /// ([`crate::scene::Procedure::components`]); a component an evaluation lacks (a term only
     /// some stages add, last) is recorded as 0.
-    pub fn new(every: u64, components: Vec<&'static str>) -> Self {
+    pub fn new(every: u64, components: Vec<Component>) -> Self {
         Self {
             every: every.max(1),
             components,
@@ -70,7 +70,7 @@ impl TimeSeries {
     }
 
     /// The energy components the rows' `energies` list.
-    pub fn components(&self) -> &[&'static str] {
+    pub fn components(&self) -> &[Component] {
         &self.components
     }
 

@@ -213,12 +213,12 @@ const LETTERS: [&str; 9] = ["a", "b", "c", "d", "e", "f", "g", "h", "i"];
 
 /// The paper's symbol of a term's part of a quantity: `G_a`, `G_p`, `G_v` for the lateral
 /// (area), perimeter and volume terms (Fig. S6, S8), other terms by name.
-fn symbol(term: &str) -> String {
+fn symbol(term: Component) -> String {
     match term {
-        t if t == Component::Lateral.name() => "a".into(),
-        t if t == Component::Perimeter.name() => "p".into(),
-        t if t == Component::Volume.name() => "v".into(),
-        t => format!("{{{}}}", t.replace('_', " ")),
+        Component::Lateral => "a".into(),
+        Component::Perimeter => "p".into(),
+        Component::Volume => "v".into(),
+        t => format!("{{{}}}", t.name().replace('_', " ")),
     }
 }
 
@@ -248,7 +248,7 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
                 Series::new("relaxed at fixed topology (h_0 = 1.5)", BASAL, Mark::Points, pts),
                 Series::new("harmonic fit", APICAL, Mark::DashedRule, fit),
             ];
-            let sym = symbol(term);
+            let sym = symbol(*term);
             let l = letter.next().expect("9 panels");
             panels.push(Plot::new(
                 l,
@@ -270,7 +270,7 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
             let se = sh.iter().map(|r| r.term_fits[t].se_g / u).collect();
             series.push(Series::new(name_of(s), color_of(s), mark_of(s), pts).errors(se));
         }
-        let sym = symbol(term);
+        let sym = symbol(*term);
         let l = letter.next().expect("9 panels");
         panels.push(
             Plot::new(l, format!("{term} term"), ("target shape index q_a^0", format!("G_{sym}/w_0")), series, true)
@@ -361,7 +361,7 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
             }
             let series = vec![Series::new("junctions (h_0 = 1.5)", BASAL, Mark::Points, pts)];
             let l = letter.next().expect("9 panels");
-            let y = format!("δw_{}/w_0", symbol(term));
+            let y = format!("δw_{}/w_0", symbol(*term));
             panels.push(Plot::new(l, format!("{term}, q_a^0 = {q}"), ("junction length l/l_0", y), series, false));
         }
     }
@@ -386,7 +386,7 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
             curves.push(Series::new(name_of(s), color_of(s), mark_of(s), points).band(sd));
         }
         let l = letter.next().expect("9 panels");
-        let y = format!("mean δw_{}/w_0", symbol(term));
+        let y = format!("mean δw_{}/w_0", symbol(*term));
         panels.push(Plot::new(l, format!("{term} term"), ("target shape index q_a^0", y), curves, true).log());
     }
     let notes = vec!["g–i: bands: standard deviation over the junctions".into()];

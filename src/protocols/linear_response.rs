@@ -16,10 +16,11 @@
 use super::mechanics::term_energies;
 use crate::analysis::hessian::{held_edges, hessian, shortest_open_edge, HessianSettings, Motions};
 use crate::analysis::linear_response::{linear_response, newton_step, LinearResponse, LinearResponseSettings};
+use crate::dynamics::Constraint;
 use crate::dynamics::{relax_fixed, FixedRelaxation, CLOSING};
 use crate::dynamics::{Integrator, Tie};
 use crate::state::Tissue;
-use crate::terms::Model;
+use crate::terms::{Component, Model};
 use serde::{Deserialize, Serialize};
 
 /// The force the Newton polish aims for.
@@ -56,8 +57,8 @@ pub struct NewtonPolish {
 }
 
 /// Newton iterations on `tissue` in the motions that keep `ties` (see the module docs).
-pub fn newton_polish(tissue: &mut Tissue, model: &mut Model, ties: &[Tie], prismatic: bool) -> NewtonPolish {
-    let motions = Motions::new(tissue, ties, prismatic);
+pub fn newton_polish(tissue: &mut Tissue, model: &mut Model, ties: &[Tie], constraint: Constraint) -> NewtonPolish {
+    let motions = Motions::new(tissue, ties, constraint);
     let mut e = model.evaluation(tissue);
     let mut f = motions.max_force(&e.gradient);
     let mut out = NewtonPolish { initial_force: f, max_force: f, ..NewtonPolish::default() };
@@ -112,7 +113,7 @@ pub fn newton_polish(tissue: &mut Tissue, model: &mut Model, ties: &[Tie], prism
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LinearResponseResult {
     /// The reported terms, in order.
-    pub terms: Vec<String>,
+    pub terms: Vec<Component>,
     /// Energy of each term in the relaxed reference state.
     pub reference: Vec<f64>,
     /// How the reference state's relaxation went.
@@ -127,33 +128,33 @@ pub struct LinearResponseResult {
 
 /// Relaxes `reference` at fixed topology with `how` (holding closing edges, as every
 /// fixed-topology relaxation does), finds the held edges it left, polishes the minimum by Newton
-/// steps and measures the linear response there. `prismatic` for the 2D APE model.
+/// steps and measures the linear response there. `Constraint::Prismatic` for the 2D APE model.
 pub fn measure_linear_response(
     reference: &Tissue,
     model: &mut Model,
     how: &Integrator,
-    prismatic: bool,
+    constraint: Constraint,
 ) -> anyhow::Result<LinearResponseResult> {
     let mut base = reference.clone();
-    let reference_relaxation = relax_fixed(&mut base, model, how, prismatic)?;
+    let reference_relaxation = relax_fixed(&mut base, model, how, constraint)?;
     let polish = |base: &mut Tissue, model: &mut Model| {
-        let ties = held_edges(base, prismatic);
-        newton_polish(base, model, &ties, prismatic)
+        let ties = held_edges(base, constraint);
+        newton_polish(base, model, &ties, constraint)
     };
     let mut newton = polish(&mut base, model);
     let (mut rounds, mut fire_steps) = (1, 0);
     while newton.max_force > NEWTON_FTOL && rounds < ROUNDS {
-        fire_steps += relax_fixed(&mut base, model, how, prismatic)?.steps;
+        fire_steps += relax_fixed(&mut base, model, how, constraint)?.steps;
         newton = polish(&mut base, model);
         rounds += 1;
     }
     let newton = NewtonPolish { rounds, fire_steps, ..newton };
-    let ties = held_edges(&base, prismatic);
+    let ties = held_edges(&base, constraint);
     let energies = term_energies(&base, model);
-    let response = linear_response(&base, model, &ties, prismatic, &LinearResponseSettings::default())?;
+    let response = linear_response(&base, model, &ties, constraint, &LinearResponseSettings::default())?;
     Ok(LinearResponseResult {
-        terms: energies.iter().map(|e| e.0.clone()).collect(),
-        reference: energies.iter().map(|e| e.1).collect(),
+        terms: energies.components().collect(),
+        reference: energies.values().collect(),
         reference_relaxation,
         newton,
         cells: base.n_cells(),

@@ -8,16 +8,17 @@
 //! compares states relaxed alike.
 
 use crate::analysis::fit::HarmonicFit;
+use crate::dynamics::Constraint;
 use crate::dynamics::{relax_fixed, FixedRelaxation, Integrator};
 use crate::state::Tissue;
-use crate::terms::Model;
+use crate::terms::{Component, Energies, Model};
 use rand::seq::index::sample;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 /// Reported energy of every term, in the model's order (auxiliary terms excluded).
-pub fn term_energies(tissue: &Tissue, model: &mut Model) -> Vec<(String, f64)> {
+pub fn term_energies(tissue: &Tissue, model: &mut Model) -> Energies {
     let e = model.evaluation(tissue);
     model.reported_energies(&e)
 }
@@ -39,7 +40,7 @@ pub struct ShearPoint {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ShearResult {
     /// The reported terms, in order.
-    pub terms: Vec<String>,
+    pub terms: Vec<Component>,
     /// Energy of each term in the (re-relaxed) reference state.
     pub reference: Vec<f64>,
     /// How the reference state's re-relaxation went.
@@ -54,12 +55,12 @@ pub struct ShearResult {
 
 impl ShearResult {
     /// The position of a component among [`Self::terms`] (and of its values in every per-term list).
-    pub fn term_index(&self, c: crate::terms::Component) -> Option<usize> {
-        self.terms.iter().position(|t| t == c.name())
+    pub fn term_index(&self, c: Component) -> Option<usize> {
+        self.terms.iter().position(|&t| t == c)
     }
 
     /// The fit of one component's Δw (its part of G), if the model has it.
-    pub fn term_fit(&self, c: crate::terms::Component) -> Option<&HarmonicFit> {
+    pub fn term_fit(&self, c: Component) -> Option<&HarmonicFit> {
         self.term_index(c).map(|k| &self.term_fits[k])
     }
 }
@@ -71,19 +72,19 @@ pub fn pure_shear(
     model: &mut Model,
     strains: &[f64],
     how: &Integrator,
-    prismatic: bool,
+    constraint: Constraint,
 ) -> anyhow::Result<ShearResult> {
     let mut base = reference.clone();
-    let reference_relaxation = relax_fixed(&mut base, model, how, prismatic)?;
+    let reference_relaxation = relax_fixed(&mut base, model, how, constraint)?;
     let reference_energies = term_energies(&base, model);
-    let terms: Vec<String> = reference_energies.iter().map(|t| t.0.clone()).collect();
-    let w_ref: Vec<f64> = reference_energies.iter().map(|t| t.1).collect();
+    let terms: Vec<Component> = reference_energies.components().collect();
+    let w_ref: Vec<f64> = reference_energies.values().collect();
     let mut points = Vec::with_capacity(strains.len());
     for &xi in strains {
         let mut t = base.clone();
         t.scale_in_plane(xi, 1.0 / xi);
-        let relaxation = relax_fixed(&mut t, model, how, prismatic)?;
-        let w: Vec<f64> = term_energies(&t, model).iter().map(|t| t.1).collect();
+        let relaxation = relax_fixed(&mut t, model, how, constraint)?;
+        let w: Vec<f64> = term_energies(&t, model).values().collect();
         let dw_terms: Vec<f64> = w.iter().zip(&w_ref).map(|(a, b)| a - b).collect();
         // Sum the differences, not the totals: keeps the small-strain digits.
         let dw = dw_terms.iter().sum();
@@ -125,7 +126,7 @@ pub struct JunctionBarrier {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BarrierResult {
     /// The reported terms, in order.
-    pub terms: Vec<String>,
+    pub terms: Vec<Component>,
     /// Energy of each term in the (re-relaxed) reference state.
     pub reference: Vec<f64>,
     /// Junctions in the reference state.
@@ -136,8 +137,8 @@ pub struct BarrierResult {
 
 impl BarrierResult {
     /// The position of a component among [`Self::terms`] (and in every junction's per-term lists).
-    pub fn term_index(&self, c: crate::terms::Component) -> Option<usize> {
-        self.terms.iter().position(|t| t == c.name())
+    pub fn term_index(&self, c: Component) -> Option<usize> {
+        self.terms.iter().position(|&t| t == c)
     }
 }
 
@@ -161,7 +162,7 @@ pub fn t1_barriers(
     count: usize,
     seed: u64,
     how: &Integrator,
-    prismatic: bool,
+    constraint: Constraint,
 ) -> anyhow::Result<BarrierResult> {
     if count > reference.n_junctions() {
         anyhow::bail!(crate::error::StateError::OutOfRange {
@@ -172,10 +173,10 @@ pub fn t1_barriers(
         });
     }
     let mut base = reference.clone();
-    relax_fixed(&mut base, model, how, prismatic)?;
+    relax_fixed(&mut base, model, how, constraint)?;
     let reference_energies = term_energies(&base, model);
-    let terms: Vec<String> = reference_energies.iter().map(|t| t.0.clone()).collect();
-    let w_ref: Vec<f64> = reference_energies.iter().map(|t| t.1).collect();
+    let terms: Vec<Component> = reference_energies.components().collect();
+    let w_ref: Vec<f64> = reference_energies.values().collect();
     let lengths = crate::dynamics::junction_lengths(&base);
     // The sample is drawn among the junctions that exist physically: one the reference
     // relaxation held closed (both layers at HELD, shorter than the T1 threshold) is a 4-fold
@@ -186,7 +187,7 @@ pub fn t1_barriers(
     let picks: Vec<usize> = sample_junctions(open.len(), count, seed).into_iter().map(|k| open[k]).collect();
     let mut junctions = Vec::with_capacity(picks.len());
     let diff = |t: &Tissue, model: &mut Model| -> Vec<f64> {
-        term_energies(t, model).iter().zip(&w_ref).map(|(a, b)| a.1 - b).collect()
+        term_energies(t, model).values().zip(&w_ref).map(|(a, b)| a - b).collect()
     };
     for j in picks {
         let mut t = base.clone();
@@ -208,14 +209,12 @@ pub fn t1_barriers(
                 continue;
             }
         };
-        if prismatic {
-            t.make_prismatic();
-        }
-        let four_fold = relax_fixed(&mut t, model, how, prismatic)?;
+        constraint.apply(&mut t);
+        let four_fold = relax_fixed(&mut t, model, how, constraint)?;
         let dw4_terms = diff(&t, model);
         let split = crate::dynamics::T1Settings::default().split;
         t.resolve_four_fold(&ff, split, &mut || 0.0)?;
-        let after = relax_fixed(&mut t, model, how, prismatic)?;
+        let after = relax_fixed(&mut t, model, how, constraint)?;
         let dw_after_terms = diff(&t, model);
         // The new junction joins the 4-fold column and its spare; gone if it collapsed again.
         let new = t.topology().junctions.iter().position(|jn| {

@@ -34,6 +34,7 @@ use crate::error::StateError;
 use crate::observables::{self_overlapping_cells, ShapeSummary};
 use crate::protocols::{generate_disorder, rescale_height, DisorderSpec};
 use crate::state::{honeycomb, HoneycombSpec, StateFile, Tissue};
+use crate::terms::{Component, Energies};
 use anyhow::{Context, Result};
 pub use model::{AngleSpec, CellEnergy, ModelSpec};
 use serde::{Deserialize, Serialize};
@@ -268,7 +269,7 @@ pub struct RunResult {
     /// Shape summary of the final tissue.
     pub shape: ShapeSummary,
     /// Reported energy per component at the end.
-    pub energies: Vec<(String, f64)>,
+    pub energies: Energies,
     /// Reported total energy at the end.
     pub energy: f64,
     /// One report per stage.
@@ -289,12 +290,12 @@ pub struct RunResult {
 impl Procedure<'_> {
     /// The energy components its stages evaluate, in the order of their energies: the model's,
     /// then `line_tension` if a stage has noise (that stage adds the term).
-    pub fn components(&self, h0: f64) -> Result<Vec<&'static str>, StateError> {
-        let mut names = self.model.build(h0)?.term_names();
+    pub fn components(&self, h0: f64) -> Result<Vec<Component>, StateError> {
+        let mut components = self.model.build(h0)?.components().to_vec();
         if self.stages.iter().any(|s| s.noise.is_some()) {
-            names.push(crate::terms::Component::LineTension.name());
+            components.push(Component::LineTension);
         }
-        Ok(names)
+        Ok(components)
     }
 }
 

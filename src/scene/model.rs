@@ -79,7 +79,7 @@ fn kv_default() -> f64 {
 }
 
 /// One component's energy of every cell, in cell order ([`ModelSpec::cell_energies`]).
-pub type CellEnergy = (&'static str, Vec<f64>);
+pub type CellEnergy = (crate::terms::Component, Vec<f64>);
 
 /// Energy terms and parameters of a scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -245,17 +245,17 @@ impl ModelSpec {
         self.check_tissue(tissue)?;
         let h0 = tissue.h0();
         let cells: Vec<_> = (0..tissue.n_cells()).map(|c| crate::geometry::measure_cell(tissue, c)).collect();
-        let mut out = vec![(Component::Lateral.name(), cells.iter().map(|g| 0.5 * g.lateral_area).collect())];
+        let mut out = vec![(Component::Lateral, cells.iter().map(|g| 0.5 * g.lateral_area).collect())];
         if self.kp > 0.0 {
             let p0 = |c: usize| {
                 let qa0 = self.qa0_cells.as_ref().map_or(self.qa0, |q| q[c]);
                 MonolayerParams { qa0, ..self.params() }.target_perimeter(h0)
             };
             let w = cells.iter().enumerate().map(|(c, g)| self.kp * (g.apical_perimeter - p0(c)).powi(2)).collect();
-            out.push((Component::Perimeter.name(), w));
+            out.push((Component::Perimeter, w));
         }
         if self.kv > 0.0 {
-            out.push((Component::Volume.name(), cells.iter().map(|g| self.kv * (g.volume - 1.0).powi(2)).collect()));
+            out.push((Component::Volume, cells.iter().map(|g| self.kv * (g.volume - 1.0).powi(2)).collect()));
         }
         if self.line_tension {
             let mut w = vec![0.0; tissue.n_cells()];
@@ -267,10 +267,10 @@ impl ModelSpec {
                     }
                 }
             }
-            out.push((Component::LineTension.name(), w));
+            out.push((Component::LineTension, w));
         }
         for (term, values) in self.optional_terms()? {
-            out.push((term.name(), term.cell_energies(&values, h0, &cells)));
+            out.push((term.component(), term.cell_energies(&values, h0, &cells)));
         }
         Ok(Some(out))
     }

@@ -1,10 +1,8 @@
 //! Running a scene: its stages in order from the initial tissue, then its protocol.
 
 use super::*;
-use crate::dynamics::{
-    euler, with_halvings, EulerSettings, NoHook, Observer, Prismatic, StabilityGuard, StepHook, TissueDynamics,
-};
 use crate::dynamics::{relax_fixed_observed, relax_fixed_to_end, FixedRelaxation};
+use crate::dynamics::{Constraint, EulerSettings, EulerStage, EulerStageRun, Observer, StabilityGuard};
 use crate::terms::Model;
 
 impl Scene {
@@ -48,11 +46,8 @@ impl Procedure<'_> {
             rescale_height(&mut tissue, h0)?;
         }
         self.model.check_tissue(&tissue)?;
-        // The 2D APE model acts on the apical layer; its basal layer is kept a copy (prisms).
-        let prism = self.model.ape_2d;
-        if prism {
-            tissue.make_prismatic();
-        }
+        let constraint = self.constraint();
+        constraint.apply(&mut tissue);
         let initial = ShapeSummary::of(&tissue);
         let mut model = model(tissue.h0())?;
         let mut reports = Vec::new();
@@ -64,9 +59,7 @@ impl Procedure<'_> {
                 }
                 Integrator::Fire { .. } => self.fire_stage(k, st, &mut tissue, &mut model, observer)?,
             };
-            if prism {
-                tissue.make_prismatic();
-            }
+            constraint.apply(&mut tissue);
             observer.stage_ended(k, &tissue);
             reports.push(report);
         }
@@ -97,6 +90,12 @@ struct TopologyEvents {
 }
 
 impl Procedure<'_> {
+    /// What the points are held to: the 2D APE model acts on the apical layer, its basal layer
+    /// kept a copy (prisms); the 3D model's points are free.
+    pub fn constraint(&self) -> Constraint {
+        Constraint::of_ape_2d(self.model.ape_2d)
+    }
+
     /// Euler stage `k` for `time` at `dt` (halved on the stability guard, each attempt from the
     /// stage's start), with its T1s and noise; the tissue it ends with canonicalised, as a state
     /// file would reload it.
@@ -111,35 +110,16 @@ impl Procedure<'_> {
         observer: &mut dyn Observer,
         topology: &mut TopologyEvents,
     ) -> Result<RelaxReport> {
-        let prism = self.model.ape_2d;
-        // Line tensions act while a noisy stage runs, and only then.
-        if st.noise.is_some() {
-            model.push(Box::new(crate::terms::LineTension));
-        }
-        let start = tissue.clone();
-        let mut attempt = 0;
-        let ((r, dynamics), _) = with_halvings(dt, st.halvings, |dt| {
-            observer.stage_started(k, attempt);
-            attempt += 1;
-            *tissue = start.clone();
-            let s = EulerSettings { dt, time, guard: StabilityGuard::default() };
-            let mut dynamics =
-                (st.t1.is_some() || st.noise.is_some()).then(|| TissueDynamics::new(st.t1, st.noise, self.seed));
-            let mut frozen = NoHook;
-            let hook: &mut dyn StepHook = match dynamics.as_mut() {
-                Some(d) => d,
-                None => &mut frozen,
-            };
-            let r = if prism {
-                euler(tissue, model, &s, &mut Prismatic(hook), observer)
-            } else {
-                euler(tissue, model, &s, hook, observer)
-            }?;
-            Ok((r, dynamics))
-        })?;
-        if st.noise.is_some() {
-            model.pop();
-        }
+        let stage = EulerStage {
+            index: k,
+            settings: EulerSettings { dt, time, guard: StabilityGuard::default() },
+            t1: st.t1,
+            noise: st.noise,
+            seed: self.seed,
+            halvings: st.halvings,
+            constraint: self.constraint(),
+        };
+        let EulerStageRun { report: r, dynamics, .. } = stage.run(tissue, model, observer)?;
         if let Some(mut d) = dynamics {
             topology.t1_count += d.t1_count();
             if st.resolve_four_fold {
@@ -164,7 +144,7 @@ impl Procedure<'_> {
         model: &mut Model,
         observer: &mut dyn Observer,
     ) -> Result<RelaxReport> {
-        let prism = self.model.ape_2d;
+        let prism = self.constraint();
         observer.stage_started(k, 0);
         let (r, end) = if observer.observes_minimisers() {
             let (r, end, _) = relax_fixed_observed(tissue, model, &st.integrator, prism, observer)?;
@@ -204,7 +184,7 @@ impl Procedure<'_> {
 
     /// The scene's protocol on its final tissue, if it has one.
     fn measure(&self, tissue: &Tissue, model: &mut Model) -> Result<Option<Measurement>> {
-        let prism = self.model.ape_2d;
+        let prism = self.constraint();
         Ok(match self.protocol {
             None => None,
             Some(Protocol::PureShear { strains, relax }) => Some(Measurement::PureShear(

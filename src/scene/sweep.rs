@@ -29,6 +29,7 @@
 //! tables on its path) where the file has none. [`table_csv`] collects the runs into one table.
 
 use super::{RunResult, Scene};
+use crate::terms::Component;
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
 
@@ -203,11 +204,11 @@ pub fn table_csv(points: &[SweepPoint], keys: &[String], results: &[RunResult]) 
             }
         }
     }
-    let mut terms: Vec<&str> = Vec::new();
+    let mut terms: Vec<Component> = Vec::new();
     for r in results {
-        for (name, _) in &r.energies {
-            if !terms.contains(&name.as_str()) {
-                terms.push(name);
+        for c in r.energies.components() {
+            if !terms.contains(&c) {
+                terms.push(c);
             }
         }
     }
@@ -248,7 +249,7 @@ pub fn table_csv(points: &[SweepPoint], keys: &[String], results: &[RunResult]) 
             s.inverted
         );
         for t in &terms {
-            let w = r.energies.iter().find(|(n, _)| n == t).map_or(String::new(), |(_, w)| f(*w));
+            let w = r.energies.get(*t).map_or(String::new(), f);
             let _ = write!(out, ",{w}");
         }
         out.push('\n');

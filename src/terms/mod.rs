@@ -32,8 +32,9 @@ use crate::state::{Tissue, LANES};
 use std::fmt::Debug;
 
 /// One component of the energy, as the paper names it; its [`Component::name`] is the key under
-/// which outputs report it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// which outputs report it, and the name it is written and read as in every serialized result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Component {
     /// Lateral surface tension `Σ γ_l A_l` (the basal side's tension included, docs/model.md §2).
     Lateral,
@@ -52,6 +53,22 @@ pub enum Component {
 }
 
 impl Component {
+    /// Every component, in declaration order.
+    pub const ALL: [Component; 7] = [
+        Component::Lateral,
+        Component::Perimeter,
+        Component::Volume,
+        Component::SmallAngle,
+        Component::Area,
+        Component::LineTension,
+        Component::BasalPerimeter,
+    ];
+
+    /// The component whose [`Component::name`] is `name`.
+    pub fn from_name(name: &str) -> Option<Component> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+
     /// The key in outputs: `lateral`, `perimeter`, `volume`, `small_angle`, `area`,
     /// `line_tension`, `basal_perimeter`.
     pub fn name(self) -> &'static str {
@@ -64,6 +81,51 @@ impl Component {
             Component::LineTension => "line_tension",
             Component::BasalPerimeter => "basal_perimeter",
         }
+    }
+}
+
+impl std::fmt::Display for Component {
+    /// Its [`Component::name`].
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+/// An energy split by component, in a model's order: what a run, a stage and a protocol report.
+/// Written and read as a list of `[name, value]` pairs (`[["lateral", 1.2], …]`).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(transparent)]
+pub struct Energies(pub Vec<(Component, f64)>);
+
+impl Energies {
+    /// The energy of `component`, if the model has it.
+    pub fn get(&self, component: Component) -> Option<f64> {
+        self.0.iter().find(|(c, _)| *c == component).map(|(_, e)| *e)
+    }
+
+    /// The components, in order.
+    pub fn components(&self) -> impl Iterator<Item = Component> + '_ {
+        self.0.iter().map(|(c, _)| *c)
+    }
+
+    /// The energies, in order.
+    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.0.iter().map(|(_, e)| *e)
+    }
+
+    /// `(component, energy)` pairs, in order.
+    pub fn iter(&self) -> impl Iterator<Item = (Component, f64)> + '_ {
+        self.0.iter().copied()
+    }
+
+    /// The number of components.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
     }
 }
 
@@ -374,15 +436,20 @@ impl Model {
 
     /// Energy of every component of the reported terms (auxiliary terms such as the small-angle
     /// guard left out), in the model's order.
-    pub fn reported_energies(&self, eval: &Evaluation) -> Vec<(String, f64)> {
+    pub fn reported_energies(&self, eval: &Evaluation) -> Energies {
         let mut out = Vec::new();
         for (ti, term) in self.terms.iter().enumerate().filter(|(_, t)| t.reported()) {
             let o = self.offsets[ti];
             for (k, c) in term.components().iter().enumerate() {
-                out.push((c.name().to_string(), eval.term_energies[o + k]));
+                out.push((*c, eval.term_energies[o + k]));
             }
         }
-        out
+        Energies(out)
+    }
+
+    /// Energy of every component, auxiliary terms included, in the model's order.
+    pub fn energies(&self, eval: &Evaluation) -> Energies {
+        Energies(self.components.iter().copied().zip(eval.term_energies.iter().copied()).collect())
     }
 
     /// Energy of a component in an evaluation, or 0 if the model does not contain it.
@@ -465,5 +532,30 @@ impl Model {
 fn add_lanes(acc: &mut Lane, e: &Lane) {
     for l in 0..LANES {
         acc[l] += e[l];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A component is written and read as its output name, so that energies serialize as the
+    /// `[name, value]` pairs every stored result holds.
+    #[test]
+    fn components_serialize_as_their_names() {
+        for c in Component::ALL {
+            assert_eq!(serde_json::to_string(&c).unwrap(), format!("\"{}\"", c.name()));
+            assert_eq!(Component::from_name(c.name()), Some(c));
+            assert_eq!(c.to_string(), c.name());
+        }
+        let e = Energies(vec![(Component::Lateral, 1.5), (Component::Volume, 0.25)]);
+        let text = serde_json::to_string(&e).unwrap();
+        assert_eq!(text, r#"[["lateral",1.5],["volume",0.25]]"#);
+        let named: Vec<(String, f64)> = serde_json::from_str(&text).unwrap();
+        assert_eq!(named, vec![("lateral".to_string(), 1.5), ("volume".to_string(), 0.25)]);
+        assert_eq!(serde_json::from_str::<Energies>(&text).unwrap(), e);
+        assert_eq!(e.get(Component::Volume), Some(0.25));
+        assert_eq!(e.get(Component::Perimeter), None);
+        assert!(serde_json::from_str::<Energies>(r#"[["elastic",1.0]]"#).is_err());
     }
 }

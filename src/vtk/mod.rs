@@ -261,7 +261,7 @@ mod tests {
         std::fs::remove_dir_all(dir).unwrap();
     }
 
-    fn energies(t: &Tissue) -> Option<Vec<(&'static str, Vec<f64>)>> {
+    fn energies(t: &Tissue) -> Option<Vec<crate::scene::CellEnergy>> {
         let spec: crate::scene::ModelSpec = toml::from_str("qa0 = 3.8").unwrap();
         spec.cell_energies(t).unwrap()
     }

@@ -9,7 +9,7 @@ use monolayer::analysis::linear_response::{
     eigenvalues_below, linear_response, median_diagonal, LinearResponse, LinearResponseSettings, Solve,
 };
 use monolayer::dynamics::Integrator;
-use monolayer::dynamics::{relax_fixed, FixedRelaxation};
+use monolayer::dynamics::{relax_fixed, Constraint, FixedRelaxation};
 use monolayer::protocols::linear_response::{newton_polish, NEWTON_FTOL};
 use monolayer::protocols::mechanics::pure_shear;
 use monolayer::protocols::{generate_disorder, DisorderSpec};
@@ -29,7 +29,8 @@ fn the_linear_response_of_the_hexagonal_ape_lattice_is_analytic() {
         let t = honeycomb(&HoneycombSpec { nx: 12, ny: 12, h0, jitter: 0.0, seed: 0 }).unwrap();
         let n = t.n_cells() as f64;
         let mut model = Model::ape_2d(&ApeParams::matched(&p, h0));
-        let r = linear_response(&t, &mut model, &[], true, &LinearResponseSettings::default()).unwrap();
+        let r =
+            linear_response(&t, &mut model, &[], Constraint::Prismatic, &LinearResponseSettings::default()).unwrap();
         let l = (2.0 / (3.0 * 3f64.sqrt() * h0)).sqrt();
         let p0 = qa0 / h0.sqrt() - h0 / (4.0 * p.kp);
         let g = 2.0 * n * p.kp * (6.0 * l - p0) * 6.0 * l;
@@ -49,6 +50,11 @@ fn tissue() -> &'static Tissue {
         let spec = DisorderSpec { sigma: 0.3, time: 50.0, ..DisorderSpec::paper(8, 8, 1) };
         generate_disorder(&spec, &mut monolayer::dynamics::Silent).unwrap().0
     })
+}
+
+/// The 2D APE model's tissue is prismatic; the 3D model's free.
+fn constraint(ape: bool) -> Constraint {
+    Constraint::of_ape_2d(ape)
 }
 
 fn model(ape: bool, qa0: f64) -> Model {
@@ -72,12 +78,12 @@ fn relaxed(ape: bool, qa0: f64, ftol: f64) -> (Tissue, Model, FixedRelaxation) {
         t.make_prismatic();
     }
     let mut m = model(ape, qa0);
-    let r = relax_fixed(&mut t, &mut m, &fire(ftol), ape).unwrap();
+    let r = relax_fixed(&mut t, &mut m, &fire(ftol), constraint(ape)).unwrap();
     (t, m, r)
 }
 
 fn response(t: &Tissue, m: &mut Model, ape: bool) -> LinearResponse {
-    linear_response(t, m, &held_edges(t, ape), ape, &LinearResponseSettings::default()).unwrap()
+    linear_response(t, m, &held_edges(t, constraint(ape)), constraint(ape), &LinearResponseSettings::default()).unwrap()
 }
 
 /// The held edges found on the relaxed state hold what the relaxation holds: the same number of
@@ -94,12 +100,13 @@ fn held_edges_are_found_as_the_relaxation_left_them() {
             t.make_prismatic();
         }
         let mut m = model(ape, qa0);
-        let (r, _, ties) = relax_fixed_holding(&mut t, &mut m, &fire(1e-10), ape).unwrap();
+        let (r, _, ties) = relax_fixed_holding(&mut t, &mut m, &fire(1e-10), constraint(ape)).unwrap();
         assert!(r.tied > 0 && ties.len() == r.tied, "ape {ape}, q_a0 {qa0}: the test wants held edges: {r:?}");
-        let found = held_edges(&t, ape);
-        let (a, b) = (Motions::new(&t, &found, ape).held(), Motions::new(&t, &ties, ape).held());
+        let found = held_edges(&t, constraint(ape));
+        let (a, b) =
+            (Motions::new(&t, &found, constraint(ape)).held(), Motions::new(&t, &ties, constraint(ape)).held());
         assert_eq!((a.constraints, a.collapsed), (b.constraints, b.collapsed), "ape {ape}, q_a0 {qa0}");
-        let motions = Motions::new(&t, &found, ape);
+        let motions = Motions::new(&t, &found, constraint(ape));
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let z: Vec<f64> = (0..motions.dof()).map(|_| rng.random_range(-1.0..1.0)).collect();
         let d = motions.expand(&z);
@@ -122,7 +129,7 @@ fn the_hessian_is_symmetric_and_its_products_are_gradient_differences() {
     use rand::{Rng, SeedableRng};
     for (ape, qa0) in [(false, 3.95), (true, 3.6)] {
         let (t, mut m, _) = relaxed(ape, qa0, 1e-10);
-        let motions = Motions::new(&t, &held_edges(&t, ape), ape);
+        let motions = Motions::new(&t, &held_edges(&t, constraint(ape)), constraint(ape));
         let k = hessian(&t, &mut m, &motions, &HessianSettings::default());
         assert!(k.asymmetry < 1e-8, "ape {ape}: asymmetry {:e}", k.asymmetry);
         let r = response(&t, &mut m, ape);
@@ -169,7 +176,7 @@ fn the_linear_response_equals_the_shear_fit_on_disordered_solids() {
         let mut bias = Vec::new();
         for amp in [0.003, 0.01, 0.03] {
             let strains: Vec<f64> = (-2..=2).map(|k| 1.0 + amp * k as f64 / 2.0).collect();
-            let sh = pure_shear(&t, &mut m, &strains, &fire(1e-10), ape).unwrap();
+            let sh = pure_shear(&t, &mut m, &strains, &fire(1e-10), constraint(ape)).unwrap();
             if amp == 0.003 {
                 assert!(
                     (sh.fit.g - r.g).abs() <= sh.fit.se_g,
@@ -192,8 +199,8 @@ fn the_linear_response_equals_the_shear_fit_on_disordered_solids() {
 fn zero_modes_and_the_modulus_agree_with_the_dense_spectrum() {
     for (ape, qa0) in [(false, 3.95), (true, 3.6), (true, 4.2)] {
         let (t, mut m, _) = relaxed(ape, qa0, 1e-10);
-        let ties = held_edges(&t, ape);
-        let motions = Motions::new(&t, &ties, ape);
+        let ties = held_edges(&t, constraint(ape));
+        let motions = Motions::new(&t, &ties, constraint(ape));
         let k = hessian(&t, &mut m, &motions, &HessianSettings::default());
         let n = k.matrix.nrows();
         let mut d = faer::Mat::<f64>::zeros(n, n);
@@ -251,12 +258,12 @@ fn a_floppy_2d_state_has_its_maxwell_count_of_zero_modes_and_a_solid_one_none() 
 fn the_newton_polish_reaches_the_minimum_and_leaves_g_alone() {
     for (ape, qa0) in [(false, 3.95), (true, 3.85)] {
         let (mut t, mut m, _) = relaxed(ape, qa0, 1e-6);
-        let ties = held_edges(&t, ape);
+        let ties = held_edges(&t, constraint(ape));
         let before = response(&t, &mut m, ape);
-        let polish = newton_polish(&mut t, &mut m, &ties, ape);
+        let polish = newton_polish(&mut t, &mut m, &ties, constraint(ape));
         assert!(polish.max_force <= NEWTON_FTOL && polish.iterations <= 10, "ape {ape}: {polish:?}");
         let after = response(&t, &mut m, ape);
         assert!((after.g - before.g).abs() <= 1e-6 * after.g, "ape {ape}: {} vs {}", before.g, after.g);
-        assert_eq!(held_edges(&t, ape), ties, "the polish keeps the held edges");
+        assert_eq!(held_edges(&t, constraint(ape)), ties, "the polish keeps the held edges");
     }
 }

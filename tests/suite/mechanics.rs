@@ -1,6 +1,7 @@
 //! Mechanics protocols (docs/model.md §5): exact results for the regular hexagonal lattice.
 
 use monolayer::analysis::fit::HarmonicFit;
+use monolayer::dynamics::Constraint;
 use monolayer::protocols::mechanics::{pure_shear, t1_barriers};
 use monolayer::scene::Integrator;
 use monolayer::state::{honeycomb, HoneycombSpec};
@@ -29,7 +30,7 @@ fn regular_hexagonal_ape_lattice_has_the_analytic_shear_modulus() {
         let n = t.n_cells() as f64;
         let mut model = Model::ape_2d(&ape);
         let how = Integrator::Fire { ftol: 1e-11, max_steps: 1_000_000, allow_unconverged: false };
-        let r = pure_shear(&t, &mut model, &strains(), &how, true).unwrap();
+        let r = pure_shear(&t, &mut model, &strains(), &how, Constraint::Prismatic).unwrap();
         // The hexagon's edge and the matched target written out (l = √(2/(3√3 h0)) for unit
         // volume, p0' = q_a0/√h0 − h0/(4 k_p), paper Eq. 3), not taken from `units::l0` and
         // `ApeParams::matched`, so that a wrong one there shows.
@@ -56,7 +57,7 @@ fn regular_hexagonal_ape_lattice_has_the_analytic_shear_modulus() {
         // (Over ±3 % that bias is 2e-3: a property of the fit, shared by the exact curve.)
         let g = 2.0 * n * p.kp * (6.0 * l - p0) * 6.0 * l;
         let small: Vec<f64> = (-2..=2).map(|k| 1.0 + 5e-4 * k as f64).collect();
-        let r_small = pure_shear(&t, &mut model, &small, &how, true).unwrap();
+        let r_small = pure_shear(&t, &mut model, &small, &how, Constraint::Prismatic).unwrap();
         assert!((r_small.fit.g - g).abs() <= 1e-5 * g, "q0 {qa0}: G {} vs analytic {g}", r_small.fit.g);
         // The area term does not act: pure shear keeps every cell's area.
         let area = r.term_index(monolayer::terms::Component::Area).unwrap();
@@ -72,7 +73,7 @@ fn honeycomb_barriers(count: usize, ftol: f64) -> (monolayer::Tissue, monolayer:
     let t = honeycomb(&HoneycombSpec { nx: 6, ny: 6, h0, jitter: 0.0, seed: 0 }).unwrap();
     let mut model = Model::monolayer(&p, h0);
     let how = Integrator::Fire { ftol, max_steps: 1_000_000, allow_unconverged: false };
-    let r = t1_barriers(&t, &mut model, count, 1, &how, false).unwrap();
+    let r = t1_barriers(&t, &mut model, count, 1, &how, Constraint::Free).unwrap();
     (t, r)
 }
 
@@ -143,17 +144,17 @@ fn an_unconverged_fixed_relaxation_is_a_termination_and_an_error_only_when_not_a
     let strict = Integrator::Fire { ftol: 1e-9, max_steps: 20, allow_unconverged: false };
     let lenient = Integrator::Fire { ftol: 1e-9, max_steps: 20, allow_unconverged: true };
     let mut t = start.clone();
-    let (r, end) = relax_fixed_to_end(&mut t, &mut model, &strict, false).unwrap();
+    let (r, end) = relax_fixed_to_end(&mut t, &mut model, &strict, Constraint::Free).unwrap();
     let FixedTermination::NotConverged { steps, max_force, ftol } = end else { panic!("{end:?}") };
     assert!(steps <= 20 && max_force > 1e-9 && ftol == 1e-9 && r.max_force == max_force, "{end:?} {r:?}");
-    let e = relax_fixed(&mut start.clone(), &mut model, &strict, false).unwrap_err();
+    let e = relax_fixed(&mut start.clone(), &mut model, &strict, Constraint::Free).unwrap_err();
     assert!(matches!(e.downcast_ref::<DynamicsError>(), Some(DynamicsError::NotConverged { .. })), "{e:#}");
     let mut u = start.clone();
-    assert_eq!(relax_fixed(&mut u, &mut model, &lenient, false).unwrap(), r);
+    assert_eq!(relax_fixed(&mut u, &mut model, &lenient, Constraint::Free).unwrap(), r);
     assert_eq!(u.columns(), t.columns(), "the same state either way");
     let mut c = start;
     let converged = Integrator::Fire { ftol: 1e-6, max_steps: 100_000, allow_unconverged: false };
-    let (r, end) = relax_fixed_to_end(&mut c, &mut model, &converged, false).unwrap();
+    let (r, end) = relax_fixed_to_end(&mut c, &mut model, &converged, Constraint::Free).unwrap();
     assert!(end == FixedTermination::Converged && end.error().is_none() && r.max_force <= 1e-6, "{end:?}");
 }
 

@@ -82,7 +82,7 @@ fn the_basal_perimeter_term_adds_its_energy_on_the_basal_ring() {
         let mut m = spec(kpb, qb0).build(t.h0()).unwrap();
         let e = m.evaluation(&t);
         let reported = m.reported_energies(&e);
-        let basal = reported.iter().find(|(n, _)| n == "basal_perimeter").expect("reported").1;
+        let basal = reported.get(Component::BasalPerimeter).expect("reported");
         assert!((basal - expected).abs() <= 1e-12 * expected, "{basal} vs {expected}");
         assert_eq!(m.term_energy(&e, Component::BasalPerimeter), basal);
         e
@@ -95,7 +95,7 @@ fn the_basal_perimeter_term_adds_its_energy_on_the_basal_ring() {
     }
     assert!(moved_basal > 1e-3, "the term moves the basal points ({moved_basal})");
     let cells = spec(kpb, qb0).cell_energies(&t).unwrap().unwrap();
-    let (_, per_cell) = cells.iter().find(|(n, _)| *n == "basal_perimeter").expect("per-cell energies");
+    let (_, per_cell) = cells.iter().find(|(c, _)| *c == Component::BasalPerimeter).expect("per-cell energies");
     assert!((per_cell.iter().sum::<f64>() - expected).abs() <= 1e-12 * expected);
 }
 

@@ -4,6 +4,7 @@
 use monolayer::cache::RunCache;
 use monolayer::protocols::DisorderSpec;
 use monolayer::scene::*;
+use monolayer::terms::Component;
 
 fn tmpdir(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("monolayer-scenes-{}-{name}", std::process::id()));
@@ -389,7 +390,7 @@ fn a_time_series_records_every_stage_at_its_interval() {
         scene.stages[0].clone(),
     ];
     let tissue = scene.tissue.build().unwrap();
-    let names = scene.model.build(tissue.h0()).unwrap().term_names();
+    let names = scene.model.build(tissue.h0()).unwrap().components().to_vec();
     let mut series = TimeSeries::new(250, names.clone());
     let r = scene.run_from(tissue.clone(), &mut series).unwrap();
     // Steps 0, 250, …, 1000 of the Euler stage, then the FIRE stage's iterations 0, 250, … (its
@@ -454,8 +455,8 @@ resolve_four_fold = true
     assert_eq!(end.junction_tensions(), generated.junction_tensions());
     assert!(end.junction_tensions().is_some());
     // The line tensions acted in the stage only: the run's final energies are the model's.
-    assert!(r.energies.iter().all(|(n, _)| n != "line_tension"), "{:?}", r.energies);
-    assert!(r.stages[0].term_energies.iter().any(|(n, _)| n == "line_tension"));
+    assert!(r.energies.get(Component::LineTension).is_none(), "{:?}", r.energies);
+    assert!(r.stages[0].term_energies.get(Component::LineTension).is_some());
     // Noise needs a time.
     let fire = scene.to_toml().replace("kind = \"euler\"\ndt = 0.001\ntime = 3.0", "kind = \"fire\"\nftol = 1e-8");
     let err = format!(

@@ -3,7 +3,7 @@
 use crate::cli::args::*;
 use crate::cli::progress::Bar;
 use anyhow::{bail, Result};
-use monolayer::dynamics::{self, EulerSettings, FireSettings, NoHook, StabilityGuard};
+use monolayer::dynamics::{self, EulerSettings, FireSettings, StabilityGuard};
 use monolayer::io_util::{check_output_file, check_output_folder};
 use monolayer::observables::ShapeSummary;
 use monolayer::provenance::Provenance;
@@ -197,18 +197,18 @@ fn relax_euler(
     let s = EulerSettings { dt: a.dt, time: a.t, guard: StabilityGuard::default() };
     s.validate()?;
     let mut bar = Bar::steps(s.steps());
-    let mut dynamics = (a.t1 || noise.is_some())
-        .then(|| dynamics::TissueDynamics::new(a.t1.then(dynamics::T1Settings::default), noise, a.seed));
-    if noise.is_some() {
-        model.push(Box::new(monolayer::terms::LineTension));
-    }
-    let mut frozen = NoHook;
-    let hook: &mut dyn dynamics::StepHook = match dynamics.as_mut() {
-        Some(d) => d,
-        None => &mut frozen,
+    // No Δt halving: the step asked for, or the guard's error naming it.
+    let stage = dynamics::EulerStage {
+        index: 0,
+        settings: s,
+        t1: a.t1.then(dynamics::T1Settings::default),
+        noise,
+        seed: a.seed,
+        halvings: 0,
+        constraint: dynamics::Constraint::Free,
     };
-    let report = match &a.trajectory {
-        None => dynamics::euler(tissue, model, &s, hook, &mut bar)?,
+    let run = match &a.trajectory {
+        None => stage.run(tissue, model, &mut bar)?,
         Some(dir) => {
             let input = a.state.display().to_string();
             let prov = Provenance::new(
@@ -218,20 +218,18 @@ fn relax_euler(
             .to_json();
             let spec = monolayer::scene::ModelSpec::from_params(model_params);
             let mut frames = monolayer::vtk::Trajectory::new(dir, a.every, Some(spec), prov)?;
-            let report = dynamics::euler(tissue, model, &s, hook, &mut (&mut bar, &mut frames))?;
+            let run = stage.run(tissue, model, &mut (&mut bar, &mut frames))?;
             // The end state, unless the last step was a frame's.
             if !s.steps().is_multiple_of(a.every) {
-                frames.frame(tissue, s.steps(), report.time)?;
+                frames.frame(tissue, s.steps(), run.report.time)?;
             }
             let n = frames.finish()?;
             eprintln!("{n} frames; wrote {}", dir.join("trajectory.pvd").display());
-            report
+            run
         }
     };
     bar.bar.finish_and_clear();
-    if noise.is_some() {
-        model.pop();
-    }
+    let (report, mut dynamics) = (run.report, run.dynamics);
     let mut t1_count = None;
     if let Some(d) = dynamics.as_mut().filter(|_| a.t1) {
         t1_count = Some(d.t1_count());
@@ -287,7 +285,7 @@ fn write_relaxed(a: &RelaxArgs, tissue: &Tissue, model: &mut Model, relaxed: Rel
         return print_energy(tissue, model, &eval, &a.params, false);
     }
     let energies: serde_json::Map<String, serde_json::Value> =
-        model.reported_energies(&eval).into_iter().map(|(k, v)| (k, json!(v))).collect();
+        model.reported_energies(&eval).iter().map(|(c, v)| (c.name().to_string(), json!(v))).collect();
     let out = json!({
         "output": output.display().to_string(),
         "report": report,
@@ -312,8 +310,8 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, params: &ParamArgs
     let terms = model.reported_energies(eval);
     if as_json {
         let mut out = serde_json::Map::new();
-        for (name, e) in &terms {
-            out.insert(name.clone(), json!(e));
+        for (component, e) in terms.iter() {
+            out.insert(component.name().to_string(), json!(e));
         }
         out.insert("total".into(), json!(eval.reported));
         out.insert("mean_qa".into(), json!(shape.qa.mean));
@@ -324,8 +322,8 @@ fn print_energy(t: &Tissue, model: &Model, eval: &Evaluation, params: &ParamArgs
         out.insert("model".into(), params.json());
         println!("{}", serde_json::to_string(&out)?);
     } else {
-        for (name, e) in &terms {
-            println!("{name:<10} {e:.12}");
+        for (component, e) in terms.iter() {
+            println!("{:<10} {e:.12}", component.name());
         }
         println!("{:<10} {:.12}", "total", eval.reported);
         println!("{:<10} {:.6}", "mean_qa", shape.qa.mean);
