@@ -2,7 +2,8 @@
 //! fractions of non-hexagonal cells ρ ≈ 0.35 (a), 0.46 (b) and 0.58 (c); the panels show the σ
 //! that made each tissue and its measured ρ.
 //!
-//! The paper does not state its σ values. They are calibrated here per preset, because ρ
+//! The paper does not state its σ values. They are calibrated per preset
+//! ([`crate::studies::presets::ShapePreset::disorder_levels`]), because ρ
 //! depends on σ, on the disorder time and (through sample noise) on the tissue: at `quick` and
 //! `smoke` on the 144-cell, t = 100 protocol with seed 1 (measured ρ = 0.361, 0.465, 0.569 for
 //! σ = 0.19, 0.25, 0.4 up to `PHYSICS_VERSION` 3; the last-bit changes of version 4 left the
@@ -34,16 +35,11 @@ pub const FIGURE: FigureDef = FigureDef {
     adaptive: None,
 };
 
-/// `(target ρ, σ)` of the three panels at a preset.
+/// `(target ρ, σ)` of the three panels at a preset
+/// ([`crate::studies::presets::ShapePreset::disorder_levels`]).
 pub fn levels(preset: Preset) -> [(f64, f64); 3] {
-    match preset {
-        Preset::Paper | Preset::Converged => [(0.35, PAPER_SIGMA[0]), (0.46, PAPER_SIGMA[1]), (0.58, PAPER_SIGMA[2])],
-        Preset::Quick | Preset::Smoke => [(0.35, 0.19), (0.46, 0.25), (0.58, 0.4)],
-    }
+    preset.spec().shape.disorder_levels
 }
-
-/// σ for ρ ≈ 0.35, 0.46, 0.58 at the paper's protocol (see the module documentation).
-pub const PAPER_SIGMA: [f64; 3] = [0.2, 0.25, 0.4];
 
 fn scenes(preset: Preset) -> Vec<Scene> {
     levels(preset)

@@ -201,10 +201,21 @@ pub fn preset_protocols(preset: Preset) -> Vec<(&'static str, Protocol)> {
         Preset::Smoke => vec![],
         Preset::Quick | Preset::Converged | Preset::Paper => {
             let n = if preset == Preset::Quick { 12 } else { 32 };
-            vec![
-                ("smoke", Protocol { cells: n, disorder_time: 10.0, relax_time: 5.0, ..Protocol::paper(n) }),
-                ("quick", Protocol { disorder_time: 100.0, relax_time: 100.0, ..Protocol::paper(n) }),
-            ]
+            // The shape protocols of `smoke` and `quick` (their disorder and relaxation times) on
+            // the study's tissue.
+            [Preset::Smoke, Preset::Quick]
+                .map(|p| {
+                    let s = &p.spec().shape;
+                    (
+                        p.name(),
+                        Protocol {
+                            disorder_time: s.disorder_time,
+                            relax_time: s.relaxation_time,
+                            ..Protocol::paper(n)
+                        },
+                    )
+                })
+                .to_vec()
         }
     }
 }

@@ -2,12 +2,8 @@
 //! (tissue, height, model, q_a0), and the pure-shear and T1-barrier scenes that start from its end
 //! state ([`TissueSource::Relaxed`]), so both protocols share one preparation through the cache.
 //!
-//! | preset | tissue | T1 stage | fixed-topology relaxations | q_a0 grid | strains | junctions |
-//! | --- | --- | --- | --- | --- | --- | --- |
-//! | `paper` | 12 × 12, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | Euler Δt = 10⁻⁴, t = 1000 | 3.0–4.0 step 0.1, 3.95 | 13 in [0.97, 1.03] | 44 |
-//! | `converged` | 12 × 12, t = 1000 | Euler Δt = 10⁻³, t = 100 | FIRE to max\|F\| ≤ 10⁻⁶ (2D as `quick`) | as `paper` | 13 in [0.97, 1.03] | 44 |
-//! | `quick` | 12 × 12, t = 100 | Euler Δt = 10⁻³, t = 100 | FIRE to max\|F\| ≤ 10⁻⁶ ([`fire_relaxation`]; 2D: [`fire_relaxation_2d`]) | 3.0, 3.4, 3.6, 3.8, 3.95, 4.0 | 13 in [0.97, 1.03] | 8 |
-//! | `smoke` | 12 × 12, t = 10 | Euler Δt = 10⁻³, t = 5 | Euler Δt = 10⁻³, t = 2 | 3.6, 3.95 | 5 in [0.97, 1.03] | 4 |
+//! What each preset runs (times, relaxations, grids, strains, junctions) is data in
+//! [`super::presets`].
 //!
 //! The mechanics tissue is the disorder protocol with σ = 0.3 (ρ ≈ 0.49 in the Supplement; the
 //! measured ρ is in every output) or the ordered one (σ = 0.05); no small-angle term, as in the
@@ -66,13 +62,13 @@ impl MechanicsSweep {
         self.barrier_with(&self.protocol(preset), qa0)
     }
 
-    /// The protocol of this sweep at a preset: [`MechanicsProtocol::of`], except that `quick`
-    /// relaxes the 2D model by [`fire_relaxation_2d`].
+    /// The protocol of this sweep at a preset: [`MechanicsProtocol::of`], the 2D model relaxed by
+    /// the preset's [`super::presets::MechanicsPreset::relaxation_2d`].
     pub fn protocol(&self, preset: Preset) -> MechanicsProtocol {
         let p = MechanicsProtocol::of(preset);
-        if matches!(preset, Preset::Quick | Preset::Converged) && self.ape_2d {
-            let fire = fire_relaxation_2d();
-            return MechanicsProtocol { preparation_relax: fire, relax: fire, ..p };
+        if self.ape_2d {
+            let relax = preset.spec().mechanics.relaxation_2d;
+            return MechanicsProtocol { preparation_relax: relax, relax, ..p };
         }
         p
     }
@@ -151,11 +147,11 @@ impl MechanicsSweep {
 
     /// The linear-response scene at one q_a0 under any protocol. The response needs a minimum:
     /// a protocol that relaxes by Euler for a time (`paper`, `smoke`) relaxes by FIRE here, as
-    /// `converged` does ([`fire_relaxation`]; the 2D model [`fire_relaxation_2d`]).
+    /// `converged` does ([`fire_relaxation`]; the 2D model [`super::presets::FIRE_RELAXATION_2D`]).
     pub fn response_with(&self, p: &MechanicsProtocol, qa0: f64) -> Scene {
         let relax = match p.relax {
             Integrator::Fire { .. } => p.relax,
-            Integrator::Euler { .. } if self.ape_2d => fire_relaxation_2d(),
+            Integrator::Euler { .. } if self.ape_2d => super::presets::FIRE_RELAXATION_2D,
             Integrator::Euler { .. } => fire_relaxation(),
         };
         self.measuring(p, qa0, Protocol::LinearResponse { relax })
@@ -201,72 +197,40 @@ pub struct MechanicsProtocol {
 impl MechanicsProtocol {
     /// A preset's protocol (see the module table), seed 1.
     pub fn of(preset: Preset) -> Self {
-        let (disorder_time, dt, time, junctions) = match preset {
-            Preset::Paper => (1000.0, 1e-4, 1000.0, 44),
-            Preset::Converged => (1000.0, 1e-3, super::sweep::CONVERGED_RELAXATION_TIME, 44),
-            Preset::Quick => (100.0, 1e-3, 100.0, 8),
-            Preset::Smoke => (10.0, 1e-3, 5.0, 4),
-        };
+        let m = &preset.spec().mechanics;
         Self {
             seed: 1,
-            disorder_time,
-            t1_stage: Integrator::Euler { dt, time },
+            disorder_time: m.disorder_time,
+            t1_stage: Integrator::Euler { dt: m.t1_dt, time: m.t1_time },
             preparation_relax: relaxation(preset),
             relax: relaxation(preset),
             strains: strains(preset),
-            junctions,
+            junctions: m.junctions,
             halvings: crate::dynamics::HALVINGS,
         }
     }
 }
 
-/// FIRE to max|F| ≤ 10⁻⁶ with closing edges held: the relaxation of the 3D mechanics tissues at
-/// `quick` and `converged`. Measured by the mechanics cost study ([`super::cost_mechanics`], on
-/// the reference tissue at q_a0 = 3.6 and 3.95, `docs/cost-study.md`): errors ΔG = 0.018 w0,
-/// ΔG_p = 0.025 w0, ΔG_v = 0.006 w0, Δ mean δw = 10⁻¹⁰ w0 against FIRE 10⁻¹⁰ (the G errors are
-/// another held-edge set at some strains, the same at 10⁻⁸), at the cost of Euler t = 10, whose
-/// errors are 0.87, 0.06, 0.012 and 2·10⁻³ w0; the paper's Euler t = 1000 is off by 0.06, 0.03,
-/// 0.005 and 9·10⁻⁶ w0 at 6 times the cost.
+/// The 3D model's relaxation at `quick` and `converged` ([`super::presets::FIRE_RELAXATION`]).
 pub fn fire_relaxation() -> Integrator {
-    Integrator::Fire { ftol: 1e-6, max_steps: 1_000_000, allow_unconverged: false }
+    super::presets::FIRE_RELAXATION
 }
 
-/// FIRE to max|F| ≤ 10⁻⁶ for at most 2·10⁵ steps per round, ending unconverged if it must: the
-/// `quick` relaxation of the matched 2D APE model. Above its transition the 2D tissue is floppy
-/// (zero energy with zero modes, where FIRE converges slowly): its T1-barrier states at 3.95
-/// reach 2.4·10⁻⁵ after 10⁶ steps. The force reached is in every relaxation's report.
-pub fn fire_relaxation_2d() -> Integrator {
-    Integrator::Fire { ftol: 1e-6, max_steps: 200_000, allow_unconverged: true }
-}
-
-/// The fixed-topology relaxation of a preset (stated in every output through the scene): Euler
-/// at `paper` (the paper's) and `smoke` (seconds), [`fire_relaxation`] at `quick` (the 2D model
-/// there: [`MechanicsSweep::protocol`]).
+/// The fixed-topology relaxation of a preset's 3D model (stated in every output through the
+/// scene; [`super::presets::MechanicsPreset::relaxation`]).
 pub fn relaxation(preset: Preset) -> Integrator {
-    match preset {
-        Preset::Paper => Integrator::Euler { dt: 1e-4, time: 1000.0 },
-        Preset::Quick | Preset::Converged => fire_relaxation(),
-        Preset::Smoke => Integrator::Euler { dt: 1e-3, time: 2.0 },
-    }
+    preset.spec().mechanics.relaxation
 }
 
 /// The strains ξ of a preset.
 pub fn strains(preset: Preset) -> Vec<f64> {
-    let n = if preset == Preset::Smoke { 5 } else { 13 };
+    let n = preset.spec().mechanics.strains;
     (0..n).map(|k| 0.97 + 0.06 * k as f64 / (n - 1) as f64).map(|x| (x * 1e4).round() / 1e4).collect()
 }
 
-/// The q_a0 grid of the mechanics sweeps (docs/model.md §6: 3.0 to 4.0 step 0.1 plus 3.95).
+/// The q_a0 grid of the mechanics sweeps (docs/model.md §6; [`super::presets::MechanicsPreset::grid`]).
 pub fn grid(preset: Preset) -> Vec<f64> {
-    let q: Vec<f64> = match preset {
-        Preset::Paper | Preset::Converged => (0..=10).map(|k| 3.0 + 0.1 * k as f64).chain([3.95]).collect(),
-        Preset::Quick => vec![3.0, 3.4, 3.6, 3.8, 3.95, 4.0],
-        Preset::Smoke => vec![3.6, 3.95],
-    };
-    let mut q: Vec<f64> = q.into_iter().map(|x| (x * 100.0).round() / 100.0).collect();
-    q.sort_by(f64::total_cmp);
-    q.dedup();
-    q
+    preset.spec().mechanics.grid.values()
 }
 
 /// The linear-response result of a run.

@@ -7,6 +7,7 @@ pub mod cost;
 pub mod cost_mechanics;
 pub mod cost_study;
 pub mod mech;
+pub mod presets;
 pub mod rigidity;
 pub mod sweep;
 

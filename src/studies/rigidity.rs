@@ -291,35 +291,15 @@ fn round4(x: f64) -> f64 {
 impl RigidityStudy {
     /// The study at a preset.
     pub fn of(preset: Preset) -> Self {
-        let bracket = (3.75, 4.07);
-        match preset {
-            Preset::Smoke => Self {
-                preset,
-                sides: vec![6],
-                seeds: vec![1, 2],
-                seeds_3d: vec![1],
-                grid_3d: vec![3.95, 4.3],
-                bracket,
-                tolerance: 0.04,
-            },
-            Preset::Quick => Self {
-                preset,
-                sides: vec![12, 24],
-                seeds: vec![1, 2, 3],
-                seeds_3d: vec![1, 2, 3],
-                grid_3d: vec![3.9, 3.95, 4.0, 4.2, 4.5],
-                bracket,
-                tolerance: 0.005,
-            },
-            Preset::Converged | Preset::Paper => Self {
-                preset,
-                sides: vec![12, 24, 32],
-                seeds: (1..=10).collect(),
-                seeds_3d: vec![1, 2, 3],
-                grid_3d: vec![3.9, 3.95, 4.0, 4.1, 4.2, 4.3, 4.4, 4.5],
-                bracket,
-                tolerance: 0.005,
-            },
+        let r = &preset.spec().rigidity;
+        Self {
+            preset,
+            sides: r.sides.to_vec(),
+            seeds: r.seeds.to_vec(),
+            seeds_3d: r.seeds_3d.to_vec(),
+            grid_3d: r.grid_3d.to_vec(),
+            bracket: (3.75, 4.07),
+            tolerance: r.tolerance,
         }
     }
 
@@ -458,13 +438,8 @@ impl RigidityStudy {
     /// q_a0 of the barrier study: the mechanics grid and, beyond it, 4.1 to 4.6 (`smoke`: the
     /// smoke grid and 4.3).
     pub fn barrier_grid(&self) -> Vec<f64> {
-        let extension: &[f64] = match self.preset {
-            Preset::Smoke => &[4.3],
-            Preset::Quick => &[4.2, 4.4, 4.6],
-            Preset::Converged | Preset::Paper => &[4.1, 4.2, 4.3, 4.4, 4.5, 4.6],
-        };
         let mut q = grid(self.preset);
-        q.extend_from_slice(extension);
+        q.extend_from_slice(self.preset.spec().rigidity.barrier_extension);
         q
     }
 

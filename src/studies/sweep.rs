@@ -3,12 +3,7 @@
 //! to every figure that plots it (Fig. 2 and S5 reuse the Fig. 1 d sweep, Fig. 1 b, c and S2
 //! its end states).
 //!
-//! | preset | tissue | disorder t | relaxation t | q_a0 grid | coarse grid (S3, S4) |
-//! | --- | --- | --- | --- | --- | --- |
-//! | `paper` | 32 × 32 | 1000 | 1000 | 1.5–4.0 step 0.1, 3.72, 3.81, 3.95 (29) | the full grid |
-//! | `converged` | 32 × 32 | 1000 | 100 ([`CONVERGED_RELAXATION_TIME`]) | as `paper` | the full grid |
-//! | `quick` | 12 × 12 | 100 | 100 | 1.5–4.0 step 0.25, 3.72, 3.81, 3.95 (14) | 1.5–4.0 step 0.5, 3.72, 3.81, 3.95 (9) |
-//! | `smoke` | 12 × 12 | 10 | 5 | 3.0, 3.5, 3.72, 3.81, 3.95 | 3.0, 3.81, 3.95 |
+//! What each preset runs (tissue, times, q_a0 grids) is data in [`super::presets`].
 //!
 //! Every relaxation is Euler at Δt = 10⁻³ with T1s on (restarted at Δt/2, up to
 //! [`crate::dynamics::HALVINGS`] times, if the stability guard trips; a completed run is the same
@@ -88,12 +83,9 @@ impl ShapeSweep {
 
     /// The initial tissue's disorder protocol at a preset (generated at h0 = 1.5).
     pub fn disorder(&self, preset: Preset) -> DisorderSpec {
-        let (n, t) = match preset {
-            Preset::Paper | Preset::Converged => (32, 1000.0),
-            Preset::Quick => (12, 100.0),
-            Preset::Smoke => (12, 10.0),
-        };
-        DisorderSpec { time: t, sigma: self.sigma, ..DisorderSpec::paper(n, n, self.seed) }
+        let s = &preset.spec().shape;
+        let n = s.cells_per_side;
+        DisorderSpec { time: s.disorder_time, sigma: self.sigma, ..DisorderSpec::paper(n, n, self.seed) }
     }
 
     /// The scene at one q_a0.
@@ -130,49 +122,21 @@ impl ShapeSweep {
     }
 }
 
-/// The `converged` preset's relaxation time with T1s, measured at the paper's size with
-/// `examples/relaxation_convergence.rs` on the 1024-cell tissue (t_d = 1000): against t = 1000,
-/// mean q_a and q_b are within 1.0·10⁻³ at t = 100 for q_a0 = 3.0, 3.6, 3.81, 3.95 (within 10⁻⁷
-/// below 3.7), a fifth or less of the seed-to-seed difference of 5·10⁻³–1.5·10⁻² between two
-/// 1024-cell tissues; t = 300 is within 10⁻⁵.
-pub const CONVERGED_RELAXATION_TIME: f64 = 100.0;
+pub use super::presets::CONVERGED_RELAXATION_TIME;
 
-/// Relaxation time per preset.
+/// Relaxation time per preset ([`super::presets::ShapePreset::relaxation_time`]).
 pub fn relaxation_time(preset: Preset) -> f64 {
-    match preset {
-        Preset::Paper => 1000.0,
-        Preset::Converged => CONVERGED_RELAXATION_TIME,
-        Preset::Quick => 100.0,
-        Preset::Smoke => 5.0,
-    }
+    preset.spec().shape.relaxation_time
 }
 
-fn rounded(mut q: Vec<f64>) -> Vec<f64> {
-    // Round to the grid's printed precision so that keys do not depend on float accumulation.
-    q = q.into_iter().map(|x| (x * 100.0).round() / 100.0).collect();
-    q.sort_by(f64::total_cmp);
-    q.dedup();
-    q
-}
-
-/// The q_a0 grid of the shape sweeps (docs/model.md §6): 1.5–4.0 plus 3.72, 3.81, 3.95.
+/// The q_a0 grid of the shape sweeps (docs/model.md §6; [`super::presets::ShapePreset::grid`]).
 pub fn grid(preset: Preset) -> Vec<f64> {
-    let mut q: Vec<f64> = match preset {
-        Preset::Paper | Preset::Converged => (0..=25).map(|k| 1.5 + 0.1 * k as f64).collect(),
-        Preset::Quick => (0..=10).map(|k| 1.5 + 0.25 * k as f64).collect(),
-        Preset::Smoke => vec![3.0, 3.5],
-    };
-    q.extend([3.72, 3.81, 3.95]);
-    rounded(q)
+    preset.spec().shape.grid.values()
 }
 
-/// The coarser grid of the many-sweep figures (S3, S4) at `quick` and `smoke`.
+/// The coarser grid of the many-sweep figures (S3, S4; [`super::presets::ShapePreset::coarse_grid`]).
 pub fn coarse_grid(preset: Preset) -> Vec<f64> {
-    match preset {
-        Preset::Paper | Preset::Converged => grid(preset),
-        Preset::Quick => rounded((0..=5).map(|k| 1.5 + 0.5 * k as f64).chain([3.72, 3.81, 3.95]).collect()),
-        Preset::Smoke => vec![3.0, 3.81, 3.95],
-    }
+    preset.spec().shape.coarse_grid.values()
 }
 
 /// The result of the scene at `qa0` in a sweep's slice of a figure's scenes and results.

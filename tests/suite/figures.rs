@@ -357,3 +357,17 @@ fn every_committed_table_is_tidy_and_documented() {
         }
     }
 }
+
+/// `docs/figures.md`'s preset tables are the presets' data (`studies::presets`), so that what the
+/// docs say a preset runs is what it runs.
+#[test]
+fn the_documented_preset_tables_are_the_presets_data() {
+    use monolayer::studies::presets::{mechanics_table, shape_table};
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/figures.md")).unwrap();
+    for (name, table) in [("shape", shape_table()), ("mechanics", mechanics_table())] {
+        assert!(
+            doc.contains(&table),
+            "docs/figures.md's {name} preset table is not the presets' data; it reads:\n{table}"
+        );
+    }
+}
