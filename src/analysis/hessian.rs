@@ -25,8 +25,7 @@
 //! `Ξ = Bᵀ ∂(∇w)/∂ξ`, by central differences in ξ with the same extrapolation. The affine map
 //! scales every edge in proportion, so these derivatives are smooth however short an edge is.
 
-use crate::dynamics::Constraint;
-use crate::dynamics::{Layer, Tie};
+use crate::dynamics::{Constraint, Layer, Tie};
 use crate::state::Tissue;
 use crate::terms::{Evaluation, Model};
 use faer::sparse::{SparseColMat, Triplet};
@@ -57,6 +56,7 @@ pub struct HeldEdges {
 /// basal edges, and mid-height crossings of junctions neither of whose edges is held. For the
 /// 2D model (`Constraint::Prismatic`) only apical edges (the basal layer is a copy).
 pub fn held_edges(tissue: &Tissue, constraint: Constraint) -> Vec<Tie> {
+    let prismatic = constraint.is_prismatic();
     let cols = tissue.columns();
     let mut out = Vec::new();
     for j in &tissue.topology().junctions {
@@ -65,14 +65,14 @@ pub fn held_edges(tissue: &Tissue, constraint: Constraint) -> Vec<Tie> {
         let (a, b) = (d(0), d(2));
         let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
         let short = |v: [f64; 2]| v[0].hypot(v[1]) < HELD_DETECTED;
-        let (ha, hb) = (short(a), !constraint.is_prismatic() && short(b));
+        let (ha, hb) = (short(a), !prismatic && short(b));
         if ha {
             out.push(Tie { cols: j.cols, layer: Layer::Apical });
         }
         if hb {
             out.push(Tie { cols: j.cols, layer: Layer::Basal });
         }
-        if !constraint.is_prismatic() && !ha && !hb && short(mid) {
+        if !prismatic && !ha && !hb && short(mid) {
             out.push(Tie { cols: j.cols, layer: Layer::Mid });
         }
     }
@@ -135,7 +135,7 @@ impl Motions {
         let mut users: Vec<Vec<u32>> = (0..n_points as u32).map(|p| vec![p]).collect();
         let mut constraints = 0;
         let mut rows: Vec<Vec<(u32, f64)>> = Vec::new();
-        if constraint.is_prismatic() {
+        if prismatic {
             rows.extend((0..tissue.n_columns() as u32).map(|c| vec![(2 * c + 1, 1.0), (2 * c, -1.0)]));
         }
         for t in ties {
@@ -148,7 +148,7 @@ impl Motions {
             rows.push(row);
         }
         // The prism's constraints come first; only the ties' count as held-edge constraints.
-        let n_prism = if constraint.is_prismatic() { tissue.n_columns() } else { 0 };
+        let n_prism = if prismatic { tissue.n_columns() } else { 0 };
         for (k, row) in rows.iter().enumerate() {
             let mut comb: BTreeMap<u32, f64> = BTreeMap::new();
             for &(p, c) in row {

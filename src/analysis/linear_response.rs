@@ -36,8 +36,7 @@
 //! classes (docs/findings.md).
 
 use super::hessian::{hessian, shear_derivatives, HeldEdges, HessianSettings, Motions};
-use crate::dynamics::Constraint;
-use crate::dynamics::Tie;
+use crate::dynamics::{Constraint, Tie};
 use crate::state::Tissue;
 use crate::terms::Model;
 use faer::sparse::{SparseColMat, Triplet};

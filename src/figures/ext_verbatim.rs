@@ -16,7 +16,8 @@ use super::print::{draw_panel, entries, scientific, Mark, Panel, Series, TWO_COL
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::dynamics::Integrator;
 use crate::scene::Scene;
-use crate::studies::mech::{barrier_of, fire_relaxation, shear_of, MechanicsProtocol, MechanicsSweep};
+use crate::studies::mech::{barrier_of, shear_of, MechanicsProtocol, MechanicsSweep};
+use crate::studies::presets::FIRE_RELAXATION;
 use crate::studies::RunSet;
 use crate::terms::Component;
 use crate::units::{l0, w0};
@@ -57,7 +58,7 @@ pub fn euler_protocol(preset: Preset) -> MechanicsProtocol {
 
 /// The same preparation, every protocol relaxation by FIRE with held edges.
 pub fn fire_protocol(preset: Preset) -> MechanicsProtocol {
-    MechanicsProtocol { relax: fire_relaxation(), ..euler_protocol(preset) }
+    MechanicsProtocol { relax: FIRE_RELAXATION, ..euler_protocol(preset) }
 }
 
 /// Euler's shear and barrier runs, then FIRE's.

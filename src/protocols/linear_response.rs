@@ -16,8 +16,7 @@
 use super::mechanics::term_energies;
 use crate::analysis::hessian::{held_edges, hessian, shortest_open_edge, HessianSettings, Motions};
 use crate::analysis::linear_response::{linear_response, newton_step, LinearResponse, LinearResponseSettings};
-use crate::dynamics::Constraint;
-use crate::dynamics::{relax_fixed, FixedRelaxation, CLOSING};
+use crate::dynamics::{relax_fixed, Constraint, FixedRelaxation, CLOSING};
 use crate::dynamics::{Integrator, Tie};
 use crate::state::Tissue;
 use crate::terms::{Component, Model};

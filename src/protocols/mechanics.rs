@@ -8,8 +8,7 @@
 //! compares states relaxed alike.
 
 use crate::analysis::fit::HarmonicFit;
-use crate::dynamics::Constraint;
-use crate::dynamics::{relax_fixed, FixedRelaxation, Integrator};
+use crate::dynamics::{relax_fixed, Constraint, FixedRelaxation, Integrator};
 use crate::state::Tissue;
 use crate::terms::{Component, Energies, Model};
 use rand::seq::index::sample;

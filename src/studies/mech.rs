@@ -10,6 +10,7 @@
 //! paper. The preparation relaxes with T1s, resolves every 4-fold column, and relaxes at fixed
 //! topology; the 2D APE model (matched parameters) is prepared the same way on the apical layer.
 
+use super::presets::{FIRE_RELAXATION, FIRE_RELAXATION_2D};
 use super::Preset;
 use crate::dynamics::T1Settings;
 use crate::protocols::mechanics::{BarrierResult, ShearResult};
@@ -147,12 +148,12 @@ impl MechanicsSweep {
 
     /// The linear-response scene at one q_a0 under any protocol. The response needs a minimum:
     /// a protocol that relaxes by Euler for a time (`paper`, `smoke`) relaxes by FIRE here, as
-    /// `converged` does ([`fire_relaxation`]; the 2D model [`super::presets::FIRE_RELAXATION_2D`]).
+    /// `converged` does ([`FIRE_RELAXATION`]; the 2D model [`FIRE_RELAXATION_2D`]).
     pub fn response_with(&self, p: &MechanicsProtocol, qa0: f64) -> Scene {
         let relax = match p.relax {
             Integrator::Fire { .. } => p.relax,
-            Integrator::Euler { .. } if self.ape_2d => super::presets::FIRE_RELAXATION_2D,
-            Integrator::Euler { .. } => fire_relaxation(),
+            Integrator::Euler { .. } if self.ape_2d => FIRE_RELAXATION_2D,
+            Integrator::Euler { .. } => FIRE_RELAXATION,
         };
         self.measuring(p, qa0, Protocol::LinearResponse { relax })
     }
@@ -209,11 +210,6 @@ impl MechanicsProtocol {
             halvings: crate::dynamics::HALVINGS,
         }
     }
-}
-
-/// The 3D model's relaxation at `quick` and `converged` ([`super::presets::FIRE_RELAXATION`]).
-pub fn fire_relaxation() -> Integrator {
-    super::presets::FIRE_RELAXATION
 }
 
 /// The fixed-topology relaxation of a preset's 3D model (stated in every output through the

@@ -35,7 +35,7 @@ impl Grid {
             }
             Grid::List(values) => values.to_vec(),
         };
-        q = q.into_iter().map(|x| (x * 100.0).round() / 100.0).collect();
+        q = q.into_iter().map(hundredths).collect();
         q.sort_by(f64::total_cmp);
         q.dedup();
         q
@@ -47,13 +47,18 @@ impl Grid {
         let list = |v: &[f64]| v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ");
         match *self {
             Grid::Steps { from, step, last, extra } => {
-                let to = (((from + step * last as f64) * 100.0).round()) / 100.0;
+                let to = hundredths(from + step * last as f64);
                 let extra = if extra.is_empty() { String::new() } else { format!(", {}", list(extra)) };
                 format!("{from:?}–{to:?} step {step}{extra} ({n})")
             }
             Grid::List(values) => format!("{} ({n})", list(values)),
         }
     }
+}
+
+/// `x` rounded to 0.01, as every grid value is.
+fn hundredths(x: f64) -> f64 {
+    (x * 100.0).round() / 100.0
 }
 
 /// The shape sweeps of a preset (Fig. 1 b–i, 2, S1–S5; `studies::sweep`).

@@ -64,11 +64,6 @@ impl Component {
         Component::BasalPerimeter,
     ];
 
-    /// The component whose [`Component::name`] is `name`.
-    pub fn from_name(name: &str) -> Option<Component> {
-        Self::ALL.into_iter().find(|c| c.name() == name)
-    }
-
     /// The key in outputs: `lateral`, `perimeter`, `volume`, `small_angle`, `area`,
     /// `line_tension`, `basal_perimeter`.
     pub fn name(self) -> &'static str {
@@ -116,16 +111,6 @@ impl Energies {
     /// `(component, energy)` pairs, in order.
     pub fn iter(&self) -> impl Iterator<Item = (Component, f64)> + '_ {
         self.0.iter().copied()
-    }
-
-    /// The number of components.
-    pub fn len(&self) -> usize {
-        self.0.len()
-    }
-
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
     }
 }
 
@@ -545,7 +530,6 @@ mod tests {
     fn components_serialize_as_their_names() {
         for c in Component::ALL {
             assert_eq!(serde_json::to_string(&c).unwrap(), format!("\"{}\"", c.name()));
-            assert_eq!(Component::from_name(c.name()), Some(c));
             assert_eq!(c.to_string(), c.name());
         }
         let e = Energies(vec![(Component::Lateral, 1.5), (Component::Volume, 0.25)]);

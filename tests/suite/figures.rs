@@ -4,7 +4,7 @@
 use monolayer::cache::RunCache;
 use monolayer::cache::Runs;
 use monolayer::figures::{make_figure, FigureDef, EXTRA, FIGURES};
-use monolayer::studies::{sweep, Preset};
+use monolayer::studies::{presets, sweep, Preset};
 
 fn shared_dir(what: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("monolayer-{what}-{}", std::process::id()))
@@ -181,10 +181,10 @@ fn the_converged_preset_is_the_papers_scale_relaxed_to_convergence() {
     let prep = MechanicsSweep::DISORDERED.preparation(c, 3.6);
     let TissueSource::Disorder(d) = &prep.tissue else { panic!("{prep:?}") };
     assert_eq!((d.nx, d.ny, d.time), (12, 12, 1000.0));
-    assert_eq!(prep.stages[1].integrator, mech::fire_relaxation());
+    assert_eq!(prep.stages[1].integrator, presets::FIRE_RELAXATION);
     let barrier = MechanicsSweep::DISORDERED.barrier(c, 3.6);
     let Some(Protocol::T1Barrier { junctions, relax, .. }) = barrier.protocol else { panic!("{barrier:?}") };
-    assert_eq!((junctions, relax), (44, mech::fire_relaxation()));
+    assert_eq!((junctions, relax), (44, presets::FIRE_RELAXATION));
     // The verbatim preset keeps the paper's fixed-time Euler relaxations.
     let Some(Protocol::T1Barrier { relax, .. }) = MechanicsSweep::DISORDERED.barrier(p, 3.6).protocol else { panic!() };
     assert_eq!(relax, Integrator::Euler { dt: 1e-4, time: 1000.0 });
