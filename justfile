@@ -17,6 +17,12 @@ test:
 ci:
     bash .ci/run
 
+# A PDF beside every SVG figure in DIR (and any further folders or SVGs named), at the figure's
+# print size with its fonts embedded (docs/figures.md, *PDF*). The writer compiles apart from the
+# engine (about 4 min 30 s the first time on 2 cores); converting all of figures/ takes under a second.
+pdf +DIRS="figures figures/quick":
+    cargo run --release -p monolayer-pdf -- {{DIRS}}
+
 # Criterion benchmarks of the force kernel (medians in target/criterion).
 bench:
     cargo bench --bench forces
