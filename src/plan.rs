@@ -400,7 +400,7 @@ pub fn known_scenes(defs: &[&FigureDef], claims: bool, preset: Preset, cache: &R
     let lookup = |s: &Scene| cache.get(s);
     let typical = |v: Vec<Scene>| v.into_iter().map(|s| (s, Regime::Typical));
     let near = |v: Vec<Scene>| v.into_iter().map(|s| (s, Regime::NearTransition));
-    let mut scenes: Vec<(Scene, Regime)> = defs.iter().flat_map(|d| typical((d.scenes)(preset))).collect();
+    let mut scenes: Vec<(Scene, Regime)> = defs.iter().flat_map(|d| typical(d.scenes(preset))).collect();
     for d in defs {
         if let Some(a) = &d.adaptive {
             // A bisection replays on the cache; what it cannot replay yet is its next round.

@@ -14,7 +14,7 @@ use plotters::prelude::*;
 pub const FIGURE: FigureDef = FigureDef {
     id: "cost",
     about: "What accuracy costs in time: error of q_a, q_b, ρ and w per cell vs wall time, Pareto front, presets",
-    scenes: crate::studies::cost::scenes,
+    parts: |preset| crate::studies::cost::scenes(preset).into(),
     render,
     timed: true,
     adaptive: None,

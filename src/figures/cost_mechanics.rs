@@ -19,7 +19,7 @@ pub const FIGURE: FigureDef = FigureDef {
     id: "cost_mechanics",
     about:
         "What accuracy costs in time, mechanics: error of G, G_p, G_v and mean δw vs wall time, Pareto front, presets",
-    scenes: crate::studies::cost_mechanics::scenes,
+    parts: |preset| crate::studies::cost_mechanics::scenes(preset).into(),
     render,
     timed: true,
     adaptive: None,

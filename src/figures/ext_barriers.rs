@@ -10,9 +10,8 @@
 use super::print::row_figure;
 use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
-use crate::scene::Scene;
 use crate::studies::rigidity::{classed_barriers, regular_shape_index, s0_offset, ClassedBarrier, RigidityStudy};
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -21,14 +20,15 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "ext_barriers_2d",
     about: "Extension: T1 barriers of the 2D APE and 3D models to q_a0 = 4.6, the 2D ones classed by the polygon the T1 makes",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
 };
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    RigidityStudy::of(preset).barrier_scenes()
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    RigidityStudy::of(preset).barrier_scenes().into()
 }
 
 /// A barrier below this (in w0) counts as vanished: 10⁻³ of the 3D model's smallest mean

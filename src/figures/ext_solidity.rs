@@ -10,10 +10,9 @@ use super::print::row_figure;
 use super::print::{draw_panel, entries, Mark, Panel, Series, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
-use crate::scene::Scene;
 use crate::studies::mech::response_of;
 use crate::studies::rigidity::{Point, RigidityStudy};
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -22,14 +21,15 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "ext_solidity_3d",
     about: "Extension: the 3D model's linear-response G per cell and held edges at q_a0 = 3.9-4.5 on 144-1024-cell tissues, beside the 2D model's",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
 };
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    RigidityStudy::of(preset).solidity_scenes()
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    RigidityStudy::of(preset).solidity_scenes().into()
 }
 
 /// G/(N w0) values below this are drawn at it (a floppy state's G is rounding).

@@ -12,7 +12,7 @@ use super::{plot_error, Adaptive, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
 use crate::scene::{RunResult, Scene};
 use crate::studies::rigidity::{s0_of, Criterion, RigidityStudy, Transition, G_CELL_THRESHOLD};
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -21,14 +21,15 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "ext_transition_2d",
     about: "Extension: the 2D APE model's rigidity transition in s0 on 144-1024-cell tissues, by bisection on the linear-response G and on the zero modes (adaptive)",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: Some(Adaptive { next, expected }),
 };
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    RigidityStudy::of(preset).transition_scenes()
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    RigidityStudy::of(preset).transition_scenes().into()
 }
 
 fn next(preset: Preset, lookup: &dyn Fn(&Scene) -> Option<RunResult>) -> Result<Vec<Scene>> {

@@ -15,10 +15,9 @@ use super::print::row_figure;
 use super::print::{draw_panel, entries, scientific, Mark, Panel, Series, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::dynamics::Integrator;
-use crate::scene::Scene;
 use crate::studies::mech::{barrier_of, shear_of, MechanicsProtocol, MechanicsSweep};
 use crate::studies::presets::FIRE_RELAXATION;
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use crate::terms::Component;
 use crate::units::{l0, w0};
 use anyhow::Result;
@@ -29,7 +28,7 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "ext_verbatim",
     about: "Extension: the paper's verbatim mechanics protocol (Euler dt = 1e-4, t = 1000) against FIRE with held edges at q_a0 = 3.95, every observable",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -62,10 +61,11 @@ pub fn fire_protocol(preset: Preset) -> MechanicsProtocol {
 }
 
 /// Euler's shear and barrier runs, then FIRE's.
-fn scenes(preset: Preset) -> Vec<Scene> {
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
     let d = MechanicsSweep::DISORDERED;
     let (e, f) = (euler_protocol(preset), fire_protocol(preset));
-    vec![d.shear_with(&e, QA0), d.barrier_with(&e, QA0), d.shear_with(&f, QA0), d.barrier_with(&f, QA0)]
+    vec![d.shear_with(&e, QA0), d.barrier_with(&e, QA0), d.shear_with(&f, QA0), d.barrier_with(&f, QA0)].into()
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

@@ -13,10 +13,9 @@
 
 use super::print::{font, side_color, side_entries, Sheet, LABEL_PT, LETTER_PT, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
-use crate::scene::Scene;
 use crate::state::Tissue;
 use crate::studies::sweep::{at, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -26,7 +25,7 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig1a",
     about: "Fig. 1 a: a patch of the relaxed 3D cells at q_a0 = 3 and 3.95 (oblique view)",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -38,8 +37,9 @@ const QA0: [f64; 2] = [3.0, 3.95];
 /// cells at h0 = 1.5).
 const PATCH_RADIUS: f64 = 2.6;
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    ShapeSweep::DISORDERED.scenes(preset, &QA0)
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    ShapeSweep::DISORDERED.scenes(preset, &QA0).into()
 }
 
 /// A face to paint: its projected corners, depth (larger is nearer), fill and whether its outline

@@ -6,16 +6,15 @@
 
 use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Preset, Rendered};
-use crate::scene::Scene;
 use crate::studies::sweep::{at, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::{Context, Result};
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig1bc",
     about: "Fig. 1 b, c: apical and basal tilings of the disordered tissue at q_a0 = 3 and 3.95",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -23,8 +22,9 @@ pub const FIGURE: FigureDef = FigureDef {
 
 const QA0: [f64; 2] = [3.0, 3.95];
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    ShapeSweep::DISORDERED.scenes(preset, &QA0)
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    ShapeSweep::DISORDERED.scenes(preset, &QA0).into()
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

@@ -8,8 +8,8 @@
 use super::print::{draw_panel, entries, Area, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::{RunResult, Scene};
-use crate::studies::sweep::{chunks, grid, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::sweep::{grid, ShapeSweep};
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::BLACK;
 use std::fmt::Write;
@@ -18,7 +18,7 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig1de",
     about: "Fig. 1 d, e: mean ± sd of q_a, q_b vs q_a0, disordered (d) and ordered (e)",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -26,8 +26,9 @@ pub const FIGURE: FigureDef = FigureDef {
 
 const SWEEPS: [(&str, ShapeSweep); 2] = [("disordered", ShapeSweep::DISORDERED), ("ordered", ShapeSweep::ORDERED)];
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    SWEEPS.iter().flat_map(|(_, s)| s.scenes(preset, &grid(preset))).collect()
+/// One part per sweep, labelled as its tissue.
+fn parts(preset: Preset) -> Parts {
+    SWEEPS.iter().fold(Parts::new(), |parts, (label, s)| parts.part(*label, s.scenes(preset, &grid(preset))))
 }
 
 /// Points `(x, mean, sd)` of a band.
@@ -80,11 +81,12 @@ pub(super) fn shape_panel(
 pub(super) const SHAPE_NOTE: &str = "lines: means over cells; bands: standard deviation over cells";
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let preset = inputs.preset;
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,energy,t1s,self_overlapping,inverted\n");
     let mut panels = Vec::new();
-    for ((label, _), (sc, rs)) in SWEEPS.iter().zip(chunks(scenes, results, g.len())) {
+    for (label, _) in &SWEEPS {
+        let (sc, rs) = inputs.part(label)?;
         for (s, r) in sc.iter().zip(rs) {
             writeln!(
                 csv,

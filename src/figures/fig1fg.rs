@@ -6,9 +6,8 @@
 
 use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, Sheet, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
-use crate::scene::Scene;
-use crate::studies::sweep::{chunks, grid, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::sweep::{grid, ShapeSweep};
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -17,7 +16,7 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig1fg",
     about: "Fig. 1 f, g: mean q_a (f) and q_b (g) vs q_a0 for h0 = 1, 1.5, 2",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -35,16 +34,21 @@ fn sweep(h0: f64) -> ShapeSweep {
     ShapeSweep { h0, ..ShapeSweep::DISORDERED }
 }
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    HEIGHTS.iter().flat_map(|&(h0, _)| sweep(h0).scenes(preset, &grid(preset))).collect()
+/// The label of a height's sweep.
+fn part(h0: f64) -> String {
+    format!("h_0 = {h0}")
+}
+
+fn parts(preset: Preset) -> Parts {
+    HEIGHTS.iter().fold(Parts::new(), |parts, &(h0, _)| parts.part(part(h0), sweep(h0).scenes(preset, &grid(preset))))
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let g = grid(preset);
+    let g = grid(inputs.preset);
     let mut csv = String::from("h0,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,inverted\n");
     let (mut apical, mut basal) = (Vec::new(), Vec::new());
-    for ((&(h0, color), mark), (sc, rs)) in HEIGHTS.iter().zip(HEIGHT_MARKS).zip(chunks(scenes, results, g.len())) {
+    for (&(h0, color), mark) in HEIGHTS.iter().zip(HEIGHT_MARKS) {
+        let (sc, rs) = inputs.part(&part(h0))?;
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for (s, r) in sc.iter().zip(rs) {
             let (qa, qb) = (r.shape.qa, r.shape.qb);

@@ -17,9 +17,8 @@
 
 use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
-use crate::scene::Scene;
-use crate::studies::sweep::{chunks, grid, ordered_ape_energy_per_cell, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::sweep::{grid, ordered_ape_energy_per_cell, ShapeSweep};
+use crate::studies::{Parts, RunSet};
 use crate::terms::ApeParams;
 use anyhow::Result;
 use plotters::prelude::{RGBColor, BLACK};
@@ -29,29 +28,34 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig1hi",
     about: "Fig. 1 h, i: energy of the 3D tissue vs the matched 2D APE model, disordered (h), ordered (i)",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
 };
 
-fn scenes(preset: Preset) -> Vec<Scene> {
+/// The parts: the 3D disordered sweep, the matched 2D APE model on the same tissue, the 3D
+/// ordered sweep.
+const PARTS: [(&str, ShapeSweep); 3] = [
+    ("3D, disordered", ShapeSweep::DISORDERED),
+    ("2D APE, disordered", ShapeSweep::APE_2D),
+    ("3D, ordered", ShapeSweep::ORDERED),
+];
+
+fn parts(preset: Preset) -> Parts {
     let g = grid(preset);
-    [ShapeSweep::DISORDERED, ShapeSweep::APE_2D, ShapeSweep::ORDERED]
-        .iter()
-        .flat_map(|s| s.scenes(preset, &g))
-        .collect()
+    PARTS.iter().fold(Parts::new(), |parts, (label, s)| parts.part(*label, s.scenes(preset, &g)))
 }
 
 /// `(q_a0, w_3D, w_2D)` per cell.
 type EnergyPoints = Vec<(f64, f64, f64)>;
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let preset = inputs.preset;
     let g = grid(preset);
     let mut csv = String::from("tissue,qa0,w3d_per_cell,w2d_per_cell,c_per_cell,w2d_source\n");
-    let parts = chunks(scenes, results, g.len());
-    let (d3, d2, o3) = (parts[0], parts[1], parts[2]);
+    let [d3, d2, o3] = PARTS.map(|(label, _)| inputs.part(label));
+    let (d3, d2, o3) = (d3?, d2?, o3?);
     let mut rows: Vec<(&str, EnergyPoints)> = Vec::new();
     let mut dis = Vec::new();
     for ((s, r3), r2) in d3.0.iter().zip(d3.1).zip(d2.1) {

@@ -7,16 +7,15 @@
 
 use super::print::{entries, Sheet, TWO_COLUMNS};
 use super::{lewis, FigureDef, Preset, Rendered};
-use crate::scene::Scene;
 use crate::studies::sweep::{at, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::{Context, Result};
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig2",
     about: "Fig. 2: Lewis law, mean apical and basal area vs n at q_a0 = 3 (a) and 3.95 (b), with fits",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -24,8 +23,9 @@ pub const FIGURE: FigureDef = FigureDef {
 
 const QA0: [f64; 2] = [3.0, 3.95];
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    ShapeSweep::DISORDERED.scenes(preset, &QA0)
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    ShapeSweep::DISORDERED.scenes(preset, &QA0).into()
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

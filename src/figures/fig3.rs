@@ -14,8 +14,7 @@ use super::print::{
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_prefactor, barrier_stats, grid, shear_of, MechanicsSweep};
-use crate::studies::sweep::chunks;
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use crate::units::{l0, w0};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -25,7 +24,7 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "fig3",
     about: "Fig. 3: pure-shear Δw at 3.95 (a), G vs q_a0 (b), T1 barriers vs l at 3.95 (c), mean barrier vs q_a0 (d); b, d beside the 2D APE model",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -42,16 +41,27 @@ pub fn sweeps() -> Vec<MechanicsSweep> {
     v
 }
 
-fn scenes(preset: Preset) -> Vec<Scene> {
+fn parts(preset: Preset) -> Parts {
+    mechanics_parts(preset, &sweeps())
+}
+
+/// The parts of a mechanics figure (Fig. 3, S6–S10): every sweep's pure-shear runs over the
+/// grid ([`shear_part`]), then every sweep's T1-barrier runs ([`barrier_part`]).
+pub(super) fn mechanics_parts(preset: Preset, sweeps: &[MechanicsSweep]) -> Parts {
     let g = grid(preset);
-    let mut out = Vec::new();
-    for s in sweeps() {
-        out.extend(g.iter().map(|&q| s.shear(preset, q)));
-    }
-    for s in sweeps() {
-        out.extend(g.iter().map(|&q| s.barrier(preset, q)));
-    }
-    out
+    let shears = sweeps.iter().map(|s| (shear_part(s), g.iter().map(|&q| s.shear(preset, q)).collect()));
+    let barriers = sweeps.iter().map(|s| (barrier_part(s), g.iter().map(|&q| s.barrier(preset, q)).collect()));
+    shears.chain(barriers).fold(Parts::new(), |parts, (label, scenes)| parts.part(label, scenes))
+}
+
+/// The label of a sweep's pure-shear runs.
+pub(super) fn shear_part(s: &MechanicsSweep) -> String {
+    format!("pure shear, {}", label(s))
+}
+
+/// The label of a sweep's T1-barrier runs.
+pub(super) fn barrier_part(s: &MechanicsSweep) -> String {
+    format!("T1 barriers, {}", label(s))
 }
 
 fn label(s: &MechanicsSweep) -> String {
@@ -194,13 +204,13 @@ fn barrier_series(sw: &[MechanicsSweep], barriers: &[(&[Scene], &[RunResult])]) 
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let preset = inputs.preset;
     let g = grid(preset);
     let sw = sweeps();
-    let parts = chunks(scenes, results, g.len());
-    let (shears, barriers) = parts.split_at(sw.len());
-    let Shears { moduli, pure_shear, csv_a, csv_b } = shear_series(&sw, shears)?;
-    let Barriers { scatter, means, csv_c, csv_d } = barrier_series(&sw, barriers)?;
+    let shears = sw.iter().map(|s| inputs.part(&shear_part(s))).collect::<Result<Vec<_>>>()?;
+    let barriers = sw.iter().map(|s| inputs.part(&barrier_part(s))).collect::<Result<Vec<_>>>()?;
+    let Shears { moduli, pure_shear, csv_a, csv_b } = shear_series(&sw, &shears)?;
+    let Barriers { scatter, means, csv_c, csv_d } = barrier_series(&sw, &barriers)?;
     let [relaxed, fit] = pure_shear;
     let x = (g[0] - 0.05, g[g.len() - 1] + 0.05);
     let a = vec![

@@ -6,24 +6,24 @@
 
 use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Preset, Rendered};
-use crate::scene::Scene;
 use crate::studies::sweep::ShapeSweep;
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
     id: "figS1",
     about: "Fig. S1: tilings at q_a0 = 3.95 without (a) and with (b) the small-angle term; overlap counts",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
 };
 
-fn scenes(preset: Preset) -> Vec<Scene> {
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
     let without = ShapeSweep { small_angle: false, ..ShapeSweep::DISORDERED };
-    vec![without.scene(preset, 3.95), ShapeSweep::DISORDERED.scene(preset, 3.95)]
+    vec![without.scene(preset, 3.95), ShapeSweep::DISORDERED.scene(preset, 3.95)].into()
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

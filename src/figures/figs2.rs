@@ -8,14 +8,14 @@ use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Preset, Rendered};
 use crate::scene::Scene;
 use crate::studies::sweep::ShapeSweep;
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
     id: "figS2",
     about: "Fig. S2: tilings, disordered at q_a0 = 3.81 (a), ordered at 3 (b) and 3.95 (c)",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -24,14 +24,16 @@ pub const FIGURE: FigureDef = FigureDef {
 const PANELS: [(&str, &str, bool, f64); 3] =
     [("a", "disordered", false, 3.81), ("b", "ordered", true, 3.0), ("c", "ordered", true, 3.95)];
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    PANELS
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    let scenes: Vec<Scene> = PANELS
         .iter()
         .map(|&(_, _, ordered, q)| {
             let sweep = if ordered { ShapeSweep::ORDERED } else { ShapeSweep::DISORDERED };
             sweep.scene(preset, q)
         })
-        .collect()
+        .collect();
+    scenes.into()
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

@@ -7,9 +7,8 @@
 use super::fig1de::{band_range, bands, shape_panel, shape_series, SHAPE_NOTE};
 use super::print::{entries, Reference, Series, Sheet, TWO_COLUMNS};
 use super::{FigureDef, Preset, Rendered};
-use crate::scene::Scene;
-use crate::studies::sweep::{chunks, coarse_grid, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::sweep::{coarse_grid, ShapeSweep};
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use std::fmt::Write;
 
@@ -17,7 +16,7 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "figS3",
     about: "Fig. S3: mean q_a, q_b vs q_a0 for k_p = 1, 0.1, 0.01, 0.001, disordered (a-d) and ordered (e-h)",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -34,16 +33,24 @@ fn sweeps() -> Vec<(&'static str, ShapeSweep)> {
     out
 }
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    sweeps().iter().flat_map(|(_, s)| s.scenes(preset, &coarse_grid(preset))).collect()
+/// The label of a sweep: its tissue and k_p.
+fn part(tissue: &str, sweep: &ShapeSweep) -> String {
+    format!("{tissue}, k_p = {}", sweep.kp)
+}
+
+fn parts(preset: Preset) -> Parts {
+    sweeps()
+        .iter()
+        .fold(Parts::new(), |parts, (tissue, s)| parts.part(part(tissue, s), s.scenes(preset, &coarse_grid(preset))))
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let preset = inputs.preset;
     let g = coarse_grid(preset);
     let mut csv = String::from("tissue,kp,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
     let mut panels = Vec::new();
-    for ((label, sweep), (sc, rs)) in sweeps().iter().zip(chunks(scenes, results, g.len())) {
+    for (label, sweep) in &sweeps() {
+        let (sc, rs) = inputs.part(&part(label, sweep))?;
         for (s, r) in sc.iter().zip(rs) {
             let (qa, qb) = (r.shape.qa, r.shape.qb);
             writeln!(

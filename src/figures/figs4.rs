@@ -18,9 +18,8 @@
 use super::fig1de::{band_range, bands, shape_panel, shape_series, SHAPE_NOTE};
 use super::print::{entries, Mark, Reference, Series, Sheet, TWO_COLUMNS};
 use super::{FigureDef, Preset, Rendered};
-use crate::scene::Scene;
-use crate::studies::sweep::{chunks, coarse_grid, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::sweep::{coarse_grid, ShapeSweep};
+use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::BLACK;
 use std::fmt::Write;
@@ -29,7 +28,7 @@ use std::fmt::Write;
 pub const FIGURE: FigureDef = FigureDef {
     id: "figS4",
     about: "Fig. S4: mean q_a, q_b vs q_a0 for initial disorder ρ ≈ 0.35, 0.46, 0.58",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
@@ -41,19 +40,24 @@ pub fn levels(preset: Preset) -> [(f64, f64); 3] {
     preset.spec().shape.disorder_levels
 }
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    levels(preset)
-        .iter()
-        .flat_map(|&(_, sigma)| ShapeSweep { sigma, ..ShapeSweep::DISORDERED }.scenes(preset, &coarse_grid(preset)))
-        .collect()
+/// The label of a level's sweep.
+fn part(sigma: f64) -> String {
+    format!("σ = {sigma}")
+}
+
+fn parts(preset: Preset) -> Parts {
+    levels(preset).iter().fold(Parts::new(), |parts, &(_, sigma)| {
+        parts.part(part(sigma), ShapeSweep { sigma, ..ShapeSweep::DISORDERED }.scenes(preset, &coarse_grid(preset)))
+    })
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let preset = inputs.preset;
     let g = coarse_grid(preset);
     let mut csv = String::from("sigma,initial_rho,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
     let mut panels = Vec::new();
-    for (&(_, sigma), (sc, rs)) in levels(preset).iter().zip(chunks(scenes, results, g.len())) {
+    for &(_, sigma) in &levels(preset) {
+        let (sc, rs) = inputs.part(&part(sigma))?;
         let rho0 = rs[0].initial.rho;
         // Runs with inverted cells (left out of the means) are marked on the panel.
         let inverted: Vec<(f64, f64)> = sc

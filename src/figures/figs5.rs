@@ -7,9 +7,8 @@
 
 use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, TWO_COLUMNS};
 use super::{lewis, plot_error, FigureDef, Preset, Rendered};
-use crate::scene::Scene;
 use crate::studies::sweep::{grid, ShapeSweep};
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use anyhow::{Context, Result};
 use plotters::prelude::RGBColor;
 
@@ -17,14 +16,15 @@ use plotters::prelude::RGBColor;
 pub const FIGURE: FigureDef = FigureDef {
     id: "figS5",
     about: "Fig. S5: Lewis law at q_a0 = 3.81 (a); Lewis n0 of both sides vs q_a0 (b)",
-    scenes,
+    parts,
     render,
     timed: false,
     adaptive: None,
 };
 
-fn scenes(preset: Preset) -> Vec<Scene> {
-    ShapeSweep::DISORDERED.scenes(preset, &grid(preset))
+/// The runs, each found by its scene.
+fn parts(preset: Preset) -> Parts {
+    ShapeSweep::DISORDERED.scenes(preset, &grid(preset)).into()
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {

@@ -14,17 +14,15 @@
 //! - S10: the ordered tissue's G (a) and mean δw (b) vs q_a0 (claim 10).
 
 use super::fig1fg::HEIGHT_MARKS;
-use super::fig3::{sweeps, HEIGHTS};
+use super::fig3::{barrier_part, mechanics_parts, shear_part, sweeps, HEIGHTS};
 use super::print::{
     draw_panel, entries, log_range, spans_decades, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, MODEL_2D,
     TWO_COLUMNS,
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::protocols::mechanics::{BarrierResult, ShearResult};
-use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
-use crate::studies::sweep::chunks;
-use crate::studies::RunSet;
+use crate::studies::{Parts, RunSet};
 use crate::terms::Component;
 use crate::units::{l0, w0};
 use anyhow::{Context, Result};
@@ -35,7 +33,7 @@ use std::fmt::Write;
 pub const FIGURE_S6: FigureDef = FigureDef {
     id: "figS6",
     about: "Fig. S6: per-term Δw vs ξ at q_a0 = 3.6 and 3.95, per-term shear moduli vs q_a0",
-    scenes: fig3_scenes,
+    parts: fig3_parts,
     render: render_s6,
     timed: false,
     adaptive: None,
@@ -44,7 +42,7 @@ pub const FIGURE_S6: FigureDef = FigureDef {
 pub const FIGURE_S7: FigureDef = FigureDef {
     id: "figS7",
     about: "Fig. S7: energy change (w' - w) and new junction length l' after the T1 vs l, at 3.95",
-    scenes: s7_scenes,
+    parts: s7_parts,
     render: render_s7,
     timed: false,
     adaptive: None,
@@ -53,7 +51,7 @@ pub const FIGURE_S7: FigureDef = FigureDef {
 pub const FIGURE_S8: FigureDef = FigureDef {
     id: "figS8",
     about: "Fig. S8: per-term T1 barriers vs l at q_a0 = 3.6 and 3.95, per-term mean barriers vs q_a0",
-    scenes: fig3_scenes,
+    parts: fig3_parts,
     render: render_s8,
     timed: false,
     adaptive: None,
@@ -62,7 +60,7 @@ pub const FIGURE_S8: FigureDef = FigureDef {
 pub const FIGURE_S9: FigureDef = FigureDef {
     id: "figS9",
     about: "Fig. S9: h0-scaled perimeter parts of G and of the mean barrier, value at q_a0 = 4 subtracted",
-    scenes: fig3_scenes,
+    parts: fig3_parts,
     render: render_s9,
     timed: false,
     adaptive: None,
@@ -71,14 +69,14 @@ pub const FIGURE_S9: FigureDef = FigureDef {
 pub const FIGURE_S10: FigureDef = FigureDef {
     id: "figS10",
     about: "Fig. S10: ordered tissue, shear modulus and mean T1 barrier vs q_a0",
-    scenes: s10_scenes,
+    parts: s10_parts,
     render: render_s10,
     timed: false,
     adaptive: None,
 };
 
-fn fig3_scenes(preset: Preset) -> Vec<Scene> {
-    (super::fig3::FIGURE.scenes)(preset)
+fn fig3_parts(preset: Preset) -> Parts {
+    (super::fig3::FIGURE.parts)(preset)
 }
 
 /// The shear and barrier results of the Fig. 3 runs, per sweep (3D heights, then 2D).
@@ -90,15 +88,17 @@ struct Mech<'a> {
 }
 
 impl<'a> Mech<'a> {
-    fn of(preset: Preset, scenes: &'a [Scene], results: &'a [RunResult], sweeps: Vec<MechanicsSweep>) -> Result<Self> {
-        let g = grid(preset);
-        let parts = chunks(scenes, results, g.len());
-        let (s, b) = parts.split_at(sweeps.len());
-        let shear =
-            s.iter().map(|(_, rs)| rs.iter().map(shear_of).collect::<Result<Vec<_>>>()).collect::<Result<_>>()?;
-        let barrier =
-            b.iter().map(|(_, rs)| rs.iter().map(barrier_of).collect::<Result<Vec<_>>>()).collect::<Result<_>>()?;
-        Ok(Self { sweeps, grid: g, shear, barrier })
+    fn of(inputs: &RunSet<'a>, sweeps: Vec<MechanicsSweep>) -> Result<Self> {
+        let results = |label: String| inputs.part(&label).map(|(_, rs)| rs);
+        let shear = sweeps
+            .iter()
+            .map(|s| results(shear_part(s))?.iter().map(shear_of).collect::<Result<Vec<_>>>())
+            .collect::<Result<_>>()?;
+        let barrier = sweeps
+            .iter()
+            .map(|s| results(barrier_part(s))?.iter().map(barrier_of).collect::<Result<Vec<_>>>())
+            .collect::<Result<_>>()?;
+        Ok(Self { sweeps, grid: grid(inputs.preset), shear, barrier })
     }
 
     fn at(&self, q: f64) -> Result<usize> {
@@ -223,8 +223,8 @@ fn symbol(term: Component) -> String {
 }
 
 fn render_s6(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let m = Mech::of(preset, scenes, results, sweeps())?;
+    let _preset = inputs.preset;
+    let m = Mech::of(inputs, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let u = w0(1.5);
     let terms = m.shear[k][0].terms.clone();
@@ -283,10 +283,11 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
 }
 
 /// The Fig. 3 runs, then the lateral-tension model's barriers at 3.95 on each height's tissue.
-fn s7_scenes(preset: Preset) -> Vec<Scene> {
-    let mut v = fig3_scenes(preset);
-    v.extend(lateral_sweeps().map(|s| s.lateral_barrier(preset, 3.95)));
-    v
+/// The label of the lateral-tension model's barriers at 3.95, one run per 3D height.
+const LATERAL_PART: &str = "T1 barriers, lateral-tension model at 3.95";
+
+fn s7_parts(preset: Preset) -> Parts {
+    fig3_parts(preset).part(LATERAL_PART, lateral_sweeps().map(|s| s.lateral_barrier(preset, 3.95)).collect())
 }
 
 /// The 3D sweeps (three heights) whose tissues the lateral-tension model is run on.
@@ -295,15 +296,14 @@ fn lateral_sweeps() -> impl Iterator<Item = MechanicsSweep> {
 }
 
 fn render_s7(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let split = scenes.len() - lateral_sweeps().count();
-    let m = Mech::of(preset, &scenes[..split], &results[..split], sweeps())?;
+    let m = Mech::of(inputs, sweeps())?;
+    let (_, laterals) = inputs.part(LATERAL_PART)?;
     let i = m.at(3.95)?;
     let mut csv = String::from("model,h0,l_over_l0,dw_after_over_w0,new_l_over_l0,dw4_over_w0,relation_over_w0\n");
     let (mut energy, mut length, mut relation) = (Vec::new(), Vec::new(), Vec::new());
     let mut span: (f64, f64) = (0.0, 0.0);
     for (k, (s, b)) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d).enumerate() {
-        let lateral = barrier_of(&results[split + k])?;
+        let lateral = barrier_of(&laterals[k])?;
         let color = color_of(s);
         for (model, r, mark) in [("3d", b[i], Mark::Points), ("lateral", lateral, Mark::Hollow)] {
             let rel = T1Relation::of(r, s.h0)?;
@@ -338,8 +338,8 @@ fn render_s7(inputs: &RunSet) -> Result<Rendered> {
 }
 
 fn render_s8(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let m = Mech::of(preset, scenes, results, sweeps())?;
+    let _preset = inputs.preset;
+    let m = Mech::of(inputs, sweeps())?;
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let (u, l) = (w0(1.5), l0(1.5));
     let terms = m.barrier[k][0].terms.clone();
@@ -395,8 +395,8 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
 }
 
 fn render_s9(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let m = Mech::of(preset, scenes, results, sweeps())?;
+    let _preset = inputs.preset;
+    let m = Mech::of(inputs, sweeps())?;
     let i = m.at(3.6)?;
     let mut csv_a = String::from("h0,qa0,xi,h0_dw_p\n");
     let mut csv_b = String::from("h0,qa0,h0_delta_g_p\n");
@@ -447,15 +447,13 @@ fn render_s9(inputs: &RunSet) -> Result<Rendered> {
     Ok(Rendered::tables(svg, [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)]))
 }
 
-fn s10_scenes(preset: Preset) -> Vec<Scene> {
-    let g = grid(preset);
-    let o = MechanicsSweep::ORDERED;
-    g.iter().map(|&q| o.shear(preset, q)).chain(g.iter().map(|&q| o.barrier(preset, q))).collect()
+fn s10_parts(preset: Preset) -> Parts {
+    mechanics_parts(preset, &[MechanicsSweep::ORDERED])
 }
 
 fn render_s10(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let m = Mech::of(preset, scenes, results, vec![MechanicsSweep::ORDERED])?;
+    let _preset = inputs.preset;
+    let m = Mech::of(inputs, vec![MechanicsSweep::ORDERED])?;
     let u = w0(1.5);
     let mut csv = String::from("qa0,g_over_w0,g_se_over_w0,mean_dw_over_w0,sd_dw_over_w0\n");
     let (mut g, mut g_se, mut b, mut b_sd) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());

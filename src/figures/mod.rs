@@ -47,7 +47,7 @@ mod tilings;
 use crate::cache::{RunCache, Runs};
 use crate::provenance::Provenance;
 use crate::scene::{RunResult, Scene};
-use crate::studies::{Preset, RunSet};
+use crate::studies::{Parts, Preset, RunSet};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -112,16 +112,24 @@ pub struct FigureDef {
     pub id: &'static str,
     /// What it shows.
     pub about: &'static str,
-    /// The scenes it needs at a preset.
-    pub scenes: fn(Preset) -> Vec<Scene>,
+    /// The runs it needs at a preset, in the labelled parts its renderer reads
+    /// ([`RunSet::part`]).
+    pub parts: fn(Preset) -> Parts,
     /// Renders the figure.
     pub render: Render,
     /// The figure plots the wall time of its runs (the cost study): a run cached without a
     /// recorded wall time is computed again, so that every time it shows was measured.
     pub timed: bool,
-    /// For a figure whose runs depend on earlier runs' results (a bisection): `scenes` lists the
+    /// For a figure whose runs depend on earlier runs' results (a bisection): `parts` lists the
     /// runs needed before any result, this the rest, round by round.
     pub adaptive: Option<Adaptive>,
+}
+
+impl FigureDef {
+    /// The scenes of its parts at a preset, part after part (an adaptive figure's first round).
+    pub fn scenes(&self, preset: Preset) -> Vec<Scene> {
+        (self.parts)(preset).scenes()
+    }
 }
 
 /// A look-up of the results found so far (`None` for a run not made yet).
@@ -137,9 +145,9 @@ pub struct Adaptive {
     pub expected: fn(Preset) -> Vec<Scene>,
 }
 
-/// The runs of an adaptive figure: `scenes`, then each round that [`Adaptive::next`] asks for
+/// The runs of an adaptive figure: its parts' scenes, then each round that [`Adaptive::next`] asks for
 /// given the results so far, until it asks for nothing; the scenes in the order they were added
-/// and their results. A non-adaptive figure's runs are its `scenes`.
+/// and their results. A non-adaptive figure's runs are its parts' scenes.
 pub fn adaptive_runs(
     def: &FigureDef,
     preset: Preset,
@@ -147,7 +155,7 @@ pub fn adaptive_runs(
     runs: Runs,
     on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
 ) -> Result<(Vec<Scene>, Vec<RunResult>)> {
-    let mut scenes = (def.scenes)(preset);
+    let mut scenes = def.scenes(preset);
     let mut results = runs.results(cache, &scenes, on_done, |missing| {
         anyhow::anyhow!(missing_runs_message(&[def.id], preset, cache, missing, scenes.len()))
     })?;
@@ -245,7 +253,7 @@ pub(crate) fn plot_error<E: std::fmt::Display>(e: E) -> anyhow::Error {
 /// Distinct runs the figures need at a preset (figures share runs through the cache).
 pub fn distinct_runs(defs: &[&FigureDef], preset: Preset) -> usize {
     let keys: std::collections::BTreeSet<String> =
-        defs.iter().flat_map(|d| (d.scenes)(preset)).map(|s| RunCache::key(&s)).collect();
+        defs.iter().flat_map(|d| d.scenes(preset)).map(|s| RunCache::key(&s)).collect();
     keys.len()
 }
 
@@ -344,6 +352,7 @@ pub fn make_figure(
     on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
 ) -> Result<(PathBuf, Vec<PathBuf>)> {
     let start = std::time::Instant::now();
+    let parts = (def.parts)(preset);
     let (scenes, results) = adaptive_runs(def, preset, cache, runs, on_done)?;
     let results = match runs {
         Runs::Compute { jobs, force: false } if def.timed => {
@@ -357,7 +366,7 @@ pub fn make_figure(
         }
         _ => results,
     };
-    let rendered = (def.render)(&RunSet { preset, scenes: &scenes, results: &results, cache })?;
+    let rendered = (def.render)(&RunSet { preset, parts: &parts, scenes: &scenes, results: &results, cache })?;
     let prov = Provenance::new(
         def.id,
         serde_json::json!({

@@ -230,7 +230,7 @@ mod tests {
             ]
         );
         let cache = RunCache::new(std::env::temp_dir().join("monolayer-toy-study"));
-        let inputs = RunSet { preset, scenes: &[], results: &[], cache: &cache };
+        let inputs = RunSet { preset, parts: &crate::studies::Parts::new(), scenes: &[], results: &[], cache: &cache };
         let pts = points::<Toy, 1>(&inputs).unwrap();
         let got: Vec<(&str, u32, bool, f64, usize)> = pts
             .iter()

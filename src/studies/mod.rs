@@ -16,12 +16,66 @@ use crate::scene::{RunResult, Scene};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
+/// A figure's or study's runs in labelled parts (a sweep, a σ level, a protocol): a renderer
+/// finds each part's scenes and results by its label ([`RunSet::part`]), never by position, and
+/// the job graph (run, `plan`, `slurm`, cost estimates) reads the flat list ([`Parts::scenes`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Parts {
+    parts: Vec<(String, Vec<Scene>)>,
+}
+
+impl Parts {
+    /// No runs.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds the part `label`. Labels are unique within one set: a repeated label is a
+    /// programming error of the figure that builds it.
+    pub fn part(mut self, label: impl Into<String>, scenes: Vec<Scene>) -> Self {
+        let label = label.into();
+        assert!(self.parts.iter().all(|(l, _)| *l != label), "part {label:?} named twice");
+        self.parts.push((label, scenes));
+        self
+    }
+
+    /// Every scene, part after part.
+    pub fn scenes(&self) -> Vec<Scene> {
+        self.parts.iter().flat_map(|(_, s)| s.iter().cloned()).collect()
+    }
+
+    /// The number of runs.
+    pub fn len(&self) -> usize {
+        self.parts.iter().map(|(_, s)| s.len()).sum()
+    }
+
+    /// Whether there are no runs.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The parts' labels, in order.
+    pub fn labels(&self) -> impl Iterator<Item = &str> {
+        self.parts.iter().map(|(l, _)| l.as_str())
+    }
+}
+
+/// Runs that need no labels (a figure of one part, or one that looks each run up by its scene):
+/// one part labelled `""`.
+impl From<Vec<Scene>> for Parts {
+    fn from(scenes: Vec<Scene>) -> Self {
+        Parts::new().part("", scenes)
+    }
+}
+
 /// A preset's scenes with their results (in the same order) and the cache they came from (for
 /// the wall times a cost study reads): what a figure renders and a study measures.
 pub struct RunSet<'a> {
     /// The preset.
     pub preset: Preset,
-    /// The scenes (a figure's, as its `scenes` function listed them).
+    /// The labelled parts the scenes start with (an adaptive figure's later rounds follow them).
+    pub parts: &'a Parts,
+    /// The scenes: those of `parts`, part after part, then any an adaptive figure added.
     pub scenes: &'a [Scene],
     /// Their results.
     pub results: &'a [RunResult],
@@ -34,6 +88,24 @@ impl<'a> RunSet<'a> {
     pub fn result(&self, s: &Scene) -> Result<&'a RunResult> {
         let i = self.scenes.iter().position(|x| x == s).with_context(|| format!("no run of {}", s.describe()))?;
         Ok(&self.results[i])
+    }
+
+    /// The scenes and results of the part `label` of [`RunSet::parts`], in the order the part
+    /// lists them.
+    pub fn part(&self, label: &str) -> Result<(&'a [Scene], &'a [RunResult])> {
+        let mut start = 0;
+        for (l, scenes) in &self.parts.parts {
+            if l == label {
+                let end = start + scenes.len();
+                anyhow::ensure!(
+                    end <= self.results.len() && self.scenes.get(start..end) == Some(scenes.as_slice()),
+                    "the runs of part {label:?} are not those its parts list"
+                );
+                return Ok((&self.scenes[start..end], &self.results[start..end]));
+            }
+            start += scenes.len();
+        }
+        anyhow::bail!("no part {label:?}; the parts are {:?}", self.parts.labels().collect::<Vec<_>>())
     }
 }
 

@@ -144,11 +144,6 @@ pub fn at<'a>(scenes: &[Scene], results: &'a [RunResult], qa0: f64) -> Option<&'
     scenes.iter().zip(results).find(|(s, _)| s.model.qa0 == qa0).map(|(_, r)| r)
 }
 
-/// Splits a figure's results into consecutive sweeps of `n` runs each.
-pub fn chunks<'a>(scenes: &'a [Scene], results: &'a [RunResult], n: usize) -> Vec<(&'a [Scene], &'a [RunResult])> {
-    scenes.chunks(n).zip(results.chunks(n)).collect()
-}
-
 /// The 2D APE energy per cell (constant C included) of the ordered tissue: the regular
 /// hexagonal lattice while its perimeter exceeds the target, else the lower bound C.
 pub fn ordered_ape_energy_per_cell(model: &crate::scene::ModelSpec, nx: usize, ny: usize, h0: f64) -> Result<f64> {

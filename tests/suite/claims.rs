@@ -724,7 +724,7 @@ fn the_claims_share_the_figures_runs() {
         let scenes = claims::scenes(preset);
         for id in ["fig1de", "fig1fg", "fig1hi"] {
             let def = monolayer::figures::figure(id).unwrap();
-            for s in (def.scenes)(preset) {
+            for s in def.scenes(preset) {
                 assert!(
                     scenes.contains(&s),
                     "{id} at {}: {} is not among the claims' runs",

@@ -60,7 +60,7 @@ fn local_reference(dir: &Path) -> (String, String, Vec<String>) {
 }
 
 fn results_json(cache: &RunCache) -> Vec<String> {
-    let scenes = (figure(FIG).unwrap().scenes)(Preset::Smoke);
+    let scenes = figure(FIG).unwrap().scenes(Preset::Smoke);
     cache.get_all(&scenes).expect("every run cached").iter().map(|r| serde_json::to_string(r).unwrap()).collect()
 }
 

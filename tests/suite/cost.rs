@@ -33,9 +33,10 @@ fn smoke_study_trends_are_monotone_and_the_stability_limit_matches_the_hessian()
     let dir = std::env::temp_dir().join(format!("monolayer-cost-{}", std::process::id()));
     let cache = RunCache::new(&dir);
     let def = figure("cost").unwrap();
-    let scenes = (def.scenes)(Preset::Smoke);
+    let parts = (def.parts)(Preset::Smoke);
+    let scenes = parts.scenes();
     let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
-    let inputs = RunSet { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
+    let inputs = RunSet { preset: Preset::Smoke, parts: &parts, scenes: &scenes, results: &results, cache: &cache };
     let pts = points(&inputs).unwrap();
     super::figures::assert_prints(def.id, &(def.render)(&inputs).unwrap().svg);
     let names: Vec<&str> = knobs(Preset::Smoke).iter().map(|k| k.name).collect();
@@ -106,9 +107,10 @@ fn smoke_mechanics_study_errors_fall_with_relaxation_time_and_fire_tolerance() {
     let dir = std::env::temp_dir().join(format!("monolayer-cost-mech-{}", std::process::id()));
     let cache = RunCache::new(&dir);
     let def = figure("cost_mechanics").unwrap();
-    let scenes = (def.scenes)(Preset::Smoke);
+    let parts = (def.parts)(Preset::Smoke);
+    let scenes = parts.scenes();
     let results = cache.run_all(&scenes, 2, false, &|_, _| {}).unwrap();
-    let inputs = RunSet { preset: Preset::Smoke, scenes: &scenes, results: &results, cache: &cache };
+    let inputs = RunSet { preset: Preset::Smoke, parts: &parts, scenes: &scenes, results: &results, cache: &cache };
     let (pts, reference) = cm::points(&inputs).unwrap();
     super::figures::assert_prints(def.id, &(def.render)(&inputs).unwrap().svg);
     let g = reference.values[0][0][0];

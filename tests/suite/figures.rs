@@ -121,7 +121,7 @@ fn smoke_goldens(defs: &[&FigureDef], what: &str) -> std::path::PathBuf {
             }
             body.extend(csv.lines().filter(|l| !l.starts_with('#')).map(|l| format!("{l}\n")));
         }
-        let scenes = (def.scenes)(Preset::Smoke);
+        let scenes = def.scenes(Preset::Smoke);
         let seeds: Vec<(u64, u64)> = scenes
             .iter()
             .map(|s| match &s.tissue {
@@ -289,7 +289,7 @@ fn every_committed_figure_is_found_in_the_cache_by_its_keys() {
                 .iter()
                 .map(|k| k.as_str().unwrap().to_string())
                 .collect();
-            let now: std::collections::BTreeSet<String> = (def.scenes)(preset).iter().map(RunCache::key).collect();
+            let now: std::collections::BTreeSet<String> = def.scenes(preset).iter().map(RunCache::key).collect();
             let found = if def.adaptive.is_some() { now.is_subset(&recorded) } else { now == recorded };
             if !found {
                 let missing = now.difference(&recorded).count();

@@ -14,7 +14,7 @@ pub fn figure(a: FigureArgs) -> Result<()> {
         FigureArgs { list: true, ids, build: BuildArgs { preset, .. }, .. } if !ids.is_empty() => {
             // The scenes of figures (or groups) at a preset: cache key and description.
             for def in figure_defs(&ids)? {
-                let scenes = (def.scenes)(preset);
+                let scenes = def.scenes(preset);
                 println!("{} at {preset:?}: {} runs", def.id, scenes.len());
                 for s in scenes {
                     println!("  {}  {}", monolayer::cache::RunCache::key(&s), s.describe());
@@ -32,7 +32,7 @@ pub fn figure(a: FigureArgs) -> Result<()> {
             };
             println!("{:<16} {:<28} {:<28} content", "id", "runs smoke/quick/conv./paper", "last build (preset, wall)");
             for f in FIGURES.iter().chain(EXTRA) {
-                let runs: Vec<String> = presets.iter().map(|&p| (f.scenes)(p).len().to_string()).collect();
+                let runs: Vec<String> = presets.iter().map(|&p| f.scenes(p).len().to_string()).collect();
                 let builds: Vec<String> =
                     folders.iter().filter_map(|o| last_build(o, f.id)).map(|(p, s)| format!("{p} {s:.0} s")).collect();
                 let last = if builds.is_empty() { "-".to_string() } else { builds.join(", ") };
@@ -59,7 +59,7 @@ pub fn figure(a: FigureArgs) -> Result<()> {
             cache.check_folder()?;
             if cache_only {
                 // Check every figure first, so that nothing is written unless all can be.
-                let scenes: Vec<_> = defs.iter().flat_map(|d| (d.scenes)(preset)).collect();
+                let scenes: Vec<_> = defs.iter().flat_map(|d| d.scenes(preset)).collect();
                 if let Err(missing) = cache.get_all(&scenes) {
                     let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
                     bail!(monolayer::figures::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
@@ -68,7 +68,7 @@ pub fn figure(a: FigureArgs) -> Result<()> {
                 writable_cache(&cache)?;
             }
             let runs = runs_of(cache_only, jobs, force)?;
-            let n: usize = defs.iter().map(|d| (d.scenes)(preset).len()).sum();
+            let n: usize = defs.iter().map(|d| d.scenes(preset).len()).sum();
             // Where the runs and the files go, said before any work (the defaults are relative).
             let shown = |p: &std::path::Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
             eprintln!(
