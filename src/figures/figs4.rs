@@ -9,9 +9,14 @@
 //! σ = 0.19, 0.25, 0.4 up to `PHYSICS_VERSION` 3; the last-bit changes of version 4 left the
 //! first two tissues unchanged and gave 0.625 for σ = 0.4, a different T1 history of the same
 //! noise; σ = 0.16, 0.17, 0.18, 0.2 gave 0.028, 0.069, 0.153, 0.424: ρ rises
-//! steeply once rearrangements set in); at `paper` from 256-cell, t = 1000 runs with seeds 1 and 2, which gave
-//! ρ = 0 (σ = 0.15), 0.36 (0.2), 0.455 (0.25), 0.578 (0.4), beside the paper's σ = 0.35 →
-//! ρ = 0.548 on 1024 cells; hence σ = 0.2, 0.25, 0.4 there too. The figure reports the ρ it got.
+//! steeply once rearrangements set in); at `converged` and `paper` on the paper's tissue itself
+//! (`monolayer disorder --nx 32 --ny 32 --sigma S --seed 1`: 1024 cells, t = 1000, the tissue
+//! the figure starts from), where ρ = 0.3389 (σ = 0.19), 0.3271 (0.192), 0.3652 (0.195),
+//! 0.3867 (0.2), 0.4307 (0.25), 0.4619 (0.27), 0.4990 (0.28), 0.5752 (0.4), beside the
+//! disordered tissue's σ = 0.35 → 0.5576: hence σ = 0.19, 0.27, 0.4 (ρ = 0.339, 0.462, 0.575).
+//! Below σ ≈ 0.2 one tissue's ρ is not monotone in σ (0.192 gives less than 0.19): each σ
+//! gives another T1 history, so the calibration picks the measured tissue nearest the target
+//! rather than interpolating. The figure reports the ρ it got.
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] with each σ over the coarse grid.
 

@@ -173,8 +173,9 @@ const PAPER_SHAPE_GRID: Grid = Grid::Steps { from: 1.5, step: 0.1, last: 25, ext
 /// Fig. S4's `(ρ, σ)` on the 144-cell, t = 100 tissue (`quick`, `smoke`).
 const SMALL_TISSUE_LEVELS: [(f64, f64); 3] = [(0.35, 0.19), (0.46, 0.25), (0.58, 0.4)];
 
-/// Fig. S4's `(ρ, σ)` on the paper's tissue (calibrated on 256 cells, t = 1000).
-const PAPER_LEVELS: [(f64, f64); 3] = [(0.35, 0.2), (0.46, 0.25), (0.58, 0.4)];
+/// Fig. S4's `(ρ, σ)` on the paper's tissue, calibrated on it (1024 cells, t = 1000, seed 1;
+/// `src/figures/figs4.rs` gives the measurements).
+const PAPER_LEVELS: [(f64, f64); 3] = [(0.35, 0.19), (0.46, 0.27), (0.58, 0.4)];
 
 /// The paper's mechanics grid, 3.0–4.0 step 0.1 and 3.95.
 const PAPER_MECHANICS_GRID: Grid = Grid::Steps { from: 3.0, step: 0.1, last: 10, extra: &[3.95] };
