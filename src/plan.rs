@@ -22,9 +22,8 @@
 //! (only slower).
 
 use crate::cache::RunCache;
-use crate::figures::FigureDef;
 use crate::scene::{Integrator, Protocol, Scene, TissueSource};
-use crate::studies::Preset;
+use crate::studies::{Preset, Target};
 use anyhow::{bail, Context, Result};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -275,15 +274,11 @@ impl Plan {
         Self { lines }
     }
 
-    /// The jobs the figures need at a preset (see [`Plan::for_scenes`]); for an adaptive figure
-    /// (a bisection) the runs its next round needs given what the cache holds.
-    pub fn for_figures(defs: &[&FigureDef], preset: Preset, cache: &RunCache, all: bool) -> Self {
-        Self::for_scenes_in(&known_scenes(defs, false, preset, cache), cache, all)
-    }
-
-    /// [`Plan::for_figures`], and with `claims` the claims report's runs as well.
-    pub fn for_targets(defs: &[&FigureDef], claims: bool, preset: Preset, cache: &RunCache, all: bool) -> Self {
-        Self::for_scenes_in(&known_scenes(defs, claims, preset, cache), cache, all)
+    /// The jobs the targets (figures, the claims report) need at a preset (see
+    /// [`Plan::for_scenes`]); for an adaptive target (a bisection) the runs its next round
+    /// needs given what the cache holds.
+    pub fn for_targets(targets: &[Target], preset: Preset, cache: &RunCache, all: bool) -> Self {
+        Self::for_scenes_in(&known_scenes(targets, preset, cache), cache, all)
     }
 
     /// Only the lines of one level (indices renumbered from 0).
@@ -393,23 +388,17 @@ impl Plan {
     }
 }
 
-/// The scenes of the figures (and the claims) known at this point, each with its regime: their
-/// `scenes` ([`Regime::Typical`]), and the next round of each adaptive part given what the cache
-/// holds (bisection midpoints: [`Regime::NearTransition`]).
-pub fn known_scenes(defs: &[&FigureDef], claims: bool, preset: Preset, cache: &RunCache) -> Vec<(Scene, Regime)> {
+/// The scenes of the targets known at this point, each with its regime: their parts' scenes
+/// ([`Regime::Typical`]), and the next round of each adaptive target given what the cache holds
+/// (bisection midpoints: [`Regime::NearTransition`]).
+pub fn known_scenes(targets: &[Target], preset: Preset, cache: &RunCache) -> Vec<(Scene, Regime)> {
     let lookup = |s: &Scene| cache.get(s);
-    let typical = |v: Vec<Scene>| v.into_iter().map(|s| (s, Regime::Typical));
-    let near = |v: Vec<Scene>| v.into_iter().map(|s| (s, Regime::NearTransition));
-    let mut scenes: Vec<(Scene, Regime)> = defs.iter().flat_map(|d| typical(d.scenes(preset))).collect();
-    for d in defs {
-        if let Some(a) = &d.adaptive {
-            // A bisection replays on the cache; what it cannot replay yet is its next round.
-            scenes.extend(near((a.next)(preset, &lookup).unwrap_or_default()));
-        }
-    }
-    if claims {
-        scenes.extend(typical(crate::claims::scenes(preset)));
-        scenes.extend(near(crate::claims::next_runs(preset, &lookup).unwrap_or_default()));
+    let mut scenes: Vec<(Scene, Regime)> =
+        targets.iter().flat_map(|t| t.scenes(preset)).map(|s| (s, Regime::Typical)).collect();
+    for t in targets {
+        // A bisection replays on the cache; what it cannot replay yet is its next round.
+        let next = t.next_runs(preset, &lookup).unwrap_or_default();
+        scenes.extend(next.into_iter().map(|s| (s, Regime::NearTransition)));
     }
     scenes
 }
@@ -424,16 +413,10 @@ fn near_transition_work(scene: &Scene) -> f64 {
     }
 }
 
-/// Work (cell-evaluations) that the adaptive parts of the figures (and the claims) add beyond
-/// their `scenes` from an empty cache: their expected runs, next to the transition, with their
-/// preparations.
-pub fn adaptive_work(defs: &[&FigureDef], claims: bool, preset: Preset) -> f64 {
-    let mut expected: Vec<Scene> =
-        defs.iter().filter_map(|d| d.adaptive.as_ref()).flat_map(|a| (a.expected)(preset)).collect();
-    if claims {
-        expected.extend(crate::claims::expected_runs(preset));
-    }
-    expected.iter().map(near_transition_work).sum()
+/// Work (cell-evaluations) that the adaptive targets add beyond their parts' scenes from an
+/// empty cache: their expected runs, next to the transition, with their preparations.
+pub fn adaptive_work(targets: &[Target], preset: Preset) -> f64 {
+    targets.iter().flat_map(|t| t.expected_runs(preset)).map(|s| near_transition_work(&s)).sum()
 }
 
 /// Seconds per cell-evaluation assumed when the cache has nothing to calibrate from: the median

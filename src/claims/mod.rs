@@ -40,7 +40,7 @@ use crate::scene::{Integrator, Protocol, RunResult, Scene, TissueSource};
 use crate::studies::mech::{self, barrier_of, response_of, shear_of, MechanicsSweep};
 use crate::studies::rigidity::{RigidityStudy, Transition};
 use crate::studies::sweep::{self, ShapeSweep};
-use crate::studies::Preset;
+use crate::studies::{Adaptive, Parts, Preset, Target};
 use anyhow::{anyhow, Result};
 use serde::Serialize;
 
@@ -303,36 +303,13 @@ pub fn expected_runs(preset: Preset) -> Vec<Scene> {
     transition_study(preset).expected_midpoints()
 }
 
-/// Every run the claims need, computed through `cache` (or only read from it): [`scenes`], then
-/// the bisections' rounds; the scenes in order and their results.
-pub fn runs(
-    preset: Preset,
-    cache: &crate::cache::RunCache,
-    runs: crate::cache::Runs,
-    on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
-) -> Result<(Vec<Scene>, Vec<RunResult>)> {
-    let mut scenes = scenes(preset);
-    let missing = |n: usize, of: usize| {
-        anyhow!(
-            "{n} of the {of} runs the claims need (now) are not in the cache {}; list them with \
-             `monolayer plan claims --preset {} --cache {}`",
-            cache.root().display(),
-            preset.name(),
-            cache.root().display()
-        )
-    };
-    let mut results = runs.results(cache, &scenes, on_done, |n| missing(n, scenes.len()))?;
-    loop {
-        let lookup = |s: &Scene| scenes.iter().position(|x| x == s).map(|k| results[k].clone());
-        let fresh: Vec<Scene> = next_runs(preset, &lookup)?.into_iter().filter(|s| !scenes.contains(s)).collect();
-        if fresh.is_empty() {
-            return Ok((scenes, results));
-        }
-        let more = runs.results(cache, &fresh, on_done, |n| missing(n, fresh.len()))?;
-        scenes.extend(fresh);
-        results.extend(more);
-    }
-}
+/// The claims report as a target of `claims`, `plan` and `slurm`: the runs of [`scenes`], then
+/// the bisections' rounds ([`next_runs`], [`expected_runs`]).
+pub const TARGET: Target = Target {
+    id: "claims",
+    parts: |preset| Parts::from(scenes(preset)),
+    adaptive: Some(Adaptive { next: next_runs, expected: expected_runs }),
+};
 
 /// The shape sweeps evaluated on the seed ensemble: the disordered tissue at every height, the
 /// ordered one, and the matched 2D model (claim 4's seed-paired comparison).
@@ -547,7 +524,7 @@ pub fn write_report(
     out: &std::path::Path,
     on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
 ) -> Result<Report> {
-    let (scenes, results) = runs(preset, cache, runs_from, on_done)?;
+    let (scenes, results) = TARGET.gather(preset, cache, runs_from, on_done)?;
     let ev = Evidence::new(preset, &scenes, &results)?;
     let claims = evaluate(&ev)?;
     let transitions = ev.transitions().to_vec();

@@ -8,11 +8,11 @@
 
 use super::print::row_figure;
 use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, TWO_COLUMNS};
-use super::{plot_error, Adaptive, FigureDef, Preset, Rendered};
+use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
 use crate::scene::{RunResult, Scene};
 use crate::studies::rigidity::{s0_of, Criterion, RigidityStudy, Transition, G_CELL_THRESHOLD};
-use crate::studies::{Parts, RunSet};
+use crate::studies::{Adaptive, Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write;

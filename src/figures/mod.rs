@@ -47,7 +47,7 @@ mod tilings;
 use crate::cache::{RunCache, Runs};
 use crate::provenance::Provenance;
 use crate::scene::{RunResult, Scene};
-use crate::studies::{Parts, Preset, RunSet};
+use crate::studies::{Adaptive, Parts, Preset, RunSet, Target};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -126,60 +126,14 @@ pub struct FigureDef {
 }
 
 impl FigureDef {
+    /// What it needs run: its parts and adaptive rounds under its id.
+    pub fn target(&self) -> Target {
+        Target { id: self.id, parts: self.parts, adaptive: self.adaptive }
+    }
+
     /// The scenes of its parts at a preset, part after part (an adaptive figure's first round).
     pub fn scenes(&self, preset: Preset) -> Vec<Scene> {
-        (self.parts)(preset).scenes()
-    }
-}
-
-/// A look-up of the results found so far (`None` for a run not made yet).
-pub type Lookup<'a> = &'a dyn Fn(&Scene) -> Option<RunResult>;
-
-/// The adaptive part of a figure ([`FigureDef::adaptive`]).
-pub struct Adaptive {
-    /// The runs needed next, given the results found so far; empty when the figure has every
-    /// run it needs.
-    pub next: fn(Preset, Lookup) -> Result<Vec<Scene>>,
-    /// For cost estimates before any run: one representative scene per run the adaptive rounds
-    /// are expected to add (repeats allowed).
-    pub expected: fn(Preset) -> Vec<Scene>,
-}
-
-/// The runs of an adaptive figure: its parts' scenes, then each round that [`Adaptive::next`] asks for
-/// given the results so far, until it asks for nothing; the scenes in the order they were added
-/// and their results. A non-adaptive figure's runs are its parts' scenes.
-pub fn adaptive_runs(
-    def: &FigureDef,
-    preset: Preset,
-    cache: &RunCache,
-    runs: Runs,
-    on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
-) -> Result<(Vec<Scene>, Vec<RunResult>)> {
-    let mut scenes = def.scenes(preset);
-    let mut results = runs.results(cache, &scenes, on_done, |missing| {
-        anyhow::anyhow!(missing_runs_message(&[def.id], preset, cache, missing, scenes.len()))
-    })?;
-    let Some(adaptive) = &def.adaptive else { return Ok((scenes, results)) };
-    loop {
-        let lookup = |s: &Scene| scenes.iter().position(|x| x == s).map(|k| results[k].clone());
-        let fresh: Vec<Scene> = (adaptive.next)(preset, &lookup)?.into_iter().filter(|s| !scenes.contains(s)).collect();
-        if fresh.is_empty() {
-            return Ok((scenes, results));
-        }
-        let more = runs.results(cache, &fresh, on_done, |missing| {
-            anyhow::anyhow!(
-                "{missing} of the {} runs the next round of {}'s bisections needs are not in the cache {}; list them \
-                 with `monolayer plan {} --preset {} --cache {}`",
-                fresh.len(),
-                def.id,
-                cache.root().display(),
-                def.id,
-                preset.name(),
-                cache.root().display()
-            )
-        })?;
-        scenes.extend(fresh);
-        results.extend(more);
+        self.target().scenes(preset)
     }
 }
 
@@ -255,19 +209,6 @@ pub fn distinct_runs(defs: &[&FigureDef], preset: Preset) -> usize {
     let keys: std::collections::BTreeSet<String> =
         defs.iter().flat_map(|d| d.scenes(preset)).map(|s| RunCache::key(&s)).collect();
     keys.len()
-}
-
-/// The error of a cache-only build that lacks runs: how many, and the command that lists them.
-pub fn missing_runs_message(ids: &[&str], preset: Preset, cache: &RunCache, missing: usize, total: usize) -> String {
-    let preset = preset.name();
-    format!(
-        "{missing} of the {total} runs of {} at preset {preset} are not in the cache {}; list them with \
-         `monolayer plan {} --preset {preset} --cache {} -o plan.txt`",
-        ids.join(", "),
-        cache.root().display(),
-        ids.join(" "),
-        cache.root().display()
-    )
 }
 
 /// The data tables of figure `id` in `out`: `ID.csv`, or else every `ID_NAME.csv`, sorted.
@@ -353,7 +294,7 @@ pub fn make_figure(
 ) -> Result<(PathBuf, Vec<PathBuf>)> {
     let start = std::time::Instant::now();
     let parts = (def.parts)(preset);
-    let (scenes, results) = adaptive_runs(def, preset, cache, runs, on_done)?;
+    let (scenes, results) = def.target().gather(preset, cache, runs, on_done)?;
     let results = match runs {
         Runs::Compute { jobs, force: false } if def.timed => {
             let untimed: Vec<Scene> = scenes.iter().filter(|s| cache.cost_seconds(s).is_none()).cloned().collect();

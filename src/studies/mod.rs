@@ -11,7 +11,7 @@ pub mod presets;
 pub mod rigidity;
 pub mod sweep;
 
-use crate::cache::RunCache;
+use crate::cache::{RunCache, Runs, Served};
 use crate::scene::{RunResult, Scene};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
@@ -107,6 +107,108 @@ impl<'a> RunSet<'a> {
         }
         anyhow::bail!("no part {label:?}; the parts are {:?}", self.parts.labels().collect::<Vec<_>>())
     }
+}
+
+/// A look-up of the results found so far (`None` for a run not made yet).
+pub type Lookup<'a> = &'a dyn Fn(&Scene) -> Option<RunResult>;
+
+/// The runs of a target that depend on earlier runs' results (a bisection), round by round.
+#[derive(Clone, Copy)]
+pub struct Adaptive {
+    /// The runs needed next, given the results found so far; empty when the target has every
+    /// run it needs.
+    pub next: fn(Preset, Lookup) -> Result<Vec<Scene>>,
+    /// For cost estimates before any run: one representative scene per run the adaptive rounds
+    /// are expected to add (repeats allowed).
+    pub expected: fn(Preset) -> Vec<Scene>,
+}
+
+/// What a target of `figure`, `claims`, `plan` and `slurm` needs run at a preset: a figure
+/// ([`crate::figures::FigureDef::target`]) or the claims report ([`crate::claims::TARGET`]).
+/// Building its runs ([`Target::gather`]), listing them for a cluster and estimating their cost
+/// ([`crate::plan`]) all read it.
+#[derive(Clone, Copy)]
+pub struct Target {
+    /// Its name on the command line (`fig3`, `claims`).
+    pub id: &'static str,
+    /// The runs it needs before any result, in labelled parts.
+    pub parts: fn(Preset) -> Parts,
+    /// The runs that depend on those results, if any.
+    pub adaptive: Option<Adaptive>,
+}
+
+impl Target {
+    /// The scenes of its parts at a preset, part after part (an adaptive target's first round).
+    pub fn scenes(&self, preset: Preset) -> Vec<Scene> {
+        (self.parts)(preset).scenes()
+    }
+
+    /// The next round of its adaptive runs given `lookup` (none for a target without).
+    pub fn next_runs(&self, preset: Preset, lookup: Lookup) -> Result<Vec<Scene>> {
+        match &self.adaptive {
+            Some(a) => (a.next)(preset, lookup),
+            None => Ok(Vec::new()),
+        }
+    }
+
+    /// For cost estimates: the runs its adaptive rounds are expected to add.
+    pub fn expected_runs(&self, preset: Preset) -> Vec<Scene> {
+        self.adaptive.as_ref().map(|a| (a.expected)(preset)).unwrap_or_default()
+    }
+
+    /// Its runs, computed through `cache` or only read from it: its parts' scenes, then each
+    /// round of [`Target::next_runs`] given the results so far, until a round asks for
+    /// nothing; the scenes in the order they were added and their results.
+    pub fn gather(
+        &self,
+        preset: Preset,
+        cache: &RunCache,
+        runs: Runs,
+        on_done: &(dyn Fn(&Scene, Served) + Sync),
+    ) -> Result<(Vec<Scene>, Vec<RunResult>)> {
+        let mut scenes = self.scenes(preset);
+        let mut results = runs.results(cache, &scenes, on_done, |missing| {
+            anyhow::anyhow!(missing_runs_message(&[self.id], preset, cache, missing, scenes.len()))
+        })?;
+        if self.adaptive.is_none() {
+            return Ok((scenes, results));
+        }
+        loop {
+            let lookup = |s: &Scene| scenes.iter().position(|x| x == s).map(|k| results[k].clone());
+            let fresh: Vec<Scene> =
+                self.next_runs(preset, &lookup)?.into_iter().filter(|s| !scenes.contains(s)).collect();
+            if fresh.is_empty() {
+                return Ok((scenes, results));
+            }
+            let more = runs.results(cache, &fresh, on_done, |missing| {
+                anyhow::anyhow!(
+                    "{missing} of the {} runs the next round of {}'s bisections needs are not in the cache {}; \
+                     list them with `monolayer plan {} --preset {} --cache {}`",
+                    fresh.len(),
+                    self.id,
+                    cache.root().display(),
+                    self.id,
+                    preset.name(),
+                    cache.root().display()
+                )
+            })?;
+            scenes.extend(fresh);
+            results.extend(more);
+        }
+    }
+}
+
+/// The error of a cache-only build that lacks runs: how many, and the command that lists them.
+pub fn missing_runs_message(ids: &[&str], preset: Preset, cache: &RunCache, missing: usize, total: usize) -> String {
+    let preset = preset.name();
+    format!(
+        "{missing} of the {total} runs of {} at preset {preset} are not in the cache {}; list them with \
+         `monolayer plan {} --preset {preset} --cache {} -o plan.txt`",
+        ids.join(", "),
+        cache.root().display(),
+        ids.join(" "),
+        cache.root().display()
+    )
 }
 
 /// The seeds of a cost study's ensembles at a study preset (both halves; the mechanics half's

@@ -357,10 +357,10 @@ fn bisection_midpoints_are_costed_next_to_the_transition() {
                 + Job::Run(scene.clone()).work_in(Regime::NearTransition)
         })
         .sum();
-    assert_eq!(monolayer::plan::adaptive_work(&[def], false, Preset::Quick), by_hand);
+    assert_eq!(monolayer::plan::adaptive_work(&[def.target()], Preset::Quick), by_hand);
     // A plan's static lines are typical; a parsed line is typical.
     let dir = std::env::temp_dir().join(format!("monolayer-regime-{}", std::process::id()));
-    let plan = Plan::for_figures(&[def], Preset::Quick, &RunCache::new(&dir), true);
+    let plan = Plan::for_targets(&[def.target()], Preset::Quick, &RunCache::new(&dir), true);
     assert!(plan.lines.iter().all(|l| l.regime == Regime::Typical));
     assert!(plan.lines.iter().all(|l| l.work() == l.job.work()));
 }

@@ -45,7 +45,7 @@ pub fn plan(a: PlanArgs) -> Result<()> {
             recorded / estimate
         ));
     }
-    let adaptive = monolayer::plan::adaptive_work(&targets.defs, targets.assembly.claims, preset) * rate / 3600.0;
+    let adaptive = monolayer::plan::adaptive_work(&targets.runs, preset) * rate / 3600.0;
     if adaptive > 0.0 {
         comments.push(format!(
             "the bisections add runs round by round as results come in (plan again as a round finishes, or run \
@@ -156,7 +156,8 @@ pub fn slurm(a: SlurmArgs) -> Result<()> {
 /// What `plan` and `slurm` targets name: figures and groups, the claims report (`claims`), and
 /// scene files (sweeps included).
 struct Targets {
-    defs: Vec<&'static monolayer::figures::FigureDef>,
+    /// The figures' and the claims report's runs.
+    runs: Vec<monolayer::studies::Target>,
     assembly: monolayer::slurm::Assembly,
     /// The scene files' scenes.
     scenes: Vec<monolayer::scene::Scene>,
@@ -174,7 +175,12 @@ fn targets(ids: &[String]) -> Result<Targets> {
             assembly.figures.push(id.clone());
         }
     }
-    Ok(Targets { defs: figure_defs(&assembly.figures)?, assembly, scenes })
+    let mut runs: Vec<monolayer::studies::Target> =
+        figure_defs(&assembly.figures)?.iter().map(|d| d.target()).collect();
+    if assembly.claims {
+        runs.push(monolayer::claims::TARGET);
+    }
+    Ok(Targets { runs, assembly, scenes })
 }
 
 impl Targets {
@@ -185,7 +191,7 @@ impl Targets {
         cache: &monolayer::cache::RunCache,
         all: bool,
     ) -> monolayer::plan::Plan {
-        let mut scenes = monolayer::plan::known_scenes(&self.defs, self.assembly.claims, preset, cache);
+        let mut scenes = monolayer::plan::known_scenes(&self.runs, preset, cache);
         scenes.extend(self.scenes.iter().map(|s| (s.clone(), monolayer::plan::Regime::Typical)));
         monolayer::plan::Plan::for_scenes_in(&scenes, cache, all)
     }

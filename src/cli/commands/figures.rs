@@ -62,7 +62,7 @@ pub fn figure(a: FigureArgs) -> Result<()> {
                 let scenes: Vec<_> = defs.iter().flat_map(|d| d.scenes(preset)).collect();
                 if let Err(missing) = cache.get_all(&scenes) {
                     let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
-                    bail!(monolayer::figures::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
+                    bail!(monolayer::studies::missing_runs_message(&ids, preset, &cache, missing, scenes.len()));
                 }
             } else {
                 writable_cache(&cache)?;
@@ -111,7 +111,7 @@ pub fn claims(a: ClaimsArgs) -> Result<()> {
     }
     let runs = runs_of(cache_only, jobs, false)?;
     // The bisections add runs as results come in: the bar counts the runs known before any.
-    let bar = Bar::runs(monolayer::claims::scenes(preset).len() as u64);
+    let bar = Bar::runs(monolayer::claims::TARGET.scenes(preset).len() as u64);
     let report = monolayer::claims::write_report(preset, &cache, runs, &output, &|scene, s| bar.run_done(scene, s))?;
     bar.bar.finish_and_clear();
     for c in &report.claims {
