@@ -1,10 +1,10 @@
 //! Relaxation at fixed topology: Euler for a time, or FIRE to a force tolerance with the edges
 //! that close held at a short length (the mechanics protocols' relaxation of every deformed
-//! state, docs/model.md §5).
+//! state, docs/model.md §5), and a scene's FIRE stage built on it ([`FireStage`]).
 
 use super::{
     fire_watched, Constraint, EulerSettings, EulerStage, EulerStageRun, FireSettings, Integrator, Layer, Observer,
-    Silent, StabilityGuard, Termination, Tie, HALVINGS,
+    RelaxReport, Silent, StabilityGuard, Termination, Tie, HALVINGS,
 };
 use crate::state::Tissue;
 use crate::terms::Model;
@@ -72,6 +72,62 @@ pub fn relax_fixed(
     match termination.error() {
         Some(e) if !how.allows_unconverged() => Err(e),
         _ => Ok(relaxation),
+    }
+}
+
+/// One FIRE stage of a scene: the fixed-topology relaxation ([`relax_fixed`]) under a
+/// constraint, its FIRE iterations shown to an observer that watches minimisers
+/// ([`Observer::observes_minimisers`]), its end reported as the stage's [`RelaxReport`]. A
+/// scene's FIRE stages run through [`FireStage::run`], as its Euler stages run through
+/// [`EulerStage::run`].
+#[derive(Clone, Copy, Debug)]
+pub struct FireStage {
+    /// Which stage of its caller this is (what [`Observer::stage_started`] is told).
+    pub index: usize,
+    /// The relaxation; an integrator that allows an unconverged end keeps the report of the
+    /// state FIRE left.
+    pub integrator: Integrator,
+    /// The stage accepts an unconverged end: it reports the state reached, its whole force
+    /// and the step budget spent.
+    pub allow_unconverged: bool,
+    /// What the points are held to.
+    pub constraint: Constraint,
+}
+
+impl FireStage {
+    /// Runs the stage on `tissue`; an end short of convergence is an error
+    /// ([`FixedTermination::error`]) unless the stage or its integrator accepts it.
+    pub fn run(
+        &self,
+        tissue: &mut Tissue,
+        model: &mut Model,
+        observer: &mut dyn Observer,
+    ) -> anyhow::Result<RelaxReport> {
+        observer.stage_started(self.index, 0);
+        let (r, end) = if observer.observes_minimisers() {
+            let (r, end, _) = relax_fixed_observed(tissue, model, &self.integrator, self.constraint, observer)?;
+            (r, end)
+        } else {
+            relax_fixed_to_end(tissue, model, &self.integrator, self.constraint)?
+        };
+        let r = match end.error() {
+            None => r,
+            Some(_) if self.integrator.allows_unconverged() => r,
+            Some(_) if self.allow_unconverged => {
+                let max_force = model.evaluation(tissue).max_force();
+                let steps = match self.integrator {
+                    Integrator::Fire { max_steps, .. } => max_steps,
+                    Integrator::Euler { .. } => 0,
+                };
+                FixedRelaxation { max_force, steps, ..Default::default() }
+            }
+            Some(e) => return Err(e),
+        };
+        let eval = model.evaluation(tissue);
+        let events = (r.collapsed + r.tied) as u64;
+        let report = super::report(super::IntegratorKind::Fire, model, &eval, r.steps, r.steps + 1, 0.0, events);
+        // The force that counts is the projected one (see FixedRelaxation::max_force).
+        Ok(RelaxReport { max_force: r.max_force, ..report })
     }
 }
 

@@ -17,8 +17,8 @@ mod tissue_dynamics;
 pub use euler::{euler, with_halvings, EulerSettings, EulerStepper, StabilityGuard, HALVINGS, MAX_EULER_STEPS};
 pub use fire::{fire, fire_tied, fire_watched, FireRun, FireSettings, Layer, Termination, Tie};
 pub use fixed::{
-    relax_fixed, relax_fixed_holding, relax_fixed_observed, relax_fixed_to_end, FixedRelaxation, FixedTermination,
-    CLOSING, HELD, MAX_ROUNDS,
+    relax_fixed, relax_fixed_holding, relax_fixed_observed, relax_fixed_to_end, FireStage, FixedRelaxation,
+    FixedTermination, CLOSING, HELD, MAX_ROUNDS,
 };
 pub use integrator::Integrator;
 pub use series::{SeriesRow, TimeSeries};

@@ -1,8 +1,7 @@
 //! Running a scene: its stages in order from the initial tissue, then its protocol.
 
 use super::*;
-use crate::dynamics::{relax_fixed_observed, relax_fixed_to_end, FixedRelaxation};
-use crate::dynamics::{Constraint, EulerSettings, EulerStage, EulerStageRun, Observer, StabilityGuard};
+use crate::dynamics::{Constraint, EulerSettings, EulerStage, EulerStageRun, FireStage, Observer, StabilityGuard};
 use crate::terms::Model;
 
 impl Scene {
@@ -133,9 +132,8 @@ impl Procedure<'_> {
         Ok(r)
     }
 
-    /// FIRE stage `k`: fixed-topology minimisation that holds closing edges
-    /// ([`crate::dynamics::relax_fixed`]); an unconverged end is an error unless the stage or its
-    /// integrator accepts it.
+    /// FIRE stage `k` ([`FireStage::run`]): fixed-topology minimisation that holds closing
+    /// edges; an unconverged end is an error unless the stage or its integrator accepts it.
     fn fire_stage(
         &self,
         k: usize,
@@ -144,42 +142,13 @@ impl Procedure<'_> {
         model: &mut Model,
         observer: &mut dyn Observer,
     ) -> Result<RelaxReport> {
-        let prism = self.constraint();
-        observer.stage_started(k, 0);
-        let (r, end) = if observer.observes_minimisers() {
-            let (r, end, _) = relax_fixed_observed(tissue, model, &st.integrator, prism, observer)?;
-            (r, end)
-        } else {
-            relax_fixed_to_end(tissue, model, &st.integrator, prism)?
+        let stage = FireStage {
+            index: k,
+            integrator: st.integrator,
+            allow_unconverged: st.allow_unconverged,
+            constraint: self.constraint(),
         };
-        let r = match end.error() {
-            None => r,
-            Some(_) if st.integrator.allows_unconverged() => r,
-            // A stage that accepts an unconverged end reports the state reached: its whole force and
-            // the step budget spent.
-            Some(_) if st.allow_unconverged => {
-                let max_force = model.evaluation(tissue).max_force();
-                let steps = match st.integrator {
-                    Integrator::Fire { max_steps, .. } => max_steps,
-                    Integrator::Euler { .. } => 0,
-                };
-                FixedRelaxation { max_force, steps, ..Default::default() }
-            }
-            Some(e) => return Err(e),
-        };
-        let eval = model.evaluation(tissue);
-        let events = (r.collapsed + r.tied) as u64;
-        // The force that counts is the projected one (see FixedRelaxation::max_force).
-        let report = crate::dynamics::report(
-            crate::dynamics::IntegratorKind::Fire,
-            model,
-            &eval,
-            r.steps,
-            r.steps + 1,
-            0.0,
-            events,
-        );
-        Ok(RelaxReport { max_force: r.max_force, ..report })
+        stage.run(tissue, model, observer)
     }
 
     /// The scene's protocol on its final tissue, if it has one.
