@@ -400,26 +400,19 @@ impl RunCache {
         on_done: &(dyn Fn(&Scene, Served) + Sync),
     ) -> Result<Vec<RunResult>> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().context("thread pool")?;
-        // Shared initial tissues first, once each, innermost first: disorder tissues (depth 0),
-        // then the scenes whose end states other scenes start from, by nesting depth, so that no
-        // two threads make the same inner state.
+        // Shared initial tissues first, once each, level by level of the job graph
+        // (`TissueSource::preparations`, `TissueSource::level`, as `plan` lists them): disorder
+        // tissues and end states of scenes that start from a honeycomb, then the end states that
+        // start from those, so that no two threads make the same inner state.
         let mut levels: Vec<Vec<&TissueSource>> = Vec::new();
-        fn collect<'a>(src: &'a TissueSource, levels: &mut Vec<Vec<&'a TissueSource>>) -> Option<usize> {
-            let depth = match src {
-                TissueSource::Disorder(_) => 0,
-                TissueSource::Relaxed { scene } => collect(&scene.tissue, levels).map_or(1, |d| d + 1),
-                TissueSource::Honeycomb { .. } | TissueSource::State { .. } => return None,
-            };
-            if levels.len() <= depth {
-                levels.resize_with(depth + 1, Vec::new);
+        for source in scenes.iter().flat_map(|s| s.tissue.preparations()) {
+            let Some(level) = source.level().map(|l| l as usize) else { continue };
+            if levels.len() <= level {
+                levels.resize_with(level + 1, Vec::new);
             }
-            if !levels[depth].contains(&src) {
-                levels[depth].push(src);
+            if !levels[level].contains(&source) {
+                levels[level].push(source);
             }
-            Some(depth)
-        }
-        for s in scenes {
-            collect(&s.tissue, &mut levels);
         }
         for level in &levels {
             pool.install(|| {

@@ -213,19 +213,6 @@ pub struct Plan {
     pub lines: Vec<PlanLine>,
 }
 
-/// Level of the job that makes a source, if any (honeycombs are built on the spot).
-fn source_level(source: &TissueSource) -> Option<u32> {
-    match source {
-        TissueSource::Honeycomb { .. } | TissueSource::State { .. } => None,
-        TissueSource::Disorder(_) => Some(0),
-        TissueSource::Relaxed { scene } => Some(scene_level(scene)),
-    }
-}
-
-fn scene_level(scene: &Scene) -> u32 {
-    source_level(&scene.tissue).map_or(0, |l| l + 1)
-}
-
 impl Plan {
     /// The jobs the scenes need: with `all`, every job; otherwise the scenes missing from the
     /// cache and those of their dependencies that are missing too.
@@ -238,37 +225,32 @@ impl Plan {
     /// is the end of) is in the run's regime, a shared disorder tissue in none.
     pub fn for_scenes_in(scenes: &[(Scene, Regime)], cache: &RunCache, all: bool) -> Self {
         let mut seen = BTreeSet::new();
+        // A job is listed once, and (without `all`) only if the cache lacks it.
+        let mut new = |job: &Job| seen.insert(job.key()) && (all || !job.is_cached(cache));
         let mut lines = Vec::new();
-        // Dependencies are pushed before the scene that needs them; the stable sort by level
-        // below keeps the first-appearance order within a level.
-        fn visit(
-            job: Job,
-            level: u32,
-            regime: Regime,
-            cache: &RunCache,
-            all: bool,
-            seen: &mut BTreeSet<String>,
-            lines: &mut Vec<PlanLine>,
-        ) {
-            if !seen.insert(job.key()) || (!all && job.is_cached(cache)) {
-                return;
-            }
-            if let Job::Run(s) = &job {
-                match &s.tissue {
-                    TissueSource::Disorder(_) => {
-                        visit(Job::Tissue(s.tissue.clone()), 0, Regime::Typical, cache, all, seen, lines)
-                    }
-                    TissueSource::Relaxed { scene } => {
-                        let l = scene_level(scene);
-                        visit(Job::Run(scene.clone()), l, regime, cache, all, seen, lines)
-                    }
-                    TissueSource::Honeycomb { .. } | TissueSource::State { .. } => {}
-                }
-            }
-            lines.push(PlanLine { level, job, regime });
-        }
         for (s, regime) in scenes {
-            visit(Job::Run(Box::new(s.clone())), scene_level(s), *regime, cache, all, &mut seen, &mut lines);
+            let run = Job::Run(Box::new(s.clone()));
+            if !new(&run) {
+                continue;
+            }
+            // The run, then the jobs that make its tissue from the outermost in, up to one that
+            // is listed or cached already (what it needs is then listed or not needed); listed
+            // innermost first. The stable sort by level below keeps the first-appearance order
+            // within a level.
+            let mut chain = vec![PlanLine { level: s.level(), job: run, regime: *regime }];
+            for source in s.tissue.preparations().into_iter().rev() {
+                let line = match source {
+                    TissueSource::Relaxed { scene } => {
+                        PlanLine { level: scene.level(), job: Job::Run(scene.clone()), regime: *regime }
+                    }
+                    _ => PlanLine { level: 0, job: Job::Tissue(source.clone()), regime: Regime::Typical },
+                };
+                if !new(&line.job) {
+                    break;
+                }
+                chain.push(line);
+            }
+            lines.extend(chain.into_iter().rev());
         }
         lines.sort_by_key(|l| l.level);
         Self { lines }

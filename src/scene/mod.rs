@@ -83,6 +83,40 @@ pub enum TissueSource {
 }
 
 impl TissueSource {
+    /// Its level in the job graph, if a job makes it (a tissue built on the spot, a honeycomb
+    /// or a state file, is none): a disorder tissue 0, a scene's end state the level of that
+    /// scene's run. A job needs only jobs of lower levels.
+    pub fn level(&self) -> Option<u32> {
+        match self {
+            TissueSource::Honeycomb { .. } | TissueSource::State { .. } => None,
+            TissueSource::Disorder(_) => Some(0),
+            TissueSource::Relaxed { scene } => Some(scene.level()),
+        }
+    }
+
+    /// The jobs that make this tissue, innermost first: a disorder tissue or a scene's end
+    /// state, then each scene's end state the next one's scene starts from; itself last (none for
+    /// a tissue built on the spot).
+    pub fn preparations(&self) -> Vec<&TissueSource> {
+        let mut chain = Vec::new();
+        let mut source = self;
+        loop {
+            match source {
+                TissueSource::Honeycomb { .. } | TissueSource::State { .. } => break,
+                TissueSource::Disorder(_) => {
+                    chain.push(source);
+                    break;
+                }
+                TissueSource::Relaxed { scene } => {
+                    chain.push(source);
+                    source = &scene.tissue;
+                }
+            }
+        }
+        chain.reverse();
+        chain
+    }
+
     /// Builds the tissue (expensive for disorder: prefer [`crate::cache::RunCache::tissue`]).
     pub fn build(&self) -> Result<Tissue> {
         match self {
@@ -300,6 +334,12 @@ impl Procedure<'_> {
 }
 
 impl Scene {
+    /// The level of its run in the job graph: one above the job that makes its tissue, 0 for a
+    /// tissue built on the spot ([`TissueSource::level`]).
+    pub fn level(&self) -> u32 {
+        self.tissue.level().map_or(0, |l| l + 1)
+    }
+
     /// Parses a scene from TOML; errors name the offending field.
     pub fn from_toml(text: &str) -> Result<Self> {
         let s: Scene = toml::from_str(text).context("invalid scene")?;

@@ -395,3 +395,27 @@ fn a_sweep_goes_through_plan_and_slurm_to_one_table() {
     );
     assert_eq!(plan_lines(&dir.join("job/plan.txt")), 6);
 }
+
+#[test]
+fn the_job_graph_is_read_off_the_scene() {
+    use monolayer::scene::TissueSource;
+    // A 2D linear response starts from a prepared state, which starts from a disorder tissue.
+    let lr = monolayer::studies::rigidity::RigidityStudy::of(Preset::Quick).response_2d(12, 1, 3.91);
+    let TissueSource::Relaxed { scene: prep } = &lr.tissue else { panic!("{:?}", lr.tissue) };
+    let TissueSource::Disorder(_) = &prep.tissue else { panic!("{:?}", prep.tissue) };
+    assert_eq!(lr.tissue.preparations(), vec![&prep.tissue, &lr.tissue]);
+    assert_eq!((prep.tissue.level(), lr.tissue.level(), lr.level()), (Some(0), Some(1), 2));
+    // A tissue built on the spot is no job: a scene on it is at level 0, one on its end state at 1.
+    let honeycomb = TissueSource::Honeycomb { nx: 4, ny: 4, h0: 1.5, jitter: 0.0, seed: 1 };
+    let on_honeycomb = monolayer::scene::Scene { tissue: honeycomb.clone(), ..(**prep).clone() };
+    assert!(honeycomb.preparations().is_empty());
+    assert_eq!((honeycomb.level(), on_honeycomb.level()), (None, 0));
+    let relaxed = TissueSource::Relaxed { scene: Box::new(on_honeycomb) };
+    assert_eq!((relaxed.preparations(), relaxed.level()), (vec![&relaxed], Some(0)));
+    // The plan lists the same jobs, innermost first, at those levels.
+    let dir = tmpdir("graph");
+    let plan = Plan::for_scenes(std::slice::from_ref(&lr), &RunCache::new(&dir), true);
+    let listed: Vec<(u32, String)> = plan.lines.iter().map(|l| (l.level, l.job.key())).collect();
+    let expected = vec![(0, RunCache::tissue_key(&prep.tissue)), (1, RunCache::key(prep)), (2, RunCache::key(&lr))];
+    assert_eq!(listed, expected);
+}
