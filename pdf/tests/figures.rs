@@ -31,17 +31,10 @@ fn every_committed_figure_is_a_pdf_of_its_print_size_with_its_fonts_embedded() {
     let fonts = Fonts::system().expect("a sans-serif font (the test needs one of SANS_SERIF_FAMILIES)");
     let figures = committed_figures();
     assert!(figures.len() >= 30, "{} committed figures found", figures.len());
-    let mut converted = 0;
     for path in &figures {
         let svg = std::fs::read_to_string(path).unwrap();
-        // The figures the engine's suite lists as drawn before the print format
-        // (tests/suite/figures.rs, `DRAWN_BEFORE_PRINT`) have no physical size: they are refused.
-        let Ok(size) = physical_size(&svg, path) else {
-            let err = svg_to_pdf(&svg, path, &fonts, &FigureInfo::of(path)).unwrap_err();
-            assert!(matches!(err, PdfError::NoPhysicalSize { .. }), "{err}");
-            continue;
-        };
-        converted += 1;
+        // Every committed figure is drawn for print (tests/suite/figures.rs checks it).
+        let size = physical_size(&svg, path).unwrap_or_else(|e| panic!("{e}"));
         let info = FigureInfo::of(path);
         let pdf = svg_to_pdf(&svg, path, &fonts, &info).unwrap_or_else(|e| panic!("{e}"));
         assert!(pdf.starts_with(b"%PDF-"), "{}", path.display());
@@ -70,7 +63,6 @@ fn every_committed_figure_is_a_pdf_of_its_print_size_with_its_fonts_embedded() {
         );
         assert!(pdf == svg_to_pdf(&svg, path, &fonts, &info).unwrap(), "{}: two conversions differ", path.display());
     }
-    assert!(converted + 2 >= figures.len(), "{converted} of {} figures have a print size", figures.len());
 }
 
 #[test]

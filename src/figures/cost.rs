@@ -168,10 +168,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                     curves.push(preset_curve(pname, p.wall_seconds, p.error[k], true));
                 }
             }
-            let title = format!("error of {label}, {} study", preset.name());
             panels.push((
-                title,
-                "log_{10} wall time per scene [s]".into(),
+                label.to_string(),
+                "log_{10} wall time [s]".into(),
                 "log_{10} |error|".into(),
                 x_range,
                 y_range,
@@ -186,16 +185,22 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             .map(|(name, l)| (*name, (log(2.0 / l.lambda_max), log(l.measured))))
             .collect();
         let (lo, hi) = log_span(pts.iter().flat_map(|(_, p)| [p.0, p.1]), 0.2, (-4.0, 0.0));
-        let mut curves = vec![Series::new("measured = 2/λ_{max}", BLACK, Mark::DashedRule, vec![(lo, lo), (hi, hi)])];
+        // A solid rule and open marks: the dashed line and the filled marks are the Pareto front
+        // and the knobs of a–f, which share the legend.
+        let mut curves = vec![Series::new("measured = 2/λ_{max}", BLACK, Mark::Rule, vec![(lo, lo), (hi, hi)])];
         for (i, (name, p)) in pts.iter().enumerate() {
-            curves.push(Series::new(name.to_string(), KNOB_COLORS[i % KNOB_COLORS.len()], Mark::Points, vec![*p]));
+            curves.push(Series::new(name.to_string(), KNOB_COLORS[i % KNOB_COLORS.len()], Mark::Hollow, vec![*p]));
         }
         let title = "Euler stability limit".to_string();
         let (xd, yd) = ("log_{10} 2/λ_{max} (Lanczos)".into(), "log_{10} largest stable Δt".into());
         panels.push((title, xd, yd, (lo, hi), (lo, hi), curves));
     }
-    let note = "errors against the study's reference, over its seeds; the √2 ladder of Δt for the stability limit";
-    let svg = draw(&panels, 3.8, (2, 4), note)?;
+    let note = format!(
+        "a–f: errors of the {} study against its reference, over its seeds, against the wall time per scene; \
+         a knob that leaves ρ exact (error 0) drops the front in c off the axis; g: the √2 ladder of Δt (disordered 3.81 and 3.95 coincide)",
+        preset.name()
+    );
+    let svg = draw(&panels, 3.8, (2, 4), &note)?;
     Ok(Rendered::tables(svg, [("", csv), ("stability", stability)]))
 }
 

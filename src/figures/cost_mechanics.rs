@@ -27,6 +27,9 @@ pub const FIGURE: FigureDef = FigureDef {
 
 const KNOB_COLORS: [RGBColor; 3] = [RGBColor(200, 60, 40), RGBColor(40, 90, 200), RGBColor(60, 150, 70)];
 
+/// The relaxations of panels e, f: colours apart from the knobs' of a–d, which share the legend.
+const TERM_COLORS: [RGBColor; 3] = [RGBColor(130, 70, 170), RGBColor(225, 140, 20), RGBColor(120, 90, 60)];
+
 /// The cost table (one row per study point, then the reference) and the reference's values per
 /// scene and seed.
 fn tables(preset: crate::studies::Preset, points: &[Point], refm: &Measured) -> Result<(String, String)> {
@@ -81,7 +84,7 @@ fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(String, [Vec<Ser
     let all: Vec<Integrator> = knobs(preset).into_iter().flat_map(|k| k.points.into_iter().map(|p| p.relax)).collect();
     for (i, w) in wanted.iter().enumerate() {
         if all.contains(w) {
-            shown.push((relax_label(w), *w, KNOB_COLORS[i % KNOB_COLORS.len()]));
+            shown.push((relax_label(w), *w, TERM_COLORS[i % TERM_COLORS.len()]));
         }
     }
     let mut terms = String::from("scene,relaxation,term,xi,dw_over_w0\n");
@@ -96,7 +99,9 @@ fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(String, [Vec<Ser
             for (x, y) in &pts {
                 writeln!(terms, "{qname},{},{name},{x},{y}", relax_label(relax))?;
             }
-            term_curves[slot].push(Series::new(label.clone(), *color, Mark::Line, pts));
+            // The reference in large open marks, so that the relaxations that lie on it show.
+            let mark = if *color == BLACK { Mark::LineHollow } else { Mark::Line };
+            term_curves[slot].push(Series::new(label.clone(), *color, mark, pts));
         }
     }
 
@@ -166,10 +171,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                     curves.push(preset_curve(pname, p.wall_seconds, p.error[k], k == 0));
                 }
             }
-            let title = format!("error of {label}, {} study", preset.name());
             panels.push((
-                title,
-                "log_{10} wall time per scene [s]".into(),
+                label.to_string(),
+                "log_{10} wall time [s]".into(),
                 "log_{10} |error|".into(),
                 x_range,
                 y_range,
@@ -189,8 +193,11 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             panels.push((title, "elongation ξ".into(), y, (0.965, 1.035), (lo - pad, hi + pad), curves));
         }
     }
-    let note =
-        "a–d: errors against the study's reference, over its seeds; e, f: the per-term energy change of the shear";
-    let svg = super::cost::draw(&panels, 4.4, (2, 3), note)?;
+    let note = format!(
+        "a–d: errors of the {} study against its reference, over its seeds, against the wall time per scene; \
+         e, f: the per-term energy change of the shear",
+        preset.name()
+    );
+    let svg = super::cost::draw(&panels, 4.4, (2, 3), &note)?;
     Ok(Rendered::tables(svg, [("", csv), ("reference", references), ("terms", terms)]))
 }

@@ -216,17 +216,10 @@ fn the_committed_figures_are_the_papers_scale() {
     }
 }
 
-/// The committed SVGs drawn before `figures/print/` whose runs are too long to recompute in one
-/// session here (the cost studies at quick, about 3 core-hours): they are re-rendered from a
-/// cache by `monolayer figure ID --cache-only` once it holds their runs. The test below requires
-/// that exactly these fail the print check.
-const DRAWN_BEFORE_PRINT: &[&str] = &["figures/quick/cost.svg", "figures/quick/cost_mechanics.svg"];
-
-/// Every committed SVG prints (a physical width of one or two columns, text at 7 pt or more at
-/// that size, the notation set as sub- and superscripts), but those listed in
-/// [`DRAWN_BEFORE_PRINT`], each of which must still fail (so that the list stays true).
+/// Every committed SVG prints: a physical width of one or two columns, text at 7 pt or more at
+/// that size, the notation set as sub- and superscripts.
 #[test]
-fn every_committed_svg_prints_but_those_listed_as_drawn_before() {
+fn every_committed_svg_prints() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut svgs = Vec::new();
     for dir in ["figures", "figures/quick", "figures/smoke", "figures/paper"] {
@@ -244,16 +237,11 @@ fn every_committed_svg_prints_but_those_listed_as_drawn_before() {
     for path in &svgs {
         let svg = std::fs::read_to_string(root.join(path)).unwrap();
         let prints = print_fault(&svg);
-        match (DRAWN_BEFORE_PRINT.contains(&path.as_str()), prints) {
-            (false, Err(fault)) => faults.push(format!("{path} does not print: {fault}")),
-            (true, Ok(())) => faults.push(format!("{path} prints now: take it off DRAWN_BEFORE_PRINT")),
-            _ => {}
+        if let Err(fault) = prints {
+            faults.push(format!("{path} does not print: {fault}"));
         }
     }
     assert!(faults.is_empty(), "{}", faults.join("\n"));
-    for listed in DRAWN_BEFORE_PRINT {
-        assert!(svgs.iter().any(|s| s == listed), "{listed} is listed but not committed");
-    }
 }
 
 /// Every committed figure's runs are still found in the cache by their keys: the scene keys its
