@@ -12,6 +12,7 @@ use super::print::{
     TWO_COLUMNS,
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
+use crate::analysis::statistics::SeedStats;
 use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_prefactor, barrier_stats, grid, shear_of, MechanicsSweep};
 use crate::studies::{Parts, RunSet};
@@ -41,8 +42,30 @@ pub fn sweeps() -> Vec<MechanicsSweep> {
     v
 }
 
+/// The tissues of panel b's ensembles (seed 1 is the sweep's own run): the 3D tissue at
+/// h0 = 1.5 and the 2D model, each on the seeds claims 6 and 11 read.
+pub const ENSEMBLE_SEEDS: [u64; 3] = [1, 2, 3];
+
+/// The sweeps whose G panel b draws over [`ENSEMBLE_SEEDS`].
+fn ensemble_sweeps() -> [MechanicsSweep; 2] {
+    [MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D]
+}
+
 fn parts(preset: Preset) -> Parts {
-    mechanics_parts(preset, &sweeps())
+    let g = grid(preset);
+    let mut parts = mechanics_parts(preset, &sweeps());
+    for s in ensemble_sweeps() {
+        for &seed in &ENSEMBLE_SEEDS[1..] {
+            let scenes = g.iter().map(|&q| s.shear_with(&s.seeded(preset, seed), q)).collect();
+            parts = parts.part(ensemble_part(&s, seed), scenes);
+        }
+    }
+    parts
+}
+
+/// The label of a sweep's pure-shear runs on another tissue than seed 1's.
+fn ensemble_part(s: &MechanicsSweep, seed: u64) -> String {
+    format!("{}, seed {seed}", shear_part(s))
 }
 
 /// The parts of a mechanics figure (Fig. 3, S6–S10): every sweep's pure-shear runs over the
@@ -114,11 +137,17 @@ struct Barriers {
     csv_d: String,
 }
 
-/// The shear sweeps' series (panels a, b).
-fn shear_series(sw: &[MechanicsSweep], shears: &[(&[Scene], &[RunResult])]) -> Result<Shears> {
+/// The shear sweeps' series (panels a, b): every sweep on seed 1's tissue with the fit's
+/// standard error, but those of `ensembles` (their runs on the other seeds of
+/// [`ENSEMBLE_SEEDS`], in that order), drawn as the mean ± sd over the tissues.
+fn shear_series(
+    sw: &[MechanicsSweep],
+    shears: &[(&[Scene], &[RunResult])],
+    ensembles: &[(MechanicsSweep, Vec<&[RunResult]>)],
+) -> Result<Shears> {
     // One table per panel (docs/data.md).
     let mut csv_a = String::from("model,h0,qa0,xi,dw_over_w0\n");
-    let mut csv_b = String::from("model,h0,qa0,g_over_w0,g_se_over_w0\n");
+    let mut csv_b = String::from("model,h0,seed,qa0,g_over_w0,g_se_over_w0\n");
     // (b) G/w0 and (a) Δw(ξ) at 3.95 for h0 = 1.5.
     let mut moduli: Vec<Series> = Vec::new();
     let mut pure_shear = [Vec::new(), Vec::new()];
@@ -128,7 +157,7 @@ fn shear_series(sw: &[MechanicsSweep], shears: &[(&[Scene], &[RunResult])]) -> R
         for (scene, r) in sc.iter().zip(*rs) {
             let sh = shear_of(r)?;
             let q = scene.model.qa0;
-            writeln!(csv_b, "{},{},{q},{},{}", model(s), s.h0, sh.fit.g / u, sh.fit.se_g / u)?;
+            writeln!(csv_b, "{},{},1,{q},{},{}", model(s), s.h0, sh.fit.g / u, sh.fit.se_g / u)?;
             pts.push((q, sh.fit.g / u));
             se.push(sh.fit.se_g / u);
             if q == 3.95 && *s == MechanicsSweep::DISORDERED {
@@ -146,7 +175,38 @@ fn shear_series(sw: &[MechanicsSweep], shears: &[(&[Scene], &[RunResult])]) -> R
             }
         }
         let (color, mark) = style(s);
-        moduli.push(Series::new(label(s), color, mark, pts).errors(se));
+        let Some((_, others)) = ensembles.iter().find(|(e, _)| e == s) else {
+            moduli.push(Series::new(label(s), color, mark, pts).errors(se));
+            continue;
+        };
+        // G on every tissue: seed 1's (above), then the others', point by point.
+        let mut per_tissue: Vec<Vec<f64>> = pts.iter().map(|p| vec![p.1]).collect();
+        for (&seed, rs) in ENSEMBLE_SEEDS[1..].iter().zip(others) {
+            anyhow::ensure!(
+                rs.len() == sc.len(),
+                "seed {seed} of {} has {} runs, not {}",
+                label(s),
+                rs.len(),
+                sc.len()
+            );
+            for ((scene, r), g) in sc.iter().zip(*rs).zip(&mut per_tissue) {
+                let sh = shear_of(r)?;
+                writeln!(
+                    csv_b,
+                    "{},{},{seed},{},{},{}",
+                    model(s),
+                    s.h0,
+                    scene.model.qa0,
+                    sh.fit.g / u,
+                    sh.fit.se_g / u
+                )?;
+                g.push(sh.fit.g / u);
+            }
+        }
+        let stats: Vec<SeedStats> = per_tissue.into_iter().map(SeedStats::of).collect();
+        let mean = pts.iter().zip(&stats).map(|(p, st)| (p.0, st.mean)).collect();
+        let name = format!("{}, {} tissues", label(s), ENSEMBLE_SEEDS.len());
+        moduli.push(Series::new(name, color, mark, mean).errors(stats.iter().map(|st| st.sd).collect()));
     }
     Ok(Shears { moduli, pure_shear, csv_a, csv_b })
 }
@@ -209,7 +269,14 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let sw = sweeps();
     let shears = sw.iter().map(|s| inputs.part(&shear_part(s))).collect::<Result<Vec<_>>>()?;
     let barriers = sw.iter().map(|s| inputs.part(&barrier_part(s))).collect::<Result<Vec<_>>>()?;
-    let Shears { moduli, pure_shear, csv_a, csv_b } = shear_series(&sw, &shears)?;
+    let ensembles = ensemble_sweeps()
+        .into_iter()
+        .map(|s| {
+            let others = ENSEMBLE_SEEDS[1..].iter().map(|&seed| Ok(inputs.part(&ensemble_part(&s, seed))?.1));
+            Ok((s, others.collect::<Result<Vec<_>>>()?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let Shears { moduli, pure_shear, csv_a, csv_b } = shear_series(&sw, &shears, &ensembles)?;
     let Barriers { scatter, means, csv_c, csv_d } = barrier_series(&sw, &barriers)?;
     let [relaxed, fit] = pure_shear;
     let x = (g[0] - 0.05, g[g.len() - 1] + 0.05);
@@ -256,9 +323,25 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         .flat_map(|s| s.points.iter().zip(s.band.iter().flatten()))
         .filter(|(p, b)| p.1 - *b <= 0.0)
         .count();
-    let mut notes = vec![
-        "b: bars: standard error of the harmonic fit; d: bands: standard deviation over the junctions".to_string(),
-    ];
+    // A bar that would reach zero cannot be drawn on a log axis: say how many.
+    let unbarred = moduli
+        .iter()
+        .filter(|s| s.label.ends_with("tissues"))
+        .flat_map(|s| s.points.iter().zip(s.errors.iter().flatten()))
+        .filter(|(p, e)| p.1 - *e <= 0.0)
+        .count();
+    let mut notes = vec![format!(
+        "b: bars: standard error of the harmonic fit on seed 1's tissue; for the {} tissues, standard deviation \
+         over them; d: bands: standard deviation over the junctions",
+        ENSEMBLE_SEEDS.len()
+    )];
+    let below = moduli.iter().flat_map(|s| &s.points).filter(|p| p.1 <= 0.0).count();
+    if below > 0 && panels[1].4 .2 {
+        notes.push(format!("b: {below} points with G ≤ 0 lie below the log axis (in fig3_b.csv)"));
+    }
+    if unbarred > 0 && panels[1].4 .2 {
+        notes.push(format!("b: at {unbarred} points mean − sd ≤ 0 (G consistent with zero): no bar on the log axis"));
+    }
     if dropped > 0 && panels[3].4 .2 {
         notes.push(format!("d: at {dropped} points mean − sd ≤ 0: the band is cut at the log axis's floor"));
     }

@@ -75,8 +75,9 @@ pub const FIGURE_S10: FigureDef = FigureDef {
     adaptive: None,
 };
 
+/// Fig. 3's shear and barrier sweeps on seed 1's tissues (not its panel b's tissue ensembles).
 fn fig3_parts(preset: Preset) -> Parts {
-    (super::fig3::FIGURE.parts)(preset)
+    mechanics_parts(preset, &sweeps())
 }
 
 /// The shear and barrier results of the Fig. 3 runs, per sweep (3D heights, then 2D).
