@@ -323,7 +323,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         .flat_map(|s| s.points.iter().zip(s.band.iter().flatten()))
         .filter(|(p, b)| p.1 - *b <= 0.0)
         .count();
-    // A bar that would reach zero cannot be drawn on a log axis: say how many.
+    // A bar that would reach zero runs to the log axis's floor: say how many.
     let unbarred = moduli
         .iter()
         .filter(|s| s.label.ends_with("tissues"))
@@ -340,7 +340,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         notes.push(format!("b: {below} points with G ≤ 0 lie below the log axis (in fig3_b.csv)"));
     }
     if unbarred > 0 && panels[1].4 .2 {
-        notes.push(format!("b: at {unbarred} points mean − sd ≤ 0 (G consistent with zero): no bar on the log axis"));
+        notes.push(format!(
+            "b: at {unbarred} points mean − sd ≤ 0 (G consistent with zero): the bar runs to the axis floor"
+        ));
     }
     if dropped > 0 && panels[3].4 .2 {
         notes.push(format!("d: at {dropped} points mean − sd ≤ 0: the band is cut at the log axis's floor"));
