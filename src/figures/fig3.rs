@@ -337,15 +337,18 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     )];
     let below = moduli.iter().flat_map(|s| &s.points).filter(|p| p.1 <= 0.0).count();
     if below > 0 && panels[1].4 .2 {
-        notes.push(format!("b: {below} points with G ≤ 0 lie below the log axis (in fig3_b.csv)"));
+        let (n, lie) = if below == 1 { ("point", "lies") } else { ("points", "lie") };
+        notes.push(format!("b: {below} {n} with G ≤ 0 {lie} below the log axis (its value is in the table)"));
     }
     if unbarred > 0 && panels[1].4 .2 {
         notes.push(format!(
-            "b: at {unbarred} points mean − sd ≤ 0 (G consistent with zero): the bar runs to the axis floor"
+            "b: at {unbarred} {} mean − sd ≤ 0 (G consistent with zero): the bar runs to the axis floor",
+            if unbarred == 1 { "point" } else { "points" }
         ));
     }
     if dropped > 0 && panels[3].4 .2 {
-        notes.push(format!("d: at {dropped} points mean − sd ≤ 0: the band is cut at the log axis's floor"));
+        let n = if dropped == 1 { "point" } else { "points" };
+        notes.push(format!("d: at {dropped} {n} mean − sd ≤ 0: the band is cut at the log axis's floor"));
     }
     let legend = entries(a.iter().chain(&moduli).chain(&scatter).chain(&means), &refs);
     let sheet = Sheet { width_in: TWO_COLUMNS, panels_in: 5.0, grid: (2, 2), legend, notes };
