@@ -239,11 +239,12 @@ impl Plan {
             // within a level.
             let mut chain = vec![PlanLine { level: s.level(), job: run, regime: *regime }];
             for source in s.tissue.preparations().into_iter().rev() {
+                let level = source.level().unwrap_or_default();
                 let line = match source {
                     TissueSource::Relaxed { scene } => {
-                        PlanLine { level: scene.level(), job: Job::Run(scene.clone()), regime: *regime }
+                        PlanLine { level, job: Job::Run(scene.clone()), regime: *regime }
                     }
-                    _ => PlanLine { level: 0, job: Job::Tissue(source.clone()), regime: Regime::Typical },
+                    _ => PlanLine { level, job: Job::Tissue(source.clone()), regime: Regime::Typical },
                 };
                 if !new(&line.job) {
                     break;

@@ -124,6 +124,8 @@ struct Shears {
     moduli: Vec<Series>,
     /// The relaxed Δw(ξ) and the fit's curve.
     pure_shear: [Vec<(f64, f64)>; 2],
+    /// Points of the tissue ensembles where mean − sd ≤ 0 (a bar that reaches zero).
+    unbarred: usize,
     csv_a: String,
     csv_b: String,
 }
@@ -151,13 +153,14 @@ fn shear_series(
     // (b) G/w0 and (a) Δw(ξ) at 3.95 for h0 = 1.5.
     let mut moduli: Vec<Series> = Vec::new();
     let mut pure_shear = [Vec::new(), Vec::new()];
+    let mut unbarred = 0;
     for (s, (sc, rs)) in sw.iter().zip(shears) {
         let u = w0(s.h0);
         let (mut pts, mut se) = (Vec::new(), Vec::new());
         for (scene, r) in sc.iter().zip(*rs) {
             let sh = shear_of(r)?;
             let q = scene.model.qa0;
-            writeln!(csv_b, "{},{},1,{q},{},{}", model(s), s.h0, sh.fit.g / u, sh.fit.se_g / u)?;
+            writeln!(csv_b, "{},{},{},{q},{},{}", model(s), s.h0, scene.seed, sh.fit.g / u, sh.fit.se_g / u)?;
             pts.push((q, sh.fit.g / u));
             se.push(sh.fit.se_g / u);
             if q == 3.95 && *s == MechanicsSweep::DISORDERED {
@@ -204,11 +207,12 @@ fn shear_series(
             }
         }
         let stats: Vec<SeedStats> = per_tissue.into_iter().map(SeedStats::of).collect();
+        unbarred += stats.iter().filter(|st| st.mean - st.sd <= 0.0).count();
         let mean = pts.iter().zip(&stats).map(|(p, st)| (p.0, st.mean)).collect();
         let name = format!("{}, {} tissues", label(s), ENSEMBLE_SEEDS.len());
         moduli.push(Series::new(name, color, mark, mean).errors(stats.iter().map(|st| st.sd).collect()));
     }
-    Ok(Shears { moduli, pure_shear, csv_a, csv_b })
+    Ok(Shears { moduli, pure_shear, unbarred, csv_a, csv_b })
 }
 
 /// The barrier sweeps' series (panels c, d).
@@ -276,7 +280,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             Ok((s, others.collect::<Result<Vec<_>>>()?))
         })
         .collect::<Result<Vec<_>>>()?;
-    let Shears { moduli, pure_shear, csv_a, csv_b } = shear_series(&sw, &shears, &ensembles)?;
+    let Shears { moduli, pure_shear, unbarred, csv_a, csv_b } = shear_series(&sw, &shears, &ensembles)?;
     let Barriers { scatter, means, csv_c, csv_d } = barrier_series(&sw, &barriers)?;
     let [relaxed, fit] = pure_shear;
     let x = (g[0] - 0.05, g[g.len() - 1] + 0.05);
@@ -323,13 +327,6 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         .flat_map(|s| s.points.iter().zip(s.band.iter().flatten()))
         .filter(|(p, b)| p.1 - *b <= 0.0)
         .count();
-    // A bar that would reach zero runs to the log axis's floor: say how many.
-    let unbarred = moduli
-        .iter()
-        .filter(|s| s.label.ends_with("tissues"))
-        .flat_map(|s| s.points.iter().zip(s.errors.iter().flatten()))
-        .filter(|(p, e)| p.1 - *e <= 0.0)
-        .count();
     let mut notes = vec![format!(
         "b: bars: standard error of the harmonic fit on seed 1's tissue; for the {} tissues, standard deviation \
          over them; d: bands: standard deviation over the junctions",
@@ -340,6 +337,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         let (n, lie) = if below == 1 { ("point", "lies") } else { ("points", "lie") };
         notes.push(format!("b: {below} {n} with G ≤ 0 {lie} below the log axis (its value is in the table)"));
     }
+    // A bar that would reach zero runs to the log axis's floor: say how many.
     if unbarred > 0 && panels[1].4 .2 {
         notes.push(format!(
             "b: at {unbarred} {} mean − sd ≤ 0 (G consistent with zero): the bar runs to the axis floor",
