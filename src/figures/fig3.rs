@@ -124,7 +124,8 @@ struct Shears {
     moduli: Vec<Series>,
     /// The relaxed Δw(ξ) and the fit's curve.
     pure_shear: [Vec<(f64, f64)>; 2],
-    /// Points of the tissue ensembles where mean − sd ≤ 0 (a bar that reaches zero).
+    /// Points of the tissue ensembles drawn on a log axis (mean > 0) whose bar reaches zero
+    /// (mean − sd ≤ 0).
     unbarred: usize,
     csv_a: String,
     csv_b: String,
@@ -207,7 +208,7 @@ fn shear_series(
             }
         }
         let stats: Vec<SeedStats> = per_tissue.into_iter().map(SeedStats::of).collect();
-        unbarred += stats.iter().filter(|st| st.mean - st.sd <= 0.0).count();
+        unbarred += stats.iter().filter(|st| st.mean > 0.0 && st.mean - st.sd <= 0.0).count();
         let mean = pts.iter().zip(&stats).map(|(p, st)| (p.0, st.mean)).collect();
         let name = format!("{}, {} tissues", label(s), ENSEMBLE_SEEDS.len());
         moduli.push(Series::new(name, color, mark, mean).errors(stats.iter().map(|st| st.sd).collect()));
