@@ -2,7 +2,7 @@
 //! (docs/model.md §8).
 
 use super::shapes::height_collapse;
-use super::{stats, Check, Checks, Evidence, COLLAPSE_GRID, HEIGHTS, RIGIDITY_THRESHOLD, SEEDS, Z};
+use super::{stats, Check, Checks, Evidence, RunKey, COLLAPSE_GRID, HEIGHTS, RIGIDITY_THRESHOLD, SEEDS, Z};
 use crate::analysis::statistics::{line_fit, relative_spread, SeedStats};
 use crate::observables::median;
 use crate::protocols::linear_response::LinearResponseResult;
@@ -130,8 +130,8 @@ fn local_minima(sh: &ShearResult) -> usize {
 /// prefactors `δw/w0 ÷ (l/l0)²` of the three heights agree within 3 combined standard errors,
 /// while the unscaled prefactors `δw ÷ l²` differ by more than 50 %. Nothing beyond.
 pub(super) fn claim_7(ev: &Evidence) -> Result<Checks> {
-    let (p, w0) = (ev.preset, crate::units::w0(1.5));
-    let b = barrier_of(ev.of(&MechanicsSweep::DISORDERED.barrier(p, 3.95))?)?;
+    let w0 = crate::units::w0(1.5);
+    let b = barrier_of(ev.of(RunKey::Barrier(MechanicsSweep::DISORDERED, 1, 3.95))?)?;
     let done: Vec<_> = b.junctions.iter().filter(|j| j.refused.is_none()).collect();
     let min = done.iter().map(|j| j.dw4).fold(f64::INFINITY, f64::min);
     let (mean, _) = barrier_stats(b, None);
@@ -147,7 +147,7 @@ pub(super) fn claim_7(ev: &Evidence) -> Result<Checks> {
     let (mut scaled, mut raw) = (Vec::new(), Vec::new());
     for h0 in HEIGHTS {
         let (l0, w0) = (crate::units::l0(h0), crate::units::w0(h0));
-        let b = barrier_of(ev.of(&MechanicsSweep { h0, ..MechanicsSweep::DISORDERED }.barrier(p, 3.95))?)?;
+        let b = barrier_of(ev.of(RunKey::Barrier(MechanicsSweep { h0, ..MechanicsSweep::DISORDERED }, 1, 3.95))?)?;
         let (pts, prefactor, prefactor_se) = barrier_prefactor(b, h0);
         c.push(Check::above(
             format!("junctions with δw > 0 at h0 = {h0} (3 needed for a slope)"),
@@ -200,12 +200,11 @@ pub const MIN_COMPLETED: usize = 3;
 /// [`MIN_COMPLETED`] completed T1s (a smaller sample, as `quick`'s 8 junctions can give, fails
 /// that count, and its relation's checks measure an infinite or undefined residual).
 pub(super) fn claim_8(ev: &Evidence) -> Result<Checks> {
-    let p = ev.preset;
     let (mut c, mut beyond) = (Vec::new(), Vec::new());
     for h0 in HEIGHTS {
         let s = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
         let (full_b, lateral_b) =
-            (barrier_of(ev.of(&s.barrier(p, 3.95))?)?, barrier_of(ev.of(&s.lateral_barrier(p, 3.95))?)?);
+            (barrier_of(ev.of(RunKey::Barrier(s, 1, 3.95))?)?, barrier_of(ev.of(RunKey::LateralBarrier(s, 3.95))?)?);
         let (full, lateral) = (T1Relation::completed(full_b, h0)?, T1Relation::completed(lateral_b, h0)?);
         for (name, r) in [("lateral-tension", &lateral), ("full", &full)] {
             c.push(Check::above(
@@ -421,17 +420,17 @@ pub(super) fn claim_11(ev: &Evidence) -> Result<Checks> {
         );
     }
     let (b3, b2, b2_low) = (
-        barrier_of(ev.of(&d3.barrier(p, 3.95))?)?,
-        barrier_of(ev.of(&d2.barrier(p, 3.95))?)?,
-        barrier_of(ev.of(&d2.barrier(p, 3.6))?)?,
+        barrier_of(ev.of(RunKey::Barrier(d3, 1, 3.95))?)?,
+        barrier_of(ev.of(RunKey::Barrier(d2, 1, 3.95))?)?,
+        barrier_of(ev.of(RunKey::Barrier(d2, 1, 3.6))?)?,
     );
     let (median2, median2_low) = (median_barrier(b2, w0), median_barrier(b2_low, w0));
     // The T1s the rigidity transition governs: those whose cells can still take their target
     // shape once they lose the edge (the formed polygon's smallest shape index below s0 at 3.95).
     let s0 = s0_of(3.95);
     let governed = |q: f64| -> Result<(f64, usize, usize)> {
-        let s = d2.barrier(p, q);
-        let all = classed_barriers(&s, ev.of(&s)?)?;
+        let (s, r) = ev.run(RunKey::Barrier(d2, 1, q))?;
+        let all = classed_barriers(s, r)?;
         let mut v: Vec<f64> = all.iter().filter(|b| b.formed_index < s0 && b.dw4.is_finite()).map(|b| b.dw4).collect();
         let n = v.len();
         Ok((median(&mut v), n, all.len()))

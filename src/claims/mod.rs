@@ -26,22 +26,27 @@
 //! The matched 2D model's rigidity transition (claim 11) is located on the claims' tissues by
 //! the bisections of [`crate::studies::rigidity`] (adaptive: [`next_runs`] lists the runs each
 //! round needs).
+//!
+//! A claim reads its runs by [`RunKey`] from the [`Evidence`] (`runs.rs`: the keyed list the
+//! claims' scenes are built from); the checks are in `shapes.rs` (claims 1–5) and `mechanics.rs`
+//! (6–11), the report's Markdown in `report.rs`.
 
 mod mechanics;
 mod report;
+mod runs;
 mod shapes;
 
 pub use report::report_markdown;
+pub use runs::{
+    expected_runs, keys, next_runs, polish_relaxation, polished_ordered, scenes, transition_study, Evidence,
+    NotInPreset, RunKey, TARGET,
+};
 
 use crate::analysis::statistics::SeedStats;
-use crate::protocols::linear_response::LinearResponseResult;
-use crate::protocols::mechanics::{BarrierResult, ShearResult};
-use crate::scene::{Integrator, Protocol, RunResult, Scene, TissueSource};
-use crate::studies::mech::{self, barrier_of, response_of, shear_of, MechanicsSweep};
-use crate::studies::rigidity::{RigidityStudy, Transition};
-use crate::studies::sweep::{self, ShapeSweep};
-use crate::studies::{Adaptive, Parts, Preset, Target};
-use anyhow::{anyhow, Result};
+use crate::scene::Scene;
+use crate::studies::rigidity::Transition;
+use crate::studies::Preset;
+use anyhow::Result;
 use serde::Serialize;
 
 /// The heights of Fig. 1 f, g and Fig. 3 (claims 3, 8, 9).
@@ -151,24 +156,6 @@ pub struct Claim {
     pub not_evaluated: Option<String>,
 }
 
-/// A run a claim needs that its preset does not have (the preset's grid lacks the state the claim
-/// is about): the claim is reported as not evaluated at that preset, the others are evaluated.
-#[derive(Clone, Debug)]
-pub struct NotInPreset {
-    /// The preset.
-    pub preset: Preset,
-    /// The run, described ([`Scene::describe`]).
-    pub run: String,
-}
-
-impl std::fmt::Display for NotInPreset {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "the `{}` preset has no run {}", self.preset.name(), self.run)
-    }
-}
-
-impl std::error::Error for NotInPreset {}
-
 impl Claim {
     /// Whether the claim was evaluated and every check of the paper's statement holds.
     pub fn holds(&self) -> bool {
@@ -245,216 +232,6 @@ pub const STATEMENTS: [(&str, &str); 11] = [
         "Fig. 3 b, d",
     ),
 ];
-
-/// The scenes the claims need at a preset before any result (see [`next_runs`] for the rest):
-/// the shape sweeps of Fig. 1 d–i on every seed of [`SEEDS`], the mechanics runs of Fig. 3,
-/// S7, S9 and S10 and their seed ensembles (seed 1's runs are the figures' runs), the linear
-/// response of the mechanics tissues, the ordered tissue's polished relaxations up to 3.72, and
-/// both ends of the 2D bisections' bracket.
-pub fn scenes(preset: Preset) -> Vec<Scene> {
-    let mut all: Vec<Scene> = Vec::new();
-    let mut add = |s: Scene| {
-        if !all.contains(&s) {
-            all.push(s);
-        }
-    };
-    // The mechanics runs first: the barrier runs are the longest, and the shape runs fill the
-    // threads around them.
-    for s in mechanics_scenes(preset) {
-        add(s);
-    }
-    for s in ensemble_scenes(preset) {
-        add(s);
-    }
-    for seed in SEEDS {
-        for sw in ensemble_shape_sweeps() {
-            for s in (ShapeSweep { seed, ..sw }).scenes(preset, &sweep::grid(preset)) {
-                add(s);
-            }
-        }
-    }
-    for s in response_scenes(preset) {
-        add(s);
-    }
-    for s in polished_ordered_scenes(preset) {
-        add(s);
-    }
-    for s in transition_study(preset).transition_scenes() {
-        add(s);
-    }
-    all
-}
-
-/// The 2D transition's bisections on the claims' tissues: the mechanics tissue (144 cells) of
-/// every seed of [`SEEDS`], with the bracket and tolerance of the preset's study.
-pub fn transition_study(preset: Preset) -> RigidityStudy {
-    RigidityStudy { sides: vec![12], seeds: SEEDS.to_vec(), ..RigidityStudy::of(preset) }
-}
-
-/// The runs the claims need next, given the results found so far: the bisections' next states
-/// (empty when every bisection has finished).
-pub fn next_runs(preset: Preset, lookup: &dyn Fn(&Scene) -> Option<RunResult>) -> Result<Vec<Scene>> {
-    transition_study(preset).next_runs(lookup)
-}
-
-/// For cost estimates: one representative scene (the bracket's middle) per midpoint every
-/// bisection of the claims is expected to evaluate.
-pub fn expected_runs(preset: Preset) -> Vec<Scene> {
-    transition_study(preset).expected_midpoints()
-}
-
-/// The claims report as a target of `claims`, `plan` and `slurm`: the runs of [`scenes`], then
-/// the bisections' rounds ([`next_runs`], [`expected_runs`]).
-pub const TARGET: Target = Target {
-    id: "claims",
-    parts: |preset| Parts::from(scenes(preset)),
-    adaptive: Some(Adaptive { next: next_runs, expected: expected_runs }),
-};
-
-/// The shape sweeps evaluated on the seed ensemble: the disordered tissue at every height, the
-/// ordered one, and the matched 2D model (claim 4's seed-paired comparison).
-fn ensemble_shape_sweeps() -> Vec<ShapeSweep> {
-    let mut v: Vec<ShapeSweep> = HEIGHTS.iter().map(|&h0| ShapeSweep { h0, ..ShapeSweep::DISORDERED }).collect();
-    v.extend([ShapeSweep::ORDERED, ShapeSweep::APE_2D]);
-    v
-}
-
-/// The mechanics runs of the seed ensembles beyond the figures' seed: the disordered and ordered
-/// shear runs on the mechanics grid, the ordered barrier at 3.95, and claim 9's shear and barrier
-/// runs at every height.
-fn ensemble_scenes(p: Preset) -> Vec<Scene> {
-    let mut v = Vec::new();
-    for &seed in &SEEDS[1..] {
-        for m in [MechanicsSweep::DISORDERED, MechanicsSweep::ORDERED] {
-            v.extend(mech::grid(p).iter().map(|&q| m.shear_with(&m.seeded(p, seed), q)));
-        }
-        let o = MechanicsSweep::ORDERED;
-        v.push(o.barrier_with(&o.seeded(p, seed), 3.95));
-        for h0 in HEIGHTS {
-            let h = MechanicsSweep { h0, ..MechanicsSweep::DISORDERED };
-            for q in COLLAPSE_GRID {
-                v.extend([h.shear_with(&h.seeded(p, seed), q), h.barrier_with(&h.seeded(p, seed), q)]);
-            }
-        }
-    }
-    v
-}
-
-/// The mechanics scenes of claims 6–11.
-fn mechanics_scenes(p: Preset) -> Vec<Scene> {
-    let (d3, d2, o) = (MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D, MechanicsSweep::ORDERED);
-    let mut s: Vec<Scene> =
-        mech::grid(p).iter().flat_map(|&q| [d3.shear(p, q), d2.shear(p, q), o.shear(p, q)]).collect();
-    s.extend([d3.barrier(p, 3.6), d3.barrier(p, 3.95), d2.barrier(p, 3.6), d2.barrier(p, 3.95), o.barrier(p, 3.95)]);
-    for h0 in HEIGHTS {
-        let h = MechanicsSweep { h0, ..d3 };
-        for q in COLLAPSE_GRID {
-            s.extend([h.shear(p, q), h.barrier(p, q)]);
-        }
-        s.extend([h.barrier(p, 3.95), h.lateral_barrier(p, 3.95)]);
-    }
-    s
-}
-
-/// The linear response of the disordered 3D, ordered 3D and 2D mechanics tissues on the
-/// mechanics grid, every seed (claims 6, 10, 11).
-fn response_scenes(p: Preset) -> Vec<Scene> {
-    let mut v = Vec::new();
-    for m in [MechanicsSweep::DISORDERED, MechanicsSweep::ORDERED, MechanicsSweep::APE_2D] {
-        for seed in SEEDS {
-            v.extend(mech::grid(p).iter().map(|&q| m.response_with(&m.seeded(p, seed), q)));
-        }
-    }
-    v
-}
-
-/// FIRE to 10⁻¹⁰ then Newton: the relaxation that settles whether the ordered tissue reaches the
-/// hexagon below 3.72 ([`polished_ordered`]).
-pub fn polish_relaxation() -> Integrator {
-    Integrator::Fire { ftol: 1e-10, max_steps: 1_000_000, allow_unconverged: true }
-}
-
-/// Claim 4's ordered states relaxed to their minimum: the end state of the ordered shape run at
-/// q_a0 (every seed), relaxed at fixed topology by [`polish_relaxation`] and Newton's method to
-/// max|F| ≤ 10⁻¹¹ ([`Protocol::LinearResponse`], which also counts its zero modes).
-pub fn polished_ordered(preset: Preset, seed: u64, qa0: f64) -> Scene {
-    let shape = ShapeSweep { seed, ..ShapeSweep::ORDERED }.scene(preset, qa0);
-    Scene {
-        seed,
-        tissue: TissueSource::Relaxed { scene: Box::new(shape.clone()) },
-        rescale_h0: None,
-        model: shape.model,
-        stages: Vec::new(),
-        protocol: Some(Protocol::LinearResponse { relax: polish_relaxation() }),
-    }
-}
-
-/// Every polished ordered state: q_a0 ≤ 3.72 of the shape grid, every seed.
-fn polished_ordered_scenes(p: Preset) -> Vec<Scene> {
-    let grid: Vec<f64> = sweep::grid(p).into_iter().filter(|&q| q <= 3.72).collect();
-    SEEDS.iter().flat_map(|&seed| grid.iter().map(move |&q| polished_ordered(p, seed, q))).collect()
-}
-
-/// The runs of [`scenes`] (and the bisections' rounds), looked up by scene, and the 2D
-/// transitions they hold.
-pub struct Evidence<'a> {
-    preset: Preset,
-    scenes: &'a [Scene],
-    results: &'a [RunResult],
-    transitions: Vec<Transition>,
-}
-
-impl<'a> Evidence<'a> {
-    /// Pairs scenes and their results (same order, as [`crate::cache::RunCache::run_all`]
-    /// returns) and replays the 2D bisections on them (an error if one lacks a run).
-    pub fn new(preset: Preset, scenes: &'a [Scene], results: &'a [RunResult]) -> Result<Self> {
-        if scenes.len() != results.len() {
-            return Err(anyhow!("{} scenes but {} results", scenes.len(), results.len()));
-        }
-        let lookup = |s: &Scene| scenes.iter().position(|x| x == s).map(|k| results[k].clone());
-        let transitions = transition_study(preset).transitions(&lookup)?;
-        Ok(Self { preset, scenes, results, transitions })
-    }
-
-    /// The 2D transitions on the claims' tissues (both criteria).
-    pub fn transitions(&self) -> &[Transition] {
-        &self.transitions
-    }
-
-    /// The result of `scene`, or a [`NotInPreset`] error if the preset's runs lack it.
-    fn of(&self, scene: &Scene) -> Result<&'a RunResult> {
-        let i = self
-            .scenes
-            .iter()
-            .position(|s| s == scene)
-            .ok_or_else(|| anyhow::Error::new(NotInPreset { preset: self.preset, run: scene.describe() }))?;
-        Ok(&self.results[i])
-    }
-
-    fn shape(&self, s: ShapeSweep, qa0: f64) -> Result<&'a RunResult> {
-        self.of(&s.scene(self.preset, qa0))
-    }
-
-    /// A shape sweep's runs at `qa0` on every tissue of [`SEEDS`].
-    fn shapes(&self, s: ShapeSweep, qa0: f64) -> Result<Vec<&'a RunResult>> {
-        SEEDS.iter().map(|&seed| self.shape(ShapeSweep { seed, ..s }, qa0)).collect()
-    }
-
-    /// A mechanics sweep's shear runs at `qa0` on every tissue of [`SEEDS`].
-    fn shears(&self, m: MechanicsSweep, qa0: f64) -> Result<Vec<&'a ShearResult>> {
-        SEEDS.iter().map(|&seed| shear_of(self.of(&m.shear_with(&m.seeded(self.preset, seed), qa0))?)).collect()
-    }
-
-    /// A mechanics sweep's barrier runs at `qa0` on every tissue of [`SEEDS`].
-    fn barriers(&self, m: MechanicsSweep, qa0: f64) -> Result<Vec<&'a BarrierResult>> {
-        SEEDS.iter().map(|&seed| barrier_of(self.of(&m.barrier_with(&m.seeded(self.preset, seed), qa0))?)).collect()
-    }
-
-    /// A mechanics sweep's linear-response runs at `qa0` on every tissue of [`SEEDS`].
-    fn responses(&self, m: MechanicsSweep, qa0: f64) -> Result<Vec<&'a LinearResponseResult>> {
-        SEEDS.iter().map(|&seed| response_of(self.of(&m.response_with(&m.seeded(self.preset, seed), qa0))?)).collect()
-    }
-}
 
 /// `f` of every run, as a seed ensemble.
 fn stats<T>(runs: &[T], f: impl Fn(&T) -> f64) -> SeedStats {

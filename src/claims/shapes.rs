@@ -1,6 +1,6 @@
 //! Claims 1–5: the shapes, the energy against the 2D model, the Lewis law (docs/model.md §8).
 
-use super::{hexagon_index, polished_ordered, stats, Check, Checks, Evidence, SEEDS, Z};
+use super::{hexagon_index, stats, Check, Checks, Evidence, RunKey, SEEDS, Z};
 use crate::analysis::statistics::{first_upward_crossing, sign_changes, SeedStats};
 use crate::observables::lewis_laws;
 use crate::scene::{RunResult, TissueSource};
@@ -185,15 +185,14 @@ pub(super) fn claim_4(ev: &Evidence) -> Result<Checks> {
     for q in sweep::grid(ev.preset) {
         let (mut gaps, mut polished, mut forces) = (Vec::new(), Vec::new(), Vec::new());
         for &seed in &SEEDS {
-            let s = ShapeSweep { seed, ..ord }.scene(ev.preset, q);
-            let r3 = ev.of(&s)?;
+            let (s, r3) = ev.run(RunKey::Shape(ShapeSweep { seed, ..ord }, q))?;
             let TissueSource::Disorder(d) = &s.tissue else {
                 return Err(anyhow!("the ordered sweep starts from a disorder-protocol tissue"));
             };
             let w2 = sweep::ordered_ape_energy_per_cell(&s.model, d.nx, d.ny, r3.state.h0)?;
             gaps.push((w2 - per_cell(r3)) / w2);
             if q <= 3.72 {
-                let lr = response_of(ev.of(&polished_ordered(ev.preset, seed, q))?)?;
+                let lr = response_of(ev.of(RunKey::PolishedOrdered(seed, q))?)?;
                 let w3 = lr.reference.iter().sum::<f64>() / lr.cells as f64;
                 polished.push((w2 - w3) / w2);
                 forces.push(lr.response.residual_force);

@@ -20,7 +20,7 @@ use portable::{pass_one, pass_two};
 ///
 /// 1. per junction block (vectorised): the apical length `l_a` and the junction's two prismatoid
 ///    volume contributions `t = a_X × m_Y + b_X × n_Y` (`m = a + ½b`, `n = b + ½a`), one per cell,
-///    each in that cell's frame (origin at the cell's reference point, see [`Junction::frames`]);
+///    each in that cell's frame (origin at the cell's reference point, see [`Junction::frames`](crate::state::Junction::frames));
 /// 2. per cell (scalar, fixed order): `p_a = Σ l_a`, `v = (h0/6) Σ t`, the energies and the
 ///    tensions `2 k_p (p_a − p_0)` and `2 k_V (v − 1)·h0/6`;
 /// 3. per junction block (vectorised): the lateral face, then `∂p_a/∂a = ∓ e` and
