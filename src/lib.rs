@@ -49,6 +49,7 @@ pub mod simd;
 pub mod slurm;
 pub mod state;
 pub mod studies;
+pub mod table;
 pub mod terms;
 pub mod units;
 pub mod vtk;

@@ -27,9 +27,9 @@ pub const FIGURE: FigureDef = FigureDef {
     adaptive: None,
 };
 
-/// The runs, each found by its scene.
+/// The runs, each a part labelled by its model, tissue and q_a0.
 fn parts(preset: Preset) -> Parts {
-    RigidityStudy::of(preset).solidity_scenes().into()
+    RigidityStudy::of(preset).solidity_parts()
 }
 
 /// G/(N w0) values below this are drawn at it (a floppy state's G is rounding).
@@ -50,8 +50,7 @@ fn response_rows(inputs: &RunSet, st: &RigidityStudy) -> Result<(String, Vec<(bo
             for &q in &st.grid_3d {
                 let mut v = Vec::new();
                 for &seed in &st.seeds_3d {
-                    let s = if ape { st.response_2d(side, seed, q) } else { st.response_3d(side, seed, q) };
-                    let r = response_of(inputs.result(&s)?)?;
+                    let r = response_of(inputs.only(&RigidityStudy::solidity_label(ape, side, seed, q))?)?;
                     let p = Point::of(q, 1.5, r);
                     let h = r.response.held;
                     let solve = match r.response.solve {

@@ -60,21 +60,20 @@ pub fn fire_protocol(preset: Preset) -> MechanicsProtocol {
     MechanicsProtocol { relax: FIRE_RELAXATION, ..euler_protocol(preset) }
 }
 
-/// Euler's shear and barrier runs, then FIRE's.
-/// The runs, each found by its scene.
+/// Euler's shear and barrier runs, then FIRE's, each a part of its own.
 fn parts(preset: Preset) -> Parts {
     let d = MechanicsSweep::DISORDERED;
     let (e, f) = (euler_protocol(preset), fire_protocol(preset));
-    vec![d.shear_with(&e, QA0), d.barrier_with(&e, QA0), d.shear_with(&f, QA0), d.barrier_with(&f, QA0)].into()
+    Parts::new()
+        .part("euler shear", vec![d.shear_with(&e, QA0)])
+        .part("euler barrier", vec![d.barrier_with(&e, QA0)])
+        .part("fire shear", vec![d.shear_with(&f, QA0)])
+        .part("fire barrier", vec![d.barrier_with(&f, QA0)])
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let d = MechanicsSweep::DISORDERED;
-    let (e, f) = (euler_protocol(inputs.preset), fire_protocol(inputs.preset));
-    let (se, be) =
-        (shear_of(inputs.result(&d.shear_with(&e, QA0))?)?, barrier_of(inputs.result(&d.barrier_with(&e, QA0))?)?);
-    let (sf, bf) =
-        (shear_of(inputs.result(&d.shear_with(&f, QA0))?)?, barrier_of(inputs.result(&d.barrier_with(&f, QA0))?)?);
+    let (se, be) = (shear_of(inputs.only("euler shear")?)?, barrier_of(inputs.only("euler barrier")?)?);
+    let (sf, bf) = (shear_of(inputs.only("fire shear")?)?, barrier_of(inputs.only("fire barrier")?)?);
     let (u, l) = (w0(1.5), l0(1.5));
     // Relative to FIRE's value; for Δw(ξ), which passes through 0, to FIRE's largest |Δw|.
     let dw_scale = sf.points.iter().map(|p| p.dw.abs()).fold(0.0, f64::max) / u;
@@ -115,7 +114,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             .collect()
     };
     let (euler, fire) = (RGBColor(200, 60, 40), RGBColor(40, 90, 200));
-    let euler_label = match e.relax {
+    let euler_label = match euler_protocol(inputs.preset).relax {
         Integrator::Euler { dt, time } => format!("Euler, Δt = {}, t = {time} per relaxation", scientific(dt)),
         Integrator::Fire { .. } => "FIRE".to_string(),
     };

@@ -12,7 +12,7 @@ use crate::studies::sweep::{grid, ShapeSweep};
 use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::BLACK;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -34,13 +34,36 @@ fn parts(preset: Preset) -> Parts {
 /// Points `(x, mean, sd)` of a band.
 pub(super) type BandPoints = Vec<(f64, f64, f64)>;
 
-/// The shape-index bands `(apical, basal)` of one sweep: `(q_a0, mean, sd)`.
-pub(super) fn bands(scenes: &[Scene], results: &[RunResult]) -> (BandPoints, BandPoints) {
-    scenes
-        .iter()
-        .zip(results)
-        .map(|(s, r)| ((s.model.qa0, r.shape.qa.mean, r.shape.qa.sd), (s.model.qa0, r.shape.qb.mean, r.shape.qb.sd)))
-        .unzip()
+/// The shape columns of a relaxed tissue's row (the tables of Fig. 1 d–g, S3 and S4): q_a0,
+/// the mean and standard deviation over cells of q_a and q_b, and ρ.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub(super) struct ShapeColumns {
+    pub qa0: f64,
+    pub qa_mean: f64,
+    pub qa_sd: f64,
+    pub qb_mean: f64,
+    pub qb_sd: f64,
+    pub rho: f64,
+}
+
+impl ShapeColumns {
+    /// The shape of a run's relaxed tissue.
+    pub fn of(s: &Scene, r: &RunResult) -> Self {
+        let sh = &r.shape;
+        Self {
+            qa0: s.model.qa0,
+            qa_mean: sh.qa.mean,
+            qa_sd: sh.qa.sd,
+            qb_mean: sh.qb.mean,
+            qb_sd: sh.qb.sd,
+            rho: sh.rho,
+        }
+    }
+}
+
+/// The shape-index bands `(apical, basal)` of rows' shape columns: `(q_a0, mean, sd)`.
+pub(super) fn bands<'a>(rows: impl Iterator<Item = &'a ShapeColumns>) -> (BandPoints, BandPoints) {
+    rows.map(|c| ((c.qa0, c.qa_mean, c.qa_sd), (c.qa0, c.qb_mean, c.qb_sd))).unzip()
 }
 
 /// The y range that holds every band, and at least 3.6–4.0.
@@ -80,31 +103,37 @@ pub(super) fn shape_panel(
 /// The note under every shape-index figure.
 pub(super) const SHAPE_NOTE: &str = "lines: means over cells; bands: standard deviation over cells";
 
+/// A row of `fig1de.csv`: one relaxed tissue (docs/data.md).
+#[derive(Default, Serialize)]
+struct Row {
+    tissue: &'static str,
+    #[serde(flatten)]
+    shape: ShapeColumns,
+    energy: f64,
+    t1s: u64,
+    self_overlapping: usize,
+    inverted: usize,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let preset = inputs.preset;
     let g = grid(preset);
-    let mut csv = String::from("tissue,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,energy,t1s,self_overlapping,inverted\n");
-    let mut panels = Vec::new();
-    for (label, _) in &SWEEPS {
-        let (sc, rs) = inputs.part(label)?;
-        for (s, r) in sc.iter().zip(rs) {
-            writeln!(
-                csv,
-                "{label},{},{},{},{},{},{},{},{},{},{}",
-                s.model.qa0,
-                r.shape.qa.mean,
-                r.shape.qa.sd,
-                r.shape.qb.mean,
-                r.shape.qb.sd,
-                r.shape.rho,
-                r.energy,
-                r.t1_count,
-                r.self_overlapping,
-                r.shape.inverted
-            )?;
-        }
-        panels.push((*label, bands(sc, rs)));
+    let mut rows = Vec::new();
+    for (tissue, _) in SWEEPS {
+        let (sc, rs) = inputs.part(tissue)?;
+        rows.extend(sc.iter().zip(rs).map(|(s, r)| Row {
+            tissue,
+            shape: ShapeColumns::of(s, r),
+            energy: r.energy,
+            t1s: r.t1_count,
+            self_overlapping: r.self_overlapping,
+            inverted: r.shape.inverted,
+        }));
     }
+    let panels: Vec<(&str, (BandPoints, BandPoints))> = SWEEPS
+        .iter()
+        .map(|(tissue, _)| (*tissue, bands(rows.iter().filter(|r| r.tissue == *tissue).map(|r| &r.shape))))
+        .collect();
     let y = band_range(panels.iter().flat_map(|(_, (a, b))| a.iter().chain(b)));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
     let series: Vec<Vec<Series>> = panels.iter().map(|(_, (a, b))| shape_series(a, b, x, y)).collect();
@@ -121,5 +150,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&rows)?))
 }

@@ -4,13 +4,14 @@
 //! Runs: [`ShapeSweep::DISORDERED`] over the shape grid at each height; the initial tissue is the
 //! h0 = 1.5 one rescaled in plane by `sqrt(1.5/h0)` (docs/model.md §4), and h0 = 1.5 is Fig. 1 d's sweep.
 
+use super::fig1de::ShapeColumns;
 use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, Sheet, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::studies::sweep::{grid, ShapeSweep};
 use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -43,23 +44,28 @@ fn parts(preset: Preset) -> Parts {
     HEIGHTS.iter().fold(Parts::new(), |parts, &(h0, _)| parts.part(part(h0), sweep(h0).scenes(preset, &grid(preset))))
 }
 
+/// A row of `fig1fg.csv`: one relaxed tissue (docs/data.md).
+#[derive(Default, Serialize)]
+struct Row {
+    h0: f64,
+    #[serde(flatten)]
+    shape: ShapeColumns,
+    inverted: usize,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let g = grid(inputs.preset);
-    let mut csv = String::from("h0,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,inverted\n");
-    let (mut apical, mut basal) = (Vec::new(), Vec::new());
+    let (mut rows, mut apical, mut basal) = (Vec::new(), Vec::new(), Vec::new());
     for (&(h0, color), mark) in HEIGHTS.iter().zip(HEIGHT_MARKS) {
         let (sc, rs) = inputs.part(&part(h0))?;
-        let (mut a, mut b) = (Vec::new(), Vec::new());
-        for (s, r) in sc.iter().zip(rs) {
-            let (qa, qb) = (r.shape.qa, r.shape.qb);
-            writeln!(
-                csv,
-                "{h0},{},{},{},{},{},{},{}",
-                s.model.qa0, qa.mean, qa.sd, qb.mean, qb.sd, r.shape.rho, r.shape.inverted
-            )?;
-            a.push((s.model.qa0, qa.mean));
-            b.push((s.model.qa0, qb.mean));
-        }
+        let first = rows.len();
+        rows.extend(sc.iter().zip(rs).map(|(s, r)| Row {
+            h0,
+            shape: ShapeColumns::of(s, r),
+            inverted: r.shape.inverted,
+        }));
+        let (a, b) =
+            rows[first..].iter().map(|r| ((r.shape.qa0, r.shape.qa_mean), (r.shape.qa0, r.shape.qb_mean))).unzip();
         let label = format!("h_0 = {h0}");
         apical.push(Series::new(label.clone(), color, mark, a));
         basal.push(Series::new(label, color, mark, b));
@@ -88,5 +94,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&rows)?))
 }

@@ -22,7 +22,7 @@ use crate::studies::{Parts, RunSet};
 use crate::terms::ApeParams;
 use anyhow::Result;
 use plotters::prelude::{RGBColor, BLACK};
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -50,38 +50,55 @@ fn parts(preset: Preset) -> Parts {
 /// `(q_a0, w_3D, w_2D)` per cell.
 type EnergyPoints = Vec<(f64, f64, f64)>;
 
+/// A row of `fig1hi.csv`: one relaxed tissue's energies per cell (docs/data.md).
+#[derive(Default, Serialize)]
+struct Row {
+    tissue: &'static str,
+    qa0: f64,
+    w3d_per_cell: f64,
+    w2d_per_cell: f64,
+    c_per_cell: f64,
+    /// `simulated` (the 2D APE run's energy) or `exact` (the ordered honeycomb's, computed).
+    w2d_source: &'static str,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let preset = inputs.preset;
     let g = grid(preset);
-    let mut csv = String::from("tissue,qa0,w3d_per_cell,w2d_per_cell,c_per_cell,w2d_source\n");
     let [d3, d2, o3] = PARTS.map(|(label, _)| inputs.part(label));
     let (d3, d2, o3) = (d3?, d2?, o3?);
-    let mut rows: Vec<(&str, EnergyPoints)> = Vec::new();
-    let mut dis = Vec::new();
+    let mut table = Vec::new();
     for ((s, r3), r2) in d3.0.iter().zip(d3.1).zip(d2.1) {
         let n = r3.state.cells.len();
-        let p = s.model.params();
-        let c = ApeParams::constant(&p, r3.state.h0, n) / n as f64;
-        let (w3, w2) = (r3.energy / n as f64, r2.energy / n as f64 + c);
-        writeln!(csv, "disordered,{},{w3},{w2},{c},simulated", s.model.qa0)?;
-        dis.push((s.model.qa0, w3, w2));
+        let c = ApeParams::constant(&s.model.params(), r3.state.h0, n) / n as f64;
+        table.push(Row {
+            tissue: "disordered",
+            qa0: s.model.qa0,
+            w3d_per_cell: r3.energy / n as f64,
+            w2d_per_cell: r2.energy / n as f64 + c,
+            c_per_cell: c,
+            w2d_source: "simulated",
+        });
     }
-    rows.push(("disordered", dis));
-    let mut ord = Vec::new();
     for (s, r3) in o3.0.iter().zip(o3.1) {
         let n = r3.state.cells.len();
         let spec = match &s.tissue {
             crate::scene::TissueSource::Disorder(d) => *d,
             _ => unreachable!("the ordered sweep starts from a disorder-protocol tissue"),
         };
-        let w2 = ordered_ape_energy_per_cell(&s.model, spec.nx, spec.ny, r3.state.h0)?;
-        let p = s.model.params();
-        let c = ApeParams::constant(&p, r3.state.h0, n) / n as f64;
-        let w3 = r3.energy / n as f64;
-        writeln!(csv, "ordered,{},{w3},{w2},{c},exact", s.model.qa0)?;
-        ord.push((s.model.qa0, w3, w2));
+        table.push(Row {
+            tissue: "ordered",
+            qa0: s.model.qa0,
+            w3d_per_cell: r3.energy / n as f64,
+            w2d_per_cell: ordered_ape_energy_per_cell(&s.model, spec.nx, spec.ny, r3.state.h0)?,
+            c_per_cell: ApeParams::constant(&s.model.params(), r3.state.h0, n) / n as f64,
+            w2d_source: "exact",
+        });
     }
-    rows.push(("ordered", ord));
+    let rows: Vec<(&str, EnergyPoints)> = ["disordered", "ordered"]
+        .into_iter()
+        .map(|t| (t, table.iter().filter(|r| r.tissue == t).map(|r| (r.qa0, r.w3d_per_cell, r.w2d_per_cell)).collect()))
+        .collect();
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
     let refs = Reference::shape_lines();
     // Top row: both energies; bottom row: their difference (claim 4: never positive).
@@ -129,5 +146,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&table)?))
 }

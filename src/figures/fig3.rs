@@ -7,6 +7,7 @@
 //! `l0 = sqrt(2/(3√3 h0))`, energies over `w0 = l0 h0`, per height.
 
 use super::fig1fg::HEIGHT_MARKS;
+use super::mech_rows::{Barrier, MeanBarrier, Modulus, ShearPoint};
 use super::print::{
     draw_panel, entries, log_range, spans_decades, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, MODEL_2D,
     TWO_COLUMNS,
@@ -16,10 +17,10 @@ use crate::analysis::statistics::SeedStats;
 use crate::scene::{RunResult, Scene};
 use crate::studies::mech::{barrier_of, barrier_prefactor, barrier_stats, grid, shear_of, MechanicsSweep};
 use crate::studies::{Parts, RunSet};
+use crate::table::to_csv;
 use crate::units::{l0, w0};
 use anyhow::Result;
 use plotters::prelude::*;
-use std::fmt::Write;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -127,8 +128,8 @@ struct Shears {
     /// Points of the tissue ensembles drawn on a log axis (mean > 0) whose bar reaches zero
     /// (mean − sd ≤ 0).
     unbarred: usize,
-    csv_a: String,
-    csv_b: String,
+    a: Vec<ShearPoint>,
+    b: Vec<Modulus>,
 }
 
 /// Panels c and d: the barriers against length at 3.95 (with claim 7's guide), the mean ± sd
@@ -136,8 +137,8 @@ struct Shears {
 struct Barriers {
     scatter: Vec<Series>,
     means: Vec<Series>,
-    csv_c: String,
-    csv_d: String,
+    c: Vec<Barrier>,
+    d: Vec<MeanBarrier>,
 }
 
 /// The shear sweeps' series (panels a, b): every sweep on seed 1's tissue with the fit's
@@ -149,8 +150,7 @@ fn shear_series(
     ensembles: &[(MechanicsSweep, Vec<&[RunResult]>)],
 ) -> Result<Shears> {
     // One table per panel (docs/data.md).
-    let mut csv_a = String::from("model,h0,qa0,xi,dw_over_w0\n");
-    let mut csv_b = String::from("model,h0,seed,qa0,g_over_w0,g_se_over_w0\n");
+    let (mut table_a, mut table_b) = (Vec::new(), Vec::new());
     // (b) G/w0 and (a) Δw(ξ) at 3.95 for h0 = 1.5.
     let mut moduli: Vec<Series> = Vec::new();
     let mut pure_shear = [Vec::new(), Vec::new()];
@@ -161,13 +161,22 @@ fn shear_series(
         for (scene, r) in sc.iter().zip(*rs) {
             let sh = shear_of(r)?;
             let q = scene.model.qa0;
-            writeln!(csv_b, "{},{},{},{q},{},{}", model(s), s.h0, scene.seed, sh.fit.g / u, sh.fit.se_g / u)?;
-            pts.push((q, sh.fit.g / u));
-            se.push(sh.fit.se_g / u);
+            let row = Modulus {
+                model: model(s),
+                h0: s.h0,
+                seed: scene.seed,
+                qa0: q,
+                g_over_w0: sh.fit.g / u,
+                g_se_over_w0: sh.fit.se_g / u,
+            };
+            pts.push((q, row.g_over_w0));
+            se.push(row.g_se_over_w0);
+            table_b.push(row);
             if q == 3.95 && *s == MechanicsSweep::DISORDERED {
                 for p in &sh.points {
-                    writeln!(csv_a, "{},{},{q},{},{}", model(s), s.h0, p.xi, p.dw / u)?;
-                    pure_shear[0].push((p.xi, p.dw / u));
+                    let row = ShearPoint { model: model(s), h0: s.h0, qa0: q, xi: p.xi, dw_over_w0: p.dw / u };
+                    pure_shear[0].push((row.xi, row.dw_over_w0));
+                    table_a.push(row);
                 }
                 let f = sh.fit;
                 pure_shear[1] = (0..=60)
@@ -195,16 +204,16 @@ fn shear_series(
             );
             for ((scene, r), g) in sc.iter().zip(*rs).zip(&mut per_tissue) {
                 let sh = shear_of(r)?;
-                writeln!(
-                    csv_b,
-                    "{},{},{seed},{},{},{}",
-                    model(s),
-                    s.h0,
-                    scene.model.qa0,
-                    sh.fit.g / u,
-                    sh.fit.se_g / u
-                )?;
-                g.push(sh.fit.g / u);
+                let row = Modulus {
+                    model: model(s),
+                    h0: s.h0,
+                    seed,
+                    qa0: scene.model.qa0,
+                    g_over_w0: sh.fit.g / u,
+                    g_se_over_w0: sh.fit.se_g / u,
+                };
+                g.push(row.g_over_w0);
+                table_b.push(row);
             }
         }
         let stats: Vec<SeedStats> = per_tissue.into_iter().map(SeedStats::of).collect();
@@ -213,13 +222,12 @@ fn shear_series(
         let name = format!("{}, {} tissues", label(s), ENSEMBLE_SEEDS.len());
         moduli.push(Series::new(name, color, mark, mean).errors(stats.iter().map(|st| st.sd).collect()));
     }
-    Ok(Shears { moduli, pure_shear, unbarred, csv_a, csv_b })
+    Ok(Shears { moduli, pure_shear, unbarred, a: table_a, b: table_b })
 }
 
 /// The barrier sweeps' series (panels c, d).
 fn barrier_series(sw: &[MechanicsSweep], barriers: &[(&[Scene], &[RunResult])]) -> Result<Barriers> {
-    let mut csv_c = String::from("model,h0,qa0,l_over_l0,dw4_over_w0\n");
-    let mut csv_d = String::from("model,h0,qa0,mean_dw4_over_w0,sd_dw4_over_w0\n");
+    let (mut table_c, mut table_d) = (Vec::new(), Vec::new());
     // (c) δw/w0 vs l/l0 at 3.95, (d) mean ± sd vs q_a0 at h0 = 1.5 and 2D.
     let (mut scatter, mut means) = (Vec::new(), Vec::new());
     let mut guide = None;
@@ -230,15 +238,21 @@ fn barrier_series(sw: &[MechanicsSweep], barriers: &[(&[Scene], &[RunResult])]) 
             let b = barrier_of(r)?;
             let q = scene.model.qa0;
             let (mean, sd) = barrier_stats(b, None);
-            writeln!(csv_d, "{},{},{q},{},{}", model(s), s.h0, mean / u, sd / u)?;
-            m.push((q, mean / u));
-            sds.push(sd / u);
+            let row =
+                MeanBarrier { model: model(s), h0: s.h0, qa0: q, mean_dw4_over_w0: mean / u, sd_dw4_over_w0: sd / u };
+            m.push((q, row.mean_dw4_over_w0));
+            sds.push(row.sd_dw4_over_w0);
+            table_d.push(row);
             if q == 3.95 && !s.ape_2d {
-                let pts: Vec<(f64, f64)> =
-                    b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| (j.length / l, j.dw4 / u)).collect();
-                for p in &pts {
-                    writeln!(csv_c, "{},{},{q},{},{}", model(s), s.h0, p.0, p.1)?;
-                }
+                let first = table_c.len();
+                table_c.extend(b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| Barrier {
+                    model: model(s),
+                    h0: s.h0,
+                    qa0: q,
+                    l_over_l0: j.length / l,
+                    dw4_over_w0: j.dw4 / u,
+                }));
+                let pts: Vec<(f64, f64)> = table_c[first..].iter().map(|r| (r.l_over_l0, r.dw4_over_w0)).collect();
                 let color = style(s).0;
                 let mark = if s.h0 == 1.5 { Mark::Hollow } else { Mark::Points };
                 scatter.push(Series::new(label(s), color, mark, pts));
@@ -265,7 +279,7 @@ fn barrier_series(sw: &[MechanicsSweep], barriers: &[(&[Scene], &[RunResult])]) 
             curve,
         ));
     }
-    Ok(Barriers { scatter, means, csv_c, csv_d })
+    Ok(Barriers { scatter, means, c: table_c, d: table_d })
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
@@ -281,8 +295,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             Ok((s, others.collect::<Result<Vec<_>>>()?))
         })
         .collect::<Result<Vec<_>>>()?;
-    let Shears { moduli, pure_shear, unbarred, csv_a, csv_b } = shear_series(&sw, &shears, &ensembles)?;
-    let Barriers { scatter, means, csv_c, csv_d } = barrier_series(&sw, &barriers)?;
+    let Shears { moduli, pure_shear, unbarred, a: table_a, b: table_b } = shear_series(&sw, &shears, &ensembles)?;
+    let Barriers { scatter, means, c: table_c, d: table_d } = barrier_series(&sw, &barriers)?;
     let [relaxed, fit] = pure_shear;
     let x = (g[0] - 0.05, g[g.len() - 1] + 0.05);
     let a = vec![
@@ -358,5 +372,8 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::tables(svg, [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)]))
+    Ok(Rendered::tables(
+        svg,
+        [("a", to_csv(&table_a)?), ("b", to_csv(&table_b)?), ("c", to_csv(&table_c)?), ("d", to_csv(&table_d)?)],
+    ))
 }

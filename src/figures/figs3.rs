@@ -4,13 +4,13 @@
 //! Runs: [`ShapeSweep::DISORDERED`] and [`ShapeSweep::ORDERED`] with each k_p over the coarse
 //! grid ([`crate::studies::sweep::coarse_grid`]: every 0.5 plus 3.72, 3.81, 3.95 at `quick`).
 
-use super::fig1de::{band_range, bands, shape_panel, shape_series, SHAPE_NOTE};
+use super::fig1de::{band_range, bands, shape_panel, shape_series, ShapeColumns, SHAPE_NOTE};
 use super::print::{entries, Reference, Series, Sheet, TWO_COLUMNS};
 use super::{FigureDef, Preset, Rendered};
 use crate::studies::sweep::{coarse_grid, ShapeSweep};
 use crate::studies::{Parts, RunSet};
 use anyhow::Result;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -44,22 +44,32 @@ fn parts(preset: Preset) -> Parts {
         .fold(Parts::new(), |parts, (tissue, s)| parts.part(part(tissue, s), s.scenes(preset, &coarse_grid(preset))))
 }
 
+/// A row of `figS3.csv`: one relaxed tissue (docs/data.md).
+#[derive(Default, Serialize)]
+struct Row {
+    tissue: &'static str,
+    kp: f64,
+    #[serde(flatten)]
+    shape: ShapeColumns,
+    t1s: u64,
+    inverted: usize,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let preset = inputs.preset;
     let g = coarse_grid(preset);
-    let mut csv = String::from("tissue,kp,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
-    let mut panels = Vec::new();
-    for (label, sweep) in &sweeps() {
-        let (sc, rs) = inputs.part(&part(label, sweep))?;
-        for (s, r) in sc.iter().zip(rs) {
-            let (qa, qb) = (r.shape.qa, r.shape.qb);
-            writeln!(
-                csv,
-                "{label},{},{},{},{},{},{},{},{},{}",
-                sweep.kp, s.model.qa0, qa.mean, qa.sd, qb.mean, qb.sd, r.shape.rho, r.t1_count, r.shape.inverted
-            )?;
-        }
-        panels.push((*label, sweep.kp, bands(sc, rs)));
+    let (mut rows, mut panels) = (Vec::new(), Vec::new());
+    for (tissue, sweep) in sweeps() {
+        let (sc, rs) = inputs.part(&part(tissue, &sweep))?;
+        let first = rows.len();
+        rows.extend(sc.iter().zip(rs).map(|(s, r)| Row {
+            tissue,
+            kp: sweep.kp,
+            shape: ShapeColumns::of(s, r),
+            t1s: r.t1_count,
+            inverted: r.shape.inverted,
+        }));
+        panels.push((tissue, sweep.kp, bands(rows[first..].iter().map(|r| &r.shape))));
     }
     let y = band_range(panels.iter().flat_map(|(_, _, (a, b))| a.iter().chain(b)));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
@@ -78,5 +88,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&rows)?))
 }

@@ -20,14 +20,14 @@
 //!
 //! Runs: [`ShapeSweep::DISORDERED`] with each σ over the coarse grid.
 
-use super::fig1de::{band_range, bands, shape_panel, shape_series, SHAPE_NOTE};
+use super::fig1de::{band_range, bands, shape_panel, shape_series, ShapeColumns, SHAPE_NOTE};
 use super::print::{entries, Mark, Reference, Series, Sheet, TWO_COLUMNS};
 use super::{FigureDef, Preset, Rendered};
 use crate::studies::sweep::{coarse_grid, ShapeSweep};
 use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::BLACK;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -56,11 +56,21 @@ fn parts(preset: Preset) -> Parts {
     })
 }
 
+/// A row of `figS4.csv`: one relaxed tissue (docs/data.md).
+#[derive(Default, Serialize)]
+struct Row {
+    sigma: f64,
+    initial_rho: f64,
+    #[serde(flatten)]
+    shape: ShapeColumns,
+    t1s: u64,
+    inverted: usize,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let preset = inputs.preset;
     let g = coarse_grid(preset);
-    let mut csv = String::from("sigma,initial_rho,qa0,qa_mean,qa_sd,qb_mean,qb_sd,rho,t1s,inverted\n");
-    let mut panels = Vec::new();
+    let (mut rows, mut panels) = (Vec::new(), Vec::new());
     for &(_, sigma) in &levels(preset) {
         let (sc, rs) = inputs.part(&part(sigma))?;
         let rho0 = rs[0].initial.rho;
@@ -71,15 +81,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             .filter(|(_, r)| r.shape.inverted > 0)
             .map(|(s, r)| (s.model.qa0, r.shape.qb.mean))
             .collect();
-        for (s, r) in sc.iter().zip(rs) {
-            let (qa, qb) = (r.shape.qa, r.shape.qb);
-            writeln!(
-                csv,
-                "{sigma},{},{},{},{},{},{},{},{},{}",
-                r.initial.rho, s.model.qa0, qa.mean, qa.sd, qb.mean, qb.sd, r.shape.rho, r.t1_count, r.shape.inverted
-            )?;
-        }
-        panels.push((sigma, rho0, inverted, bands(sc, rs)));
+        let first = rows.len();
+        rows.extend(sc.iter().zip(rs).map(|(s, r)| Row {
+            sigma,
+            initial_rho: r.initial.rho,
+            shape: ShapeColumns::of(s, r),
+            t1s: r.t1_count,
+            inverted: r.shape.inverted,
+        }));
+        panels.push((sigma, rho0, inverted, bands(rows[first..].iter().map(|r| &r.shape))));
     }
     let y = band_range(panels.iter().flat_map(|(_, _, _, (a, b))| a.iter().chain(b)));
     let x = (g[0] - 0.1, g[g.len() - 1] + 0.1);
@@ -111,5 +121,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&rows)?))
 }

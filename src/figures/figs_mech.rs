@@ -15,6 +15,10 @@
 
 use super::fig1fg::HEIGHT_MARKS;
 use super::fig3::{barrier_part, mechanics_parts, shear_part, sweeps, HEIGHTS};
+use super::mech_rows::{
+    AfterT1, S10Row, S9Barrier, S9MeanBarrier, S9Modulus, S9Shear, TermBarrier, TermMeanBarrier, TermModulus,
+    TermShearPoint,
+};
 use super::print::{
     draw_panel, entries, log_range, spans_decades, Mark, Panel, Reference, Series, Sheet, APICAL, BASAL, MODEL_2D,
     TWO_COLUMNS,
@@ -23,11 +27,11 @@ use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::protocols::mechanics::{BarrierResult, ShearResult};
 use crate::studies::mech::{barrier_of, barrier_stats, grid, shear_of, MechanicsSweep, PerimeterCollapse, T1Relation};
 use crate::studies::{Parts, RunSet};
+use crate::table::to_csv;
 use crate::terms::Component;
 use crate::units::{l0, w0};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
-use std::fmt::Write;
 
 /// Fig. S6.
 pub const FIGURE_S6: FigureDef = FigureDef {
@@ -229,17 +233,22 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let u = w0(1.5);
     let terms = m.shear[k][0].terms.clone();
-    let mut csv_dw = String::from("model,h0,qa0,term,xi,dw_over_w0\n");
-    let mut csv_g = String::from("model,h0,qa0,term,g_over_w0,g_se_over_w0\n");
+    let (mut table_dw, mut table_g) = (Vec::new(), Vec::new());
     let mut panels = Vec::new();
     let mut letter = LETTERS.into_iter();
     for q in [3.6, 3.95] {
         let sh = m.shear[k][m.at(q)?];
         for (t, term) in terms.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = sh.points.iter().map(|p| (p.xi, p.dw_terms[t] / u)).collect();
-            for p in &pts {
-                writeln!(csv_dw, "3d,1.5,{q},{term},{},{}", p.0, p.1)?;
-            }
+            let first = table_dw.len();
+            table_dw.extend(sh.points.iter().map(|p| TermShearPoint {
+                model: "3d",
+                h0: 1.5,
+                qa0: q,
+                term: term.name(),
+                xi: p.xi,
+                dw_over_w0: p.dw_terms[t] / u,
+            }));
+            let pts: Vec<(f64, f64)> = table_dw[first..].iter().map(|r| (r.xi, r.dw_over_w0)).collect();
             let f = sh.term_fits[t];
             let fit: Vec<(f64, f64)> = (0..=60)
                 .map(|i| 0.97 + 0.001 * i as f64)
@@ -264,11 +273,17 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
         let mut series = Vec::new();
         for (s, sh) in m.sweeps.iter().zip(&m.shear).filter(|(s, _)| !s.ape_2d) {
             let u = w0(s.h0);
-            let pts: Vec<(f64, f64)> = m.grid.iter().zip(sh).map(|(&q, r)| (q, r.term_fits[t].g / u)).collect();
-            for ((q, g), r) in pts.iter().zip(sh) {
-                writeln!(csv_g, "3d,{},{q},{term},{g},{}", s.h0, r.term_fits[t].se_g / u)?;
-            }
-            let se = sh.iter().map(|r| r.term_fits[t].se_g / u).collect();
+            let first = table_g.len();
+            table_g.extend(m.grid.iter().zip(sh).map(|(&q, r)| TermModulus {
+                model: "3d",
+                h0: s.h0,
+                qa0: q,
+                term: term.name(),
+                g_over_w0: r.term_fits[t].g / u,
+                g_se_over_w0: r.term_fits[t].se_g / u,
+            }));
+            let pts: Vec<(f64, f64)> = table_g[first..].iter().map(|r| (r.qa0, r.g_over_w0)).collect();
+            let se = table_g[first..].iter().map(|r| r.g_se_over_w0).collect();
             series.push(Series::new(name_of(s), color_of(s), mark_of(s), pts).errors(se));
         }
         let sym = symbol(*term);
@@ -280,7 +295,7 @@ fn render_s6(inputs: &RunSet) -> Result<Rendered> {
     }
     let notes = vec!["bars: standard error of the harmonic fit".into()];
     let svg = draw(6.3, (3, 3), panels, notes)?;
-    Ok(Rendered::tables(svg, [("dw", csv_dw), ("modulus", csv_g)]))
+    Ok(Rendered::tables(svg, [("dw", to_csv(&table_dw)?), ("modulus", to_csv(&table_g)?)]))
 }
 
 /// The Fig. 3 runs, then the lateral-tension model's barriers at 3.95 on each height's tissue.
@@ -300,7 +315,7 @@ fn render_s7(inputs: &RunSet) -> Result<Rendered> {
     let m = Mech::of(inputs, sweeps())?;
     let (_, laterals) = inputs.part(LATERAL_PART)?;
     let i = m.at(3.95)?;
-    let mut csv = String::from("model,h0,l_over_l0,dw_after_over_w0,new_l_over_l0,dw4_over_w0,relation_over_w0\n");
+    let mut table = Vec::new();
     let (mut energy, mut length, mut relation) = (Vec::new(), Vec::new(), Vec::new());
     let mut span: (f64, f64) = (0.0, 0.0);
     for (k, (s, b)) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d).enumerate() {
@@ -309,7 +324,15 @@ fn render_s7(inputs: &RunSet) -> Result<Rendered> {
         for (model, r, mark) in [("3d", b[i], Mark::Points), ("lateral", lateral, Mark::Hollow)] {
             let rel = T1Relation::of(r, s.h0)?;
             for (p, j) in rel.points.iter().zip(r.junctions.iter().filter(|j| j.refused.is_none())) {
-                writeln!(csv, "{model},{},{},{},{},{},{}", s.h0, p[0], p[2], p[1], j.dw4 / w0(s.h0), p[3])?;
+                table.push(AfterT1 {
+                    model,
+                    h0: s.h0,
+                    l_over_l0: p[0],
+                    dw_after_over_w0: p[2],
+                    new_l_over_l0: p[1],
+                    dw4_over_w0: j.dw4 / w0(s.h0),
+                    relation_over_w0: p[3],
+                });
                 span = (span.0.min(p[2]).min(p[3]), span.1.max(p[2]).max(p[3]));
             }
             let label = match model {
@@ -335,7 +358,7 @@ fn render_s7(inputs: &RunSet) -> Result<Rendered> {
     ];
     let notes =
         vec!["l, l′: the junction's length before and after the T1; w, w′: the energies before and after".into()];
-    Ok(Rendered::one(draw(2.5, (1, 3), panels, notes)?, csv))
+    Ok(Rendered::one(draw(2.5, (1, 3), panels, notes)?, to_csv(&table)?))
 }
 
 fn render_s8(inputs: &RunSet) -> Result<Rendered> {
@@ -344,22 +367,22 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
     let k = m.sweeps.iter().position(|s| *s == MechanicsSweep::DISORDERED).context("h0 = 1.5 sweep")?;
     let (u, l) = (w0(1.5), l0(1.5));
     let terms = m.barrier[k][0].terms.clone();
-    let mut csv_b = String::from("model,h0,qa0,term,l_over_l0,dw4_over_w0\n");
-    let mut csv_m = String::from("model,h0,qa0,term,mean_dw4_over_w0,sd_dw4_over_w0\n");
+    let (mut table_b, mut table_m) = (Vec::new(), Vec::new());
     let mut panels = Vec::new();
     let mut letter = LETTERS.into_iter();
     for q in [3.6, 3.95] {
         let b = m.barrier[k][m.at(q)?];
         for (t, term) in terms.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = b
-                .junctions
-                .iter()
-                .filter(|j| j.refused.is_none())
-                .map(|j| (j.length / l, j.dw4_terms[t] / u))
-                .collect();
-            for p in &pts {
-                writeln!(csv_b, "3d,1.5,{q},{term},{},{}", p.0, p.1)?;
-            }
+            let first = table_b.len();
+            table_b.extend(b.junctions.iter().filter(|j| j.refused.is_none()).map(|j| TermBarrier {
+                model: "3d",
+                h0: 1.5,
+                qa0: q,
+                term: term.name(),
+                l_over_l0: j.length / l,
+                dw4_over_w0: j.dw4_terms[t] / u,
+            }));
+            let pts: Vec<(f64, f64)> = table_b[first..].iter().map(|r| (r.l_over_l0, r.dw4_over_w0)).collect();
             let series = vec![Series::new("junctions (h_0 = 1.5)", BASAL, Mark::Points, pts)];
             let l = letter.next().expect("9 panels");
             let y = format!("δw_{}/w_0", symbol(*term));
@@ -370,20 +393,20 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
         let mut curves = Vec::new();
         for (s, b) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d) {
             let u = w0(s.h0);
-            let pts: Vec<(f64, f64, f64)> = m
-                .grid
-                .iter()
-                .zip(b)
-                .map(|(&q, r)| {
-                    let (mean, sd) = barrier_stats(r, Some(t));
-                    (q, mean / u, sd / u)
-                })
-                .collect();
-            for p in &pts {
-                writeln!(csv_m, "3d,{},{},{term},{},{}", s.h0, p.0, p.1, p.2)?;
-            }
-            let points = pts.iter().map(|p| (p.0, p.1)).collect();
-            let sd = pts.iter().map(|p| p.2).collect();
+            let first = table_m.len();
+            table_m.extend(m.grid.iter().zip(b).map(|(&q, r)| {
+                let (mean, sd) = barrier_stats(r, Some(t));
+                TermMeanBarrier {
+                    model: "3d",
+                    h0: s.h0,
+                    qa0: q,
+                    term: term.name(),
+                    mean_dw4_over_w0: mean / u,
+                    sd_dw4_over_w0: sd / u,
+                }
+            }));
+            let points = table_m[first..].iter().map(|r| (r.qa0, r.mean_dw4_over_w0)).collect();
+            let sd = table_m[first..].iter().map(|r| r.sd_dw4_over_w0).collect();
             curves.push(Series::new(name_of(s), color_of(s), mark_of(s), points).band(sd));
         }
         let l = letter.next().expect("9 panels");
@@ -392,17 +415,14 @@ fn render_s8(inputs: &RunSet) -> Result<Rendered> {
     }
     let notes = vec!["g–i: bands: standard deviation over the junctions".into()];
     let svg = draw(6.3, (3, 3), panels, notes)?;
-    Ok(Rendered::tables(svg, [("barrier", csv_b), ("mean", csv_m)]))
+    Ok(Rendered::tables(svg, [("barrier", to_csv(&table_b)?), ("mean", to_csv(&table_m)?)]))
 }
 
 fn render_s9(inputs: &RunSet) -> Result<Rendered> {
     let _preset = inputs.preset;
     let m = Mech::of(inputs, sweeps())?;
     let i = m.at(3.6)?;
-    let mut csv_a = String::from("h0,qa0,xi,h0_dw_p\n");
-    let mut csv_b = String::from("h0,qa0,h0_delta_g_p\n");
-    let mut csv_c = String::from("h0,qa0,l_over_l0,h0_dw4_p\n");
-    let mut csv_d = String::from("h0,qa0,h0_delta_mean_dw4_p\n");
+    let (mut table_a, mut table_b, mut table_c, mut table_d) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut dw, mut g_curves, mut dj, mut b_curves) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for ((s, sh), b) in m.sweeps.iter().zip(&m.shear).zip(&m.barrier).filter(|((s, _), _)| !s.ape_2d) {
         let (label, color, h0) = (name_of(s), color_of(s), s.h0);
@@ -418,18 +438,10 @@ fn render_s9(inputs: &RunSet) -> Result<Rendered> {
         let col = PerimeterCollapse::of(h0, &m.grid, sh, b)?;
         let gs: Vec<(f64, f64)> = m.grid.iter().copied().zip(col.modulus.iter().copied()).collect();
         let bs: Vec<(f64, f64)> = m.grid.iter().copied().zip(col.barrier.iter().copied()).collect();
-        for (x, y) in &a {
-            writeln!(csv_a, "{h0},3.6,{x},{y}")?;
-        }
-        for (q, y) in &gs {
-            writeln!(csv_b, "{h0},{q},{y}")?;
-        }
-        for (x, y) in &c {
-            writeln!(csv_c, "{h0},3.6,{x},{y}")?;
-        }
-        for (q, y) in &bs {
-            writeln!(csv_d, "{h0},{q},{y}")?;
-        }
+        table_a.extend(a.iter().map(|&(xi, h0_dw_p)| S9Shear { h0, qa0: 3.6, xi, h0_dw_p }));
+        table_b.extend(gs.iter().map(|&(qa0, h0_delta_g_p)| S9Modulus { h0, qa0, h0_delta_g_p }));
+        table_c.extend(c.iter().map(|&(l_over_l0, h0_dw4_p)| S9Barrier { h0, qa0: 3.6, l_over_l0, h0_dw4_p }));
+        table_d.extend(bs.iter().map(|&(qa0, h0_delta_mean_dw4_p)| S9MeanBarrier { h0, qa0, h0_delta_mean_dw4_p }));
         let mark = mark_of(s);
         dw.push(Series::new(label.clone(), color, mark, a));
         g_curves.push(Series::new(label.clone(), color, mark, gs));
@@ -445,7 +457,10 @@ fn render_s9(inputs: &RunSet) -> Result<Rendered> {
     ];
     let notes = vec!["perimeter parts times h_0 in the model's energy unit (not over w_0): they collapse".into()];
     let svg = draw(4.8, (2, 2), panels, notes)?;
-    Ok(Rendered::tables(svg, [("a", csv_a), ("b", csv_b), ("c", csv_c), ("d", csv_d)]))
+    Ok(Rendered::tables(
+        svg,
+        [("a", to_csv(&table_a)?), ("b", to_csv(&table_b)?), ("c", to_csv(&table_c)?), ("d", to_csv(&table_d)?)],
+    ))
 }
 
 fn s10_parts(preset: Preset) -> Parts {
@@ -456,16 +471,26 @@ fn render_s10(inputs: &RunSet) -> Result<Rendered> {
     let _preset = inputs.preset;
     let m = Mech::of(inputs, vec![MechanicsSweep::ORDERED])?;
     let u = w0(1.5);
-    let mut csv = String::from("qa0,g_over_w0,g_se_over_w0,mean_dw_over_w0,sd_dw_over_w0\n");
-    let (mut g, mut g_se, mut b, mut b_sd) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for ((&q, sh), br) in m.grid.iter().zip(&m.shear[0]).zip(&m.barrier[0]) {
-        let (mean, sd) = barrier_stats(br, None);
-        writeln!(csv, "{q},{},{},{},{}", sh.fit.g / u, sh.fit.se_g / u, mean / u, sd / u)?;
-        g.push((q, sh.fit.g / u));
-        g_se.push(sh.fit.se_g / u);
-        b.push((q, mean / u));
-        b_sd.push(sd / u);
-    }
+    let table: Vec<S10Row> = m
+        .grid
+        .iter()
+        .zip(&m.shear[0])
+        .zip(&m.barrier[0])
+        .map(|((&qa0, sh), br)| {
+            let (mean, sd) = barrier_stats(br, None);
+            S10Row {
+                qa0,
+                g_over_w0: sh.fit.g / u,
+                g_se_over_w0: sh.fit.se_g / u,
+                mean_dw_over_w0: mean / u,
+                sd_dw_over_w0: sd / u,
+            }
+        })
+        .collect();
+    let g = table.iter().map(|r| (r.qa0, r.g_over_w0)).collect();
+    let g_se = table.iter().map(|r| r.g_se_over_w0).collect();
+    let b = table.iter().map(|r| (r.qa0, r.mean_dw_over_w0)).collect();
+    let b_sd = table.iter().map(|r| r.sd_dw_over_w0).collect();
     let q = "target shape index q_a^0";
     let panels = vec![
         Plot::new(
@@ -487,5 +512,5 @@ fn render_s10(inputs: &RunSet) -> Result<Rendered> {
     ];
     let notes =
         vec!["a: bars: standard error of the harmonic fit; b: band: standard deviation over the junctions".into()];
-    Ok(Rendered::one(draw(2.6, (1, 2), panels, notes)?, csv))
+    Ok(Rendered::one(draw(2.6, (1, 2), panels, notes)?, to_csv(&table)?))
 }

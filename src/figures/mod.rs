@@ -41,6 +41,7 @@ pub mod figs4;
 pub mod figs5;
 pub mod figs_mech;
 mod lewis;
+mod mech_rows;
 pub mod print;
 mod tilings;
 

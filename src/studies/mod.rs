@@ -90,6 +90,14 @@ impl<'a> RunSet<'a> {
         Ok(&self.results[i])
     }
 
+    /// The result of the part `label`, a part of one run.
+    pub fn only(&self, label: &str) -> Result<&'a RunResult> {
+        match self.part(label)?.1 {
+            [one] => Ok(one),
+            many => anyhow::bail!("part {label:?} has {} runs, not one", many.len()),
+        }
+    }
+
     /// The scenes and results of the part `label` of [`RunSet::parts`], in the order the part
     /// lists them.
     pub fn part(&self, label: &str) -> Result<(&'a [Scene], &'a [RunResult])> {

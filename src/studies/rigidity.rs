@@ -421,18 +421,26 @@ impl RigidityStudy {
     }
 
     /// The runs of the 3D solidity study: the 3D and 2D models' linear response at every q_a0 of
-    /// [`Self::grid_3d`] on every size and tissue of [`Self::seeds_3d`].
-    pub fn solidity_scenes(&self) -> Vec<Scene> {
-        let mut out = Vec::new();
+    /// [`Self::grid_3d`] on every size and tissue of [`Self::seeds_3d`], each a part labelled
+    /// [`Self::solidity_label`].
+    pub fn solidity_parts(&self) -> super::Parts {
+        let mut parts = super::Parts::new();
         for &side in &self.sides {
             for &seed in &self.seeds_3d {
                 for &q in &self.grid_3d {
-                    out.push(self.response_3d(side, seed, q));
-                    out.push(self.response_2d(side, seed, q));
+                    parts = parts
+                        .part(Self::solidity_label(false, side, seed, q), vec![self.response_3d(side, seed, q)])
+                        .part(Self::solidity_label(true, side, seed, q), vec![self.response_2d(side, seed, q)]);
                 }
             }
         }
-        out
+        parts
+    }
+
+    /// The label of one run of [`Self::solidity_parts`]: the model (the matched 2D one if
+    /// `ape_2d`), the tissue's side and seed, and q_a0.
+    pub fn solidity_label(ape_2d: bool, side: usize, seed: u64, qa0: f64) -> String {
+        format!("{} {side}x{side} seed {seed} q_a0 {qa0}", if ape_2d { "2d_ape" } else { "3d" })
     }
 
     /// q_a0 of the barrier study: the mechanics grid and, beyond it, 4.1 to 4.6 (`smoke`: the
