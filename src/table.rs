@@ -31,14 +31,38 @@ impl ser::Error for TableError {
 /// The rows as CSV text: a header line of the row type's field names, then one line per row.
 /// The header comes from `R::default()` when there are no rows.
 pub fn to_csv<R: Serialize + Default>(rows: &[R]) -> Result<String, TableError> {
-    let mut w = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
     let header = match rows.first() {
         Some(r) => record(r)?,
         None => record(&R::default())?,
     };
-    w.write_record(header.iter().map(|(name, _)| name))?;
+    let cells = rows.iter().map(|r| Ok(record(r)?.into_iter().map(|(_, text)| text).collect()));
+    write(header.into_iter().map(|(name, _)| name).collect(), cells)
+}
+
+/// A table whose columns the data decide (a sweep's swept fields, a model's energy terms): the
+/// header's names, then each row's cells as [`cell`] writes them, as CSV text.
+pub fn records_to_csv(header: Vec<String>, rows: Vec<Vec<String>>) -> Result<String, TableError> {
+    write(header, rows.into_iter().map(Ok))
+}
+
+/// One value's cell text, as [`to_csv`] writes it.
+pub fn cell<T: ?Sized + Serialize>(value: &T) -> Result<String, TableError> {
+    value.serialize(Cell)
+}
+
+/// The one CSV writer: header, then rows, `\n` after each line, cells quoted where needed.
+fn write(
+    header: Vec<String>,
+    rows: impl Iterator<Item = Result<Vec<String>, TableError>>,
+) -> Result<String, TableError> {
+    let mut w = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
+    w.write_record(&header)?;
     for r in rows {
-        w.write_record(record(r)?.iter().map(|(_, text)| text))?;
+        let r = r?;
+        if r.len() != header.len() {
+            return Err(TableError::Shape(format!("a row of {} cells under {} columns", r.len(), header.len())));
+        }
+        w.write_record(&r)?;
     }
     let bytes = w.into_inner().map_err(|e| TableError::Shape(format!("writing a table: {e}")))?;
     String::from_utf8(bytes).map_err(|e| TableError::Shape(e.to_string()))

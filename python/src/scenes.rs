@@ -39,7 +39,7 @@ pub(crate) fn run<'py>(
                 procedure.run(start, &mut Silent).map(|r| (r, None))
             } else {
                 let mut recorder = monolayer::dynamics::TimeSeries::new(every, names);
-                procedure.run(start, &mut recorder).map(|r| (r, Some(recorder.to_csv())))
+                procedure.run(start, &mut recorder).and_then(|r| Ok((r, Some(recorder.to_csv()?))))
             }
         })
         .map_err(py_err)?;
@@ -166,7 +166,8 @@ pub(crate) fn run_sweep(
         "python run_sweep",
         serde_json::json!({"scene": scene, "scenes": scenes.len()}),
     );
-    Ok(prov.csv_header() + &monolayer::scene::sweep::table_csv(&points, &keys, &results))
+    let table = monolayer::scene::sweep::table_csv(&points, &keys, &results).map_err(|e| py_err(e.into()))?;
+    Ok(prov.csv_header() + &table)
 }
 
 /// Writes `tissue` as VTK XML (.vtu) at `path`, with per-cell energies when `model` (3D) is given.

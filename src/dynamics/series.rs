@@ -6,7 +6,6 @@ use super::Observer;
 use crate::observables::ShapeSummary;
 use crate::state::Tissue;
 use crate::terms::{Component, Evaluation};
-use std::fmt::Write as _;
 
 /// One row of a [`TimeSeries`].
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -80,25 +79,25 @@ impl TimeSeries {
     }
 
     /// The series as a CSV table: `stage, step, t, energy`, one column per component
-    /// (`energy_<name>`), `max_force, qa_mean, qa_sd, qb_mean, qb_sd, rho, topology_changes`.
-    pub fn to_csv(&self) -> String {
-        let mut out = String::from("stage,step,t,energy");
-        for c in &self.components {
-            let _ = write!(out, ",energy_{c}");
-        }
-        out.push_str(",max_force,qa_mean,qa_sd,qb_mean,qb_sd,rho,topology_changes\n");
-        for r in &self.rows {
-            let _ = write!(out, "{},{},{},{}", r.stage, r.step, r.t, r.energy);
-            for e in &r.energies {
-                let _ = write!(out, ",{e}");
-            }
-            let _ = writeln!(
-                out,
-                ",{},{},{},{},{},{},{}",
-                r.max_force, r.qa_mean, r.qa_sd, r.qb_mean, r.qb_sd, r.rho, r.topology_changes
-            );
-        }
-        out
+    /// (`energy_<name>`), `max_force, qa_mean, qa_sd, qb_mean, qb_sd, rho, topology_changes`
+    /// ([`crate::table::records_to_csv`]).
+    pub fn to_csv(&self) -> Result<String, crate::table::TableError> {
+        let mut header: Vec<String> = ["stage", "step", "t", "energy"].map(String::from).to_vec();
+        header.extend(self.components.iter().map(|c| format!("energy_{c}")));
+        header
+            .extend(["max_force", "qa_mean", "qa_sd", "qb_mean", "qb_sd", "rho", "topology_changes"].map(String::from));
+        let rows = self
+            .rows
+            .iter()
+            .map(|r| {
+                let mut cells = vec![r.stage.to_string(), r.step.to_string(), r.t.to_string(), r.energy.to_string()];
+                cells.extend(r.energies.iter().map(f64::to_string));
+                cells.extend([r.max_force, r.qa_mean, r.qa_sd, r.qb_mean, r.qb_sd, r.rho].map(|x| x.to_string()));
+                cells.push(r.topology_changes.to_string());
+                cells
+            })
+            .collect();
+        crate::table::records_to_csv(header, rows)
     }
 }
 

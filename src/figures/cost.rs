@@ -9,6 +9,7 @@ use crate::studies::cost::*;
 use crate::studies::{study_seeds, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
+use serde::Serialize;
 
 /// The cost study.
 pub const FIGURE: FigureDef = FigureDef {
@@ -64,61 +65,121 @@ const KNOB_COLORS: [RGBColor; 7] = [
     RGBColor(90, 90, 90),
 ];
 
-/// The cost table: one row per study point (errors and noise per observable), then each knob's
-/// reference with its wall time.
-fn cost_table(inputs: &RunSet, points: &[Point]) -> Result<String> {
-    let preset = inputs.preset;
-    let mut csv = String::from("knob,protocol,against_study_reference,wall_seconds,halved_runs,fire_residual");
-    for (name, _) in OBSERVABLES {
-        csv.push_str(&format!(",err_{name},noise_{name}"));
-    }
-    csv.push('\n');
-    for p in points {
-        csv.push_str(&format!(
-            "{},{},{},{},{},{}",
-            p.knob,
-            p.protocol.label(),
-            p.against_study_reference,
-            p.wall_seconds,
-            p.diagnostics.halved,
-            p.diagnostics.fire_residual.map_or(String::new(), |f| f.to_string())
-        ));
-        for k in 0..N_OBSERVABLES {
-            csv.push_str(&format!(",{},{}", p.error[k], p.noise[k]));
+/// Columns named after a study's observables, `PREFIX_NAME` for each prefix in turn per
+/// observable (`err_q_a,noise_q_a,…`); empty cells without values.
+pub(super) struct PerObservable<const N: usize, const K: usize> {
+    /// The observables' (name, label).
+    pub names: [(&'static str, &'static str); N],
+    /// The column prefixes.
+    pub prefixes: [&'static str; K],
+    /// Per prefix, the observables' values.
+    pub values: Option<[[f64; N]; K]>,
+}
+
+impl<const N: usize, const K: usize> Serialize for PerObservable<N, K> {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = ser.serialize_map(Some(N * K))?;
+        for (i, (name, _)) in self.names.iter().enumerate() {
+            for (k, prefix) in self.prefixes.iter().enumerate() {
+                map.serialize_entry(&format!("{prefix}_{name}"), &self.values.map(|v| v[k][i]))?;
+            }
         }
-        csv.push('\n');
+        map.end()
     }
+}
+
+/// A row of `cost.csv`: one study point (errors and noise per observable), or a knob's
+/// reference with its wall time (docs/data.md).
+#[derive(Serialize)]
+struct CostRow {
+    knob: String,
+    protocol: String,
+    against_study_reference: Option<bool>,
+    wall_seconds: f64,
+    halved_runs: Option<usize>,
+    fire_residual: Option<f64>,
+    #[serde(flatten)]
+    errors: PerObservable<N_OBSERVABLES, 2>,
+}
+
+/// The error and noise columns of [`CostRow`].
+fn errors(values: Option<[[f64; N_OBSERVABLES]; 2]>) -> PerObservable<N_OBSERVABLES, 2> {
+    PerObservable { names: OBSERVABLES, prefixes: ["err", "noise"], values }
+}
+
+/// The header's row (a table's header comes from `Default` when it has no rows).
+impl Default for CostRow {
+    fn default() -> Self {
+        Self {
+            knob: String::new(),
+            protocol: String::new(),
+            against_study_reference: None,
+            wall_seconds: 0.0,
+            halved_runs: None,
+            fire_residual: None,
+            errors: errors(None),
+        }
+    }
+}
+
+/// The cost table: one row per study point, then each knob's reference with its wall time.
+fn cost_table(inputs: &RunSet, points: &[Point]) -> Result<Vec<CostRow>> {
+    let preset = inputs.preset;
+    let mut rows: Vec<CostRow> = points
+        .iter()
+        .map(|p| CostRow {
+            knob: p.knob.clone(),
+            protocol: p.protocol.label(),
+            against_study_reference: Some(p.against_study_reference),
+            wall_seconds: p.wall_seconds,
+            halved_runs: Some(p.diagnostics.halved),
+            fire_residual: p.diagnostics.fire_residual,
+            errors: errors(Some([p.error, p.noise])),
+        })
+        .collect();
     for k in knobs(preset) {
-        let cost = measure(inputs, &k.reference, &study_seeds(inputs.preset))?.wall_seconds;
-        csv.push_str(&format!(
-            "reference of {},{},,{cost},,{}\n",
-            k.name,
-            k.reference.label(),
-            ",".repeat(2 * N_OBSERVABLES)
-        ));
+        rows.push(CostRow {
+            knob: format!("reference of {}", k.name),
+            protocol: k.reference.label(),
+            against_study_reference: None,
+            wall_seconds: measure(inputs, &k.reference, &study_seeds(inputs.preset))?.wall_seconds,
+            halved_runs: None,
+            fire_residual: None,
+            errors: errors(None),
+        });
     }
-    Ok(csv)
+    Ok(rows)
+}
+
+/// A row of `cost_stability.csv`: one study scene's measured Euler limit beside `2/λ_max`.
+#[derive(Default, Serialize)]
+struct StabilityRow {
+    scene: &'static str,
+    euler_dt_stable: f64,
+    euler_dt_unstable: f64,
+    lambda_max: f64,
+    two_over_lambda_max: f64,
+    lambda_max_without_angle_term: Option<f64>,
+    shortest_edge: f64,
+    lanczos_steps: usize,
 }
 
 /// The Euler stability table: per study scene the measured limit beside `2/λ_max`.
-fn stability_table(limits: &[(&'static str, crate::analysis::stability::StabilityLimit)]) -> String {
-    let mut stability = String::from(
-        "scene,euler_dt_stable,euler_dt_unstable,lambda_max,two_over_lambda_max,lambda_max_without_angle_term,shortest_edge,lanczos_steps\n",
-    );
-    for (name, l) in limits {
-        stability.push_str(&format!(
-            "{name},{},{},{},{},{},{},{}\n",
-            l.measured,
-            l.unstable,
-            l.lambda_max,
-            2.0 / l.lambda_max,
-            l.lambda_max_smooth.map_or(String::new(), |x| x.to_string()),
-            l.shortest_edge,
-            l.lanczos_steps
-        ));
-    }
-
-    stability
+fn stability_table(limits: &[(&'static str, crate::analysis::stability::StabilityLimit)]) -> Vec<StabilityRow> {
+    limits
+        .iter()
+        .map(|(scene, l)| StabilityRow {
+            scene,
+            euler_dt_stable: l.measured,
+            euler_dt_unstable: l.unstable,
+            lambda_max: l.lambda_max,
+            two_over_lambda_max: 2.0 / l.lambda_max,
+            lambda_max_without_angle_term: l.lambda_max_smooth,
+            shortest_edge: l.shortest_edge,
+            lanczos_steps: l.lanczos_steps,
+        })
+        .collect()
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
@@ -201,7 +262,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         preset.name()
     );
     let svg = draw(&panels, 3.8, (2, 4), &note)?;
-    Ok(Rendered::tables(svg, [("", csv), ("stability", stability)]))
+    Ok(Rendered::tables(svg, [("", crate::table::to_csv(&csv)?), ("stability", crate::table::to_csv(&stability)?)]))
 }
 
 /// A cost figure: its panels (lettered in order) on a `grid` across the two-column width,

@@ -2,17 +2,19 @@
 //! relaxation knob of the mechanics cost study ([`crate::studies::cost_mechanics`],
 //! docs/cost-study.md), with the presets.
 
-use super::cost::{front_curve, log_span, preset_curve, CostPanel};
+use super::cost::{front_curve, log_span, preset_curve, CostPanel, PerObservable};
 use super::print::{Mark, Series};
 use super::{FigureDef, Rendered};
 use crate::scene::Integrator;
 use crate::studies::cost_mechanics::*;
 use crate::studies::mech::{shear_of, MechanicsSweep};
 use crate::studies::{study_seeds, RunSet};
+use crate::table::to_csv;
 use crate::terms::Component;
 use crate::units::w0;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
+use serde::Serialize;
 
 /// The mechanics cost study.
 pub const FIGURE: FigureDef = FigureDef {
@@ -30,50 +32,98 @@ const KNOB_COLORS: [RGBColor; 3] = [RGBColor(200, 60, 40), RGBColor(40, 90, 200)
 /// The relaxations of panels e, f: colours apart from the knobs' of a–d, which share the legend.
 const TERM_COLORS: [RGBColor; 3] = [RGBColor(130, 70, 170), RGBColor(225, 140, 20), RGBColor(120, 90, 60)];
 
+/// A row of `cost_mechanics.csv`: one study point (errors and noise per observable), or the
+/// reference with its wall time (docs/data.md).
+#[derive(Serialize)]
+struct CostRow {
+    knob: String,
+    relaxation: String,
+    wall_seconds: f64,
+    max_residual_force: f64,
+    #[serde(flatten)]
+    errors: PerObservable<4, 2>,
+}
+
+/// The error and noise columns of [`CostRow`].
+fn errors(values: Option<[[f64; 4]; 2]>) -> PerObservable<4, 2> {
+    PerObservable { names: OBSERVABLES, prefixes: ["err", "noise"], values }
+}
+
+/// The header's row (a table's header comes from `Default` when it has no rows).
+impl Default for CostRow {
+    fn default() -> Self {
+        Self {
+            knob: String::new(),
+            relaxation: String::new(),
+            wall_seconds: 0.0,
+            max_residual_force: 0.0,
+            errors: errors(None),
+        }
+    }
+}
+
+/// A row of `cost_mechanics_reference.csv`: the reference's observables on one scene and seed.
+#[derive(Serialize)]
+struct ReferenceRow {
+    scene: &'static str,
+    seed: u64,
+    #[serde(flatten)]
+    values: PerObservable<4, 1>,
+}
+
+impl Default for ReferenceRow {
+    fn default() -> Self {
+        Self { scene: "", seed: 0, values: PerObservable { names: OBSERVABLES, prefixes: ["reference"], values: None } }
+    }
+}
+
 /// The cost table (one row per study point, then the reference) and the reference's values per
 /// scene and seed.
-fn tables(preset: crate::studies::Preset, points: &[Point], refm: &Measured) -> Result<(String, String)> {
-    use std::fmt::Write as _;
-    let mut csv = String::from("knob,relaxation,wall_seconds,max_residual_force");
-    for (name, _) in OBSERVABLES {
-        write!(csv, ",err_{name},noise_{name}")?;
-    }
-    csv.push('\n');
-    for p in points {
-        write!(csv, "{},{},{},{}", p.knob, relax_label(&p.protocol.relax), p.wall_seconds, p.diagnostics.0)?;
-        for k in 0..4 {
-            write!(csv, ",{},{}", p.error[k], p.noise[k])?;
-        }
-        csv.push('\n');
-    }
-    writeln!(
-        csv,
-        "reference,{},{},{},,,,,,,,",
-        relax_label(&reference(preset).relax),
-        refm.wall_seconds,
-        refm.diagnostics.0
-    )?;
-    let mut references = String::from("scene,seed");
-    for (name, _) in OBSERVABLES {
-        write!(references, ",reference_{name}")?;
-    }
-    references.push('\n');
-    for ((name, _), v) in study_scenes(preset).iter().zip(&refm.values) {
-        for (i, s) in study_seeds(preset).iter().enumerate() {
-            write!(references, "{name},{s}")?;
-            for x in v {
-                write!(references, ",{}", x[i])?;
-            }
-            references.push('\n');
+fn tables(preset: crate::studies::Preset, points: &[Point], refm: &Measured) -> (Vec<CostRow>, Vec<ReferenceRow>) {
+    let mut cost: Vec<CostRow> = points
+        .iter()
+        .map(|p| CostRow {
+            knob: p.knob.clone(),
+            relaxation: relax_label(&p.protocol.relax),
+            wall_seconds: p.wall_seconds,
+            max_residual_force: p.diagnostics.0,
+            errors: errors(Some([p.error, p.noise])),
+        })
+        .collect();
+    cost.push(CostRow {
+        knob: "reference".into(),
+        relaxation: relax_label(&reference(preset).relax),
+        wall_seconds: refm.wall_seconds,
+        max_residual_force: refm.diagnostics.0,
+        errors: errors(None),
+    });
+    let mut references = Vec::new();
+    for ((scene, _), v) in study_scenes(preset).into_iter().zip(&refm.values) {
+        for (i, &seed) in study_seeds(preset).iter().enumerate() {
+            let at_seed: [f64; 4] = std::array::from_fn(|k| v[k][i]);
+            references.push(ReferenceRow {
+                scene,
+                seed,
+                values: PerObservable { names: OBSERVABLES, prefixes: ["reference"], values: Some([at_seed]) },
+            });
         }
     }
+    (cost, references)
+}
 
-    Ok((csv, references))
+/// A row of `cost_mechanics_terms.csv`: one strain's perimeter or volume part of Δw under one
+/// relaxation.
+#[derive(Default, Serialize)]
+struct TermRow {
+    scene: String,
+    relaxation: String,
+    term: &'static str,
+    xi: f64,
+    dw_over_w0: f64,
 }
 
 /// Δw_p(ξ) and Δw_v(ξ) of scene `qname` (q_a0 = `q`) for panels e and f, with their table.
-fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(String, [Vec<Series>; 2])> {
-    use std::fmt::Write as _;
+fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(Vec<TermRow>, [Vec<Series>; 2])> {
     let preset = inputs.preset;
     // Δw_p(ξ) and Δw_v(ξ) at the largest q_a0, seed 1: the reference, and on its tissue quick's
     // relaxation, the paper's relaxation time and a loose FIRE tolerance (those of them the
@@ -87,7 +137,7 @@ fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(String, [Vec<Ser
             shown.push((relax_label(w), *w, TERM_COLORS[i % TERM_COLORS.len()]));
         }
     }
-    let mut terms = String::from("scene,relaxation,term,xi,dw_over_w0\n");
+    let mut terms = Vec::new();
     let u = w0(1.5);
     let mut term_curves: [Vec<Series>; 2] = Default::default();
     for (label, relax, color) in &shown {
@@ -95,10 +145,15 @@ fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(String, [Vec<Ser
         let sh = shear_of(inputs.result(&scene)?)?;
         for (slot, c) in [Component::Perimeter, Component::Volume].into_iter().enumerate() {
             let (t, name) = (term(sh, c)?, c.name());
-            let pts: Vec<(f64, f64)> = sh.points.iter().map(|p| (p.xi, p.dw_terms[t] / u)).collect();
-            for (x, y) in &pts {
-                writeln!(terms, "{qname},{},{name},{x},{y}", relax_label(relax))?;
-            }
+            let first = terms.len();
+            terms.extend(sh.points.iter().map(|p| TermRow {
+                scene: qname.to_string(),
+                relaxation: relax_label(relax),
+                term: name,
+                xi: p.xi,
+                dw_over_w0: p.dw_terms[t] / u,
+            }));
+            let pts: Vec<(f64, f64)> = terms[first..].iter().map(|r| (r.xi, r.dw_over_w0)).collect();
             // The reference in large open marks, so that the relaxations that lie on it show.
             let mark = if *color == BLACK { Mark::LineHollow } else { Mark::Line };
             term_curves[slot].push(Series::new(label.clone(), *color, mark, pts));
@@ -111,7 +166,7 @@ fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(String, [Vec<Ser
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let preset = inputs.preset;
     let (points, refm) = points(inputs)?;
-    let (csv, references) = tables(preset, &points, &refm)?;
+    let (csv, references) = tables(preset, &points, &refm);
     let (qname, q) = *study_scenes(preset).last().context("no study scene")?;
     let (terms, mut term_curves) = term_series(inputs, qname, q)?;
     let log = |x: f64| x.max(1e-300).log10();
@@ -199,5 +254,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         preset.name()
     );
     let svg = super::cost::draw(&panels, 4.4, (2, 3), &note)?;
-    Ok(Rendered::tables(svg, [("", csv), ("reference", references), ("terms", terms)]))
+    Ok(Rendered::tables(svg, [("", to_csv(&csv)?), ("reference", to_csv(&references)?), ("terms", to_csv(&terms)?)]))
 }

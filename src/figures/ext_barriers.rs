@@ -12,9 +12,10 @@ use super::print::{draw_panel, entries, Mark, Panel, Reference, Series, TWO_COLU
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::studies::rigidity::{classed_barriers, regular_shape_index, s0_offset, ClassedBarrier, RigidityStudy};
 use crate::studies::{Parts, RunSet};
+use crate::table::to_csv;
 use anyhow::Result;
 use plotters::prelude::*;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -55,17 +56,53 @@ fn summary(v: &mut [f64]) -> (f64, f64, f64, f64, f64) {
     (q(0.5), q(0.25), q(0.75), below, v[v.len() - 1])
 }
 
-/// One row per classed barrier.
-fn junction_table(all: &[ClassedBarrier]) -> Result<String> {
-    let mut junctions = String::from("model,seed,qa0,s0,junction,sides_0,sides_1,formed,formed_index,dw4_over_w0\n");
-    for b in all {
-        writeln!(
-            junctions,
-            "{},{},{},{},{},{},{},{},{},{}",
-            b.model, b.seed, b.qa0, b.s0, b.junction, b.sides[0], b.sides[1], b.formed, b.formed_index, b.dw4
-        )?;
+/// A row of `ext_barriers_2d_junctions.csv`: one classed barrier (docs/data.md).
+#[derive(Default, Serialize)]
+struct JunctionRow {
+    model: &'static str,
+    seed: u64,
+    qa0: f64,
+    s0: f64,
+    junction: usize,
+    sides_0: usize,
+    sides_1: usize,
+    formed: usize,
+    formed_index: f64,
+    dw4_over_w0: f64,
+}
+
+impl JunctionRow {
+    fn of(b: &ClassedBarrier) -> Self {
+        Self {
+            model: b.model,
+            seed: b.seed,
+            qa0: b.qa0,
+            s0: b.s0,
+            junction: b.junction,
+            sides_0: b.sides[0],
+            sides_1: b.sides[1],
+            formed: b.formed,
+            formed_index: b.formed_index,
+            dw4_over_w0: b.dw4,
+        }
     }
-    Ok(junctions)
+}
+
+/// A row of `ext_barriers_2d_summary.csv`: the barriers of one model and class of T1 at one
+/// q_a0.
+#[derive(Default, Serialize)]
+struct SummaryRow {
+    model: &'static str,
+    qa0: f64,
+    s0: f64,
+    /// The side count of the polygon the T1 forms, or `all`.
+    formed: &'static str,
+    barriers: usize,
+    median: f64,
+    q1: f64,
+    q3: f64,
+    fraction_below_floor: f64,
+    largest: f64,
 }
 
 /// The three panels (a: fractions below the floor, b: medians and the 2D largest, c: every 2D
@@ -126,9 +163,9 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     for (s, r) in inputs.scenes.iter().zip(inputs.results) {
         all.extend(classed_barriers(s, r)?);
     }
-    let junctions = junction_table(&all)?;
+    let junctions: Vec<JunctionRow> = all.iter().map(JunctionRow::of).collect();
     let grid = st.barrier_grid();
-    let mut summary_csv = String::from("model,qa0,s0,formed,barriers,median,q1,q3,fraction_below_floor,largest\n");
+    let mut summary_table = Vec::new();
     let of = |model: &str, q: f64, lo: usize, hi: usize| -> Vec<f64> {
         all.iter()
             .filter(|b| b.model == model && b.qa0 == q && b.formed >= lo && b.formed <= hi && b.dw4.is_finite())
@@ -143,13 +180,19 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
             if v.is_empty() {
                 continue;
             }
-            let (m, q1, q3, below, top) = summary(&mut v);
-            writeln!(
-                summary_csv,
-                "2d_ape,{q},{},{class},{},{m},{q1},{q3},{below},{top}",
-                q - s0_offset(1.5, 10.0),
-                v.len()
-            )?;
+            let (median, q1, q3, below, largest) = summary(&mut v);
+            summary_table.push(SummaryRow {
+                model: "2d_ape",
+                qa0: q,
+                s0: q - s0_offset(1.5, 10.0),
+                formed: class,
+                barriers: v.len(),
+                median,
+                q1,
+                q3,
+                fraction_below_floor: below,
+                largest,
+            });
             pts.push((q, below));
         }
         a.push(Series::new(label, color, Mark::Line, pts));
@@ -164,12 +207,18 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
                 continue;
             }
             let (md, q1, q3, below, largest) = summary(&mut v);
-            writeln!(
-                summary_csv,
-                "{model},{q},{},all,{},{md},{q1},{q3},{below},{largest}",
-                q - s0_offset(1.5, 10.0),
-                v.len()
-            )?;
+            summary_table.push(SummaryRow {
+                model,
+                qa0: q,
+                s0: q - s0_offset(1.5, 10.0),
+                formed: "all",
+                barriers: v.len(),
+                median: md,
+                q1,
+                q3,
+                fraction_below_floor: below,
+                largest,
+            });
             frac.push((q, below));
             m.push((q, md.max(DRAW_FLOOR)));
             top.push((q, largest.max(DRAW_FLOOR)));
@@ -209,5 +258,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     };
     let top = all.iter().map(|b| b.dw4).filter(|x| x.is_finite()).fold(1.0, f64::max);
     let svg = draw(&grid, top, [&a, &med, &c], &refs)?;
-    Ok(Rendered::tables(svg, [("junctions", junctions), ("summary", summary_csv)]))
+    Ok(Rendered::tables(svg, [("junctions", to_csv(&junctions)?), ("summary", to_csv(&summary_table)?)]))
 }

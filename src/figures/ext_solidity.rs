@@ -15,7 +15,7 @@ use crate::studies::rigidity::{Point, RigidityStudy};
 use crate::studies::{Parts, RunSet};
 use anyhow::Result;
 use plotters::prelude::*;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -35,15 +35,37 @@ fn parts(preset: Preset) -> Parts {
 /// G/(N w0) values below this are drawn at it (a floppy state's G is rounding).
 const FLOOR: f64 = 1e-10;
 
-/// The rows of the per-tissue points: per (model, side) the points over seeds at each q_a0, and
-/// the table of them.
-#[allow(clippy::type_complexity)]
-fn response_rows(inputs: &RunSet, st: &RigidityStudy) -> Result<(String, Vec<(bool, usize, Vec<Vec<Point>>)>)> {
-    let mut csv = String::from(
-        "model,side,cells,seed,qa0,s0,g_over_w0,g_per_cell_over_w0,floppy_modes,negative_modes,dof,constraints,held_apical,held_basal,held_mid,collapsed,residual_force,solve\n",
-    );
+/// A row of `ext_solidity_3d.csv`: one tissue's linear response at one q_a0 (docs/data.md).
+#[derive(Default, Serialize)]
+struct ResponseRow {
+    model: &'static str,
+    side: usize,
+    cells: usize,
+    seed: u64,
+    qa0: f64,
+    s0: f64,
+    g_over_w0: f64,
+    g_per_cell_over_w0: f64,
+    floppy_modes: usize,
+    negative_modes: usize,
+    dof: usize,
+    constraints: usize,
+    held_apical: usize,
+    held_basal: usize,
+    held_mid: usize,
+    collapsed: usize,
+    residual_force: f64,
+    solve: &'static str,
+}
+
+/// Per (model, side) the points over seeds at each q_a0.
+type PointsBySize = Vec<(bool, usize, Vec<Vec<Point>>)>;
+
+/// The table of the per-tissue points, and the points per (model, side) over seeds at each q_a0.
+fn response_rows(inputs: &RunSet, st: &RigidityStudy) -> Result<(Vec<ResponseRow>, PointsBySize)> {
+    let mut table = Vec::new();
     // rows[(model, side)][q index] = points over seeds.
-    let mut rows: Vec<(bool, usize, Vec<Vec<Point>>)> = Vec::new();
+    let mut rows: PointsBySize = Vec::new();
     for &side in &st.sides {
         for ape in [false, true] {
             let mut per_q = Vec::new();
@@ -53,28 +75,29 @@ fn response_rows(inputs: &RunSet, st: &RigidityStudy) -> Result<(String, Vec<(bo
                     let r = response_of(inputs.only(&RigidityStudy::solidity_label(ape, side, seed, q))?)?;
                     let p = Point::of(q, 1.5, r);
                     let h = r.response.held;
-                    let solve = match r.response.solve {
-                        crate::analysis::linear_response::Solve::Cholesky => "cholesky",
-                        crate::analysis::linear_response::Solve::Regularised { .. } => "regularised",
-                    };
-                    writeln!(
-                        csv,
-                        "{},{side},{},{seed},{q},{},{},{},{},{},{},{},{},{},{},{},{},{solve}",
-                        if ape { "2d_ape" } else { "3d" },
-                        p.cells,
-                        p.s0,
-                        p.g,
-                        p.g_per_cell,
-                        p.floppy_modes,
-                        p.negative,
-                        p.dof,
-                        h.constraints,
-                        h.apical,
-                        h.basal,
-                        h.mid,
-                        h.collapsed,
-                        p.residual_force
-                    )?;
+                    table.push(ResponseRow {
+                        model: if ape { "2d_ape" } else { "3d" },
+                        side,
+                        cells: p.cells,
+                        seed,
+                        qa0: q,
+                        s0: p.s0,
+                        g_over_w0: p.g,
+                        g_per_cell_over_w0: p.g_per_cell,
+                        floppy_modes: p.floppy_modes,
+                        negative_modes: p.negative,
+                        dof: p.dof,
+                        constraints: h.constraints,
+                        held_apical: h.apical,
+                        held_basal: h.basal,
+                        held_mid: h.mid,
+                        collapsed: h.collapsed,
+                        residual_force: p.residual_force,
+                        solve: match r.response.solve {
+                            crate::analysis::linear_response::Solve::Cholesky => "cholesky",
+                            crate::analysis::linear_response::Solve::Regularised { .. } => "regularised",
+                        },
+                    });
                     v.push(p);
                 }
                 per_q.push(v);
@@ -82,7 +105,7 @@ fn response_rows(inputs: &RunSet, st: &RigidityStudy) -> Result<(String, Vec<(bo
             rows.push((ape, side, per_q));
         }
     }
-    Ok((csv, rows))
+    Ok((table, rows))
 }
 
 /// The three panels (a: G per cell, b: held-edge constraints per cell, c: G per cell against N)
@@ -135,7 +158,7 @@ fn draw(st: &RigidityStudy, [a, b, c]: [&[Series]; 3]) -> Result<String> {
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let st = RigidityStudy::of(inputs.preset);
-    let (csv, rows) = response_rows(inputs, &st)?;
+    let (table, rows) = response_rows(inputs, &st)?;
     let stats = |v: &[Point], f: &dyn Fn(&Point) -> f64| SeedStats::of(v.iter().map(f).collect());
     let (mut a, mut b) = (Vec::new(), Vec::new());
     // Sizes side by side at each q_a0 (their curves would hide each other).
@@ -198,5 +221,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         })
         .collect();
     let svg = draw(&st, [&a, &b, &c])?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&table)?))
 }

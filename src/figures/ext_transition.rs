@@ -13,9 +13,10 @@ use crate::analysis::statistics::SeedStats;
 use crate::scene::{RunResult, Scene};
 use crate::studies::rigidity::{s0_of, Criterion, RigidityStudy, Transition, G_CELL_THRESHOLD};
 use crate::studies::{Adaptive, Parts, RunSet};
+use crate::table::to_csv;
 use anyhow::Result;
 use plotters::prelude::*;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -74,14 +75,59 @@ pub fn size_stats(ts: &[Transition], side: usize, c: Criterion) -> Option<SeedSt
     (!v.is_empty()).then(|| SeedStats::of(v))
 }
 
+/// A row of `ext_transition_2d_points.csv`: one state a bisection evaluated (docs/data.md).
+#[derive(Default, Serialize)]
+struct PointRow {
+    side: usize,
+    cells: usize,
+    seed: u64,
+    qa0: f64,
+    s0: f64,
+    g_over_w0: f64,
+    g_per_cell_over_w0: f64,
+    floppy_modes: usize,
+    dof: usize,
+    negative_modes: usize,
+    constraints: usize,
+    residual_force: f64,
+    energy_per_cell: f64,
+    rounds: usize,
+}
+
+/// A row of `ext_transition_2d_tissues.csv`: one tissue's bisection on one criterion; a bound
+/// the bracket lacks is an empty cell.
+#[derive(Default, Serialize)]
+struct TissueRow {
+    side: usize,
+    cells: usize,
+    seed: u64,
+    criterion: &'static str,
+    qa0_solid: Option<f64>,
+    qa0_floppy: Option<f64>,
+    s0_star: Option<f64>,
+    half_width: Option<f64>,
+    evaluations: usize,
+}
+
+/// A row of `ext_transition_2d_sizes.csv`: one size's transitions on one criterion; the
+/// statistics are empty cells when no bracket held it.
+#[derive(Default, Serialize)]
+struct SizeRow {
+    cells: usize,
+    criterion: &'static str,
+    tissues: usize,
+    bracketed: usize,
+    s0_mean: Option<f64>,
+    s0_sd: Option<f64>,
+    s0_se: Option<f64>,
+    qa0_mean: Option<f64>,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let st = RigidityStudy::of(inputs.preset);
     let lookup = |s: &Scene| inputs.scenes.iter().position(|x| x == s).map(|k| inputs.results[k].clone());
     let ts = st.transitions(&lookup)?;
     // Every distinct state (the two criteria share most), by tissue.
-    let mut csv_points = String::from(
-        "side,cells,seed,qa0,s0,g_over_w0,g_per_cell_over_w0,floppy_modes,dof,negative_modes,constraints,residual_force,energy_per_cell,rounds\n",
-    );
     let mut points: Vec<(usize, u64, crate::studies::rigidity::Point)> = Vec::new();
     for t in &ts {
         for p in &t.evaluated {
@@ -91,64 +137,61 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
     }
     points.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)).then(a.2.qa0.total_cmp(&b.2.qa0)));
-    for (side, seed, p) in &points {
-        writeln!(
-            csv_points,
-            "{side},{},{seed},{},{},{},{},{},{},{},{},{},{},{}",
-            p.cells,
-            p.qa0,
-            p.s0,
-            p.g,
-            p.g_per_cell,
-            p.floppy_modes,
-            p.dof,
-            p.negative,
-            p.constraints,
-            p.residual_force,
-            p.energy_per_cell,
-            p.rounds
-        )?;
-    }
-    let mut csv_tissues =
-        String::from("side,cells,seed,criterion,qa0_solid,qa0_floppy,s0_star,half_width,evaluations\n");
-    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
-    for t in &ts {
-        writeln!(
-            csv_tissues,
-            "{},{},{},{},{},{},{},{},{}",
-            t.side,
-            t.side * t.side,
-            t.seed,
-            t.criterion.name(),
-            opt(t.solid),
-            opt(t.floppy),
-            opt(t.s0_star()),
-            opt(t.half_width()),
-            t.evaluated.len()
-        )?;
-    }
-    let mut csv_sizes = String::from("cells,criterion,tissues,bracketed,s0_mean,s0_sd,s0_se,qa0_mean\n");
+    let point_rows: Vec<PointRow> = points
+        .iter()
+        .map(|&(side, seed, ref p)| PointRow {
+            side,
+            cells: p.cells,
+            seed,
+            qa0: p.qa0,
+            s0: p.s0,
+            g_over_w0: p.g,
+            g_per_cell_over_w0: p.g_per_cell,
+            floppy_modes: p.floppy_modes,
+            dof: p.dof,
+            negative_modes: p.negative,
+            constraints: p.constraints,
+            residual_force: p.residual_force,
+            energy_per_cell: p.energy_per_cell,
+            rounds: p.rounds,
+        })
+        .collect();
+    let tissues: Vec<TissueRow> = ts
+        .iter()
+        .map(|t| TissueRow {
+            side: t.side,
+            cells: t.side * t.side,
+            seed: t.seed,
+            criterion: t.criterion.name(),
+            qa0_solid: t.solid,
+            qa0_floppy: t.floppy,
+            s0_star: t.s0_star(),
+            half_width: t.half_width(),
+            evaluations: t.evaluated.len(),
+        })
+        .collect();
+    let mut sizes = Vec::new();
     for &side in &st.sides {
         for c in Criterion::ALL {
             let n = ts.iter().filter(|t| t.side == side && t.criterion == c).count();
-            match size_stats(&ts, side, c) {
-                Some(s) => writeln!(
-                    csv_sizes,
-                    "{},{},{n},{},{},{},{},{}",
-                    side * side,
-                    c.name(),
-                    s.values.len(),
-                    s.mean,
-                    s.sd,
-                    s.se,
-                    s.mean + (crate::studies::rigidity::s0_offset(1.5, 10.0))
-                )?,
-                None => writeln!(csv_sizes, "{},{},{n},0,,,,", side * side, c.name())?,
-            }
+            let s = size_stats(&ts, side, c);
+            sizes.push(SizeRow {
+                cells: side * side,
+                criterion: c.name(),
+                tissues: n,
+                bracketed: s.as_ref().map_or(0, |s| s.values.len()),
+                s0_mean: s.as_ref().map(|s| s.mean),
+                s0_sd: s.as_ref().map(|s| s.sd),
+                s0_se: s.as_ref().map(|s| s.se),
+                qa0_mean: s.as_ref().map(|s| s.mean + crate::studies::rigidity::s0_offset(1.5, 10.0)),
+            });
         }
     }
     let svg = draw(&st, &ts, &points)?;
-    Ok(Rendered::tables(svg, [("points", csv_points), ("tissues", csv_tissues), ("sizes", csv_sizes)]))
+    Ok(Rendered::tables(
+        svg,
+        [("points", to_csv(&point_rows)?), ("tissues", to_csv(&tissues)?), ("sizes", to_csv(&sizes)?)],
+    ))
 }
 
 /// Width and height of the figure's panels in inches (the legend strip below them adds its own).

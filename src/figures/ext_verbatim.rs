@@ -22,7 +22,7 @@ use crate::terms::Component;
 use crate::units::{l0, w0};
 use anyhow::Result;
 use plotters::prelude::*;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -71,16 +71,28 @@ fn parts(preset: Preset) -> Parts {
         .part("fire barrier", vec![d.barrier_with(&f, QA0)])
 }
 
+/// A row of `ext_verbatim.csv`: one observable by both protocols (docs/data.md).
+#[derive(Default, Serialize)]
+struct Comparison {
+    observable: String,
+    euler: f64,
+    fire: f64,
+    difference: f64,
+    relative_difference: f64,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let (se, be) = (shear_of(inputs.only("euler shear")?)?, barrier_of(inputs.only("euler barrier")?)?);
     let (sf, bf) = (shear_of(inputs.only("fire shear")?)?, barrier_of(inputs.only("fire barrier")?)?);
     let (u, l) = (w0(1.5), l0(1.5));
     // Relative to FIRE's value; for Δw(ξ), which passes through 0, to FIRE's largest |Δw|.
     let dw_scale = sf.points.iter().map(|p| p.dw.abs()).fold(0.0, f64::max) / u;
-    let mut csv = String::from("observable,euler,fire,difference,relative_difference\n");
-    let mut row = |name: String, a: f64, b: f64| {
-        let scale = if name.starts_with("dw_over_w0_at_xi") { dw_scale } else { b.abs() };
-        writeln!(csv, "{name},{a},{b},{},{}", a - b, (a - b) / scale)
+    let mut table = Vec::new();
+    let mut row = |observable: String, euler: f64, fire: f64| -> Result<()> {
+        let scale = if observable.starts_with("dw_over_w0_at_xi") { dw_scale } else { fire.abs() };
+        let difference = euler - fire;
+        table.push(Comparison { observable, euler, fire, difference, relative_difference: difference / scale });
+        Ok(())
     };
     row("G_over_w0".into(), se.fit.g / u, sf.fit.g / u)?;
     row("G_se_over_w0".into(), se.fit.se_g / u, sf.fit.se_g / u)?;
@@ -153,5 +165,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         .map_err(plot_error)?;
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&table)?))
 }

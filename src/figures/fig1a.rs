@@ -19,7 +19,7 @@ use crate::studies::{Parts, RunSet};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -205,9 +205,19 @@ impl Mix for RGBColor {
     }
 }
 
+/// A row of `fig1a.csv`: the cells one panel shows and their mean shape indices.
+#[derive(Default, Serialize)]
+struct ShownRow {
+    panel: &'static str,
+    qa0: f64,
+    cells_shown: usize,
+    qa_mean_shown: f64,
+    qb_mean_shown: f64,
+}
+
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let (scenes, results) = (inputs.scenes, inputs.results);
-    let mut csv = String::from("panel,qa0,cells_shown,qa_mean_shown,qb_mean_shown\n");
+    let mut table = Vec::new();
     let mut patches = Vec::new();
     for &q in &QA0 {
         let r = at(scenes, results, q).context("missing run")?;
@@ -216,13 +226,13 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         let cells: Vec<usize> = rings.iter().map(|r| r.0).collect();
         let g: Vec<_> = cells.iter().map(|&c| crate::geometry::measure_cell(&tissue, c)).collect();
         let mean = |f: &dyn Fn(&crate::geometry::CellGeometry) -> f64| g.iter().map(f).sum::<f64>() / g.len() as f64;
-        writeln!(
-            csv,
-            "a,{q},{},{},{}",
-            cells.len(),
-            mean(&|c| c.apical_shape_index()),
-            mean(&|c| c.basal_shape_index())
-        )?;
+        table.push(ShownRow {
+            panel: "a",
+            qa0: q,
+            cells_shown: cells.len(),
+            qa_mean_shown: mean(&|c| c.apical_shape_index()),
+            qb_mean_shown: mean(&|c| c.basal_shape_index()),
+        });
         patches.push((q, rings));
     }
     let sides = patches.iter().flat_map(|(_, rings)| rings.iter().map(|r| r.1.len()));
@@ -264,5 +274,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&table)?))
 }

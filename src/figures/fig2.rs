@@ -30,10 +30,10 @@ fn parts(preset: Preset) -> Parts {
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let (scenes, results) = (inputs.scenes, inputs.results);
-    let mut csv = String::from(lewis::HEADER);
+    let mut table = Vec::new();
     let mut panels = Vec::new();
     for &q in &QA0 {
-        panels.push((q, lewis::rows(&mut csv, q, at(scenes, results, q).context("missing run")?)?));
+        panels.push((q, lewis::rows(&mut table, q, at(scenes, results, q).context("missing run")?)?));
     }
     let mut legend = entries(&panels[0].1 .0, &[]);
     legend.extend(lewis::disc_entries());
@@ -44,5 +44,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&table)?))
 }

@@ -29,12 +29,12 @@ fn parts(preset: Preset) -> Parts {
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
-    let mut csv = String::from(lewis::HEADER);
+    let mut table = Vec::new();
     let mut panel_a = None;
     let (mut apical, mut basal) = (Vec::new(), Vec::new());
     for (s, r) in scenes.iter().zip(results) {
         let q = s.model.qa0;
-        let (series, n0) = lewis::rows(&mut csv, q, r)?;
+        let (series, n0) = lewis::rows(&mut table, q, r)?;
         let (a, b) = lewis::laws(r)?;
         apical.push((q, a.n0, a.slope));
         basal.push((q, b.n0, b.slope));
@@ -78,5 +78,5 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         draw_panel(&areas[2], &c, &slope, &refs).map_err(plot_error)?;
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&table)?))
 }

@@ -7,10 +7,21 @@ use super::print::{draw_panel, Area, Entry, Key, Mark, Panel, Series, APICAL, BA
 use crate::observables::{lewis_laws, LewisLaw};
 use crate::scene::RunResult;
 use anyhow::Result;
-use std::fmt::Write;
+use serde::Serialize;
 
-/// CSV header of the Lewis rows.
-pub const HEADER: &str = "qa0,side,n,count,area_mean,area_sd,n0,slope\n";
+/// A row of the Lewis tables (`fig2.csv`, `figS5.csv`): the cells with n sides on one side of
+/// one run, their area relative to the side's mean, and the side's fitted law (docs/data.md).
+#[derive(Default, Serialize)]
+pub struct LewisRow {
+    qa0: f64,
+    side: &'static str,
+    n: usize,
+    count: usize,
+    area_mean: f64,
+    area_sd: f64,
+    n0: f64,
+    slope: f64,
+}
 
 /// The apical and basal Lewis laws of a run's end state.
 pub fn laws(r: &RunResult) -> Result<(LewisLaw, LewisLaw)> {
@@ -36,10 +47,10 @@ pub fn disc_entries() -> Vec<Entry> {
         .collect()
 }
 
-/// Appends the CSV rows of one run and returns the plotted series: per side the fit line, the
+/// Appends the table rows of one run and returns the plotted series: per side the fit line, the
 /// means with bars and the discs, sides offset a little so that their bars do not overlap.
 /// Also the fitted n0 of the two sides.
-pub fn rows(csv: &mut String, qa0: f64, r: &RunResult) -> Result<(Vec<Series>, [f64; 2])> {
+pub fn rows(table: &mut Vec<LewisRow>, qa0: f64, r: &RunResult) -> Result<(Vec<Series>, [f64; 2])> {
     let (a, b) = laws(r)?;
     let n0 = [a.n0, b.n0];
     let mut out = Vec::new();
@@ -49,7 +60,16 @@ pub fn rows(csv: &mut String, qa0: f64, r: &RunResult) -> Result<(Vec<Series>, [
         let total: usize = law.by_sides.iter().map(|p| p.count).sum();
         for p in &law.by_sides {
             let m = p.relative_area;
-            writeln!(csv, "{qa0},{side},{},{},{},{},{},{}", p.sides, p.count, m.mean, m.sd, law.n0, law.slope)?;
+            table.push(LewisRow {
+                qa0,
+                side,
+                n: p.sides,
+                count: p.count,
+                area_mean: m.mean,
+                area_sd: m.sd,
+                n0: law.n0,
+                slope: law.slope,
+            });
         }
         let off = if k == 0 { -0.08 } else { 0.08 };
         let fit = [lo - 0.5, hi + 0.5].map(|n| (n, 1.0 + law.slope * (n - 6.0)));

@@ -6,7 +6,7 @@ use super::print::{side_entries, tiling_panel, tiling_window, Layer, Sheet, TWO_
 use super::Rendered;
 use crate::scene::RunResult;
 use anyhow::Result;
-use std::fmt::Write;
+use serde::Serialize;
 
 /// One panel: its letter, its caption, and the run it shows.
 pub struct TilingPanel<'a> {
@@ -20,39 +20,59 @@ pub struct TilingPanel<'a> {
     pub qa0: f64,
 }
 
+/// A row of a tiling figure's table: one panel's tissue (docs/data.md).
+#[derive(Default, Serialize)]
+struct TilingRow<'a> {
+    panel: &'a str,
+    qa0: f64,
+    cells: usize,
+    rho: f64,
+    qa_mean: f64,
+    qa_sd: f64,
+    qb_mean: f64,
+    qb_sd: f64,
+    self_overlapping: usize,
+    inverted: usize,
+    n3: usize,
+    n4: usize,
+    n5: usize,
+    n6: usize,
+    n7: usize,
+    n8: usize,
+    n9: usize,
+    n10: usize,
+    energy: f64,
+}
+
 /// SVG and CSV of a tiling figure. The CSV has one row per panel: its shape summary, side-count
 /// histogram (n = 3 … 10) and self-overlapping cells.
 pub fn render(panels: &[TilingPanel]) -> Result<Rendered> {
-    let mut csv = String::from(
-        "panel,qa0,cells,rho,qa_mean,qa_sd,qb_mean,qb_sd,self_overlapping,inverted,n3,n4,n5,n6,n7,n8,n9,n10,energy\n",
-    );
+    let mut table = Vec::new();
     let mut tissues = Vec::new();
     for p in panels {
         let r = p.result;
         let h = |n: usize| r.shape.side_histogram.get(n).copied().unwrap_or(0);
-        writeln!(
-            csv,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            p.letter,
-            p.qa0,
-            r.state.cells.len(),
-            r.shape.rho,
-            r.shape.qa.mean,
-            r.shape.qa.sd,
-            r.shape.qb.mean,
-            r.shape.qb.sd,
-            r.self_overlapping,
-            r.shape.inverted,
-            h(3),
-            h(4),
-            h(5),
-            h(6),
-            h(7),
-            h(8),
-            h(9),
-            h(10),
-            r.energy
-        )?;
+        table.push(TilingRow {
+            panel: p.letter,
+            qa0: p.qa0,
+            cells: r.state.cells.len(),
+            rho: r.shape.rho,
+            qa_mean: r.shape.qa.mean,
+            qa_sd: r.shape.qa.sd,
+            qb_mean: r.shape.qb.mean,
+            qb_sd: r.shape.qb.sd,
+            self_overlapping: r.self_overlapping,
+            inverted: r.shape.inverted,
+            n3: h(3),
+            n4: h(4),
+            n5: h(5),
+            n6: h(6),
+            n7: h(7),
+            n8: h(8),
+            n9: h(9),
+            n10: h(10),
+            energy: r.energy,
+        });
         tissues.push(r.state.clone().into_computed_tissue()?);
     }
     let (w, h) = tiling_window(&tissues[0]);
@@ -82,5 +102,5 @@ pub fn render(panels: &[TilingPanel]) -> Result<Rendered> {
         }
         Ok(())
     })?;
-    Ok(Rendered::one(svg, csv))
+    Ok(Rendered::one(svg, crate::table::to_csv(&table)?))
 }

@@ -31,7 +31,6 @@
 use super::{RunResult, Scene};
 use crate::terms::Component;
 use anyhow::{bail, Context, Result};
-use std::fmt::Write as _;
 
 /// The most scenes one sweep may expand to (a guard against a typing slip, not a resource limit).
 pub const MAX_POINTS: usize = 100_000;
@@ -159,15 +158,6 @@ pub fn value_text(v: &toml::Value) -> String {
     }
 }
 
-/// A CSV cell: quoted when it holds a comma, a quote or a line break.
-fn cell(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
 /// The columns of [`table_csv`] after the swept fields (docs/data.md, *Sweep tables*).
 pub const RUN_COLUMNS: [&str; 17] = [
     "key",
@@ -195,7 +185,11 @@ pub const RUN_COLUMNS: [&str; 17] = [
 /// shear modulus (the fit of pure shear, with its `g_se`, or the linear response), `zero_modes`
 /// the linear response's non-trivial zero modes, `barrier_mean` the mean `δw` of the measured T1
 /// barriers; empty where the scene has no such protocol. `keys[i]` is point i's cache key.
-pub fn table_csv(points: &[SweepPoint], keys: &[String], results: &[RunResult]) -> String {
+pub fn table_csv(
+    points: &[SweepPoint],
+    keys: &[String],
+    results: &[RunResult],
+) -> Result<String, crate::table::TableError> {
     let mut fields: Vec<&str> = Vec::new();
     for p in points {
         for (f, _) in &p.values {
@@ -212,49 +206,34 @@ pub fn table_csv(points: &[SweepPoint], keys: &[String], results: &[RunResult]) 
             }
         }
     }
-    let mut out = String::from("point");
-    for f in &fields {
-        let _ = write!(out, ",{}", cell(f));
-    }
-    for c in RUN_COLUMNS {
-        let _ = write!(out, ",{c}");
-    }
-    for t in &terms {
-        let _ = write!(out, ",energy_{t}");
-    }
-    out.push('\n');
+    let mut header = vec!["point".to_string()];
+    header.extend(fields.iter().map(|f| f.to_string()));
+    header.extend(RUN_COLUMNS.map(String::from));
+    header.extend(terms.iter().map(|t| format!("energy_{t}")));
     let f = |x: f64| x.to_string();
-    for (i, ((p, key), r)) in points.iter().zip(keys).zip(results).enumerate() {
-        let _ = write!(out, "{i}");
-        for field in &fields {
-            let v = p.values.iter().find(|(f, _)| f == field).map_or(String::new(), |(_, v)| value_text(v));
-            let _ = write!(out, ",{}", cell(&v));
-        }
-        let (g, g_se, zero, barrier) = measured(r);
-        let max_force = r.stages.last().map_or(String::new(), |s| f(s.max_force));
-        let s = &r.shape;
-        let _ = write!(
-            out,
-            ",{key},{},{},{},{},{},{},{},{},{},{},{},{max_force},{g},{g_se},{zero},{barrier}",
-            f(s.qa.mean),
-            f(s.qa.sd),
-            f(s.qb.mean),
-            f(s.qb.sd),
-            f(s.volume.mean),
-            f(s.rho),
-            f(r.energy),
-            r.t1_count,
-            r.four_fold,
-            r.self_overlapping,
-            s.inverted
-        );
-        for t in &terms {
-            let w = r.energies.get(*t).map_or(String::new(), f);
-            let _ = write!(out, ",{w}");
-        }
-        out.push('\n');
-    }
-    out
+    let rows = points
+        .iter()
+        .zip(keys)
+        .zip(results)
+        .enumerate()
+        .map(|(i, ((p, key), r))| {
+            let mut cells = vec![i.to_string()];
+            for field in &fields {
+                cells.push(p.values.iter().find(|(f, _)| f == field).map_or(String::new(), |(_, v)| value_text(v)));
+            }
+            let (g, g_se, zero, barrier) = measured(r);
+            let s = &r.shape;
+            cells.push(key.clone());
+            cells.extend([s.qa.mean, s.qa.sd, s.qb.mean, s.qb.sd, s.volume.mean, s.rho, r.energy].map(f));
+            cells.push(r.t1_count.to_string());
+            cells.extend([r.four_fold, r.self_overlapping, s.inverted].map(|n| n.to_string()));
+            cells.push(r.stages.last().map_or(String::new(), |s| f(s.max_force)));
+            cells.extend([g, g_se, zero, barrier]);
+            cells.extend(terms.iter().map(|t| r.energies.get(*t).map_or(String::new(), f)));
+            cells
+        })
+        .collect();
+    crate::table::records_to_csv(header, rows)
 }
 
 /// `(g, g_se, zero_modes, barrier_mean)` as cells.

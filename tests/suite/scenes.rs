@@ -416,7 +416,7 @@ fn a_time_series_records_every_stage_at_its_interval() {
         assert!((sum - row.energy).abs() <= 1e-12 * row.energy.abs(), "{sum} vs {}", row.energy);
     }
     assert!(r.energy < series.rows()[4].energy);
-    let csv = series.to_csv();
+    let csv = series.to_csv().unwrap();
     assert!(csv.starts_with("stage,step,t,energy,energy_lateral,energy_perimeter,energy_volume,max_force,"));
     assert_eq!(csv.lines().count(), 1 + series.rows().len());
 }

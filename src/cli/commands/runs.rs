@@ -75,7 +75,7 @@ fn record_series(path: &Path, out: &Path, a: &RunArgs) -> Result<()> {
     let r = scene.run_from(tissue, &mut recorder)?;
     let key = RunCache::key(&scene);
     let prov = Provenance::new("run --series", json!({"scene": scene, "key": key, "every": a.every}));
-    let text = prov.csv_header() + &recorder.to_csv();
+    let text = prov.csv_header() + &recorder.to_csv()?;
     monolayer::io_util::write_atomic(out, text.as_bytes())?;
     eprintln!("{} rows; wrote {}", recorder.rows().len(), out.display());
     print_recorded_run(path, &key, &r);
@@ -128,7 +128,7 @@ fn run_scenes(files: &[PathBuf], a: &RunArgs) -> Result<()> {
     if let Some(out) = &a.table {
         let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
         let prov = Provenance::new("run --table", json!({ "scene_files": names }));
-        let text = prov.csv_header() + &monolayer::scene::sweep::table_csv(&points, &keys, &results);
+        let text = prov.csv_header() + &monolayer::scene::sweep::table_csv(&points, &keys, &results)?;
         monolayer::io_util::write_atomic(out, text.as_bytes())?;
         eprintln!("{} rows; wrote {}", results.len(), out.display());
     }
