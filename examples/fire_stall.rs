@@ -48,7 +48,7 @@ fn main() -> anyhow::Result<()> {
     }
     let (col, layer) = best;
     println!("largest force {bf:.4e} on column {col}, {}", if layer == 0 { "apical" } else { "basal" });
-    let lengths = monolayer::dynamics::junction_edge_lengths(&tissue);
+    let lengths = monolayer::geometry::junction_edge_lengths(&tissue);
     for (j, jn) in tissue.topology().junctions.iter().enumerate() {
         if jn.cols.contains(&(col as u32)) {
             println!(

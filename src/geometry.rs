@@ -156,3 +156,26 @@ pub fn prismatoid_volume(t: &Tissue, c: usize) -> f64 {
     let am = shoelace(pts.iter().map(|p| [0.5 * (p[0] + p[2]), 0.5 * (p[1] + p[3])]));
     t.h0() / 6.0 * (aa + ab + 4.0 * am)
 }
+
+/// Squared apical and basal lengths of a junction.
+#[inline(always)]
+pub fn squared_edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
+    let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
+    // Apical and basal x, y at once (written as one 4-vector, which the compiler keeps in one
+    // register): `(q + shift) − p`.
+    let s = [j.shift[0], j.shift[1], j.shift[0], j.shift[1]];
+    let d: [f64; 4] = std::array::from_fn(|i| q[i] + s[i] - p[i]);
+    let sq = d.map(|x| x * x);
+    [sq[0] + sq[1], sq[2] + sq[3]]
+}
+
+/// Apical and basal lengths of a junction.
+#[inline]
+pub fn edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
+    squared_edge_lengths(cols, j).map(f64::sqrt)
+}
+
+/// Apical and basal edge lengths `[l_a, l_b]` of every junction, in junction order.
+pub fn junction_edge_lengths(t: &Tissue) -> Vec<[f64; 2]> {
+    t.topology().junctions.iter().map(|j| edge_lengths(t.columns(), j)).collect()
+}

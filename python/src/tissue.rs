@@ -172,7 +172,7 @@ impl PyTissue {
 
     /// Each junction's apical and basal edge lengths, an `(n_junctions, 2)` array.
     fn junction_lengths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let lengths = monolayer::dynamics::junction_edge_lengths(&self.inner);
+        let lengths = monolayer::geometry::junction_edge_lengths(&self.inner);
         PyArray1::from_slice(py, lengths.as_flattened()).reshape([lengths.len(), 2])
     }
 

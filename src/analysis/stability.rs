@@ -178,7 +178,7 @@ pub fn stability_limit(tissue: &Tissue, model: &mut Model) -> Result<StabilityLi
         unstable: measured * std::f64::consts::SQRT_2,
         lambda_max: lambda.value,
         lanczos_steps: lambda.iterations,
-        shortest_edge: crate::dynamics::junction_edge_lengths(tissue)
+        shortest_edge: crate::geometry::junction_edge_lengths(tissue)
             .iter()
             .flatten()
             .copied()

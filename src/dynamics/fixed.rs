@@ -436,7 +436,7 @@ fn close_short_edges(tissue: &mut Tissue, ties: &mut Vec<Tie>, constraint: Const
 /// and length: apical and basal (the apical only when prismatic) and mid-height, the latter
 /// only where neither layer of its junction is held.
 fn short_edges(tissue: &Tissue, ties: &[Tie], constraint: Constraint) -> Vec<(Tie, [f64; 2], f64)> {
-    let lengths = crate::dynamics::junction_edge_lengths(tissue);
+    let lengths = crate::geometry::junction_edge_lengths(tissue);
     let mut out = Vec::new();
     for (j, [la, lb]) in tissue.topology().junctions.iter().zip(lengths) {
         let (pair, s) = (j.cols, j.shift);

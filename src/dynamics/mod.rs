@@ -23,7 +23,7 @@ pub use fixed::{
 pub use integrator::Integrator;
 pub use series::{SeriesRow, TimeSeries};
 pub use stage::{Constraint, EulerStage, EulerStageRun};
-pub use t1_scan::{junction_edge_lengths, junction_lengths};
+pub use t1_scan::junction_lengths;
 pub use tissue_dynamics::{LineTensionNoise, T1Settings, TissueDynamics};
 
 use crate::error::DynamicsError;

@@ -1,6 +1,7 @@
 //! The T1 criterion's scan of the junctions' lengths (docs/model.md §3), and the lengths
 //! themselves.
 
+use crate::geometry::squared_edge_lengths;
 use crate::state::Tissue;
 
 /// `ℓ = (l_a + l_b)/2` of every junction.
@@ -200,29 +201,6 @@ fn mean_length(a2: f64, b2: f64) -> f64 {
 pub(super) fn junction_length(t: &Tissue, j: usize) -> f64 {
     let [a2, b2] = squared_edge_lengths(t.columns(), &t.topology().junctions[j]);
     mean_length(a2, b2)
-}
-
-/// Squared apical and basal lengths of a junction.
-#[inline(always)]
-fn squared_edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
-    let (p, q) = (cols[j.cols[0] as usize], cols[j.cols[1] as usize]);
-    // Apical and basal x, y at once (written as one 4-vector, which the compiler keeps in one
-    // register): `(q + shift) − p`.
-    let s = [j.shift[0], j.shift[1], j.shift[0], j.shift[1]];
-    let d: [f64; 4] = std::array::from_fn(|i| q[i] + s[i] - p[i]);
-    let sq = d.map(|x| x * x);
-    [sq[0] + sq[1], sq[2] + sq[3]]
-}
-
-/// Apical and basal lengths of a junction.
-#[inline]
-fn edge_lengths(cols: &[[f64; 4]], j: &crate::state::Junction) -> [f64; 2] {
-    squared_edge_lengths(cols, j).map(f64::sqrt)
-}
-
-/// Apical and basal edge lengths `[l_a, l_b]` of every junction, in junction order.
-pub fn junction_edge_lengths(t: &Tissue) -> Vec<[f64; 2]> {
-    t.topology().junctions.iter().map(|j| edge_lengths(t.columns(), j)).collect()
 }
 
 #[cfg(test)]

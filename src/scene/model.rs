@@ -230,48 +230,53 @@ impl ModelSpec {
         }
     }
 
-    /// The energy of every cell, per component of the 3D model (`lateral`: half its lateral
-    /// faces' area, each face shared by two cells; `perimeter`; `volume`; `line_tension`: half
-    /// of each of its junctions' `γ (l_a + l_b)`), in cell order; they sum to the model's
-    /// component energies. The small-angle repulsion acts on corners and is left out. `None`
-    /// for the 2D APE model.
+    /// The energy of every cell, per reported component of the 3D model, in cell order, as each
+    /// term of the built model splits its energy ([`crate::terms::Model::cell_energies`]:
+    /// `lateral` half its lateral faces' area, each face shared by two cells; `line_tension`
+    /// half of each of its junctions' `γ (l_a + l_b)`); they sum to the model's component
+    /// energies. The small-angle repulsion is auxiliary and left out. `None` for the 2D APE
+    /// model.
     pub fn cell_energies(&self, tissue: &Tissue) -> Result<Option<Vec<CellEnergy>>, StateError> {
-        use crate::terms::Component;
         if self.ape_2d {
             return Ok(None);
         }
-        self.params().validate()?;
-        self.validate_cells()?;
         self.check_tissue(tissue)?;
-        let h0 = tissue.h0();
-        let cells: Vec<_> = (0..tissue.n_cells()).map(|c| crate::geometry::measure_cell(tissue, c)).collect();
-        let mut out = vec![(Component::Lateral, cells.iter().map(|g| 0.5 * g.lateral_area).collect())];
-        if self.kp > 0.0 {
-            let p0 = |c: usize| {
-                let qa0 = self.qa0_cells.as_ref().map_or(self.qa0, |q| q[c]);
-                MonolayerParams { qa0, ..self.params() }.target_perimeter(h0)
-            };
-            let w = cells.iter().enumerate().map(|(c, g)| self.kp * (g.apical_perimeter - p0(c)).powi(2)).collect();
-            out.push((Component::Perimeter, w));
-        }
-        if self.kv > 0.0 {
-            out.push((Component::Volume, cells.iter().map(|g| self.kv * (g.volume - 1.0).powi(2)).collect()));
-        }
-        if self.line_tension {
-            let mut w = vec![0.0; tissue.n_cells()];
-            if let Some(gamma) = tissue.junction_tensions() {
-                let lengths = crate::dynamics::junction_edge_lengths(tissue);
-                for ((j, g), [la, lb]) in tissue.topology().junctions.iter().zip(gamma).zip(lengths) {
-                    for c in j.cells {
-                        w[c as usize] += 0.5 * g * (la + lb);
-                    }
-                }
+        Ok(self.build(tissue.h0())?.cell_energies(tissue))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terms::Evaluation;
+
+    /// Each reported component's per-cell energies, as the built model's terms split them, sum
+    /// to the component's evaluated energy: the fused kernel, the separate terms (k_p = 0 with
+    /// the basal perimeter term), one target per cell, and line tensions.
+    #[test]
+    fn every_terms_cell_energies_sum_to_its_energy() {
+        let mut t = crate::honeycomb(&crate::HoneycombSpec { nx: 4, ny: 4, h0: 1.5, jitter: 0.08, seed: 3 }).unwrap();
+        let gamma: Vec<f64> = (0..t.topology().junctions.len()).map(|k| 0.1 + 0.01 * k as f64).collect();
+        t.set_junction_tensions(Some(gamma)).unwrap();
+        let qa0_cells: Vec<String> = (0..16).map(|c| format!("{}", 3.0 + 0.05 * c as f64)).collect();
+        for model in [
+            "qa0 = 3.8".to_string(),
+            "qa0 = 3.8\nkp = 0.0\n[terms.basal_perimeter]\nqb0 = 3.7".to_string(),
+            format!("qa0 = 3.8\nqa0_cells = [{}]", qa0_cells.join(", ")),
+            "qa0 = 3.9\nline_tension = true\nsmall_angle = { k_alpha = 1.0, alpha0 = 0.5, min_edge = 0.01 }"
+                .to_string(),
+        ] {
+            let spec: ModelSpec = toml::from_str(&model).unwrap();
+            let mut m = spec.build(t.h0()).unwrap();
+            let mut eval = Evaluation::default();
+            m.evaluate(&t, &mut eval);
+            let cells = spec.cell_energies(&t).unwrap().unwrap();
+            let reported: Vec<_> = m.reported_energies(&eval).iter().map(|(c, _)| c).collect();
+            assert_eq!(cells.iter().map(|(c, _)| *c).collect::<Vec<_>>(), reported, "{model}");
+            for (c, w) in &cells {
+                let (sum, total) = (w.iter().sum::<f64>(), m.term_energy(&eval, *c));
+                assert!((sum - total).abs() <= 1e-11 * total.abs().max(1.0), "{model}: {c} {sum} vs {total}");
             }
-            out.push((Component::LineTension, w));
         }
-        for (term, values) in self.optional_terms()? {
-            out.push((term.component(), term.cell_energies(&values, h0, &cells)));
-        }
-        Ok(Some(out))
     }
 }

@@ -1,6 +1,6 @@
 //! Terms that describe themselves: the optional energy terms a scene enables by name, each
 //! declaring its parameters (meaning, unit, default, allowed range), the energy component it
-//! reports, how it builds its [`EnergyTerm`] and its energy per cell (tyssue's effectors, which
+//! reports and how it builds its [`EnergyTerm`] (which splits its energy by cell; tyssue's effectors, which
 //! declare their element, label and parameter specs, are the model).
 //!
 //! A scene enables such a term under `[model.terms.NAME]`; a model spec without terms writes no
@@ -11,7 +11,6 @@
 
 use super::{Component, EnergyTerm};
 use crate::error::StateError;
-use crate::geometry::CellGeometry;
 use std::collections::BTreeMap;
 
 /// One parameter of an optional term.
@@ -62,11 +61,9 @@ pub trait DescribedTerm: std::fmt::Debug + Sync {
     fn meaning(&self) -> &'static str;
     /// Its parameters.
     fn parameters(&self) -> &'static [Parameter];
-    /// The term at tissue height `h0`.
+    /// The term at tissue height `h0` (which also splits its energy by cell,
+    /// [`EnergyTerm::cell_energies`]).
     fn build(&self, values: &Values, h0: f64) -> Box<dyn EnergyTerm>;
-    /// Its energy in every cell, from the reference geometry of each cell (in cell order); they
-    /// sum to the term's energy.
-    fn cell_energies(&self, values: &Values, h0: f64, cells: &[CellGeometry]) -> Vec<f64>;
 }
 
 /// Every optional term, in the order a model adds them.

@@ -2,8 +2,9 @@
 
 use super::jslot::*;
 use super::{Component, Element, EnergyTerm, JunctionBlock, Lane};
+use crate::geometry::CellGeometry;
 use crate::simd_kernel;
-use crate::state::LANES;
+use crate::state::{Tissue, LANES};
 
 /// Lateral surface tension (docs/model.md §2, the `½ a_l` term).
 ///
@@ -50,6 +51,12 @@ impl EnergyTerm for LateralTension {
 
     fn junction_block(&self, b: &JunctionBlock, grad: &mut [Lane; 8]) -> Lane {
         face_block(b.pos, grad, 0.25 * b.h0 * b.h0, self.tension)
+    }
+
+    /// Half of each cell's lateral faces' area times the tension: each face is shared by two
+    /// cells.
+    fn cell_energies(&self, _: &Tissue, cells: &[CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        Some(vec![cells.iter().map(|g| 0.5 * self.tension * g.lateral_area).collect()])
     }
 }
 

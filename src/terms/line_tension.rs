@@ -2,8 +2,9 @@
 
 use super::jslot::*;
 use super::{Component, Element, EnergyTerm, JunctionBlock, Lane};
+use crate::geometry::CellGeometry;
 use crate::simd_kernel;
-use crate::state::LANES;
+use crate::state::{Tissue, LANES};
 
 /// Line tension on apical and basal edges with one tension `γ_k` per junction (docs/model.md §2), the
 /// driving term of disorder generation. The tensions are tissue state
@@ -32,6 +33,21 @@ impl EnergyTerm for LineTension {
         let start = b.index * LANES;
         gl[..b.len].copy_from_slice(&gamma[start..start + b.len]);
         tension_block(b.pos, &gl, grad)
+    }
+
+    /// Half of each of the cell's junctions' `γ (l_a + l_b)` (a junction borders two cells);
+    /// zero without tensions.
+    fn cell_energies(&self, tissue: &Tissue, cells: &[CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        let mut w = vec![0.0; cells.len()];
+        if let Some(gamma) = tissue.junction_tensions() {
+            let lengths = crate::geometry::junction_edge_lengths(tissue);
+            for ((j, g), [la, lb]) in tissue.topology().junctions.iter().zip(gamma).zip(lengths) {
+                for c in j.cells {
+                    w[c as usize] += 0.5 * g * (la + lb);
+                }
+            }
+        }
+        Some(vec![w])
     }
 }
 

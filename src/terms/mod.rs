@@ -27,6 +27,7 @@ pub use small_angle::SmallAngleRepulsion;
 pub use volume::VolumeElasticity;
 pub use workspace::{jslot, CellRows, Element, JunctionBlock, Lane, Workspace};
 
+use crate::geometry::CellGeometry;
 use crate::simd_kernel;
 use crate::state::{Tissue, LANES};
 use std::fmt::Debug;
@@ -165,6 +166,16 @@ pub trait EnergyTerm: Debug + Send + Sync {
     fn tissue(&self, tissue: &Tissue, ws: &mut Workspace, grad: &mut [[f64; 4]], energies: &mut [f64]) {
         let _ = (tissue, ws, grad);
         energies.fill(0.0);
+    }
+
+    /// The term's energy in every cell, one list per component of [`EnergyTerm::components`]
+    /// (in cell order; each sums to the component's energy), from the cells' reference geometry
+    /// (`cells[c]` is cell c's, [`crate::geometry::measure_cell`]): what the VTK export and
+    /// `monolayer export` write per cell. `None` for a term whose energy is not split by cell
+    /// (the 2D model's terms).
+    fn cell_energies(&self, tissue: &Tissue, cells: &[CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        let _ = (tissue, cells);
+        None
     }
 }
 
@@ -430,6 +441,20 @@ impl Model {
             }
         }
         Energies(out)
+    }
+
+    /// The energy of every cell per component of the reported terms, in the model's order (each
+    /// list in cell order, summing to the component's energy; [`EnergyTerm::cell_energies`]), or
+    /// `None` if a reported term's energy is not split by cell.
+    pub fn cell_energies(&self, tissue: &Tissue) -> Option<Vec<(Component, Vec<f64>)>> {
+        let cells: Vec<CellGeometry> =
+            (0..tissue.n_cells()).map(|c| crate::geometry::measure_cell(tissue, c)).collect();
+        let mut out = Vec::new();
+        for term in self.terms.iter().filter(|t| t.reported()) {
+            let per_cell = term.cell_energies(tissue, &cells)?;
+            out.extend(term.components().iter().copied().zip(per_cell));
+        }
+        Some(out)
     }
 
     /// Energy of every component, auxiliary terms included, in the model's order.

@@ -5,7 +5,7 @@ use super::catalog::{DescribedTerm, Parameter, Values};
 use super::{CellRows, Component, Element, EnergyTerm, Lane};
 use crate::geometry::CellGeometry;
 use crate::simd_kernel;
-use crate::state::LANES;
+use crate::state::{Tissue, LANES};
 
 /// The rows of a cell block a perimeter is measured on: `x, y` of the apical ring (0, 1) or of
 /// the basal ring (2, 3).
@@ -49,6 +49,10 @@ impl EnergyTerm for ApicalPerimeterElasticity {
     fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
         perimeter_block(c.pos, c.mask, grad, scratch, APICAL, self.kp, &[self.p0; LANES])
     }
+
+    fn cell_energies(&self, _: &Tissue, cells: &[CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        Some(vec![cells.iter().map(|g| self.kp * (g.apical_perimeter - self.p0).powi(2)).collect()])
+    }
 }
 
 /// Apical perimeter elasticity with a target perimeter of each cell's own (a mixed tissue: each
@@ -79,6 +83,11 @@ impl EnergyTerm for CellPerimeterElasticity {
         });
         perimeter_block(c.pos, c.mask, grad, scratch, APICAL, self.kp, &p0)
     }
+
+    fn cell_energies(&self, _: &Tissue, cells: &[CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        let p0 = |c: usize| self.p0.get(c).copied().unwrap_or(f64::NAN);
+        Some(vec![cells.iter().enumerate().map(|(c, g)| self.kp * (g.apical_perimeter - p0(c)).powi(2)).collect()])
+    }
 }
 
 /// Basal perimeter elasticity `w_pb = Σ_cells k_pb (p_b − p_b0)²`: the basal ring's own
@@ -104,6 +113,10 @@ impl EnergyTerm for BasalPerimeterElasticity {
 
     fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], scratch: &mut [[Lane; 4]]) -> Lane {
         perimeter_block(c.pos, c.mask, grad, scratch, BASAL, self.kpb, &[self.p0; LANES])
+    }
+
+    fn cell_energies(&self, _: &Tissue, cells: &[CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        Some(vec![cells.iter().map(|g| self.kpb * (g.basal_perimeter - self.p0).powi(2)).collect()])
     }
 }
 
@@ -155,11 +168,6 @@ impl DescribedTerm for BasalPerimeter {
 
     fn build(&self, values: &Values, h0: f64) -> Box<dyn EnergyTerm> {
         Box::new(BasalPerimeterElasticity { kpb: values.get("kpb"), p0: Self::target(values, h0) })
-    }
-
-    fn cell_energies(&self, values: &Values, h0: f64, cells: &[CellGeometry]) -> Vec<f64> {
-        let (kpb, p0) = (values.get("kpb"), Self::target(values, h0));
-        cells.iter().map(|g| kpb * (g.basal_perimeter - p0).powi(2)).collect()
     }
 }
 

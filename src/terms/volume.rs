@@ -1,8 +1,9 @@
 //! Volume elasticity: `w_v = Σ_cells k_V (v − v0)²`.
 
 use super::{CellRows, Component, Element, EnergyTerm, Lane};
+use crate::geometry::CellGeometry;
 use crate::simd_kernel;
-use crate::state::LANES;
+use crate::state::{Tissue, LANES};
 
 /// Volume elasticity (docs/model.md §2), near-incompressibility of the cells.
 ///
@@ -41,6 +42,10 @@ impl EnergyTerm for VolumeElasticity {
 
     fn cell_block(&self, c: &CellRows, grad: &mut [[Lane; 4]], _: &mut [[Lane; 4]]) -> Lane {
         volume_block(c.pos, c.mask, grad, c.h0 / 6.0, self.kv, self.v0)
+    }
+
+    fn cell_energies(&self, _: &Tissue, cells: &[CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        Some(vec![cells.iter().map(|g| self.kv * (g.volume - self.v0).powi(2)).collect()])
     }
 }
 

@@ -229,7 +229,7 @@ impl Grid {
     /// Every junction's apical and basal edge as lines, drawn where their first cell draws them.
     fn junction_edges(&mut self, tissue: &Tissue) {
         let topo = tissue.topology();
-        let lengths = crate::dynamics::junction_edge_lengths(tissue);
+        let lengths = crate::geometry::junction_edge_lengths(tissue);
         for (k, jn) in topo.junctions.iter().enumerate() {
             let e = topo.junction_entry[k][0] as usize;
             let first = add(cell_image(tissue, jn.cells[0] as usize), ring_image(topo, e));

@@ -222,7 +222,7 @@ mod tests {
         let volume = section(&doc, "volume");
         assert!(volume[..t.n_cells()].iter().all(|v| (v - 1.0).abs() < 0.1));
         assert!(volume[t.n_cells()..].iter().all(|v| v.is_nan()));
-        let lengths = crate::dynamics::junction_edge_lengths(&t);
+        let lengths = crate::geometry::junction_edge_lengths(&t);
         assert_eq!(section(&doc, "length")[t.n_cells()..t.n_cells() + 2], [lengths[0][0], lengths[0][1]]);
         assert_eq!(section(&doc, "TimeValue"), [2.5]);
         assert!(doc.contains("Name=\"provenance\""));

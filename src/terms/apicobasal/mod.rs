@@ -49,6 +49,14 @@ impl EnergyTerm for ApicobasalKernel {
         Element::Tissue
     }
 
+    /// Its three terms' per-cell energies (the same as the separate terms').
+    fn cell_energies(&self, t: &Tissue, cells: &[crate::geometry::CellGeometry]) -> Option<Vec<Vec<f64>>> {
+        let mut out = self.lateral.cell_energies(t, cells)?;
+        out.extend(self.perimeter.cell_energies(t, cells)?);
+        out.extend(self.volume.cell_energies(t, cells)?);
+        Some(out)
+    }
+
     fn tissue(&self, t: &Tissue, ws: &mut Workspace, grad: &mut [[f64; 4]], energies: &mut [f64]) {
         let topo = t.topology();
         let cols = t.columns();
