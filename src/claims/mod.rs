@@ -29,23 +29,20 @@
 //!
 //! A claim reads its runs by [`RunKey`] from the [`Evidence`] (`runs.rs`: the keyed list the
 //! claims' scenes are built from); the checks are in `shapes.rs` (claims 1–5) and `mechanics.rs`
-//! (6–11), the report's Markdown in `report.rs`.
+//! (6–11), the report (`claims.md`, `claims.json`) in `report.rs`.
 
 mod mechanics;
 mod report;
 mod runs;
 mod shapes;
 
-pub use report::report_markdown;
+pub use report::{report_markdown, write_report, Report};
 pub use runs::{
     expected_runs, keys, next_runs, polish_relaxation, polished_ordered, scenes, transition_study, Evidence,
     NotInPreset, RunKey, TARGET,
 };
 
 use crate::analysis::statistics::SeedStats;
-use crate::scene::Scene;
-use crate::studies::rigidity::Transition;
-use crate::studies::Preset;
 use anyhow::Result;
 use serde::Serialize;
 
@@ -277,50 +274,6 @@ pub fn evaluate(ev: &Evidence) -> Result<Vec<Claim>> {
             Ok(Claim { number, statement, figures, checks, beyond, not_evaluated })
         })
         .collect()
-}
-
-/// What `monolayer claims` produced.
-pub struct Report {
-    /// Claims 1–11.
-    pub claims: Vec<Claim>,
-    /// The 2D model's rigidity transition on the claims' tissues, both criteria.
-    pub transitions: Vec<Transition>,
-    /// The Markdown report written.
-    pub markdown: std::path::PathBuf,
-    /// The JSON report written.
-    pub json: std::path::PathBuf,
-}
-
-/// Evaluates the claims at `preset` on their runs (computed through `cache`, or only read from
-/// it, the bisections' rounds included), and writes `claims.md` and `claims.json` into `out`.
-/// `on_done` is called as runs finish.
-pub fn write_report(
-    preset: Preset,
-    cache: &crate::cache::RunCache,
-    runs_from: crate::cache::Runs,
-    out: &std::path::Path,
-    on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
-) -> Result<Report> {
-    let (scenes, results) = TARGET.gather(preset, cache, runs_from, on_done)?;
-    let ev = Evidence::new(preset, &scenes, &results)?;
-    let claims = evaluate(&ev)?;
-    let transitions = ev.transitions().to_vec();
-    let prov = crate::provenance::Provenance::new(
-        "claims",
-        serde_json::json!({
-            "preset": preset.name(),
-            "runs": scenes.len(),
-            "physics_version": crate::cache::PHYSICS_VERSION,
-        }),
-    )
-    .to_json();
-    std::fs::create_dir_all(out)?;
-    let markdown = out.join("claims.md");
-    let json = out.join("claims.json");
-    let body = serde_json::json!({ "provenance": prov, "claims": claims, "rigidity_transition_2d": transitions });
-    crate::io_util::write_atomic(&json, serde_json::to_string_pretty(&body)?.as_bytes())?;
-    crate::io_util::write_atomic(&markdown, report_markdown(preset, &claims, &transitions, &prov).as_bytes())?;
-    Ok(Report { claims, transitions, markdown, json })
 }
 
 #[cfg(test)]

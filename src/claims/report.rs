@@ -1,9 +1,12 @@
-//! The claims report as Markdown: one row per claim with both verdicts (as the paper states it,
-//! and beyond it), the failing checks of each kind, and the 2D rigidity transition per tissue.
+//! The claims report, `claims.md` and `claims.json`: in Markdown one row per claim with both
+//! verdicts (as the paper states it, and beyond it), the failing checks of each kind, and the 2D
+//! rigidity transition per tissue.
 
 use super::{Check, Claim, SEEDS};
+use crate::scene::Scene;
 use crate::studies::rigidity::{s0_of, Criterion, Transition};
 use crate::studies::Preset;
+use anyhow::Result;
 
 /// A number in at most 4 significant digits: plain between 10⁻³ and 10⁴, else in e-notation.
 pub(super) fn short(x: f64) -> String {
@@ -173,6 +176,50 @@ fn transitions_section(transitions: &[Transition]) -> String {
     }
     s.push('\n');
     s
+}
+
+/// What `monolayer claims` produced.
+pub struct Report {
+    /// Claims 1–11.
+    pub claims: Vec<Claim>,
+    /// The 2D model's rigidity transition on the claims' tissues, both criteria.
+    pub transitions: Vec<Transition>,
+    /// The Markdown report written.
+    pub markdown: std::path::PathBuf,
+    /// The JSON report written.
+    pub json: std::path::PathBuf,
+}
+
+/// Evaluates the claims at `preset` on their runs (computed through `cache`, or only read from
+/// it, the bisections' rounds included), and writes `claims.md` and `claims.json` into `out`.
+/// `on_done` is called as runs finish.
+pub fn write_report(
+    preset: Preset,
+    cache: &crate::cache::RunCache,
+    runs_from: crate::cache::Runs,
+    out: &std::path::Path,
+    on_done: &(dyn Fn(&Scene, crate::cache::Served) + Sync),
+) -> Result<Report> {
+    let (scenes, results) = super::TARGET.gather(preset, cache, runs_from, on_done)?;
+    let ev = super::Evidence::new(preset, &scenes, &results)?;
+    let claims = super::evaluate(&ev)?;
+    let transitions = ev.transitions().to_vec();
+    let prov = crate::provenance::Provenance::new(
+        "claims",
+        serde_json::json!({
+            "preset": preset.name(),
+            "runs": scenes.len(),
+            "physics_version": crate::cache::PHYSICS_VERSION,
+        }),
+    )
+    .to_json();
+    let text = report_markdown(preset, &claims, &transitions, &prov);
+    let body = serde_json::json!({ "provenance": prov, "claims": claims, "rigidity_transition_2d": transitions });
+    std::fs::create_dir_all(out)?;
+    let (markdown, json) = (out.join("claims.md"), out.join("claims.json"));
+    crate::io_util::write_atomic(&json, serde_json::to_string_pretty(&body)?.as_bytes())?;
+    crate::io_util::write_atomic(&markdown, text.as_bytes())?;
+    Ok(Report { claims, transitions, markdown, json })
 }
 
 #[cfg(test)]
