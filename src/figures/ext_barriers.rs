@@ -48,14 +48,6 @@ const CLASSES: [(&str, &str, usize, usize, RGBColor); 4] = [
     ("2D, makes a hexagon or more", "6+", 6, usize::MAX, RGBColor(40, 90, 200)),
 ];
 
-/// Median, quartiles and fraction below the floor of a set of barriers (NaN-free).
-fn summary(v: &mut [f64]) -> (f64, f64, f64, f64, f64) {
-    v.sort_by(f64::total_cmp);
-    let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
-    let below = v.iter().filter(|&&x| x < BARRIER_FLOOR).count() as f64 / v.len() as f64;
-    (q(0.5), q(0.25), q(0.75), below, v[v.len() - 1])
-}
-
 /// A row of `ext_barriers_2d_junctions.csv`: one classed barrier (docs/data.md).
 #[derive(Default, Serialize)]
 struct JunctionRow {
@@ -103,6 +95,28 @@ struct SummaryRow {
     q3: f64,
     fraction_below_floor: f64,
     largest: f64,
+}
+
+impl SummaryRow {
+    /// The median, quartiles, fraction below the floor and largest of a model's barriers `v`
+    /// (finite, not empty) at one q_a0.
+    fn of(model: &'static str, qa0: f64, formed: &'static str, mut v: Vec<f64>) -> Self {
+        v.sort_by(f64::total_cmp);
+        let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
+        let below = v.iter().filter(|&&x| x < BARRIER_FLOOR).count() as f64 / v.len() as f64;
+        Self {
+            model,
+            qa0,
+            s0: qa0 - s0_offset(1.5, 10.0),
+            formed,
+            barriers: v.len(),
+            median: q(0.5),
+            q1: q(0.25),
+            q3: q(0.75),
+            fraction_below_floor: below,
+            largest: v[v.len() - 1],
+        }
+    }
 }
 
 /// The three panels (a: fractions below the floor, b: medians and the 2D largest, c: every 2D
@@ -176,24 +190,13 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     for (label, class, lo, hi, color) in CLASSES {
         let mut pts = Vec::new();
         for &q in &grid {
-            let mut v = of("2d_ape", q, lo, hi);
+            let v = of("2d_ape", q, lo, hi);
             if v.is_empty() {
                 continue;
             }
-            let (median, q1, q3, below, largest) = summary(&mut v);
-            summary_table.push(SummaryRow {
-                model: "2d_ape",
-                qa0: q,
-                s0: q - s0_offset(1.5, 10.0),
-                formed: class,
-                barriers: v.len(),
-                median,
-                q1,
-                q3,
-                fraction_below_floor: below,
-                largest,
-            });
-            pts.push((q, below));
+            let row = SummaryRow::of("2d_ape", q, class, v);
+            pts.push((q, row.fraction_below_floor));
+            summary_table.push(row);
         }
         a.push(Series::new(label, color, Mark::Line, pts));
     }
@@ -202,26 +205,15 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     {
         let (mut frac, mut m, mut top) = (Vec::new(), Vec::new(), Vec::new());
         for &q in &grid {
-            let mut v = of(model, q, 0, usize::MAX);
+            let v = of(model, q, 0, usize::MAX);
             if v.is_empty() {
                 continue;
             }
-            let (md, q1, q3, below, largest) = summary(&mut v);
-            summary_table.push(SummaryRow {
-                model,
-                qa0: q,
-                s0: q - s0_offset(1.5, 10.0),
-                formed: "all",
-                barriers: v.len(),
-                median: md,
-                q1,
-                q3,
-                fraction_below_floor: below,
-                largest,
-            });
-            frac.push((q, below));
-            m.push((q, md.max(DRAW_FLOOR)));
-            top.push((q, largest.max(DRAW_FLOOR)));
+            let row = SummaryRow::of(model, q, "all", v);
+            frac.push((q, row.fraction_below_floor));
+            m.push((q, row.median.max(DRAW_FLOOR)));
+            top.push((q, row.largest.max(DRAW_FLOOR)));
+            summary_table.push(row);
         }
         a.push(Series::new(format!("{label}, every junction (a, b: median)"), color, mark, frac));
         med.push(Series::new(format!("{label}, every junction (a, b: median)"), color, mark, m));
