@@ -91,6 +91,49 @@ macro_rules! refuse {
     };
 }
 
+/// The serializer methods of compound values that neither a row nor a cell is: each refused
+/// with `$refuse(what)`.
+macro_rules! refuse_compounds {
+    ($refuse:ident) => {
+        fn serialize_newtype_variant<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: &T,
+        ) -> Result<Self::Ok, TableError> {
+            Err($refuse("an enum with data"))
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, TableError> {
+            Err($refuse("a sequence"))
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, TableError> {
+            Err($refuse("a tuple"))
+        }
+        fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, TableError> {
+            Err($refuse("a tuple struct"))
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant, TableError> {
+            Err($refuse("an enum with data"))
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant, TableError> {
+            Err($refuse("an enum with data"))
+        }
+    };
+}
+
 impl ser::Serializer for Row {
     type Ok = Vec<(String, String)>;
     type Error = TableError;
@@ -129,47 +172,12 @@ impl ser::Serializer for Row {
     fn serialize_newtype_struct<T: ?Sized + Serialize>(self, _: &'static str, v: &T) -> Result<Self::Ok, TableError> {
         v.serialize(self)
     }
-    fn serialize_newtype_variant<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<Self::Ok, TableError> {
-        Err(not_a_row("an enum"))
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, TableError> {
-        Err(not_a_row("a sequence"))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, TableError> {
-        Err(not_a_row("a tuple"))
-    }
-    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, TableError> {
-        Err(not_a_row("a tuple struct"))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, TableError> {
-        Err(not_a_row("an enum"))
-    }
+    refuse_compounds!(not_a_row);
     fn serialize_map(self, _: Option<usize>) -> Result<Self, TableError> {
         Ok(self)
     }
     fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, TableError> {
         Ok(self)
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, TableError> {
-        Err(not_a_row("an enum"))
     }
 }
 
@@ -274,47 +282,12 @@ impl ser::Serializer for Cell {
     fn serialize_newtype_struct<T: ?Sized + Serialize>(self, _: &'static str, v: &T) -> Result<String, TableError> {
         v.serialize(self)
     }
-    fn serialize_newtype_variant<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<String, TableError> {
-        Err(not_a_cell("an enum with data"))
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, TableError> {
-        Err(not_a_cell("a sequence"))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, TableError> {
-        Err(not_a_cell("a tuple"))
-    }
-    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, TableError> {
-        Err(not_a_cell("a tuple struct"))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, TableError> {
-        Err(not_a_cell("an enum with data"))
-    }
+    refuse_compounds!(not_a_cell);
     fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, TableError> {
         Err(not_a_cell("a map"))
     }
     fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, TableError> {
         Err(not_a_cell("a struct"))
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, TableError> {
-        Err(not_a_cell("an enum with data"))
     }
 }
 
