@@ -15,7 +15,7 @@ use serde::Serialize;
 pub const FIGURE: FigureDef = FigureDef {
     id: "cost",
     about: "What accuracy costs in time: error of q_a, q_b, ρ and w per cell vs wall time, Pareto front, presets",
-    parts: |preset| crate::studies::cost::scenes(preset).into(),
+    parts: crate::studies::cost::parts,
     render,
     timed: true,
     adaptive: None,

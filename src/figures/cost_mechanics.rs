@@ -21,7 +21,7 @@ pub const FIGURE: FigureDef = FigureDef {
     id: "cost_mechanics",
     about:
         "What accuracy costs in time, mechanics: error of G, G_p, G_v and mean δw vs wall time, Pareto front, presets",
-    parts: |preset| crate::studies::cost_mechanics::scenes(preset).into(),
+    parts,
     render,
     timed: true,
     adaptive: None,
@@ -122,14 +122,14 @@ struct TermRow {
     dw_over_w0: f64,
 }
 
-/// Δw_p(ξ) and Δw_v(ξ) of scene `qname` (q_a0 = `q`) for panels e and f, with their table.
-fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(Vec<TermRow>, [Vec<Series>; 2])> {
-    let preset = inputs.preset;
-    // Δw_p(ξ) and Δw_v(ξ) at the largest q_a0, seed 1: the reference, and on its tissue quick's
-    // relaxation, the paper's relaxation time and a loose FIRE tolerance (those of them the
-    // study preset has).
-    let r = reference(preset);
-    let mut shown: Vec<(String, Integrator, RGBColor)> = vec![("reference".into(), r.relax, BLACK)];
+/// The label of panels e, f's shear runs.
+const TERMS_PART: &str = "terms: shear at the largest q_a0, seed 1";
+
+/// Panels e, f's relaxations (legend label, integrator, colour): the reference, and on its tissue
+/// quick's relaxation, the paper's relaxation time and a loose FIRE tolerance (those of them the
+/// study preset has).
+fn shown(preset: crate::studies::Preset) -> Vec<(String, Integrator, RGBColor)> {
+    let mut shown: Vec<(String, Integrator, RGBColor)> = vec![("reference".into(), reference(preset).relax, BLACK)];
     let wanted = [euler(1e-3, 50.0), euler(1e-3, 1000.0), fire(1e-4)];
     let all: Vec<Integrator> = knobs(preset).into_iter().flat_map(|k| k.points.into_iter().map(|p| p.relax)).collect();
     for (i, w) in wanted.iter().enumerate() {
@@ -137,12 +137,30 @@ fn term_series(inputs: &RunSet, qname: &str, q: f64) -> Result<(Vec<TermRow>, [V
             shown.push((relax_label(w), *w, TERM_COLORS[i % TERM_COLORS.len()]));
         }
     }
+    shown
+}
+
+/// The study's runs, and panels e, f's shear runs ([`TERMS_PART`]: at the largest q_a0 on seed 1
+/// by each of [`shown`]'s relaxations, runs the study has already).
+fn parts(preset: crate::studies::Preset) -> crate::studies::Parts {
+    let r = reference(preset);
+    let q = study_scenes(preset).last().map_or(f64::NAN, |&(_, q)| q);
+    let terms = shown(preset)
+        .iter()
+        .map(|(_, relax, _)| MechanicsSweep::DISORDERED.shear_with(&with_relax(&r, *relax), q))
+        .collect();
+    crate::studies::cost_mechanics::parts(preset).part(TERMS_PART, terms)
+}
+
+/// Δw_p(ξ) and Δw_v(ξ) of scene `qname` for panels e and f, with their table.
+fn term_series(inputs: &RunSet, qname: &str) -> Result<(Vec<TermRow>, [Vec<Series>; 2])> {
+    let shown = shown(inputs.preset);
+    let (_, runs) = inputs.part(TERMS_PART)?;
     let mut terms = Vec::new();
     let u = w0(1.5);
     let mut term_curves: [Vec<Series>; 2] = Default::default();
-    for (label, relax, color) in &shown {
-        let scene = MechanicsSweep::DISORDERED.shear_with(&with_relax(&r, *relax), q);
-        let sh = shear_of(inputs.result(&scene)?)?;
+    for ((label, relax, color), run) in shown.iter().zip(runs) {
+        let sh = shear_of(run)?;
         for (slot, c) in [Component::Perimeter, Component::Volume].into_iter().enumerate() {
             let (t, name) = (term(sh, c)?, c.name());
             let first = terms.len();
@@ -168,7 +186,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
     let (points, refm) = points(inputs)?;
     let (csv, references) = tables(preset, &points, &refm);
     let (qname, q) = *study_scenes(preset).last().context("no study scene")?;
-    let (terms, mut term_curves) = term_series(inputs, qname, q)?;
+    let (terms, mut term_curves) = term_series(inputs, qname)?;
     let log = |x: f64| x.max(1e-300).log10();
     let mut panels: Vec<CostPanel> = Vec::new();
     {

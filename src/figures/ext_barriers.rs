@@ -174,7 +174,8 @@ fn draw(grid: &[f64], top: f64, [a, med, c]: [&[Series]; 3], refs: &dyn Fn() -> 
 fn render(inputs: &RunSet) -> Result<Rendered> {
     let st = RigidityStudy::of(inputs.preset);
     let mut all: Vec<ClassedBarrier> = Vec::new();
-    for (s, r) in inputs.scenes.iter().zip(inputs.results) {
+    let (scenes, results) = inputs.part("")?;
+    for (s, r) in scenes.into_iter().zip(results) {
         all.extend(classed_barriers(s, r)?);
     }
     let junctions: Vec<JunctionRow> = all.iter().map(JunctionRow::of).collect();

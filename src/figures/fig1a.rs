@@ -14,9 +14,9 @@
 use super::print::{font, side_color, side_entries, Sheet, LABEL_PT, LETTER_PT, TWO_COLUMNS};
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::state::Tissue;
-use crate::studies::sweep::{at, ShapeSweep};
+use crate::studies::sweep::{at_label, ShapeSweep};
 use crate::studies::{Parts, RunSet};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use serde::Serialize;
@@ -37,9 +37,9 @@ const QA0: [f64; 2] = [3.0, 3.95];
 /// cells at h0 = 1.5).
 const PATCH_RADIUS: f64 = 2.6;
 
-/// The runs, each found by its scene.
+/// The runs, one part per panel.
 fn parts(preset: Preset) -> Parts {
-    ShapeSweep::DISORDERED.scenes(preset, &QA0).into()
+    ShapeSweep::DISORDERED.parts_at(preset, &QA0)
 }
 
 /// A face to paint: its projected corners, depth (larger is nearer), fill and whether its outline
@@ -216,11 +216,10 @@ struct ShownRow {
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (scenes, results) = (inputs.scenes, inputs.results);
     let mut table = Vec::new();
     let mut patches = Vec::new();
     for &q in &QA0 {
-        let r = at(scenes, results, q).context("missing run")?;
+        let r = inputs.only(&at_label(q))?;
         let tissue = r.state.clone().into_computed_tissue()?;
         let rings = patch(&tissue);
         let cells: Vec<usize> = rings.iter().map(|r| r.0).collect();

@@ -6,9 +6,9 @@
 
 use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Preset, Rendered};
-use crate::studies::sweep::{at, ShapeSweep};
+use crate::studies::sweep::{at_label, ShapeSweep};
 use crate::studies::{Parts, RunSet};
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -22,23 +22,17 @@ pub const FIGURE: FigureDef = FigureDef {
 
 const QA0: [f64; 2] = [3.0, 3.95];
 
-/// The runs, each found by its scene.
+/// The runs, one part per panel.
 fn parts(preset: Preset) -> Parts {
-    ShapeSweep::DISORDERED.scenes(preset, &QA0).into()
+    ShapeSweep::DISORDERED.parts_at(preset, &QA0)
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (scenes, results) = (inputs.scenes, inputs.results);
     let panels = QA0
         .iter()
         .zip(["b", "c"])
         .map(|(&q, letter)| {
-            Ok(TilingPanel {
-                letter,
-                caption: format!("q_a^0 = {q}"),
-                result: at(scenes, results, q).context("missing run")?,
-                qa0: q,
-            })
+            Ok(TilingPanel { letter, caption: format!("q_a^0 = {q}"), result: inputs.only(&at_label(q))?, qa0: q })
         })
         .collect::<Result<Vec<_>>>()?;
     render_tilings(&panels)

@@ -7,9 +7,9 @@
 
 use super::print::{entries, Sheet, TWO_COLUMNS};
 use super::{lewis, FigureDef, Preset, Rendered};
-use crate::studies::sweep::{at, ShapeSweep};
+use crate::studies::sweep::{at_label, ShapeSweep};
 use crate::studies::{Parts, RunSet};
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 /// The registry entry.
 pub const FIGURE: FigureDef = FigureDef {
@@ -23,17 +23,16 @@ pub const FIGURE: FigureDef = FigureDef {
 
 const QA0: [f64; 2] = [3.0, 3.95];
 
-/// The runs, each found by its scene.
+/// The runs, one part per panel.
 fn parts(preset: Preset) -> Parts {
-    ShapeSweep::DISORDERED.scenes(preset, &QA0).into()
+    ShapeSweep::DISORDERED.parts_at(preset, &QA0)
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (scenes, results) = (inputs.scenes, inputs.results);
     let mut table = Vec::new();
     let mut panels = Vec::new();
     for &q in &QA0 {
-        panels.push((q, lewis::rows(&mut table, q, at(scenes, results, q).context("missing run")?)?));
+        panels.push((q, lewis::rows(&mut table, q, inputs.only(&at_label(q))?)?));
     }
     let mut legend = entries(&panels[0].1 .0, &[]);
     legend.extend(lewis::disc_entries());

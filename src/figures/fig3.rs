@@ -14,9 +14,9 @@ use super::print::{
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
-use crate::scene::{RunResult, Scene};
+use crate::scene::RunResult;
 use crate::studies::mech::{barrier_of, barrier_prefactor, barrier_stats, grid, shear_of, MechanicsSweep};
-use crate::studies::{Parts, RunSet};
+use crate::studies::{PartRuns, Parts, RunSet};
 use crate::table::to_csv;
 use crate::units::{l0, w0};
 use anyhow::Result;
@@ -146,8 +146,8 @@ struct Barriers {
 /// [`ENSEMBLE_SEEDS`], in that order), drawn as the mean ± sd over the tissues.
 fn shear_series(
     sw: &[MechanicsSweep],
-    shears: &[(&[Scene], &[RunResult])],
-    ensembles: &[(MechanicsSweep, Vec<&[RunResult]>)],
+    shears: &[PartRuns],
+    ensembles: &[(MechanicsSweep, Vec<Vec<&RunResult>>)],
 ) -> Result<Shears> {
     // One table per panel (docs/data.md).
     let (mut table_a, mut table_b) = (Vec::new(), Vec::new());
@@ -158,7 +158,7 @@ fn shear_series(
     for (s, (sc, rs)) in sw.iter().zip(shears) {
         let u = w0(s.h0);
         let (mut pts, mut se) = (Vec::new(), Vec::new());
-        for (scene, r) in sc.iter().zip(*rs) {
+        for (scene, r) in sc.iter().zip(rs) {
             let sh = shear_of(r)?;
             let q = scene.model.qa0;
             let row = Modulus {
@@ -202,7 +202,7 @@ fn shear_series(
                 rs.len(),
                 sc.len()
             );
-            for ((scene, r), g) in sc.iter().zip(*rs).zip(&mut per_tissue) {
+            for ((scene, r), g) in sc.iter().zip(rs).zip(&mut per_tissue) {
                 let sh = shear_of(r)?;
                 let row = Modulus {
                     model: model(s),
@@ -226,7 +226,7 @@ fn shear_series(
 }
 
 /// The barrier sweeps' series (panels c, d).
-fn barrier_series(sw: &[MechanicsSweep], barriers: &[(&[Scene], &[RunResult])]) -> Result<Barriers> {
+fn barrier_series(sw: &[MechanicsSweep], barriers: &[PartRuns]) -> Result<Barriers> {
     let (mut table_c, mut table_d) = (Vec::new(), Vec::new());
     // (c) δw/w0 vs l/l0 at 3.95, (d) mean ± sd vs q_a0 at h0 = 1.5 and 2D.
     let (mut scatter, mut means) = (Vec::new(), Vec::new());
@@ -234,7 +234,7 @@ fn barrier_series(sw: &[MechanicsSweep], barriers: &[(&[Scene], &[RunResult])]) 
     for (s, (sc, rs)) in sw.iter().zip(barriers) {
         let (u, l) = (w0(s.h0), l0(s.h0));
         let (mut m, mut sds) = (Vec::new(), Vec::new());
-        for (scene, r) in sc.iter().zip(*rs) {
+        for (scene, r) in sc.iter().zip(rs) {
             let b = barrier_of(r)?;
             let q = scene.model.qa0;
             let (mean, sd) = barrier_stats(b, None);

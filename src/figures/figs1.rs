@@ -20,21 +20,24 @@ pub const FIGURE: FigureDef = FigureDef {
     adaptive: None,
 };
 
-/// The runs, each found by its scene.
+/// The panels: without and with the small-angle term.
+const PANELS: [(&str, &str); 2] = [("a", "without"), ("b", "with")];
+
+/// The runs, one part per panel, labelled by its letter.
 fn parts(preset: Preset) -> Parts {
     let without = ShapeSweep { small_angle: false, ..ShapeSweep::DISORDERED };
-    vec![without.scene(preset, 3.95), ShapeSweep::DISORDERED.scene(preset, 3.95)].into()
+    Parts::new()
+        .part(PANELS[0].0, vec![without.scene(preset, 3.95)])
+        .part(PANELS[1].0, vec![ShapeSweep::DISORDERED.scene(preset, 3.95)])
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let results = inputs.results;
-    let panels: Vec<TilingPanel> = results
+    let panels: Vec<TilingPanel> = PANELS
         .iter()
-        .zip([("a", "without"), ("b", "with")])
-        .map(|(result, (letter, what))| {
+        .map(|&(letter, what)| {
             let caption = format!("{what} small-angle term");
-            TilingPanel { letter, caption, result, qa0: 3.95 }
+            Ok(TilingPanel { letter, caption, result: inputs.only(letter)?, qa0: 3.95 })
         })
-        .collect();
+        .collect::<Result<_>>()?;
     render_tilings(&panels)
 }

@@ -6,7 +6,6 @@
 
 use super::tilings::{render as render_tilings, TilingPanel};
 use super::{FigureDef, Preset, Rendered};
-use crate::scene::Scene;
 use crate::studies::sweep::ShapeSweep;
 use crate::studies::{Parts, RunSet};
 use anyhow::Result;
@@ -24,29 +23,20 @@ pub const FIGURE: FigureDef = FigureDef {
 const PANELS: [(&str, &str, bool, f64); 3] =
     [("a", "disordered", false, 3.81), ("b", "ordered", true, 3.0), ("c", "ordered", true, 3.95)];
 
-/// The runs, each found by its scene.
+/// The runs, one part per panel, labelled by its letter.
 fn parts(preset: Preset) -> Parts {
-    let scenes: Vec<Scene> = PANELS
-        .iter()
-        .map(|&(_, _, ordered, q)| {
-            let sweep = if ordered { ShapeSweep::ORDERED } else { ShapeSweep::DISORDERED };
-            sweep.scene(preset, q)
-        })
-        .collect();
-    scenes.into()
+    PANELS.iter().fold(Parts::new(), |parts, &(letter, _, ordered, q)| {
+        let sweep = if ordered { ShapeSweep::ORDERED } else { ShapeSweep::DISORDERED };
+        parts.part(letter, vec![sweep.scene(preset, q)])
+    })
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let results = inputs.results;
     let panels: Vec<TilingPanel> = PANELS
         .iter()
-        .zip(results)
-        .map(|(&(letter, what, _, q), result)| TilingPanel {
-            letter,
-            caption: format!("{what}, q_a^0 = {q}"),
-            result,
-            qa0: q,
+        .map(|&(letter, what, _, q)| {
+            Ok(TilingPanel { letter, caption: format!("{what}, q_a^0 = {q}"), result: inputs.only(letter)?, qa0: q })
         })
-        .collect();
+        .collect::<Result<_>>()?;
     render_tilings(&panels)
 }

@@ -77,7 +77,7 @@ fn render(inputs: &RunSet) -> Result<Rendered> {
         // Runs with inverted cells (left out of the means) are marked on the panel.
         let inverted: Vec<(f64, f64)> = sc
             .iter()
-            .zip(rs)
+            .zip(&rs)
             .filter(|(_, r)| r.shape.inverted > 0)
             .map(|(s, r)| (s.model.qa0, r.shape.qb.mean))
             .collect();

@@ -28,7 +28,8 @@ fn parts(preset: Preset) -> Parts {
 }
 
 fn render(inputs: &RunSet) -> Result<Rendered> {
-    let (preset, scenes, results) = (inputs.preset, inputs.scenes, inputs.results);
+    let preset = inputs.preset;
+    let (scenes, results) = inputs.part("")?;
     let mut table = Vec::new();
     let mut panel_a = None;
     let (mut apical, mut basal) = (Vec::new(), Vec::new());

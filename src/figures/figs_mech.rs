@@ -97,11 +97,11 @@ impl<'a> Mech<'a> {
         let results = |label: String| inputs.part(&label).map(|(_, rs)| rs);
         let shear = sweeps
             .iter()
-            .map(|s| results(shear_part(s))?.iter().map(shear_of).collect::<Result<Vec<_>>>())
+            .map(|s| results(shear_part(s))?.into_iter().map(shear_of).collect::<Result<Vec<_>>>())
             .collect::<Result<_>>()?;
         let barrier = sweeps
             .iter()
-            .map(|s| results(barrier_part(s))?.iter().map(barrier_of).collect::<Result<Vec<_>>>())
+            .map(|s| results(barrier_part(s))?.into_iter().map(barrier_of).collect::<Result<Vec<_>>>())
             .collect::<Result<_>>()?;
         Ok(Self { sweeps, grid: grid(inputs.preset), shear, barrier })
     }
@@ -319,7 +319,7 @@ fn render_s7(inputs: &RunSet) -> Result<Rendered> {
     let (mut energy, mut length, mut relation) = (Vec::new(), Vec::new(), Vec::new());
     let mut span: (f64, f64) = (0.0, 0.0);
     for (k, (s, b)) in m.sweeps.iter().zip(&m.barrier).filter(|(s, _)| !s.ape_2d).enumerate() {
-        let lateral = barrier_of(&laterals[k])?;
+        let lateral = barrier_of(laterals[k])?;
         let color = color_of(s);
         for (model, r, mark) in [("3d", b[i], Mark::Points), ("lateral", lateral, Mark::Hollow)] {
             let rel = T1Relation::of(r, s.h0)?;

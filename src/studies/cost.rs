@@ -27,7 +27,7 @@
 
 use super::cost_study::{self, CostStudy};
 use super::sweep::ShapeSweep;
-use super::{study_seeds, Preset, RunSet};
+use super::{study_seeds, Parts, Preset, RunSet};
 use crate::analysis::stability::{lambda_max, stability_limit, LanczosSettings, StabilityLimit};
 use crate::scene::{Integrator, RunResult, Scene, Stage};
 use anyhow::{Context, Result};
@@ -231,9 +231,21 @@ pub fn protocol_scenes(preset: Preset, p: &Protocol, seeds: &[u64]) -> Vec<Scene
     out
 }
 
+/// The label of the runs the stability limits are measured on ([`stability_limits`]).
+pub const STABILITY_PART: &str = "stability: the reference on seed 1";
+
+/// The study's runs at a study preset ([`cost_study::parts`]), and the study reference's run of
+/// each study scene on seed 1 ([`STABILITY_PART`], runs the study has already).
+pub fn parts(preset: Preset) -> Parts {
+    let parts = cost_study::parts::<ShapeCostStudy, N_OBSERVABLES>(preset);
+    let Some(first) = knobs(preset).into_iter().next() else { return parts };
+    let stability = study_scenes(preset).into_iter().map(|(_, sweep, q)| first.reference.scene(&sweep, q, 1)).collect();
+    parts.part(STABILITY_PART, stability)
+}
+
 /// Every scene of the study at a study preset.
 pub fn scenes(preset: Preset) -> Vec<Scene> {
-    cost_study::scenes::<ShapeCostStudy, N_OBSERVABLES>(preset)
+    parts(preset).scenes()
 }
 
 /// Number of observables of the study.
@@ -305,12 +317,8 @@ impl CostStudy<N_OBSERVABLES> for ShapeCostStudy {
 
 /// A protocol's ensemble over `seeds`, from the study's runs.
 pub fn measure(inputs: &RunSet, p: &Protocol, seeds: &[u64]) -> Result<Measured> {
-    let scenes = protocol_scenes(inputs.preset, p, seeds);
+    let (scenes, results) = inputs.part(&cost_study::part_label(p, seeds))?;
     let n_seeds = seeds.len();
-    let mut results = Vec::new();
-    for s in &scenes {
-        results.push(inputs.result(s)?);
-    }
     let mut values: Vec<[Vec<f64>; N_OBSERVABLES]> = Vec::new();
     for chunk in results.chunks(n_seeds) {
         let obs = chunk.iter().map(|r| observe(r)).collect::<Result<Vec<_>>>()?;
@@ -346,11 +354,13 @@ pub fn points(inputs: &RunSet) -> Result<Vec<Point>> {
 /// The stability limit on each study scene's reference end state (seed 1).
 pub fn stability_limits(inputs: &RunSet) -> Result<Vec<(&'static str, StabilityLimit)>> {
     let preset = inputs.preset;
-    let Some(first) = knobs(preset).into_iter().next() else { return Ok(vec![]) };
+    if knobs(preset).is_empty() {
+        return Ok(vec![]);
+    }
+    let (scenes, results) = inputs.part(STABILITY_PART)?;
     let mut out = Vec::new();
-    for (name, sweep, q) in study_scenes(preset) {
-        let scene = first.reference.scene(&sweep, q, 1);
-        let tissue = inputs.result(&scene)?.state.clone().into_computed_tissue()?;
+    for (((name, _, _), scene), r) in study_scenes(preset).into_iter().zip(scenes).zip(results) {
+        let tissue = r.state.clone().into_computed_tissue()?;
         let mut model = scene.model.build(tissue.h0())?;
         let mut limit = stability_limit(&tissue, &mut model)?;
         if scene.model.small_angle.is_some() {

@@ -37,7 +37,7 @@
 
 use super::cost_study::{self, CostStudy};
 use super::mech::{barrier_of, barrier_stats, shear_of, MechanicsProtocol, MechanicsSweep};
-use super::{study_seeds, Preset, RunSet};
+use super::{study_seeds, Parts, Preset, RunSet};
 use crate::protocols::mechanics::ShearResult;
 use crate::scene::{Integrator, RunResult, Scene};
 use crate::terms::Component;
@@ -164,9 +164,14 @@ pub fn protocol_scenes(preset: Preset, p: &MechanicsProtocol, seeds: &[u64]) -> 
     out
 }
 
+/// The study's runs at a study preset ([`cost_study::parts`]).
+pub fn parts(preset: Preset) -> Parts {
+    cost_study::parts::<MechanicsCostStudy, 4>(preset)
+}
+
 /// Every scene of the study at a study preset.
 pub fn scenes(preset: Preset) -> Vec<Scene> {
-    cost_study::scenes::<MechanicsCostStudy, 4>(preset)
+    parts(preset).scenes()
 }
 
 /// The observables: name, label.
@@ -230,14 +235,14 @@ impl CostStudy<4> for MechanicsCostStudy {
 
 /// A protocol's ensemble over `seeds`, from the study's runs.
 pub fn measure(inputs: &RunSet, p: &MechanicsProtocol, seeds: &[u64]) -> Result<Measured> {
-    let preset = inputs.preset;
-    let scenes = protocol_scenes(preset, p, seeds);
+    // Per scene, a (shear, barrier) pair on every seed in turn.
+    let (scenes, results) = inputs.part(&cost_study::part_label(p, seeds))?;
     let mut values: Vec<[Vec<f64>; 4]> = Vec::new();
     let mut residual: f64 = 0.0;
-    for chunk in scenes.chunks(2 * seeds.len()) {
+    for chunk in results.chunks(2 * seeds.len()) {
         let mut v: [Vec<f64>; 4] = Default::default();
         for pair in chunk.chunks(2) {
-            let (sh, ba) = (inputs.result(&pair[0])?, inputs.result(&pair[1])?);
+            let (sh, ba) = (pair[0], pair[1]);
             for (k, x) in observe(sh, ba)?.into_iter().enumerate() {
                 v[k].push(x);
             }
@@ -260,8 +265,8 @@ pub fn measure(inputs: &RunSet, p: &MechanicsProtocol, seeds: &[u64]) -> Result<
     }
     let mut wall = 0.0;
     for pair in scenes.chunks(2) {
-        wall += inputs.cache.cost_seconds(&pair[0]).context("a study run without a recorded wall time")?;
-        wall += inputs.cache.wall_seconds(&pair[1]).context("a study run without a recorded wall time")?;
+        wall += inputs.cache.cost_seconds(pair[0]).context("a study run without a recorded wall time")?;
+        wall += inputs.cache.wall_seconds(pair[1]).context("a study run without a recorded wall time")?;
     }
     Ok(Measured {
         protocol: p.clone(),

@@ -8,7 +8,7 @@
 //! ([`super::cost`]) varies whole protocols over three seeds; the mechanics half
 //! ([`super::cost_mechanics`]) varies the fixed-topology relaxation on seed 1's prepared tissue.
 
-use super::{study_seeds, Preset, RunSet};
+use super::{study_seeds, Parts, Preset, RunSet};
 use crate::analysis::statistics::paired_errors;
 use crate::scene::Scene;
 use anyhow::Result;
@@ -70,7 +70,7 @@ impl<P, D, const N: usize> Point<P, D, N> {
 /// What a cost study with `N` observables is.
 pub trait CostStudy<const N: usize> {
     /// A protocol: what one point of the study runs.
-    type Protocol: Clone + PartialEq;
+    type Protocol: Clone + PartialEq + std::fmt::Debug;
     /// What [`Measured::diagnostics`] records.
     type Diagnostics: Clone;
     /// The knobs at a study preset; the first knob's reference is the study's reference.
@@ -120,17 +120,18 @@ pub fn protocols<S: CostStudy<N>, const N: usize>(preset: Preset) -> Vec<(S::Pro
     out
 }
 
-/// Every scene of a study at a study preset, each once, in the order of [`protocols`].
-pub fn scenes<S: CostStudy<N>, const N: usize>(preset: Preset) -> Vec<Scene> {
-    let mut out: Vec<Scene> = Vec::new();
-    for (p, seeds) in protocols::<S, N>(preset) {
-        for s in S::protocol_scenes(preset, &p, &seeds) {
-            if !out.contains(&s) {
-                out.push(s);
-            }
-        }
-    }
-    out
+/// The label of a protocol's runs on some seeds among a study's parts ([`parts`]).
+pub fn part_label<P: std::fmt::Debug>(p: &P, seeds: &[u64]) -> String {
+    format!("{p:?} on seeds {seeds:?}")
+}
+
+/// A study's runs at a study preset as parts: one per (protocol, seeds) of [`protocols`], in
+/// that order, labelled [`part_label`]; a run that protocols share (a reference on seed 1 and
+/// its knob's) is one run.
+pub fn parts<S: CostStudy<N>, const N: usize>(preset: Preset) -> Parts {
+    protocols::<S, N>(preset).into_iter().fold(Parts::new(), |parts, (p, seeds)| {
+        parts.part(part_label(&p, &seeds), S::protocol_scenes(preset, &p, &seeds))
+    })
 }
 
 /// Every point of a study: each knob's protocols against that knob's reference, then the

@@ -13,15 +13,20 @@ pub mod sweep;
 
 use crate::cache::{RunCache, Runs, Served};
 use crate::scene::{RunResult, Scene};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 /// A figure's or study's runs in labelled parts (a sweep, a σ level, a protocol): a renderer
-/// finds each part's scenes and results by its label ([`RunSet::part`]), never by position, and
-/// the job graph (run, `plan`, `slurm`, cost estimates) reads the flat list ([`Parts::scenes`]).
+/// finds each part's scenes and results by its label ([`RunSet::part`]), never by position in
+/// the flat list, and the job graph (run, `plan`, `slurm`, cost estimates) reads the flat list
+/// ([`Parts::scenes`]), where a run that two parts share (a cost study's reference on seed 1 and
+/// its knob's) is listed once.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Parts {
-    parts: Vec<(String, Vec<Scene>)>,
+    /// Every run once, in the order the parts first list them.
+    scenes: Vec<Scene>,
+    /// Each part's label and its runs, as indices into `scenes`.
+    parts: Vec<(String, Vec<usize>)>,
 }
 
 impl Parts {
@@ -35,23 +40,33 @@ impl Parts {
     pub fn part(mut self, label: impl Into<String>, scenes: Vec<Scene>) -> Self {
         let label = label.into();
         assert!(self.parts.iter().all(|(l, _)| *l != label), "part {label:?} named twice");
-        self.parts.push((label, scenes));
+        let mut runs = Vec::with_capacity(scenes.len());
+        for s in scenes {
+            match self.scenes.iter().position(|x| *x == s) {
+                Some(i) => runs.push(i),
+                None => {
+                    runs.push(self.scenes.len());
+                    self.scenes.push(s);
+                }
+            }
+        }
+        self.parts.push((label, runs));
         self
     }
 
-    /// Every scene, part after part.
+    /// Every run once, part after part.
     pub fn scenes(&self) -> Vec<Scene> {
-        self.parts.iter().flat_map(|(_, s)| s.iter().cloned()).collect()
+        self.scenes.clone()
     }
 
     /// The number of runs.
     pub fn len(&self) -> usize {
-        self.parts.iter().map(|(_, s)| s.len()).sum()
+        self.scenes.len()
     }
 
     /// Whether there are no runs.
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.scenes.is_empty()
     }
 
     /// The parts' labels, in order.
@@ -60,8 +75,7 @@ impl Parts {
     }
 }
 
-/// Runs that need no labels (a figure of one part, or one that looks each run up by its scene):
-/// one part labelled `""`.
+/// Runs that need no labels (a figure of one part): one part labelled `""`.
 impl From<Vec<Scene>> for Parts {
     fn from(scenes: Vec<Scene>) -> Self {
         Parts::new().part("", scenes)
@@ -75,7 +89,7 @@ pub struct RunSet<'a> {
     pub preset: Preset,
     /// The labelled parts the scenes start with (an adaptive figure's later rounds follow them).
     pub parts: &'a Parts,
-    /// The scenes: those of `parts`, part after part, then any an adaptive figure added.
+    /// The scenes: those of `parts` ([`Parts::scenes`]), then any an adaptive figure added.
     pub scenes: &'a [Scene],
     /// Their results.
     pub results: &'a [RunResult],
@@ -83,37 +97,30 @@ pub struct RunSet<'a> {
     pub cache: &'a RunCache,
 }
 
-impl<'a> RunSet<'a> {
-    /// The result of one of the scenes.
-    pub fn result(&self, s: &Scene) -> Result<&'a RunResult> {
-        let i = self.scenes.iter().position(|x| x == s).with_context(|| format!("no run of {}", s.describe()))?;
-        Ok(&self.results[i])
-    }
+/// One part's runs: its scenes and their results, in the order the part lists them.
+pub type PartRuns<'a> = (Vec<&'a Scene>, Vec<&'a RunResult>);
 
+impl<'a> RunSet<'a> {
     /// The result of the part `label`, a part of one run.
     pub fn only(&self, label: &str) -> Result<&'a RunResult> {
-        match self.part(label)?.1 {
+        match self.part(label)?.1[..] {
             [one] => Ok(one),
-            many => anyhow::bail!("part {label:?} has {} runs, not one", many.len()),
+            ref many => anyhow::bail!("part {label:?} has {} runs, not one", many.len()),
         }
     }
 
     /// The scenes and results of the part `label` of [`RunSet::parts`], in the order the part
     /// lists them.
-    pub fn part(&self, label: &str) -> Result<(&'a [Scene], &'a [RunResult])> {
-        let mut start = 0;
-        for (l, scenes) in &self.parts.parts {
-            if l == label {
-                let end = start + scenes.len();
-                anyhow::ensure!(
-                    end <= self.results.len() && self.scenes.get(start..end) == Some(scenes.as_slice()),
-                    "the runs of part {label:?} are not those its parts list"
-                );
-                return Ok((&self.scenes[start..end], &self.results[start..end]));
-            }
-            start += scenes.len();
-        }
-        anyhow::bail!("no part {label:?}; the parts are {:?}", self.parts.labels().collect::<Vec<_>>())
+    pub fn part(&self, label: &str) -> Result<PartRuns<'a>> {
+        let Some((_, runs)) = self.parts.parts.iter().find(|(l, _)| l == label) else {
+            anyhow::bail!("no part {label:?}; the parts are {:?}", self.parts.labels().collect::<Vec<_>>())
+        };
+        anyhow::ensure!(
+            self.results.len() == self.scenes.len()
+                && self.scenes.get(..self.parts.len()) == Some(&self.parts.scenes[..]),
+            "the runs are not those the parts list"
+        );
+        Ok(runs.iter().map(|&i| (&self.scenes[i], &self.results[i])).unzip())
     }
 }
 

@@ -32,7 +32,7 @@
 use super::Preset;
 use crate::dynamics::T1Settings;
 use crate::protocols::DisorderSpec;
-use crate::scene::{AngleSpec, Integrator, ModelSpec, RunResult, Scene, Stage, TissueSource};
+use crate::scene::{AngleSpec, Integrator, ModelSpec, Scene, Stage, TissueSource};
 use crate::state::{honeycomb, HoneycombSpec};
 use crate::terms::{ApeParams, Model};
 use anyhow::Result;
@@ -120,6 +120,11 @@ impl ShapeSweep {
     pub fn scenes(&self, preset: Preset, grid: &[f64]) -> Vec<Scene> {
         grid.iter().map(|&q| self.scene(preset, q)).collect()
     }
+
+    /// Its runs at the q_a0 values `qa0s`, each a part of its own labelled [`at_label`].
+    pub fn parts_at(&self, preset: Preset, qa0s: &[f64]) -> super::Parts {
+        qa0s.iter().fold(super::Parts::new(), |parts, &q| parts.part(at_label(q), vec![self.scene(preset, q)]))
+    }
 }
 
 pub use super::presets::CONVERGED_RELAXATION_TIME;
@@ -139,9 +144,9 @@ pub fn coarse_grid(preset: Preset) -> Vec<f64> {
     preset.spec().shape.coarse_grid.values()
 }
 
-/// The result of the scene at `qa0` in a sweep's slice of a figure's scenes and results.
-pub fn at<'a>(scenes: &[Scene], results: &'a [RunResult], qa0: f64) -> Option<&'a RunResult> {
-    scenes.iter().zip(results).find(|(s, _)| s.model.qa0 == qa0).map(|(_, r)| r)
+/// The label of a sweep's run at `qa0` among the parts of [`ShapeSweep::parts_at`].
+pub fn at_label(qa0: f64) -> String {
+    format!("q_a0 = {qa0}")
 }
 
 /// The 2D APE energy per cell (constant C included) of the ordered tissue: the regular
