@@ -261,3 +261,41 @@ impl Preset {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tiny run's result, its energy set to `tag` so that each result can be told apart.
+    fn result(tag: f64) -> RunResult {
+        let scene = Scene::from_toml(
+            "[tissue]\nkind = \"honeycomb\"\nnx = 3\nny = 4\nh0 = 1.5\n[model]\nqa0 = 3.8\n\
+             [[stages]]\nintegrator = { kind = \"euler\", dt = 0.001, time = 0.001 }\n",
+        )
+        .unwrap();
+        let tissue = scene.tissue.build().unwrap();
+        RunResult { energy: tag, ..scene.run_from(tissue, &mut crate::dynamics::Silent).unwrap() }
+    }
+
+    #[test]
+    fn a_run_two_parts_share_is_one_run_and_each_part_finds_its_own() {
+        let s = |q: f64| sweep::ShapeSweep::DISORDERED.scene(Preset::Smoke, q);
+        let parts = Parts::new().part("low", vec![s(3.0), s(3.5)]).part("high", vec![s(3.5), s(4.0)]);
+        assert_eq!(parts.scenes(), vec![s(3.0), s(3.5), s(4.0)]);
+        assert_eq!(parts.len(), 3);
+        let scenes = parts.scenes();
+        let results: Vec<RunResult> = [30.0, 35.0, 40.0].map(result).to_vec();
+        let cache = RunCache::new(std::env::temp_dir().join("monolayer-parts-test"));
+        let set = RunSet { preset: Preset::Smoke, parts: &parts, scenes: &scenes, results: &results, cache: &cache };
+        let energies = |label: &str| set.part(label).unwrap().1.iter().map(|r| r.energy).collect::<Vec<_>>();
+        assert_eq!(energies("low"), [30.0, 35.0]);
+        assert_eq!(energies("high"), [35.0, 40.0]);
+        assert_eq!(set.part("high").unwrap().0, vec![&scenes[1], &scenes[2]]);
+        assert!(set.part("middle").unwrap_err().to_string().contains("the parts are [\"low\", \"high\"]"));
+        assert!(set.only("low").unwrap_err().to_string().contains("has 2 runs, not one"));
+        // Runs that are not the parts' are refused.
+        let swapped = [scenes[1].clone(), scenes[0].clone(), scenes[2].clone()];
+        let set = RunSet { scenes: &swapped, ..set };
+        assert!(set.part("low").unwrap_err().to_string().contains("not those the parts list"));
+    }
+}
