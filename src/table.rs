@@ -40,14 +40,10 @@ pub fn to_csv<R: Serialize + Default>(rows: &[R]) -> Result<String, TableError> 
 }
 
 /// A table whose columns the data decide (a sweep's swept fields, a model's energy terms): the
-/// header's names, then each row's cells as [`cell`] writes them, as CSV text.
+/// header's names, then each row's cells, already text (numbers as `Display` writes them, as in
+/// [`to_csv`]), as CSV text.
 pub fn records_to_csv(header: Vec<String>, rows: Vec<Vec<String>>) -> Result<String, TableError> {
     write(header, rows.into_iter().map(Ok))
-}
-
-/// One value's cell text, as [`to_csv`] writes it.
-pub fn cell<T: ?Sized + Serialize>(value: &T) -> Result<String, TableError> {
-    value.serialize(Cell)
 }
 
 /// The one CSV writer: header, then rows, `\n` after each line, cells quoted where needed.
