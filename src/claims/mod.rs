@@ -52,9 +52,10 @@ pub const HEIGHTS: [f64; 3] = [1.0, 1.5, 2.0];
 /// The q_a0 values of the claim-9 collapse; the last is the reference subtracted from the others.
 pub const COLLAPSE_GRID: [f64; 3] = [3.0, 3.4, 4.0];
 
-/// The tissues (seeds of the disorder protocol and of the runs) of every seed ensemble: the
-/// figures' tissue (1) and the next two. The 2D rigidity transition is located on the same ones.
-pub const SEEDS: [u64; 3] = [1, 2, 3];
+/// The tissues (seeds of the disorder protocol and of the runs) of every seed ensemble
+/// ([`crate::studies::ENSEMBLE_SEEDS`]: the figures' tissue and the next two). The 2D rigidity
+/// transition is located on the same ones.
+pub const SEEDS: [u64; 3] = crate::studies::ENSEMBLE_SEEDS;
 
 /// How many standard errors of the seed ensemble a difference must exceed to count as resolved.
 pub const Z: f64 = 3.0;

@@ -13,7 +13,7 @@ use crate::scene::{Integrator, Protocol, RunResult, Scene, TissueSource};
 use crate::studies::mech::{self, barrier_of, response_of, shear_of, MechanicsSweep};
 use crate::studies::rigidity::{RigidityStudy, Transition};
 use crate::studies::sweep::{self, ShapeSweep};
-use crate::studies::{Adaptive, Parts, Preset, Target};
+use crate::studies::{list_once, Adaptive, Parts, Preset, Target};
 use anyhow::{anyhow, Result};
 
 /// One run a claim reads, named by what it is: its study, the tissue (seed of the disorder
@@ -122,16 +122,9 @@ struct Listing {
 impl Listing {
     fn of(preset: Preset) -> Self {
         let mut scenes: Vec<Scene> = Vec::new();
-        let index = |scenes: &mut Vec<Scene>, s: Scene| match scenes.iter().position(|x| *x == s) {
-            Some(i) => i,
-            None => {
-                scenes.push(s);
-                scenes.len() - 1
-            }
-        };
-        let keyed = keys(preset).into_iter().map(|k| (k, index(&mut scenes, k.scene(preset)))).collect();
+        let keyed = keys(preset).into_iter().map(|k| (k, list_once(&mut scenes, k.scene(preset)))).collect();
         for s in transition_study(preset).transition_scenes() {
-            index(&mut scenes, s);
+            list_once(&mut scenes, s);
         }
         Self { scenes, keyed }
     }

@@ -110,20 +110,19 @@ impl FireStage {
         } else {
             relax_fixed_to_end(tissue, model, &self.integrator, self.constraint)?
         };
+        let eval = model.evaluation(tissue);
         let r = match end.error() {
             None => r,
             Some(_) if self.integrator.allows_unconverged() => r,
             Some(_) if self.allow_unconverged => {
-                let max_force = model.evaluation(tissue).max_force();
                 let steps = match self.integrator {
                     Integrator::Fire { max_steps, .. } => max_steps,
                     Integrator::Euler { .. } => 0,
                 };
-                FixedRelaxation { max_force, steps, ..Default::default() }
+                FixedRelaxation { max_force: eval.max_force(), steps, ..Default::default() }
             }
             Some(e) => return Err(e),
         };
-        let eval = model.evaluation(tissue);
         let events = (r.collapsed + r.tied) as u64;
         let report = super::report(super::IntegratorKind::Fire, model, &eval, r.steps, r.steps + 1, 0.0, events);
         // The force that counts is the projected one (see FixedRelaxation::max_force).

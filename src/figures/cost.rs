@@ -76,6 +76,13 @@ pub(super) struct PerObservable<const N: usize, const K: usize> {
     pub values: Option<[[f64; N]; K]>,
 }
 
+impl<const N: usize> PerObservable<N, 2> {
+    /// A study point's error and noise columns (`err_NAME`, `noise_NAME`), empty without values.
+    pub fn err_noise(names: [(&'static str, &'static str); N], values: Option<[[f64; N]; 2]>) -> Self {
+        Self { names, prefixes: ["err", "noise"], values }
+    }
+}
+
 impl<const N: usize, const K: usize> Serialize for PerObservable<N, K> {
     fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
@@ -103,11 +110,6 @@ struct CostRow {
     errors: PerObservable<N_OBSERVABLES, 2>,
 }
 
-/// The error and noise columns of [`CostRow`].
-fn errors(values: Option<[[f64; N_OBSERVABLES]; 2]>) -> PerObservable<N_OBSERVABLES, 2> {
-    PerObservable { names: OBSERVABLES, prefixes: ["err", "noise"], values }
-}
-
 /// The header's row (a table's header comes from `Default` when it has no rows).
 impl Default for CostRow {
     fn default() -> Self {
@@ -118,7 +120,7 @@ impl Default for CostRow {
             wall_seconds: 0.0,
             halved_runs: None,
             fire_residual: None,
-            errors: errors(None),
+            errors: PerObservable::err_noise(OBSERVABLES, None),
         }
     }
 }
@@ -135,7 +137,7 @@ fn cost_table(inputs: &RunSet, points: &[Point]) -> Result<Vec<CostRow>> {
             wall_seconds: p.wall_seconds,
             halved_runs: Some(p.diagnostics.halved),
             fire_residual: p.diagnostics.fire_residual,
-            errors: errors(Some([p.error, p.noise])),
+            errors: PerObservable::err_noise(OBSERVABLES, Some([p.error, p.noise])),
         })
         .collect();
     for k in knobs(preset) {
@@ -146,7 +148,7 @@ fn cost_table(inputs: &RunSet, points: &[Point]) -> Result<Vec<CostRow>> {
             wall_seconds: measure(inputs, &k.reference, &study_seeds(inputs.preset))?.wall_seconds,
             halved_runs: None,
             fire_residual: None,
-            errors: errors(None),
+            errors: PerObservable::err_noise(OBSERVABLES, None),
         });
     }
     Ok(rows)

@@ -44,11 +44,6 @@ struct CostRow {
     errors: PerObservable<4, 2>,
 }
 
-/// The error and noise columns of [`CostRow`].
-fn errors(values: Option<[[f64; 4]; 2]>) -> PerObservable<4, 2> {
-    PerObservable { names: OBSERVABLES, prefixes: ["err", "noise"], values }
-}
-
 /// The header's row (a table's header comes from `Default` when it has no rows).
 impl Default for CostRow {
     fn default() -> Self {
@@ -57,7 +52,7 @@ impl Default for CostRow {
             relaxation: String::new(),
             wall_seconds: 0.0,
             max_residual_force: 0.0,
-            errors: errors(None),
+            errors: PerObservable::err_noise(OBSERVABLES, None),
         }
     }
 }
@@ -87,7 +82,7 @@ fn tables(preset: crate::studies::Preset, points: &[Point], refm: &Measured) -> 
             relaxation: relax_label(&p.protocol.relax),
             wall_seconds: p.wall_seconds,
             max_residual_force: p.diagnostics.0,
-            errors: errors(Some([p.error, p.noise])),
+            errors: PerObservable::err_noise(OBSERVABLES, Some([p.error, p.noise])),
         })
         .collect();
     cost.push(CostRow {
@@ -95,7 +90,7 @@ fn tables(preset: crate::studies::Preset, points: &[Point], refm: &Measured) -> 
         relaxation: relax_label(&reference(preset).relax),
         wall_seconds: refm.wall_seconds,
         max_residual_force: refm.diagnostics.0,
-        errors: errors(None),
+        errors: PerObservable::err_noise(OBSERVABLES, None),
     });
     let mut references = Vec::new();
     for ((scene, _), v) in study_scenes(preset).into_iter().zip(&refm.values) {

@@ -14,9 +14,10 @@ use super::print::{
 };
 use super::{plot_error, FigureDef, Preset, Rendered};
 use crate::analysis::statistics::SeedStats;
+use crate::protocols::mechanics::ShearResult;
 use crate::scene::RunResult;
 use crate::studies::mech::{barrier_of, barrier_prefactor, barrier_stats, grid, shear_of, MechanicsSweep};
-use crate::studies::{PartRuns, Parts, RunSet};
+use crate::studies::{PartRuns, Parts, RunSet, ENSEMBLE_SEEDS};
 use crate::table::to_csv;
 use crate::units::{l0, w0};
 use anyhow::Result;
@@ -43,11 +44,8 @@ pub fn sweeps() -> Vec<MechanicsSweep> {
     v
 }
 
-/// The tissues of panel b's ensembles (seed 1 is the sweep's own run): the 3D tissue at
-/// h0 = 1.5 and the 2D model, each on the seeds claims 6 and 11 read.
-pub const ENSEMBLE_SEEDS: [u64; 3] = [1, 2, 3];
-
-/// The sweeps whose G panel b draws over [`ENSEMBLE_SEEDS`].
+/// The sweeps whose G panel b draws over [`ENSEMBLE_SEEDS`] (seed 1 is the sweep's own run): the
+/// 3D tissue at h0 = 1.5 and the 2D model, on the tissues claims 6 and 11 read.
 fn ensemble_sweeps() -> [MechanicsSweep; 2] {
     [MechanicsSweep::DISORDERED, MechanicsSweep::APE_2D]
 }
@@ -161,14 +159,7 @@ fn shear_series(
         for (scene, r) in sc.iter().zip(rs) {
             let sh = shear_of(r)?;
             let q = scene.model.qa0;
-            let row = Modulus {
-                model: model(s),
-                h0: s.h0,
-                seed: scene.seed,
-                qa0: q,
-                g_over_w0: sh.fit.g / u,
-                g_se_over_w0: sh.fit.se_g / u,
-            };
+            let row = modulus(s, scene.seed, q, sh);
             pts.push((q, row.g_over_w0));
             se.push(row.g_se_over_w0);
             table_b.push(row);
@@ -203,15 +194,7 @@ fn shear_series(
                 sc.len()
             );
             for ((scene, r), g) in sc.iter().zip(rs).zip(&mut per_tissue) {
-                let sh = shear_of(r)?;
-                let row = Modulus {
-                    model: model(s),
-                    h0: s.h0,
-                    seed,
-                    qa0: scene.model.qa0,
-                    g_over_w0: sh.fit.g / u,
-                    g_se_over_w0: sh.fit.se_g / u,
-                };
+                let row = modulus(s, seed, scene.model.qa0, shear_of(r)?);
                 g.push(row.g_over_w0);
                 table_b.push(row);
             }
@@ -223,6 +206,12 @@ fn shear_series(
         moduli.push(Series::new(name, color, mark, mean).errors(stats.iter().map(|st| st.sd).collect()));
     }
     Ok(Shears { moduli, pure_shear, unbarred, a: table_a, b: table_b })
+}
+
+/// Panel b's row of a sweep's shear run on the tissue of `seed` at `qa0`.
+fn modulus(s: &MechanicsSweep, seed: u64, qa0: f64, sh: &ShearResult) -> Modulus {
+    let u = w0(s.h0);
+    Modulus { model: model(s), h0: s.h0, seed, qa0, g_over_w0: sh.fit.g / u, g_se_over_w0: sh.fit.se_g / u }
 }
 
 /// The barrier sweeps' series (panels c, d).

@@ -40,16 +40,7 @@ impl Parts {
     pub fn part(mut self, label: impl Into<String>, scenes: Vec<Scene>) -> Self {
         let label = label.into();
         assert!(self.parts.iter().all(|(l, _)| *l != label), "part {label:?} named twice");
-        let mut runs = Vec::with_capacity(scenes.len());
-        for s in scenes {
-            match self.scenes.iter().position(|x| *x == s) {
-                Some(i) => runs.push(i),
-                None => {
-                    runs.push(self.scenes.len());
-                    self.scenes.push(s);
-                }
-            }
-        }
+        let runs = scenes.into_iter().map(|s| list_once(&mut self.scenes, s)).collect();
         self.parts.push((label, runs));
         self
     }
@@ -73,6 +64,15 @@ impl Parts {
     pub fn labels(&self) -> impl Iterator<Item = &str> {
         self.parts.iter().map(|(l, _)| l.as_str())
     }
+}
+
+/// The index of `scene` in `scenes`, where it is appended unless it is there already: a run that
+/// two lists of a study name is one run.
+pub fn list_once(scenes: &mut Vec<Scene>, scene: Scene) -> usize {
+    scenes.iter().position(|x| *x == scene).unwrap_or_else(|| {
+        scenes.push(scene);
+        scenes.len() - 1
+    })
 }
 
 /// Runs that need no labels (a figure of one part): one part labelled `""`.
@@ -225,6 +225,10 @@ pub fn missing_runs_message(ids: &[&str], preset: Preset, cache: &RunCache, miss
         cache.root().display()
     )
 }
+
+/// The tissues (seeds of the disorder protocol and of the runs) of every seed ensemble of the
+/// claims and of Fig. 3 b: the figures' tissue (1) and the next two.
+pub const ENSEMBLE_SEEDS: [u64; 3] = [1, 2, 3];
 
 /// The seeds of a cost study's ensembles at a study preset (both halves; the mechanics half's
 /// knob points use the first): one at `smoke`, three otherwise.

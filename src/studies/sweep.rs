@@ -57,7 +57,7 @@ pub struct ShapeSweep {
     /// The matched 2D APE model instead of the 3D one (Fig. 1 h).
     pub ape_2d: bool,
     /// Seed of the initial tissue's disorder protocol and of the relaxation (the figures use 1;
-    /// the claims' seed ensembles, [`crate::claims::SEEDS`], the next ones too).
+    /// the seed ensembles, [`crate::studies::ENSEMBLE_SEEDS`], the next ones too).
     pub seed: u64,
 }
 
